@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.18)
+project(cubefsi VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release by default: this is a solver, and the test suite runs the physics.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(CUBEFSI_NATIVE "Compile with -march=native (not portable across machines)" OFF)
+option(CUBEFSI_BUILD_TESTS "Build the test suite" ON)
+
+add_compile_options(-Wall -Wextra)
+# GCC 12 reports false -Wrestrict positives inside std::string concatenation
+# at -O2/-O3 (GCC bug 105651); silence only that one, only there.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
+   AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
+if(CUBEFSI_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(MPI REQUIRED COMPONENTS C)
+set(HDF5_PREFER_PARALLEL TRUE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+if(NOT HDF5_IS_PARALLEL)
+  message(FATAL_ERROR "cubefsi needs the parallel (MPI) build of HDF5: apt install libhdf5-openmpi-dev")
+endif()
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
+find_library(METIS_LIBRARY metis REQUIRED)
+add_library(cubefsi_metis INTERFACE)
+target_include_directories(cubefsi_metis INTERFACE ${METIS_INCLUDE_DIR})
+target_link_libraries(cubefsi_metis INTERFACE ${METIS_LIBRARY})
+
+# Version string baked into binaries (and, later, into checkpoints).
+execute_process(COMMAND git describe --always --dirty
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE CUBEFSI_GIT_DESCRIBE
+                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT CUBEFSI_GIT_DESCRIBE)
+  set(CUBEFSI_GIT_DESCRIBE "unknown")
+endif()
+
+# Layers, bottom up; each folder is one library and depends only downward.
+add_subdirectory(core/base)
+add_subdirectory(cube)
+add_subdirectory(particles)
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(app)
+
+if(CUBEFSI_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

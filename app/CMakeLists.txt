@@ -1,0 +1,6 @@
+add_library(cubefsi_app_lib CommandLine.cpp Setup.cpp)
+target_include_directories(cubefsi_app_lib PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(cubefsi_app_lib PUBLIC cubefsi_io cubefsi_core)
+
+add_executable(cubefsi main.cpp)
+target_link_libraries(cubefsi PRIVATE cubefsi_app_lib)

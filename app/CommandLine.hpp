@@ -1,0 +1,28 @@
+// CommandLine: the options of the cubefsi executable.
+//   cubefsi CASE.yaml [--set key.path=value]... [--dry-run[=RANKS]] [--quiet]
+//                     [--restart FILE.h5|latest] [--help] [--version]
+// parseCommandLine throws InputError for unknown options or a missing case file.
+#pragma once
+
+#include "io/CaseConfig.hpp"
+
+#include <string>
+#include <vector>
+
+namespace cubefsi {
+
+struct CommandLine {
+    std::string casePath;
+    std::vector<Override> overrides;
+    bool dryRun = false;
+    int dryRunRanks = 0; // 0 = the ranks of this run
+    bool quiet = false;
+    std::string restart;
+    bool help = false;
+    bool version = false;
+};
+
+CommandLine parseCommandLine(int argc, char** argv);
+const char* usageText();
+
+} // namespace cubefsi

@@ -1,0 +1,96 @@
+#include "app/Setup.hpp"
+
+#include "cube/Partition.hpp"
+
+#include <algorithm>
+#include <iomanip>
+
+namespace cubefsi {
+
+CubeGrid makeGrid(const CaseConfig& config) {
+    const auto& d = config.domain;
+    std::array<bool, 3> periodic{};
+    for (int a = 0; a < 3; ++a) {
+        periodic[static_cast<std::size_t>(a)] = a < d.dimension && config.boundary.periodic(a);
+    }
+    return CubeGrid(d.dimension, config.mesh.cubes, config.mesh.cellsPerCube,
+                    Vec3(d.lo[0], d.lo[1], d.dimension == 3 ? d.lo[2] : 0.0), config.dx(), periodic);
+}
+
+std::array<FaceBoundary, kNumFaces> makeFaceBoundaries(const CaseConfig& config) {
+    std::array<FaceBoundary, kNumFaces> faces{};
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+        const FaceConfig& fc = config.boundary.faces[f];
+        faces[f].type = fc.type;
+        faces[f].velocity = Vec3(fc.velocity[0], fc.velocity[1], fc.velocity[2]);
+    }
+    return faces;
+}
+
+void printDecomposition(std::ostream& out, const CaseConfig& config, const CubeGrid& grid,
+                        const Partition& partition) {
+    const PartitionStats s = partition.stats(grid);
+    const Int3 cells = grid.globalCells();
+    const Int3& cubes = grid.cubes();
+    const bool three = grid.dimension() == 3;
+    out << "case '" << config.name << "': " << grid.dimension() << "D, " << cells[0] << " x " << cells[1];
+    if (three) {
+        out << " x " << cells[2];
+    }
+    out << " cells (" << grid.numCells() << "), dx = " << grid.dx() << "\n";
+    out << "cubes: " << cubes[0] << " x " << cubes[1];
+    if (three) {
+        out << " x " << cubes[2];
+    }
+    out << " = " << grid.numCubes() << " of " << grid.cellsPerCube() << (three ? "^3" : "^2")
+        << " cells; periodic:";
+    bool any = false;
+    for (int a = 0; a < grid.dimension(); ++a) {
+        if (grid.periodic(a)) {
+            out << ' ' << "xyz"[a];
+            any = true;
+        }
+    }
+    out << (any ? "" : " none") << "\n";
+    out << "partition over " << partition.numParts() << " rank(s)"
+        << (partition.numParts() == 1 ? " (METIS skipped)" : partition.numParts() <= 8
+                                                               ? " (METIS recursive bisection)"
+                                                               : " (METIS k-way)")
+        << "\n";
+    out << "  rank   cubes        cells  neighbour ranks\n";
+    for (int r = 0; r < partition.numParts(); ++r) {
+        const auto ur = static_cast<std::size_t>(r);
+        out << "  " << std::setw(4) << r << "  " << std::setw(6) << s.cubesPerRank[ur] << "  "
+            << std::setw(11) << s.cellsPerRank[ur] << "  ";
+        if (s.neighbourRanks[ur].empty()) {
+            out << "-";
+        }
+        for (std::size_t n = 0; n < s.neighbourRanks[ur].size(); ++n) {
+            out << (n ? "," : "") << s.neighbourRanks[ur][n];
+        }
+        out << "\n";
+    }
+    const long long totalFaces = [&] {
+        long long t = 0;
+        for (int a = 0; a < grid.dimension(); ++a) {
+            // interior cube faces normal to a, times cells per face
+            const long long faces = grid.periodic(a) ? cubes[static_cast<std::size_t>(a)] : cubes[static_cast<std::size_t>(a)] - 1;
+            long long across = 1;
+            for (int b = 0; b < grid.dimension(); ++b) {
+                if (b != a) {
+                    across *= cubes[static_cast<std::size_t>(b)];
+                }
+            }
+            t += faces * across;
+        }
+        return t;
+    }();
+    const long long faceCells = three ? static_cast<long long>(grid.cellsPerCube()) * grid.cellsPerCube()
+                                      : grid.cellsPerCube();
+    out << std::fixed << std::setprecision(2) << "imbalance: " << 100.0 * s.imbalance
+        << " %   edge cut: " << s.edgeCut << " face cells (" << s.edgeCut / std::max(1LL, faceCells)
+        << " of " << totalFaces << " cube faces)\n";
+    out.unsetf(std::ios::floatfield);
+}
+
+} // namespace cubefsi

@@ -1,0 +1,122 @@
+// cubefsi: the main program. Reads and validates the case on every rank (the
+// text is read once, on rank 0, and broadcast), builds the mesh and its
+// partition, and runs. Errors end the run with one message on rank 0 and the
+// documented exit status; nothing is written before the input is validated.
+#include "app/CommandLine.hpp"
+#include "app/Setup.hpp"
+#include "core/SimulationState.hpp"
+#include "core/base/Comm.hpp"
+#include "core/base/Error.hpp"
+#include "core/base/Log.hpp"
+#include "cube/BoundaryFill.hpp"
+#include "cube/HaloExchanger.hpp"
+#include "cube/Partition.hpp"
+#include "io/CaseConfig.hpp"
+
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+using namespace cubefsi;
+
+namespace {
+
+// Rank 0 reads the file; every rank gets the text or the same InputError.
+std::string readCaseText(const Comm& comm, const std::string& path) {
+    std::string text;
+    int ok = 1;
+    if (comm.isRoot()) {
+        std::ifstream in(path, std::ios::binary);
+        if (!in) {
+            ok = 0;
+        } else {
+            std::ostringstream s;
+            s << in.rdbuf();
+            text = s.str();
+        }
+    }
+    MPI_Bcast(&ok, 1, MPI_INT, 0, comm.raw());
+    if (!ok) {
+        throw InputError("cannot read case file '" + path + "'");
+    }
+    comm.broadcast(text);
+    return text;
+}
+
+int run(const Comm& comm, int argc, char** argv) {
+    const CommandLine cl = parseCommandLine(argc, argv);
+    std::ostream& out = rootOut(comm);
+    if (cl.help) {
+        out << usageText();
+        return ExitOk;
+    }
+    if (cl.version) {
+        out << "cubefsi " << CUBEFSI_VERSION << "\n";
+        return ExitOk;
+    }
+    const CaseConfig config = parseCase(readCaseText(comm, cl.casePath), cl.casePath, cl.overrides);
+    const int ranks = cl.dryRun && cl.dryRunRanks > 0 ? cl.dryRunRanks : comm.size();
+    validateForRanks(config, ranks);
+    if (!cl.restart.empty()) {
+        throw InputError("--restart: checkpoints are not implemented in this version of cubefsi");
+    }
+    CubeGrid grid = makeGrid(config);
+
+    if (cl.dryRun) {
+        // A hypothetical rank count is partitioned serially on rank 0.
+        if (cl.dryRunRanks > 0) {
+            if (comm.isRoot()) {
+                const Partition part(grid, Partition::computeOwners(grid, ranks), ranks, 0);
+                printDecomposition(out, config, grid, part);
+            }
+        } else {
+            const Partition part = Partition::build(grid, comm);
+            printDecomposition(out, config, grid, part);
+        }
+        out << "dry run: case is valid\n";
+        return ExitOk;
+    }
+
+    Partition partition = Partition::build(grid, comm);
+    if (!cl.quiet) {
+        printDecomposition(out, config, grid, partition);
+    }
+    if (!config.solids.empty()) {
+        throw InputError("solids: marker-particle solids are not implemented in this version of cubefsi");
+    }
+    SimulationState state(std::move(grid), std::move(partition));
+    state.density.fill(config.fluid.density);
+    state.viscosity.fill(config.fluid.viscosity);
+    HaloExchanger halo(state.grid(), state.partition(), comm, state.layout(), kGhostWidth);
+    const BoundaryFill boundary(state.grid(), state.partition(), makeFaceBoundaries(config));
+    halo.exchange({&state.velocity, &state.pressure, &state.density, &state.viscosity});
+    boundary.fillVector(state.velocity);
+    boundary.fillScalar(state.pressure, ScalarBoundary::Pressure);
+    boundary.fillScalar(state.density, ScalarBoundary::ZeroGradient);
+    boundary.fillScalar(state.viscosity, ScalarBoundary::ZeroGradient);
+    const double mib = static_cast<double>(state.bytes()) / (1024.0 * 1024.0);
+    out << "fields set up: " << comm.sum(mib) << " MiB of cell data in total, max "
+        << comm.max(mib) << " MiB on one rank; " << halo.numPeers() << " halo peer(s) on rank 0\n"
+        << "time integration is not implemented yet: the run stops after setting up the mesh and fields\n";
+    return ExitOk;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    MpiSession mpi(&argc, &argv);
+    const Comm comm;
+    try {
+        return run(comm, argc, argv);
+    } catch (const Error& e) {
+        // Input errors are found identically on every rank: rank 0 speaks.
+        if (comm.isRoot()) {
+            std::cerr << "cubefsi: error: " << e.what() << std::endl;
+        }
+        return e.code();
+    } catch (const std::exception& e) {
+        std::cerr << "cubefsi: internal error on rank " << comm.rank() << ": " << e.what() << std::endl;
+        MPI_Abort(comm.raw(), ExitInternal);
+    }
+    return ExitInternal;
+}

@@ -1,0 +1,28 @@
+#include "core/SimulationState.hpp"
+
+namespace cubefsi {
+
+namespace {
+CubeLayout layoutFor(const CubeGrid& grid) {
+    return CubeLayout{grid.dimension(), grid.cellsPerCube(), kGhostWidth};
+}
+} // namespace
+
+SimulationState::SimulationState(CubeGrid grid, Partition partition)
+    : velocity("velocity", layoutFor(grid), partition.numMyCubes(), grid.dimension()),
+      pressure("pressure", layoutFor(grid), partition.numMyCubes()),
+      density("density", layoutFor(grid), partition.numMyCubes()),
+      viscosity("viscosity", layoutFor(grid), partition.numMyCubes()),
+      volumeFraction("volume_fraction", layoutFor(grid), partition.numMyCubes()),
+      faceVelocity("face_velocity", layoutFor(grid), partition.numMyCubes(), grid.dimension()),
+      m_grid(std::move(grid)), m_partition(std::move(partition)), m_layout(layoutFor(m_grid)) {}
+
+std::size_t SimulationState::bytes() const {
+    std::size_t total = 0;
+    for (const Field* f : {&velocity, &pressure, &density, &viscosity, &volumeFraction, &faceVelocity}) {
+        total += f->data().size() * sizeof(Real);
+    }
+    return total;
+}
+
+} // namespace cubefsi

@@ -1,0 +1,47 @@
+// SimulationState: everything that defines the flow at one instant on this
+// rank: the mesh (grid, partition), the cell fields of the mixture and the
+// face-normal velocities. Fields follow the Partition's local cube order.
+//
+// Face velocities: component a of `faceVelocity` at cell (i, j, k) is the
+// normal velocity on the cell's LOW face in direction a (at i - 1/2 for a = x),
+// so the high face of cell i is the low face of cell i + 1.
+#pragma once
+
+#include "core/base/Comm.hpp"
+#include "cube/CubeGrid.hpp"
+#include "cube/Field.hpp"
+#include "cube/Partition.hpp"
+
+namespace cubefsi {
+
+constexpr int kGhostWidth = 2;
+
+class SimulationState {
+public:
+    SimulationState(CubeGrid grid, Partition partition);
+
+    const CubeGrid& grid() const { return m_grid; }
+    const Partition& partition() const { return m_partition; }
+    const CubeLayout& layout() const { return m_layout; }
+    int dimension() const { return m_grid.dimension(); }
+
+    Field velocity;       // cell-centred u (dimension components)
+    Field pressure;       // p
+    Field density;        // mixture rho
+    Field viscosity;      // mixture mu
+    Field volumeFraction; // solid phi
+    Field faceVelocity;   // face-normal U_f (dimension components, low faces)
+
+    long long step = 0;
+    double time = 0.0;
+
+    // Bytes of cell data held on this rank.
+    std::size_t bytes() const;
+
+private:
+    CubeGrid m_grid;
+    Partition m_partition;
+    CubeLayout m_layout;
+};
+
+} // namespace cubefsi

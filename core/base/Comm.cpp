@@ -1,0 +1,109 @@
+#include "Comm.hpp"
+
+#include "Error.hpp"
+
+namespace cubefsi {
+
+MpiSession::MpiSession(int* argc, char*** argv) {
+    int initialised = 0;
+    MPI_Initialized(&initialised);
+    if (!initialised) {
+        MPI_Init(argc, argv);
+    }
+}
+
+MpiSession::~MpiSession() {
+    int finalised = 0;
+    MPI_Finalized(&finalised);
+    if (!finalised) {
+        MPI_Finalize();
+    }
+}
+
+Comm::Comm(MPI_Comm comm) : m_comm(comm) {
+    MPI_Comm_rank(m_comm, &m_rank);
+    MPI_Comm_size(m_comm, &m_size);
+}
+
+void Comm::barrier() const { MPI_Barrier(m_comm); }
+
+double Comm::sum(double local) const {
+    double global = 0.0;
+    MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_SUM, m_comm);
+    return global;
+}
+
+long long Comm::sum(long long local) const {
+    long long global = 0;
+    MPI_Allreduce(&local, &global, 1, MPI_LONG_LONG, MPI_SUM, m_comm);
+    return global;
+}
+
+double Comm::max(double local) const {
+    double global = 0.0;
+    MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, m_comm);
+    return global;
+}
+
+double Comm::min(double local) const {
+    double global = 0.0;
+    MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MIN, m_comm);
+    return global;
+}
+
+long long Comm::max(long long local) const {
+    long long global = 0;
+    MPI_Allreduce(&local, &global, 1, MPI_LONG_LONG, MPI_MAX, m_comm);
+    return global;
+}
+
+bool Comm::anyTrue(bool local) const {
+    int l = local ? 1 : 0;
+    int g = 0;
+    MPI_Allreduce(&l, &g, 1, MPI_INT, MPI_LOR, m_comm);
+    return g != 0;
+}
+
+bool Comm::allTrue(bool local) const {
+    int l = local ? 1 : 0;
+    int g = 0;
+    MPI_Allreduce(&l, &g, 1, MPI_INT, MPI_LAND, m_comm);
+    return g != 0;
+}
+
+double Comm::sumOrdered(const std::vector<double>& partialsByCube, const std::vector<int>& cubeIds,
+                        int numCubes) const {
+    if (partialsByCube.size() != cubeIds.size()) {
+        throw InternalError("Comm::sumOrdered: one partial per owned cube expected");
+    }
+    // Scatter the per-cube partials into a global array (zeros elsewhere),
+    // reduce it, then add in cube order: every rank count gives the same bits.
+    std::vector<double> local(static_cast<std::size_t>(numCubes), 0.0);
+    for (std::size_t n = 0; n < cubeIds.size(); ++n) {
+        local[static_cast<std::size_t>(cubeIds[n])] = partialsByCube[n];
+    }
+    std::vector<double> global(local.size(), 0.0);
+    MPI_Allreduce(local.data(), global.data(), numCubes, MPI_DOUBLE, MPI_SUM, m_comm);
+    double total = 0.0;
+    for (double v : global) {
+        total += v;
+    }
+    return total;
+}
+
+void Comm::broadcast(std::string& text, int root) const {
+    long long n = static_cast<long long>(text.size());
+    MPI_Bcast(&n, 1, MPI_LONG_LONG, root, m_comm);
+    text.resize(static_cast<std::size_t>(n));
+    if (n > 0) {
+        MPI_Bcast(text.data(), static_cast<int>(n), MPI_CHAR, root, m_comm);
+    }
+}
+
+std::vector<long long> Comm::allGather(long long local) const {
+    std::vector<long long> all(static_cast<std::size_t>(m_size));
+    MPI_Allgather(&local, 1, MPI_LONG_LONG, all.data(), 1, MPI_LONG_LONG, m_comm);
+    return all;
+}
+
+} // namespace cubefsi

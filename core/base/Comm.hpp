@@ -1,0 +1,53 @@
+// Comm: a thin RAII-free handle on an MPI communicator with the handful of
+// collectives cubefsi uses. MpiSession owns MPI_Init/MPI_Finalize.
+// All reductions are collective over the communicator; sums of doubles are
+// reduced in rank order (gather + ordered sum) by sumOrdered(), so results do
+// not depend on MPI's reduction tree.
+#pragma once
+
+#include <mpi.h>
+
+#include <string>
+#include <vector>
+
+namespace cubefsi {
+
+class MpiSession {
+public:
+    MpiSession(int* argc, char*** argv);
+    ~MpiSession();
+    MpiSession(const MpiSession&) = delete;
+    MpiSession& operator=(const MpiSession&) = delete;
+};
+
+class Comm {
+public:
+    explicit Comm(MPI_Comm comm = MPI_COMM_WORLD);
+
+    MPI_Comm raw() const { return m_comm; }
+    int rank() const { return m_rank; }
+    int size() const { return m_size; }
+    bool isRoot() const { return m_rank == 0; }
+
+    void barrier() const;
+    double sum(double local) const;
+    long long sum(long long local) const;
+    double max(double local) const;
+    double min(double local) const;
+    long long max(long long local) const;
+    bool anyTrue(bool local) const;
+    bool allTrue(bool local) const;
+    // Sum whose result is bit-identical for any rank count, given that the
+    // caller contributes per-cube partial sums in global cube order.
+    double sumOrdered(const std::vector<double>& partialsByCube,
+                      const std::vector<int>& cubeIds, int numCubes) const;
+    void broadcast(std::string& text, int root = 0) const;
+    std::vector<long long> allGather(long long local) const;
+
+private:
+    MPI_Comm m_comm;
+    int m_rank = 0;
+    int m_size = 1;
+};
+
+} // namespace cubefsi

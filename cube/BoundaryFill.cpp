@@ -1,0 +1,117 @@
+#include "cube/BoundaryFill.hpp"
+
+#include "core/base/Error.hpp"
+
+#include <algorithm>
+#include <vector>
+
+namespace cubefsi {
+
+BoundaryFill::BoundaryFill(const CubeGrid& grid, const Partition& partition,
+                           const std::array<FaceBoundary, kNumFaces>& faces)
+    : m_grid(grid), m_partition(partition), m_faces(faces) {
+    for (int a = 0; a < grid.dimension(); ++a) {
+        const bool lo = faces[static_cast<std::size_t>(2 * a)].type == FaceType::Periodic;
+        const bool hi = faces[static_cast<std::size_t>(2 * a + 1)].type == FaceType::Periodic;
+        if (lo != grid.periodic(a) || hi != grid.periodic(a)) {
+            throw InternalError("BoundaryFill: periodic faces disagree with the grid");
+        }
+    }
+}
+
+void BoundaryFill::setVelocity(int face, const Vec3& velocity) {
+    m_faces[static_cast<std::size_t>(face)].velocity = velocity;
+}
+
+void BoundaryFill::fill(Field& f, int face, int layers, const Real* sign, const Real* value) const {
+    const CubeLayout& L = f.layout();
+    const int axis = faceAxis(face);
+    const int n = L.n;
+    const int g = L.ghost;
+    // Tangential ranges cover the ghosts too; the normal index is handled below.
+    int lo[3] = {-g, -g, -L.gz()};
+    int hi[3] = {n + g, n + g, L.nz() + L.gz()};
+    for (int cube : m_partition.myCubes()) {
+        if (!m_grid.isBoundaryFace(cube, face)) {
+            continue;
+        }
+        const int local = m_partition.localIndex(cube);
+        for (int c = 0; c < f.numComponents(); ++c) {
+            const FieldView v = f.view(local, c);
+            const Real s = sign[c];
+            const Real b = value[c];
+            for (int m = 0; m < layers; ++m) {
+                // ghost index and its mirror image along the normal axis
+                const int ghost = faceSide(face) == 0 ? -1 - m : n + m;
+                const int inner = faceSide(face) == 0 ? m : n - 1 - m;
+                int a0[3] = {lo[0], lo[1], lo[2]};
+                int a1[3] = {hi[0], hi[1], hi[2]};
+                a0[axis] = 0;
+                a1[axis] = 1;
+                for (int k = a0[2]; k < a1[2]; ++k) {
+                    for (int j = a0[1]; j < a1[1]; ++j) {
+                        for (int i = a0[0]; i < a1[0]; ++i) {
+                            int gi[3] = {i, j, k};
+                            int ii[3] = {i, j, k};
+                            gi[axis] = ghost;
+                            ii[axis] = inner;
+                            v(gi[0], gi[1], gi[2]) = s * v(ii[0], ii[1], ii[2]) + b;
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+void BoundaryFill::fillVector(Field& u, int layers) const {
+    const int dim = m_grid.dimension();
+    if (u.numComponents() != dim) {
+        throw InternalError("BoundaryFill::fillVector: field '" + u.name() + "' is not a vector");
+    }
+    if (layers < 0) {
+        layers = u.layout().ghost;
+    }
+    for (int face = 0; face < 2 * dim; ++face) {
+        const FaceBoundary& fb = m_faces[static_cast<std::size_t>(face)];
+        Real sign[3] = {1.0, 1.0, 1.0};
+        Real value[3] = {0.0, 0.0, 0.0};
+        switch (fb.type) {
+        case FaceType::Periodic:
+            continue;
+        case FaceType::Wall:
+        case FaceType::Inflow:
+            for (int c = 0; c < dim; ++c) {
+                sign[c] = -1.0;
+                value[c] = 2.0 * fb.velocity[c];
+            }
+            break;
+        case FaceType::Slip:
+            sign[faceAxis(face)] = -1.0;
+            break;
+        case FaceType::Outflow:
+            break;
+        }
+        fill(u, face, layers, sign, value);
+    }
+}
+
+void BoundaryFill::fillScalar(Field& s, ScalarBoundary kind, int layers) const {
+    if (layers < 0) {
+        layers = s.layout().ghost;
+    }
+    const int dim = m_grid.dimension();
+    std::vector<Real> sign(static_cast<std::size_t>(s.numComponents()), 1.0);
+    const std::vector<Real> value(sign.size(), 0.0);
+    for (int face = 0; face < 2 * dim; ++face) {
+        const FaceType type = m_faces[static_cast<std::size_t>(face)].type;
+        if (type == FaceType::Periodic) {
+            continue;
+        }
+        const bool dirichlet = kind == ScalarBoundary::Pressure && type == FaceType::Outflow;
+        std::fill(sign.begin(), sign.end(), dirichlet ? -1.0 : 1.0);
+        fill(s, face, layers, sign.data(), value.data());
+    }
+}
+
+} // namespace cubefsi

@@ -1,0 +1,54 @@
+// BoundaryFill: ghost cells beyond non-periodic domain faces, for cell-centred
+// vectors (ncomp = dimension) and scalars. Call after HaloExchanger::exchange:
+// faces are filled in the order x, y, z over the full tangential extent,
+// ghosts included, so edges and corners between a wall and a neighbour (or two
+// walls) come out consistent. Local (no communication).
+//
+// Mirror rules, ghost layer m beyond a face taking interior layer m inside it:
+//   wall, inflow  u_g = 2 u_b - u_m   (Dirichlet: the face value is u_b)
+//   slip          normal component odd (u_n = 0 at the face), tangential even
+//   outflow       u_g = u_m           (zero normal gradient)
+//   scalar, zero-gradient kind: even everywhere;
+//   scalar, pressure kind: even at wall/slip/inflow, odd (p = 0) at outflow.
+#pragma once
+
+#include "core/base/Types.hpp"
+#include "cube/CubeGrid.hpp"
+#include "cube/FaceType.hpp"
+#include "cube/Field.hpp"
+#include "cube/Partition.hpp"
+
+#include <array>
+
+namespace cubefsi {
+
+struct FaceBoundary {
+    FaceType type = FaceType::Wall;
+    Vec3 velocity = Vec3::Zero(); // wall or inflow velocity
+};
+
+enum class ScalarBoundary { ZeroGradient, Pressure };
+
+class BoundaryFill {
+public:
+    BoundaryFill(const CubeGrid& grid, const Partition& partition,
+                 const std::array<FaceBoundary, kNumFaces>& faces);
+
+    // Time-dependent walls (e.g. an oscillating plate) update their velocity here.
+    void setVelocity(int face, const Vec3& velocity);
+    const FaceBoundary& face(int f) const { return m_faces[static_cast<std::size_t>(f)]; }
+
+    // Fill `layers` ghost layers (default: all of the field's ghosts).
+    void fillVector(Field& u, int layers = -1) const;
+    void fillScalar(Field& s, ScalarBoundary kind, int layers = -1) const;
+
+private:
+    // sign[c] and value[c]: ghost = sign * interior + value, per component.
+    void fill(Field& f, int face, int layers, const Real* sign, const Real* value) const;
+
+    const CubeGrid& m_grid;
+    const Partition& m_partition;
+    std::array<FaceBoundary, kNumFaces> m_faces;
+};
+
+} // namespace cubefsi

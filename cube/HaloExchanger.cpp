@@ -1,0 +1,330 @@
+#include "cube/HaloExchanger.hpp"
+
+#include "core/base/Error.hpp"
+
+#include <algorithm>
+#include <map>
+#include <tuple>
+
+namespace cubefsi {
+
+namespace {
+
+// Each exchanger gets its own tag so that two plans in flight never match
+// each other's messages. Exchangers are built collectively, in the same order
+// on every rank, so the counters agree.
+constexpr int kTagBase = 1000;
+constexpr int kTagRange = 15000; // exchange tags; accumulate uses tag + kTagRange (< 32767)
+
+int nextTag() {
+    static int counter = 0;
+    return kTagBase + (counter++ % kTagRange);
+}
+
+bool itemLess(int recvA, int offA, int recvB, int offB) {
+    return std::tie(recvA, offA) < std::tie(recvB, offB);
+}
+
+template <class Fn>
+void forBox(const int lo[3], const int hi[3], Fn&& fn) {
+    for (int k = lo[2]; k < hi[2]; ++k) {
+        for (int j = lo[1]; j < hi[1]; ++j) {
+            for (int i = lo[0]; i < hi[0]; ++i) {
+                fn(i, j, k);
+            }
+        }
+    }
+}
+
+} // namespace
+
+std::size_t HaloExchanger::Box::volume() const {
+    std::size_t v = 1;
+    for (int a = 0; a < 3; ++a) {
+        v *= static_cast<std::size_t>(hi[a] - lo[a]);
+    }
+    return v;
+}
+
+HaloExchanger::HaloExchanger(const CubeGrid& grid, const Partition& partition, const Comm& comm,
+                             const CubeLayout& layout, int width)
+    : m_grid(grid), m_partition(partition), m_comm(comm), m_layout(layout), m_width(width),
+      m_tag(nextTag()) {
+    if (width < 1 || width > layout.ghost || width > layout.n) {
+        throw InternalError("HaloExchanger: width must be in [1, min(ghost, n)]");
+    }
+    if (layout.dim != grid.dimension()) {
+        throw InternalError("HaloExchanger: layout and grid dimensions differ");
+    }
+    const int n = layout.n;
+    for (const Offset& o : grid.offsets()) {
+        Box ghost{};
+        Box source{};
+        for (int a = 0; a < 3; ++a) {
+            if (a >= layout.dim) {
+                ghost.lo[a] = source.lo[a] = 0;
+                ghost.hi[a] = source.hi[a] = 1;
+            } else if (o.d[a] < 0) {
+                ghost.lo[a] = -width;
+                ghost.hi[a] = 0;
+                source.lo[a] = n - width;
+                source.hi[a] = n;
+            } else if (o.d[a] > 0) {
+                ghost.lo[a] = n;
+                ghost.hi[a] = n + width;
+                source.lo[a] = 0;
+                source.hi[a] = width;
+            } else {
+                ghost.lo[a] = source.lo[a] = 0;
+                ghost.hi[a] = source.hi[a] = n;
+            }
+        }
+        m_ghostBox.push_back(ghost);
+        m_sourceBox.push_back(source);
+    }
+
+    const int me = partition.myRank();
+    const auto& offsets = grid.offsets();
+    std::map<int, Peer> peers;
+    for (int recv : partition.myCubes()) {
+        for (std::size_t o = 0; o < offsets.size(); ++o) {
+            const int src = grid.neighbour(recv, offsets[o]);
+            if (src < 0) {
+                continue;
+            }
+            const Item item{recv, static_cast<int>(o), src};
+            if (partition.owner(src) == me) {
+                m_local.push_back(item);
+            } else {
+                Peer& p = peers[partition.owner(src)];
+                p.rank = partition.owner(src);
+                p.recvs.push_back(item);
+            }
+        }
+    }
+    // The cubes that need my cubes' data: recv = neighbour(src, -o) for each
+    // direction o from recv to src.
+    for (int src : partition.myCubes()) {
+        for (std::size_t o = 0; o < offsets.size(); ++o) {
+            const int recv = grid.neighbour(src, -offsets[o]);
+            if (recv < 0 || partition.owner(recv) == me) {
+                continue;
+            }
+            Peer& p = peers[partition.owner(recv)];
+            p.rank = partition.owner(recv);
+            p.sends.push_back(Item{recv, static_cast<int>(o), src});
+        }
+    }
+    for (auto& [rank, peer] : peers) {
+        auto byKey = [](const Item& a, const Item& b) {
+            return itemLess(a.recvCube, a.offset, b.recvCube, b.offset);
+        };
+        std::sort(peer.sends.begin(), peer.sends.end(), byKey);
+        std::sort(peer.recvs.begin(), peer.recvs.end(), byKey);
+        m_peers.push_back(std::move(peer));
+    }
+}
+
+void HaloExchanger::checkFields(const std::vector<Field*>& fields) const {
+    for (const Field* f : fields) {
+        if (!(f->layout() == m_layout) || f->numCubes() != m_partition.numMyCubes()) {
+            throw InternalError("HaloExchanger: field '" + f->name() + "' does not match the plan");
+        }
+    }
+}
+
+std::size_t HaloExchanger::valuesPerCell(const std::vector<Field*>& fields) const {
+    std::size_t n = 0;
+    for (const Field* f : fields) {
+        n += static_cast<std::size_t>(f->numComponents());
+    }
+    return n;
+}
+
+void HaloExchanger::pack(const std::vector<Field*>& fields, const Item& item, const Box& box,
+                         bool fromGhost, Real*& out) const {
+    const int cube = m_partition.localIndex(fromGhost ? item.recvCube : item.srcCube);
+    for (Field* f : fields) {
+        for (int c = 0; c < f->numComponents(); ++c) {
+            const ConstFieldView v = static_cast<const Field*>(f)->view(cube, c);
+            forBox(box.lo, box.hi, [&](int i, int j, int k) { *out++ = v(i, j, k); });
+        }
+    }
+}
+
+void HaloExchanger::start(const std::vector<Field*>& fields) {
+    if (!m_inFlight.empty()) {
+        throw InternalError("HaloExchanger::start: previous exchange not finished");
+    }
+    checkFields(fields);
+    m_inFlight = fields;
+    const std::size_t perCell = valuesPerCell(fields);
+    m_requests.clear();
+    for (Peer& p : m_peers) {
+        std::size_t count = 0;
+        for (const Item& it : p.recvs) {
+            count += m_ghostBox[static_cast<std::size_t>(it.offset)].volume() * perCell;
+        }
+        p.recvBuffer.resize(count);
+        m_requests.emplace_back();
+        MPI_Irecv(p.recvBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, m_tag,
+                  m_comm.raw(), &m_requests.back());
+    }
+    for (Peer& p : m_peers) {
+        std::size_t count = 0;
+        for (const Item& it : p.sends) {
+            count += m_sourceBox[static_cast<std::size_t>(it.offset)].volume() * perCell;
+        }
+        p.sendBuffer.resize(count);
+        Real* out = p.sendBuffer.data();
+        for (const Item& it : p.sends) {
+            pack(fields, it, m_sourceBox[static_cast<std::size_t>(it.offset)], false, out);
+        }
+        m_requests.emplace_back();
+        MPI_Isend(p.sendBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, m_tag,
+                  m_comm.raw(), &m_requests.back());
+    }
+    for (const Item& it : m_local) {
+        const Box& g = m_ghostBox[static_cast<std::size_t>(it.offset)];
+        const Box& s = m_sourceBox[static_cast<std::size_t>(it.offset)];
+        const int recv = m_partition.localIndex(it.recvCube);
+        const int src = m_partition.localIndex(it.srcCube);
+        const int di = s.lo[0] - g.lo[0];
+        const int dj = s.lo[1] - g.lo[1];
+        const int dk = s.lo[2] - g.lo[2];
+        for (Field* f : fields) {
+            for (int c = 0; c < f->numComponents(); ++c) {
+                const FieldView to = f->view(recv, c);
+                const FieldView from = f->view(src, c);
+                forBox(g.lo, g.hi, [&](int i, int j, int k) { to(i, j, k) = from(i + di, j + dj, k + dk); });
+            }
+        }
+    }
+}
+
+void HaloExchanger::finish() {
+    MPI_Waitall(static_cast<int>(m_requests.size()), m_requests.data(), MPI_STATUSES_IGNORE);
+    for (Peer& p : m_peers) {
+        const Real* in = p.recvBuffer.data();
+        for (const Item& it : p.recvs) {
+            const Box& g = m_ghostBox[static_cast<std::size_t>(it.offset)];
+            const int recv = m_partition.localIndex(it.recvCube);
+            for (Field* f : m_inFlight) {
+                for (int c = 0; c < f->numComponents(); ++c) {
+                    const FieldView v = f->view(recv, c);
+                    forBox(g.lo, g.hi, [&](int i, int j, int k) { v(i, j, k) = *in++; });
+                }
+            }
+        }
+    }
+    m_requests.clear();
+    m_inFlight.clear();
+}
+
+void HaloExchanger::exchange(const std::vector<Field*>& fields) {
+    start(fields);
+    finish();
+}
+
+void HaloExchanger::accumulate(const std::vector<Field*>& fields) {
+    if (!m_inFlight.empty()) {
+        throw InternalError("HaloExchanger::accumulate: an exchange is in flight");
+    }
+    checkFields(fields);
+    const std::size_t perCell = valuesPerCell(fields);
+    // Reverse traffic: my ghost regions (recv items) go to the source owners.
+    std::vector<MPI_Request> requests;
+    for (Peer& p : m_peers) {
+        std::size_t count = 0;
+        for (const Item& it : p.sends) {
+            count += m_sourceBox[static_cast<std::size_t>(it.offset)].volume() * perCell;
+        }
+        p.recvBuffer.resize(count);
+        requests.emplace_back();
+        MPI_Irecv(p.recvBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, m_tag + kTagRange,
+                  m_comm.raw(), &requests.back());
+    }
+    for (Peer& p : m_peers) {
+        std::size_t count = 0;
+        for (const Item& it : p.recvs) {
+            count += m_ghostBox[static_cast<std::size_t>(it.offset)].volume() * perCell;
+        }
+        p.sendBuffer.resize(count);
+        Real* out = p.sendBuffer.data();
+        for (const Item& it : p.recvs) {
+            pack(fields, it, m_ghostBox[static_cast<std::size_t>(it.offset)], true, out);
+        }
+        requests.emplace_back();
+        MPI_Isend(p.sendBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, m_tag + kTagRange,
+                  m_comm.raw(), &requests.back());
+    }
+    MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+
+    // Every contribution to my interiors, local or received, applied in the
+    // order of (source cube, receiving cube, offset): the same on any partition.
+    struct Contribution {
+        Item item;
+        const Real* remote; // packed values, or null for a local ghost region
+    };
+    std::vector<Contribution> all;
+    for (const Item& it : m_local) {
+        all.push_back({it, nullptr});
+    }
+    for (const Peer& p : m_peers) {
+        const Real* in = p.recvBuffer.data();
+        for (const Item& it : p.sends) {
+            all.push_back({it, in});
+            in += m_sourceBox[static_cast<std::size_t>(it.offset)].volume() * perCell;
+        }
+    }
+    std::sort(all.begin(), all.end(), [](const Contribution& a, const Contribution& b) {
+        return std::tie(a.item.srcCube, a.item.recvCube, a.item.offset) <
+               std::tie(b.item.srcCube, b.item.recvCube, b.item.offset);
+    });
+    for (const Contribution& contribution : all) {
+        const Item& it = contribution.item;
+        const Box& g = m_ghostBox[static_cast<std::size_t>(it.offset)];
+        const Box& s = m_sourceBox[static_cast<std::size_t>(it.offset)];
+        const int src = m_partition.localIndex(it.srcCube);
+        const Real* in = contribution.remote;
+        if (in != nullptr) {
+            for (Field* f : fields) {
+                for (int c = 0; c < f->numComponents(); ++c) {
+                    const FieldView to = f->view(src, c);
+                    forBox(s.lo, s.hi, [&](int i, int j, int k) { to(i, j, k) += *in++; });
+                }
+            }
+        } else {
+            const int recv = m_partition.localIndex(it.recvCube);
+            const int di = g.lo[0] - s.lo[0];
+            const int dj = g.lo[1] - s.lo[1];
+            const int dk = g.lo[2] - s.lo[2];
+            for (Field* f : fields) {
+                for (int c = 0; c < f->numComponents(); ++c) {
+                    const FieldView to = f->view(src, c);
+                    const FieldView from = f->view(recv, c);
+                    forBox(s.lo, s.hi, [&](int i, int j, int k) { to(i, j, k) += from(i + di, j + dj, k + dk); });
+                }
+            }
+        }
+    }
+    // The ghosts have been handed over: clear them so a second accumulate
+    // cannot count them twice.
+    for (int recv : m_partition.myCubes()) {
+        const int local = m_partition.localIndex(recv);
+        for (std::size_t o = 0; o < m_grid.offsets().size(); ++o) {
+            if (m_grid.neighbour(recv, m_grid.offsets()[o]) < 0) {
+                continue;
+            }
+            const Box& g = m_ghostBox[o];
+            for (Field* f : fields) {
+                for (int c = 0; c < f->numComponents(); ++c) {
+                    const FieldView v = f->view(local, c);
+                    forBox(g.lo, g.hi, [&](int i, int j, int k) { v(i, j, k) = 0.0; });
+                }
+            }
+        }
+    }
+}
+
+} // namespace cubefsi

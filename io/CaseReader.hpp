@@ -1,0 +1,332 @@
+// CaseReader: typed, located access to a YAML tree, used by CaseConfig.
+//
+// NodeReader wraps one YAML map plus its dotted key path. The schema code asks
+// for each key it knows (get / require / getEnum / section ...) and then calls
+// finish(), which rejects every key that was never asked for. The allowed keys
+// are therefore exactly the keys the schema code reads, written in one place.
+//
+// Every failure is an InputError of the form
+//   <source>:<line>:<col>: <key.path>: <what is wrong>; <what is allowed>
+// or, for nodes that came from a command-line override (they carry no mark),
+//   <source>: --set <key.path>: <what is wrong>; <what is allowed>
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <initializer_list>
+#include <limits>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+namespace cubefsi {
+
+// Names the text being read and turns node positions into message prefixes.
+class YamlSource {
+public:
+    explicit YamlSource(std::string name) : m_name(std::move(name)) {}
+    const std::string& name() const { return m_name; }
+
+    // "<source>:<line>:<col>: <path>: " or "<source>: --set <path>: ".
+    std::string where(const YAML::Mark& mark, const std::string& path) const;
+    [[noreturn]] void fail(const YAML::Mark& mark, const std::string& path,
+                           const std::string& message) const;
+    [[noreturn]] void fail(const YAML::Node& at, const std::string& path,
+                           const std::string& message) const;
+
+private:
+    std::string m_name;
+};
+
+// Allowed interval for a number; unbounded sides are std::nullopt.
+struct Range {
+    std::optional<double> lo;
+    std::optional<double> hi;
+    bool loOpen = false;
+    bool hiOpen = false;
+
+    static Range any() { return {}; }
+    static Range atLeast(double v) { return {v, std::nullopt, false, false}; }
+    static Range greaterThan(double v) { return {v, std::nullopt, true, false}; }
+    static Range closed(double a, double b) { return {a, b, false, false}; }
+    static Range open(double a, double b) { return {a, b, true, true}; }
+    static Range openClosed(double a, double b) { return {a, b, true, false}; }
+
+    bool contains(double v) const;
+    bool unbounded() const { return !lo && !hi; }
+    std::string describe() const; // ">= 0", "> 0", "in (0, 1]"
+};
+
+template <class E>
+struct Choice {
+    const char* name;
+    E value;
+};
+
+// Shortest text that reads back to exactly the same double.
+std::string formatNumber(double value);
+
+// Closest candidate to `word` (edit distance <= 2, or equal ignoring case, or
+// one a prefix of the other), or an empty string when none is close.
+std::string suggest(const std::string& word, const std::vector<std::string>& candidates);
+
+// Joins names as "a, b, c".
+std::string joinNames(const std::vector<std::string>& names);
+
+// Short description of what a node is, for "got ..." in messages.
+std::string describeNode(const YAML::Node& node);
+
+// Scalar conversions with located errors. `path` names the node in messages.
+double readNumber(const YamlSource& src, const YAML::Node& node, const std::string& path,
+                  const Range& range = Range::any());
+long long readInteger(const YamlSource& src, const YAML::Node& node, const std::string& path,
+                      const Range& range = Range::any());
+bool readBool(const YamlSource& src, const YAML::Node& node, const std::string& path);
+std::string readString(const YamlSource& src, const YAML::Node& node, const std::string& path);
+
+// A copy of `node` whose nodes carry no mark, so that messages about values
+// that came from a --set override say so instead of pointing into the file.
+YAML::Node copyWithoutMarks(const YAML::Node& node);
+
+class NodeReader {
+public:
+    // `node` must be a map, or null / undefined (read as an empty map).
+    // `keyMark` locates the key that names this map, used when the map itself
+    // has no useful mark (an empty value).
+    NodeReader(const YamlSource& source, const YAML::Node& node, std::string path,
+               const YAML::Mark& keyMark = YAML::Mark::null_mark());
+
+    const YamlSource& source() const { return *m_source; }
+    const std::string& path() const { return m_path; }
+    std::string pathOf(const std::string& key) const;
+
+    // Each of these records `key` as allowed at this level.
+    bool has(const std::string& key);
+    YAML::Node value(const std::string& key); // undefined node if absent
+    YAML::Node requireValue(const std::string& key, const std::string& expected);
+
+    template <class T>
+    bool get(const std::string& key, T& out, const Range& range = Range::any());
+    template <class T>
+    void require(const std::string& key, T& out, const Range& range = Range::any());
+
+    template <class E>
+    bool getEnum(const std::string& key, E& out, std::initializer_list<Choice<E>> choices);
+    template <class E>
+    void requireEnum(const std::string& key, E& out, std::initializer_list<Choice<E>> choices);
+
+    // A list of `dimension` entries (x, y[, z]). In 2D a third entry is also
+    // accepted: it must equal `zIn2d` unless `ignoreZIn2d`; out[2] = zIn2d in 2D.
+    template <class T>
+    bool getVector(const std::string& key, std::array<T, 3>& out, int dimension, T zIn2d,
+                   const Range& range = Range::any(), bool ignoreZIn2d = false);
+    template <class T>
+    void requireVector(const std::string& key, std::array<T, 3>& out, int dimension, T zIn2d,
+                       const Range& range = Range::any(), bool ignoreZIn2d = false);
+
+    // Nested maps.
+    std::optional<NodeReader> section(const std::string& key);
+    NodeReader requireSection(const std::string& key);
+
+    // Errors located at the value of `key` (at its key when the value is
+    // empty), or at this map.
+    [[noreturn]] void fail(const std::string& key, const std::string& message) const;
+    [[noreturn]] void failHere(const std::string& message) const;
+    YAML::Mark markOf(const std::string& key) const;
+    YAML::Mark mark() const;
+
+    // Rejects every key that was not asked for.
+    void finish() const;
+
+private:
+    struct Entry {
+        std::string key;
+        YAML::Node keyNode;
+        YAML::Node value;
+    };
+    const Entry* find(const std::string& key) const;
+    void markAsked(const std::string& key);
+    [[noreturn]] void failUnknown(const Entry& entry) const;
+    [[noreturn]] void failMissing(const std::string& key, const std::string& expected) const;
+
+    template <class T>
+    T convert(const YAML::Node& node, const std::string& path, const Range& range) const;
+    template <class T>
+    static std::string expectedText(const Range& range);
+
+    const YamlSource* m_source;
+    YAML::Node m_node;
+    std::string m_path;
+    YAML::Mark m_keyMark;
+    std::vector<Entry> m_entries;
+    std::vector<std::string> m_asked;
+};
+
+// ---- template implementations ----------------------------------------------
+
+template <class T>
+std::string NodeReader::expectedText(const Range& range) {
+    std::string suffix = range.unbounded() ? "" : " " + range.describe();
+    if constexpr (std::is_same_v<T, double>) {
+        return "expected a number" + suffix;
+    } else if constexpr (std::is_same_v<T, int> || std::is_same_v<T, long long>) {
+        return "expected an integer" + suffix;
+    } else if constexpr (std::is_same_v<T, bool>) {
+        return "expected true or false";
+    } else if constexpr (std::is_same_v<T, std::string>) {
+        return "expected a string";
+    } else {
+        return "expected a list of strings";
+    }
+}
+
+template <class T>
+T NodeReader::convert(const YAML::Node& node, const std::string& path, const Range& range) const {
+    if constexpr (std::is_same_v<T, double>) {
+        return readNumber(*m_source, node, path, range);
+    } else if constexpr (std::is_same_v<T, long long>) {
+        return readInteger(*m_source, node, path, range);
+    } else if constexpr (std::is_same_v<T, int>) {
+        long long v = readInteger(*m_source, node, path, range);
+        if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
+            m_source->fail(node, path, node.Scalar() + " is out of range; must fit in a 32-bit integer");
+        }
+        return static_cast<int>(v);
+    } else if constexpr (std::is_same_v<T, bool>) {
+        return readBool(*m_source, node, path);
+    } else if constexpr (std::is_same_v<T, std::string>) {
+        return readString(*m_source, node, path);
+    } else {
+        static_assert(std::is_same_v<T, std::vector<std::string>>, "unsupported type");
+        if (!node.IsSequence()) {
+            m_source->fail(node, path, "got " + describeNode(node) + "; expected a list of strings");
+        }
+        std::vector<std::string> out;
+        for (std::size_t i = 0; i < node.size(); ++i) {
+            out.push_back(readString(*m_source, node[i], path + "." + std::to_string(i)));
+        }
+        return out;
+    }
+}
+
+template <class T>
+bool NodeReader::get(const std::string& key, T& out, const Range& range) {
+    markAsked(key);
+    const Entry* e = find(key);
+    if (e == nullptr) {
+        return false;
+    }
+    // An empty value is located at its key: yaml-cpp marks it at the next token.
+    YAML::Node at = e->value;
+    if (at.IsNull()) {
+        m_source->fail(e->keyNode.Mark(), pathOf(key), "got nothing; " + expectedText<T>(range));
+    }
+    out = convert<T>(at, pathOf(key), range);
+    return true;
+}
+
+template <class T>
+void NodeReader::require(const std::string& key, T& out, const Range& range) {
+    if (!get(key, out, range)) {
+        failMissing(key, expectedText<T>(range));
+    }
+}
+
+template <class E>
+bool NodeReader::getEnum(const std::string& key, E& out, std::initializer_list<Choice<E>> choices) {
+    std::string text;
+    if (!get(key, text)) {
+        return false;
+    }
+    std::vector<std::string> names;
+    for (const Choice<E>& c : choices) {
+        if (text == c.name) {
+            out = c.value;
+            return true;
+        }
+        names.push_back(c.name);
+    }
+    std::string hint = suggest(text, names);
+    fail(key, "unknown value '" + text + "'" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
+                  "; allowed: " + joinNames(names));
+}
+
+template <class E>
+void NodeReader::requireEnum(const std::string& key, E& out, std::initializer_list<Choice<E>> choices) {
+    if (!getEnum(key, out, choices)) {
+        std::vector<std::string> names;
+        for (const Choice<E>& c : choices) {
+            names.push_back(c.name);
+        }
+        failMissing(key, "allowed: " + joinNames(names));
+    }
+}
+
+template <class T>
+bool NodeReader::getVector(const std::string& key, std::array<T, 3>& out, int dimension, T zIn2d,
+                           const Range& range, bool ignoreZIn2d) {
+    markAsked(key);
+    const Entry* e = find(key);
+    if (e == nullptr) {
+        if (dimension == 2) {
+            out[2] = zIn2d;
+        }
+        return false;
+    }
+    const char* noun = std::is_same_v<T, double> ? "numbers" : "integers";
+    std::string expected = "expected a list of " + std::to_string(dimension) + " " + noun;
+    if (!range.unbounded()) {
+        expected += " " + range.describe();
+    }
+    if (dimension == 2) {
+        expected += ignoreZIn2d ? " (dimension is 2; a third, z, entry is ignored)"
+                                : " (dimension is 2; a third, z, entry must be " +
+                                      formatNumber(static_cast<double>(zIn2d)) + ")";
+    } else {
+        expected += " (dimension is 3)";
+    }
+    const YAML::Node& v = e->value;
+    if (v.IsNull()) {
+        m_source->fail(e->keyNode.Mark(), pathOf(key), "got nothing; " + expected);
+    }
+    if (!v.IsSequence()) {
+        m_source->fail(v, pathOf(key), "got " + describeNode(v) + "; " + expected);
+    }
+    std::size_t n = v.size();
+    bool lengthOk = n == static_cast<std::size_t>(dimension) || (dimension == 2 && n == 3);
+    if (!lengthOk) {
+        m_source->fail(v, pathOf(key), "got " + describeNode(v) + "; " + expected);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        std::string itemPath = pathOf(key) + "." + std::to_string(i);
+        if (i == 2 && dimension == 2) {
+            // Still a number, so a typo is not silently accepted.
+            T z = convert<T>(v[i], itemPath, Range::any());
+            if (!ignoreZIn2d && z != zIn2d) {
+                m_source->fail(v[i], itemPath,
+                               "z entry is " + formatNumber(static_cast<double>(z)) +
+                                   "; it must be " + formatNumber(static_cast<double>(zIn2d)) +
+                                   " when dimension is 2");
+            }
+            continue;
+        }
+        out[i] = convert<T>(v[i], itemPath, range);
+    }
+    if (dimension == 2) {
+        out[2] = zIn2d;
+    }
+    return true;
+}
+
+template <class T>
+void NodeReader::requireVector(const std::string& key, std::array<T, 3>& out, int dimension, T zIn2d,
+                               const Range& range, bool ignoreZIn2d) {
+    if (!getVector(key, out, dimension, zIn2d, range, ignoreZIn2d)) {
+        failMissing(key, "expected a list of " + std::to_string(dimension) + " numbers");
+    }
+}
+
+} // namespace cubefsi

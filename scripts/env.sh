@@ -1,0 +1,28 @@
+# Sourced by the other scripts: paths, MPI launch settings, Python.
+# shellcheck shell=bash
+CUBEFSI_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+CUBEFSI_BUILD=${CUBEFSI_BUILD:-$CUBEFSI_ROOT/build}
+export CUBEFSI_ROOT CUBEFSI_BUILD
+
+# Open MPI refuses to run as root unless told; only then do we tell it.
+if [ "$(id -u)" -eq 0 ]; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+fi
+# Oversubscribed ranks must yield the core instead of spinning.
+export OMPI_MCA_mpi_yield_when_idle=${OMPI_MCA_mpi_yield_when_idle:-1}
+
+# mpirun flags for N ranks: --oversubscribe only when N exceeds the cores.
+cubefsi_mpirun_flags() {
+  local np=$1 cores
+  cores=$(nproc)
+  if [ "$np" -gt "$cores" ]; then
+    echo "-n $np --oversubscribe"
+  else
+    echo "-n $np"
+  fi
+}
+
+# Debian's Python has numpy/h5py/matplotlib from apt; a pyenv or venv python
+# first on PATH may not.
+CUBEFSI_PYTHON=${CUBEFSI_PYTHON:-/usr/bin/python3}
+export CUBEFSI_PYTHON

@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds, and runs the whole test suite (CTest:
+# unit tests, and MPI tests at 1, 2, 3 and 4 ranks). Extra arguments go to
+# ctest, e.g. scripts/test.sh -R halo
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
+"$CUBEFSI_ROOT/scripts/setup.sh"
+cd "$CUBEFSI_BUILD"
+ctest --output-on-failure -j "$(nproc)" "$@"

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# Command-line behaviour of the cubefsi executable: dry runs at 1-4 ranks,
+# bad input -> one message on rank 0 and exit 2, no files written.
+#   test_cli.sh path/to/cubefsi
+set -uo pipefail
+exe=$1
+source "$(dirname "${BASH_SOURCE[0]}")/../../scripts/env.sh"
+cases="$CUBEFSI_ROOT/cases"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1
+failures=0
+
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+# run NP EXPECTED_STATUS EXPECTED_FRAGMENT args...
+expect() {
+  local np=$1 status=$2 fragment=$3
+  shift 3
+  local out rc
+  # shellcheck disable=SC2046
+  out=$(mpirun $(cubefsi_mpirun_flags "$np") "$exe" "$@" 2>&1)
+  rc=$?
+  if [ "$rc" -ne "$status" ]; then
+    fail "np=$np '$*': exit $rc, expected $status"; echo "$out" | tail -5
+  elif ! grep -qF -- "$fragment" <<<"$out"; then
+    fail "np=$np '$*': output lacks '$fragment'"; echo "$out" | tail -5
+  fi
+  LAST_OUT=$out
+}
+
+for np in 1 2 3 4; do
+  expect "$np" 0 "imbalance:" "$cases/cavity2d_re100.yaml" --dry-run
+  expect "$np" 0 "partition over $np rank(s)" "$cases/cavity3d_re1000.yaml" --dry-run
+  expect "$np" 0 "dry run: case is valid" "$cases/taylor_green2d.yaml" --dry-run
+done
+expect 1 0 "partition over 64 rank(s) (METIS k-way)" "$cases/cavity3d_re1000.yaml" --dry-run=64
+expect 1 0 "    63" "$cases/cavity3d_re1000.yaml" --dry-run=64
+
+# Bad input: exit 2, the key named, printed once (rank 0 only).
+expect 3 2 "fluid.viscosty" "$cases/cavity2d_re100.yaml" --set fluid.viscosty=0.1
+n=$(grep -c "cubefsi: error" <<<"$LAST_OUT")
+[ "$n" -eq 1 ] || fail "error printed $n times at 3 ranks, expected once"
+expect 2 2 "did you mean 'viscosity'" "$cases/cavity2d_re100.yaml" --set fluid.viscosty=0.1
+expect 3 2 "only 2 cubes" "$cases/cavity2d_re100.yaml" --set "mesh.cubes=[1,2]" --set "domain.hi=[0.5,1]"
+expect 1 2 "cannot read case file" "$work/no-such-case.yaml"
+expect 2 2 "unknown option '--frobnicate'" "$cases/cavity2d_re100.yaml" --frobnicate
+expect 1 2 "no case file given" --quiet
+expect 1 2 "--set" "$cases/cavity2d_re100.yaml" --set novalue
+printf 'domain:\n  dimension: 2\n  lo: [0, 0]\n  hi: [1, 1]\nmesh:\n  cubes: [2, 2]\n  cells_per_cube: 12\nfluid:\n  viscosity: 0.01\ntime:\n  end: 1\n  dt: 0.01\n' > "$work/bad.yaml"
+expect 2 2 "bad.yaml:7:" "$work/bad.yaml"
+expect 1 0 "usage: cubefsi" --help
+
+# Nothing was written by any of the failing runs (only bad.yaml is here).
+left=$(ls -A "$work")
+[ "$left" = "bad.yaml" ] || fail "files left behind: $left"
+
+# The default case sets up and exits 0 at 2 ranks.
+expect 2 0 "fields set up" "$cases/cavity2d_re100.yaml"
+
+if [ "$failures" -ne 0 ]; then
+  echo "$failures check(s) failed"
+  exit 1
+fi
+echo "all command-line checks passed"

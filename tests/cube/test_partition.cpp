@@ -1,0 +1,96 @@
+#include "core/base/Comm.hpp"
+#include "core/base/Error.hpp"
+#include "cube/Partition.hpp"
+#include "tests/support/TestGrids.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+using namespace cubefsi;
+using test::LatticeCase;
+
+namespace {
+const std::vector<LatticeCase>& lattices() {
+    static const std::vector<LatticeCase> all = {
+        {2, {4, 4, 1}, 16, {false, false, false}}, {2, {8, 8, 1}, 8, {true, true, false}},
+        {2, {6, 4, 1}, 8, {true, false, false}},   {2, {16, 2, 1}, 8, {false, false, false}},
+        {3, {4, 4, 4}, 8, {false, false, false}},  {3, {6, 4, 2}, 8, {true, true, true}},
+        {3, {4, 3, 3}, 8, {false, true, false}},   {3, {8, 4, 4}, 8, {false, false, false}},
+    };
+    return all;
+}
+
+// The best imbalance integer cube counts allow: ceil(C/P) / (C/P) - 1.
+double granularity(int cubes, int parts) {
+    const double mean = static_cast<double>(cubes) / parts;
+    return std::ceil(mean) / mean - 1.0;
+}
+} // namespace
+
+TEST_CASE("Partition: every cube owned exactly once, identical on every rank", "[cube][mpi]") {
+    const Comm comm;
+    for (const LatticeCase& lc : lattices()) {
+        const CubeGrid grid = lc.grid();
+        INFO(lc.name());
+        const Partition part = Partition::build(grid, comm);
+        long long mine = part.numMyCubes();
+        CHECK(comm.sum(mine) == grid.numCubes());
+        for (int c : part.myCubes()) {
+            CHECK(part.owner(c) == comm.rank());
+        }
+        // The owner map on every rank equals rank 0's.
+        std::vector<int> root = part.owners();
+        MPI_Bcast(root.data(), grid.numCubes(), MPI_INT, 0, comm.raw());
+        CHECK(comm.allTrue(root == part.owners()));
+        // Local indices run 0..n-1 in id order.
+        for (int n = 0; n < part.numMyCubes(); ++n) {
+            CHECK(part.localIndex(part.myCubes()[static_cast<std::size_t>(n)]) == n);
+        }
+    }
+}
+
+TEST_CASE("Partition: balanced, deterministic, sensible edge cut", "[cube]") {
+    for (const LatticeCase& lc : lattices()) {
+        const CubeGrid grid = lc.grid();
+        for (int parts = 1; parts <= 8; ++parts) {
+            INFO(lc.name() << " parts " << parts);
+            const std::vector<int> owners = Partition::computeOwners(grid, parts);
+            CHECK(owners == Partition::computeOwners(grid, parts)); // run to run
+            const Partition part(grid, owners, parts, 0);
+            const PartitionStats s = part.stats(grid);
+            for (int count : s.cubesPerRank) {
+                CHECK(count >= 1);
+            }
+            if (grid.numCubes() >= 4 * parts) {
+                CHECK(s.imbalance <= std::max(0.05, granularity(grid.numCubes(), parts)) + 1e-12);
+            }
+            if (parts == 1) {
+                CHECK(s.edgeCut == 0);
+                CHECK(s.imbalance == 0.0);
+            }
+        }
+    }
+    // Two halves of a 4x4 square: a straight cut of 4 cube faces is optimal.
+    const CubeGrid square(2, Int3{4, 4, 1}, 16, Vec3::Zero(), 1.0, {false, false, false});
+    const Partition halves(square, Partition::computeOwners(square, 2), 2, 0);
+    CHECK(halves.stats(square).edgeCut == 4 * 16);
+}
+
+TEST_CASE("Partition: extra per-cube weight moves cubes between parts", "[cube]") {
+    const CubeGrid grid(2, Int3{8, 1, 1}, 8, Vec3::Zero(), 1.0, {false, false, false});
+    std::vector<long long> extra(8, 0);
+    extra[0] = extra[1] = 64 * 2; // two heavy cubes (3x a plain one): balance is 2 vs 6 cubes
+    const Partition part(grid, Partition::computeOwners(grid, 2, extra), 2, 0);
+    const PartitionStats s = part.stats(grid, extra);
+    CHECK(s.imbalance <= 0.05);
+    CHECK(std::min(s.cubesPerRank[0], s.cubesPerRank[1]) == 2);
+}
+
+TEST_CASE("Partition: more parts than cubes is an input error", "[cube]") {
+    const CubeGrid grid(2, Int3{2, 1, 1}, 8, Vec3::Zero(), 1.0, {false, false, false});
+    CHECK_THROWS_AS(Partition::computeOwners(grid, 3), InputError);
+    CHECK_THROWS_WITH(Partition::computeOwners(grid, 3), Catch::Contains("only 2 cubes"));
+}
