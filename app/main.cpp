@@ -3,13 +3,12 @@
 // partition, and runs. Errors end the run with one message on rank 0 and the
 // documented exit status; nothing is written before the input is validated.
 #include "app/CommandLine.hpp"
-#include "app/Setup.hpp"
-#include "core/SimulationState.hpp"
+#include "app/Decomposition.hpp"
+#include "core/MeshSetup.hpp"
+#include "core/Simulation.hpp"
 #include "core/base/Comm.hpp"
 #include "core/base/Error.hpp"
 #include "core/base/Log.hpp"
-#include "cube/BoundaryFill.hpp"
-#include "cube/HaloExchanger.hpp"
 #include "cube/Partition.hpp"
 #include "io/CaseConfig.hpp"
 
@@ -77,27 +76,16 @@ int run(const Comm& comm, int argc, char** argv) {
         return ExitOk;
     }
 
-    Partition partition = Partition::build(grid, comm);
-    if (!cl.quiet) {
-        printDecomposition(out, config, grid, partition);
-    }
     if (!config.solids.empty()) {
         throw InputError("solids: marker-particle solids are not implemented in this version of cubefsi");
     }
-    SimulationState state(std::move(grid), std::move(partition));
-    state.density.fill(config.fluid.density);
-    state.viscosity.fill(config.fluid.viscosity);
-    HaloExchanger halo(state.grid(), state.partition(), comm, state.layout(), kGhostWidth);
-    const BoundaryFill boundary(state.grid(), state.partition(), makeFaceBoundaries(config));
-    halo.exchange({&state.velocity, &state.pressure, &state.density, &state.viscosity});
-    boundary.fillVector(state.velocity);
-    boundary.fillScalar(state.pressure, ScalarBoundary::Pressure);
-    boundary.fillScalar(state.density, ScalarBoundary::ZeroGradient);
-    boundary.fillScalar(state.viscosity, ScalarBoundary::ZeroGradient);
-    const double mib = static_cast<double>(state.bytes()) / (1024.0 * 1024.0);
-    out << "fields set up: " << comm.sum(mib) << " MiB of cell data in total, max "
-        << comm.max(mib) << " MiB on one rank; " << halo.numPeers() << " halo peer(s) on rank 0\n"
-        << "time integration is not implemented yet: the run stops after setting up the mesh and fields\n";
+    if (!cl.quiet) {
+        printDecomposition(out, config, grid, Partition::build(grid, comm));
+    }
+    Simulation simulation(config, comm);
+    simulation.run(out, cl.quiet);
+    const SimulationState& state = simulation.state();
+    out << "finished: " << state.step << " steps, t = " << state.time << "\n";
     return ExitOk;
 }
 

@@ -22,6 +22,11 @@ boundary:              # periodic must be set on both faces of an axis
   y_lo: {type: periodic}
   y_hi: {type: periodic}
 
+initial:               # u = -cos x sin y, v = sin x cos y
+  velocity: taylor_green
+  amplitude: 1
+  wavenumber: 1
+
 time:
   end: 0.2
   dt: 0.002            # fixed step, so errors can be compared across runs

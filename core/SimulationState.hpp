@@ -4,7 +4,9 @@
 //
 // Face velocities: component a of `faceVelocity` at cell (i, j, k) is the
 // normal velocity on the cell's LOW face in direction a (at i - 1/2 for a = x),
-// so the high face of cell i is the low face of cell i + 1.
+// so the high face of cell i is the low face of cell i + 1. Faces i = 0..N
+// along a are stored per cube (face N in the first ghost layer), so a cube
+// owns both faces of every interior cell.
 #pragma once
 
 #include "core/base/Comm.hpp"
@@ -31,9 +33,12 @@ public:
     Field viscosity;      // mixture mu
     Field volumeFraction; // solid phi
     Field faceVelocity;   // face-normal U_f (dimension components, low faces)
+    Field momentumRhsPrev; // AB2 history: R^{n-1} of the predictor (dimension components)
 
     long long step = 0;
     double time = 0.0;
+    double dtPrev = 0.0;        // the step that produced R^{n-1}; 0 before the first step
+    bool hasRhsHistory = false; // false: the next predictor is forward Euler
 
     // Bytes of cell data held on this rank.
     std::size_t bytes() const;

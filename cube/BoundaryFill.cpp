@@ -23,6 +23,59 @@ void BoundaryFill::setVelocity(int face, const Vec3& velocity) {
     m_faces[static_cast<std::size_t>(face)].velocity = velocity;
 }
 
+void BoundaryFill::setProfile(int face, VelocityProfile profile) {
+    const FaceType t = m_faces[static_cast<std::size_t>(face)].type;
+    if (t != FaceType::Wall && t != FaceType::Inflow) {
+        throw InternalError("BoundaryFill::setProfile: only wall and inflow faces take a velocity profile");
+    }
+    m_profiles[static_cast<std::size_t>(face)] = std::move(profile);
+}
+
+void BoundaryFill::fillProfile(Field& u, int face, int layers) const {
+    const CubeLayout& L = u.layout();
+    const int axis = faceAxis(face);
+    const int n = L.n;
+    const int g = L.ghost;
+    const Real h = m_grid.dx();
+    const VelocityProfile& profile = m_profiles[static_cast<std::size_t>(face)];
+    int lo[3] = {-g, -g, -L.gz()};
+    int hi[3] = {n + g, n + g, L.nz() + L.gz()};
+    lo[axis] = 0;
+    hi[axis] = 1;
+    for (int cube : m_partition.myCubes()) {
+        if (!m_grid.isBoundaryFace(cube, face)) {
+            continue;
+        }
+        const int local = m_partition.localIndex(cube);
+        const Vec3 origin = m_grid.cubeLo(cube);
+        FieldView v[3];
+        for (int c = 0; c < L.dim; ++c) {
+            v[c] = u.view(local, c);
+        }
+        for (int k = lo[2]; k < hi[2]; ++k) {
+            for (int j = lo[1]; j < hi[1]; ++j) {
+                for (int i = lo[0]; i < hi[0]; ++i) {
+                    int idx[3] = {i, j, k};
+                    Vec3 x = origin;
+                    for (int a = 0; a < L.dim; ++a) {
+                        x[a] += a == axis ? (faceSide(face) == 0 ? 0.0 : n * h) : (idx[a] + 0.5) * h;
+                    }
+                    const Vec3 ub = profile(x, m_time);
+                    for (int m = 0; m < layers; ++m) {
+                        int gi[3] = {i, j, k};
+                        int ii[3] = {i, j, k};
+                        gi[axis] = faceSide(face) == 0 ? -1 - m : n + m;
+                        ii[axis] = faceSide(face) == 0 ? m : n - 1 - m;
+                        for (int c = 0; c < L.dim; ++c) {
+                            v[c](gi[0], gi[1], gi[2]) = 2.0 * ub[c] - v[c](ii[0], ii[1], ii[2]);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
 void BoundaryFill::fill(Field& f, int face, int layers, const Real* sign, const Real* value) const {
     const CubeLayout& L = f.layout();
     const int axis = faceAxis(face);
@@ -81,6 +134,10 @@ void BoundaryFill::fillVector(Field& u, int layers) const {
             continue;
         case FaceType::Wall:
         case FaceType::Inflow:
+            if (m_profiles[static_cast<std::size_t>(face)]) {
+                fillProfile(u, face, layers);
+                continue;
+            }
             for (int c = 0; c < dim; ++c) {
                 sign[c] = -1.0;
                 value[c] = 2.0 * fb.velocity[c];

@@ -10,6 +10,9 @@
 //   outflow       u_g = u_m           (zero normal gradient)
 //   scalar, zero-gradient kind: even everywhere;
 //   scalar, pressure kind: even at wall/slip/inflow, odd (p = 0) at outflow.
+// A wall or inflow face may instead carry a velocity profile u_b(x, t),
+// evaluated at the face centre of every boundary cell (tangential ghosts
+// included) at the time given by setTime().
 #pragma once
 
 #include "core/base/Types.hpp"
@@ -19,6 +22,7 @@
 #include "cube/Partition.hpp"
 
 #include <array>
+#include <functional>
 
 namespace cubefsi {
 
@@ -29,6 +33,8 @@ struct FaceBoundary {
 
 enum class ScalarBoundary { ZeroGradient, Pressure };
 
+using VelocityProfile = std::function<Vec3(const Vec3& x, double t)>;
+
 class BoundaryFill {
 public:
     BoundaryFill(const CubeGrid& grid, const Partition& partition,
@@ -36,6 +42,11 @@ public:
 
     // Time-dependent walls (e.g. an oscillating plate) update their velocity here.
     void setVelocity(int face, const Vec3& velocity);
+    // Space- and time-dependent Dirichlet velocity on a wall or inflow face.
+    void setProfile(int face, VelocityProfile profile);
+    // The time at which profiles are evaluated.
+    void setTime(double t) { m_time = t; }
+    double time() const { return m_time; }
     const FaceBoundary& face(int f) const { return m_faces[static_cast<std::size_t>(f)]; }
 
     // Fill `layers` ghost layers (default: all of the field's ghosts).
@@ -45,10 +56,13 @@ public:
 private:
     // sign[c] and value[c]: ghost = sign * interior + value, per component.
     void fill(Field& f, int face, int layers, const Real* sign, const Real* value) const;
+    void fillProfile(Field& u, int face, int layers) const;
 
     const CubeGrid& m_grid;
     const Partition& m_partition;
     std::array<FaceBoundary, kNumFaces> m_faces;
+    std::array<VelocityProfile, kNumFaces> m_profiles;
+    double m_time = 0.0;
 };
 
 } // namespace cubefsi

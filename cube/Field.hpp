@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace cubefsi {
@@ -45,6 +46,12 @@ struct BasicFieldView {
     T* origin = nullptr;
     int sy = 0;
     int sz = 0;
+
+    BasicFieldView() = default;
+    BasicFieldView(T* o, int strideY, int strideZ) : origin(o), sy(strideY), sz(strideZ) {}
+    // A writable view converts to a read-only one.
+    template <class U, class = std::enable_if_t<std::is_same_v<T, const U>>>
+    BasicFieldView(const BasicFieldView<U>& v) : origin(v.origin), sy(v.sy), sz(v.sz) {}
     T& operator()(int i, int j, int k = 0) const { return origin[i + sy * j + sz * k]; }
 };
 using FieldView = BasicFieldView<Real>;

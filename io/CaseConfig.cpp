@@ -140,7 +140,19 @@ void readFace(NodeReader& r, FaceConfig& f, int face, int dim) {
                    {"inflow", FaceType::Inflow},
                    {"outflow", FaceType::Outflow}});
     bool hasVelocity = r.getVector("velocity", f.velocity, dim, 0.0);
+    std::string profile = "constant";
+    const bool hasProfile = r.get("profile", profile);
     r.finish();
+    if (hasProfile) {
+        if (profile != "constant" && profile != "exact") {
+            r.fail("profile", "'" + profile + "' is not a profile; allowed: constant, exact");
+        }
+        if (f.type != FaceType::Wall && f.type != FaceType::Inflow) {
+            r.fail("profile", std::string("a profile is not allowed for type ") + faceTypeName(f.type) +
+                                  "; only wall and inflow faces take one");
+        }
+        f.exactProfile = profile == "exact";
+    }
     if (hasVelocity && f.type != FaceType::Wall && f.type != FaceType::Inflow) {
         r.fail("velocity", std::string("a velocity is not allowed for type ") + faceTypeName(f.type) +
                                "; only wall and inflow faces take a velocity");
@@ -337,6 +349,28 @@ void readTime(NodeReader& r, TimeConfig& t) {
     }
 }
 
+const char* initialVelocityName(InitialVelocity v) {
+    switch (v) {
+    case InitialVelocity::TaylorGreen:
+        return "taylor_green";
+    case InitialVelocity::EthierSteinman:
+        return "ethier_steinman";
+    case InitialVelocity::Rest:
+        break;
+    }
+    return "rest";
+}
+
+void readInitial(NodeReader& r, InitialConfig& c) {
+    r.getEnum("velocity", c.velocity,
+              {{"rest", InitialVelocity::Rest},
+               {"taylor_green", InitialVelocity::TaylorGreen},
+               {"ethier_steinman", InitialVelocity::EthierSteinman}});
+    r.get("amplitude", c.amplitude);
+    r.get("wavenumber", c.wavenumber, Range::greaterThan(0.0));
+    r.finish();
+}
+
 void readPoisson(NodeReader& r, PoissonConfig& p) {
     r.getEnum("solver", p.solver,
               {{"rbsor", PoissonSolverKind::RbSor},
@@ -405,6 +439,9 @@ void readCase(NodeReader& r, CaseConfig& c) {
         readBoundary(*boundary, c.boundary, dim);
     }
     readSolids(r, c);
+    if (std::optional<NodeReader> s = r.section("initial")) {
+        readInitial(*s, c.initial);
+    }
     NodeReader time = r.requireSection("time");
     readTime(time, c.time);
     if (std::optional<NodeReader> s = r.section("poisson")) {
@@ -551,18 +588,6 @@ const char* faceTypeName(FaceType t) {
         return "outflow";
     }
     return "?";
-}
-
-double CaseConfig::dx() const {
-    return (domain.hi[0] - domain.lo[0]) / (static_cast<double>(mesh.cubes[0]) * mesh.cellsPerCube);
-}
-
-int CaseConfig::numCubes() const {
-    int n = mesh.cubes[0] * mesh.cubes[1];
-    if (domain.dimension == 3) {
-        n *= mesh.cubes[2];
-    }
-    return n;
 }
 
 Override parseOverride(const std::string& keyEqualsValue) {
@@ -751,6 +776,9 @@ std::string toYaml(const CaseConfig& c) {
         if (face.type == FaceType::Wall || face.type == FaceType::Inflow) {
             e << YAML::Key << "velocity" << YAML::Value;
             emitVector(e, face.velocity, dim);
+            if (face.exactProfile) {
+                e << YAML::Key << "profile" << YAML::Value << "exact";
+            }
         }
         e << YAML::EndMap;
     }
@@ -797,6 +825,14 @@ std::string toYaml(const CaseConfig& c) {
     e << YAML::Key << "max_steps" << YAML::Value << c.time.maxSteps;
     e << YAML::Key << "walltime_limit" << YAML::Value;
     emitNumber(e, c.time.walltimeLimit);
+    e << YAML::EndMap;
+
+    e << YAML::Key << "initial" << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << "velocity" << YAML::Value << initialVelocityName(c.initial.velocity);
+    e << YAML::Key << "amplitude" << YAML::Value;
+    emitNumber(e, c.initial.amplitude);
+    e << YAML::Key << "wavenumber" << YAML::Value;
+    emitNumber(e, c.initial.wavenumber);
     e << YAML::EndMap;
 
     e << YAML::Key << "poisson" << YAML::Value << YAML::BeginMap;

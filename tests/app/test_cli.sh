@@ -51,12 +51,19 @@ printf 'domain:\n  dimension: 2\n  lo: [0, 0]\n  hi: [1, 1]\nmesh:\n  cubes: [2,
 expect 2 2 "bad.yaml:7:" "$work/bad.yaml"
 expect 1 0 "usage: cubefsi" --help
 
+# A step far beyond the CFL limit stops with exit 3, naming step, cube and cell.
+expect 2 3 "advective CFL number" "$cases/cavity2d_re100.yaml" --set time.cfl=null --set time.dt=0.5
+grep -q "at step 1, t = 0.5, cube [0-9]*, cell (" <<<"$LAST_OUT" || fail "CFL message lacks step/cube/cell: $LAST_OUT"
+
 # Nothing was written by any of the failing runs (only bad.yaml is here).
 left=$(ls -A "$work")
 [ "$left" = "bad.yaml" ] || fail "files left behind: $left"
 
-# The default case sets up and exits 0 at 2 ranks.
-expect 2 0 "fields set up" "$cases/cavity2d_re100.yaml"
+# The default case runs (briefly) and exits 0, with progress lines.
+expect 2 0 "finished: " "$cases/cavity2d_re100.yaml" --set time.end=0.05
+grep -q "^step .* poisson .* ETA" <<<"$LAST_OUT" || fail "no progress line in the output"
+expect 3 0 "finished: " "$cases/taylor_green2d.yaml" --set time.end=0.01 --quiet
+grep -q "^step" <<<"$LAST_OUT" && fail "--quiet still printed progress lines"
 
 if [ "$failures" -ne 0 ]; then
   echo "$failures check(s) failed"

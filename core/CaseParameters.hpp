@@ -1,0 +1,155 @@
+// CaseParameters: the typed parameters of a case, as plain structs with
+// defaults. io/CaseConfig parses and validates YAML into them; the solver
+// layers read them. No behaviour beyond trivial derived values lives here.
+#pragma once
+
+#include "cube/FaceType.hpp"
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace cubefsi {
+
+struct FaceConfig {
+    FaceType type = FaceType::Wall;
+    std::array<double, 3> velocity{0.0, 0.0, 0.0}; // wall (tangential) / inflow velocity
+    bool exactProfile = false; // wall/inflow: velocity from the exact solution of `initial` at time t
+    bool operator==(const FaceConfig&) const = default;
+};
+
+struct DomainConfig {
+    int dimension = 3;                          // 2 or 3
+    std::array<double, 3> lo{0.0, 0.0, 0.0};    // in 2D the z entry is ignored (may be omitted)
+    std::array<double, 3> hi{1.0, 1.0, 1.0};
+    bool operator==(const DomainConfig&) const = default;
+};
+
+struct MeshConfig {
+    std::array<int, 3> cubes{1, 1, 1}; // cubes per direction (z = 1 in 2D)
+    int cellsPerCube = 16;             // N: a power of two in [4, 64]
+    bool operator==(const MeshConfig&) const = default;
+};
+
+struct FluidConfig {
+    double density = 1.0;                         // > 0
+    double viscosity = 0.0;                       // dynamic, >= 0, required
+    std::array<double, 3> gravity{0.0, 0.0, 0.0}; // body force per unit mass
+    bool operator==(const FluidConfig&) const = default;
+};
+
+struct BoundaryConfig {
+    std::array<FaceConfig, kNumFaces> faces{}; // default: no-slip walls
+    bool periodic(int axis) const { return faces[2 * axis].type == FaceType::Periodic; }
+    bool operator==(const BoundaryConfig&) const = default;
+};
+
+enum class ShapeKind { Circle, Sphere, Rectangle, Box, Slab, Union, Difference };
+struct ShapeConfig {
+    ShapeKind kind = ShapeKind::Circle;
+    std::array<double, 3> center{0.0, 0.0, 0.0}; // circle / sphere
+    double radius = 0.0;                          // circle / sphere, > 0
+    std::array<double, 3> lo{0.0, 0.0, 0.0};      // rectangle / box
+    std::array<double, 3> hi{0.0, 0.0, 0.0};
+    int axis = 1;                                 // slab: normal axis (0 x, 1 y, 2 z)
+    double from = 0.0, to = 0.0;                  // slab: extent along axis (from < to)
+    std::vector<ShapeConfig> parts;               // union / difference (first minus the rest)
+    bool operator==(const ShapeConfig&) const = default;
+};
+
+struct MaterialConfig {
+    double density = 1.0;      // > 0
+    double shearModulus = 0.0; // G > 0
+    double viscosity = 0.0;    // >= 0
+    bool operator==(const MaterialConfig&) const = default;
+};
+
+struct SolidConfig {
+    std::string name;                             // default "solid<index>"
+    ShapeConfig shape;
+    MaterialConfig material;
+    std::array<int, 3> particlesPerCell{2, 2, 2}; // per direction; a scalar sets all
+    std::array<double, 3> velocity{0.0, 0.0, 0.0};
+    bool operator==(const SolidConfig&) const = default;
+};
+
+// Initial velocity (see core/ExactSolutions.hpp for the formulas):
+//   taylor_green     u = -A cos(kx) sin(ky), v = A sin(kx) cos(ky)  (F1)
+//   ethier_steinman  the 3D Beltrami flow of F2 with a = A, d = k
+enum class InitialVelocity { Rest, TaylorGreen, EthierSteinman };
+struct InitialConfig {
+    InitialVelocity velocity = InitialVelocity::Rest;
+    double amplitude = 1.0;  // A (taylor_green) or a (ethier_steinman)
+    double wavenumber = 1.0; // k (taylor_green) or d (ethier_steinman), > 0
+    bool operator==(const InitialConfig&) const = default;
+};
+
+enum class TimeStepMode { Fixed, Cfl };
+struct TimeConfig {
+    double end = 0.0;            // t_end > 0, required
+    TimeStepMode mode = TimeStepMode::Fixed;
+    double dt = 0.0;             // fixed mode (key dt)
+    double cfl = 0.5;            // cfl mode (key cfl), in (0, 1]
+    double maxDt = 0.0;          // cfl mode upper bound, 0 = none
+    long long maxSteps = 0;      // 0 = no limit
+    double walltimeLimit = 0.0;  // seconds, 0 = none
+    bool operator==(const TimeConfig&) const = default;
+};
+
+enum class PoissonSolverKind { RbSor, Multigrid, MgCg };
+struct PoissonConfig {
+    PoissonSolverKind solver = PoissonSolverKind::Multigrid;
+    double tolerance = 1e-8;   // relative residual, in (0, 1)
+    int maxIterations = 200;   // > 0
+    double sorOmega = 0.0;     // 0 = automatic; else in (0, 2)
+    bool operator==(const PoissonConfig&) const = default;
+};
+
+struct OutputConfig {
+    std::string directory = "output"; // non-empty
+    long long everySteps = 0;         // 0 = off
+    double everyTime = 0.0;           // 0 = off
+    std::vector<std::string> fields{"velocity", "pressure"};
+    bool overwrite = false;
+    bool operator==(const OutputConfig&) const = default;
+};
+
+struct CheckpointConfig {
+    long long everySteps = 0;
+    double everyTime = 0.0;
+    double everyMinutes = 0.0;
+    int keep = 2; // >= 1
+    bool operator==(const CheckpointConfig&) const = default;
+};
+
+struct MonitorsConfig {
+    long long everySteps = 1;  // >= 1
+    long long progressEvery = 10; // progress line every k steps, >= 1
+    bool operator==(const MonitorsConfig&) const = default;
+};
+
+struct CaseConfig {
+    std::string name = "case";
+    DomainConfig domain;
+    MeshConfig mesh;
+    FluidConfig fluid;
+    BoundaryConfig boundary;
+    std::vector<SolidConfig> solids;
+    InitialConfig initial;
+    TimeConfig time;
+    PoissonConfig poisson;
+    OutputConfig output;
+    CheckpointConfig checkpoint;
+    MonitorsConfig monitors;
+    bool operator==(const CaseConfig&) const = default;
+
+    // Cell size, identical in every direction (validated).
+    double dx() const {
+        return (domain.hi[0] - domain.lo[0]) / (static_cast<double>(mesh.cubes[0]) * mesh.cellsPerCube);
+    }
+    int numCubes() const {
+        return mesh.cubes[0] * mesh.cubes[1] * (domain.dimension == 3 ? mesh.cubes[2] : 1);
+    }
+};
+
+} // namespace cubefsi

@@ -1,0 +1,370 @@
+#include "core/FluidSolver.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cubefsi {
+
+namespace {
+
+// Unit offset along axis a, as the (di, dj, dk) of a FieldView index.
+struct Axis {
+    int di, dj, dk;
+    explicit Axis(int a) : di(a == 0), dj(a == 1), dk(a == 2) {}
+};
+
+// Calls fn(cube, axis, i, j, k, inward) for every face on a domain boundary
+// that prescribes the normal velocity (wall, slip, inflow); (i, j, k) indexes
+// the face (low-face convention), inward is +1 or -1 along the axis.
+template <class Fn>
+void forEachPrescribedBoundaryFace(const SimulationState& state, const BoundaryFill& boundary, Fn&& fn) {
+    const CubeLayout& L = state.layout();
+    for (int face = 0; face < 2 * L.dim; ++face) {
+        const FaceType type = boundary.face(face).type;
+        if (type == FaceType::Periodic || type == FaceType::Outflow) {
+            continue;
+        }
+        const int a = faceAxis(face);
+        const int wallIndex = faceSide(face) == 0 ? 0 : L.n;
+        const int inward = faceSide(face) == 0 ? 1 : -1;
+        for (int cube = 0; cube < state.partition().numMyCubes(); ++cube) {
+            if (!state.grid().isBoundaryFace(state.partition().myCubes()[static_cast<std::size_t>(cube)], face)) {
+                continue;
+            }
+            int lo[3] = {0, 0, 0};
+            int hi[3] = {L.n, L.n, L.nz()};
+            lo[a] = wallIndex;
+            hi[a] = wallIndex + 1;
+            for (int k = lo[2]; k < hi[2]; ++k) {
+                for (int j = lo[1]; j < hi[1]; ++j) {
+                    for (int i = lo[0]; i < hi[0]; ++i) {
+                        fn(cube, a, i, j, k, inward);
+                    }
+                }
+            }
+        }
+    }
+}
+
+} // namespace
+
+FluidSolver::FluidSolver(SimulationState& state, const Comm& comm, HaloExchanger& halo,
+                         BoundaryFill& boundary, PoissonSolver& poisson, const Vec3& gravity)
+    : m_state(state), m_comm(comm), m_halo(halo), m_boundary(boundary), m_poisson(poisson), m_gravity(gravity),
+      m_rhs("momentum_rhs", state.layout(), state.partition().numMyCubes(), state.dimension()),
+      m_predicted("predicted_velocity", state.layout(), state.partition().numMyCubes(), state.dimension()),
+      m_poissonRhs("poisson_rhs", state.layout(), state.partition().numMyCubes(), 1),
+      m_pressureIncrement("pressure_increment", state.layout(), state.partition().numMyCubes(), 1),
+      m_faceAccel("face_acceleration", state.layout(), state.partition().numMyCubes(), state.dimension()),
+      m_faceAccelNew("face_acceleration_new", state.layout(), state.partition().numMyCubes(), state.dimension()) {
+    m_poisson.setDensity(m_state.density);
+}
+
+void FluidSolver::momentumRhs(Field& out) const {
+    const CubeLayout& L = m_state.layout();
+    const int dim = L.dim;
+    const Real h = m_state.grid().dx();
+    const Real invH = 1.0 / h;
+    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+        ConstFieldView u[3];
+        ConstFieldView uf[3];
+        FieldView r[3];
+        for (int a = 0; a < dim; ++a) {
+            u[a] = m_state.velocity.view(cube, a);
+            uf[a] = m_state.faceVelocity.view(cube, a);
+            r[a] = out.view(cube, a);
+        }
+        const ConstFieldView rho = m_state.density.view(cube);
+        const ConstFieldView mu = m_state.viscosity.view(cube);
+        for (int k = 0; k < L.nz(); ++k) {
+            for (int j = 0; j < L.n; ++j) {
+                for (int i = 0; i < L.n; ++i) {
+                    Real acc[3] = {0.0, 0.0, 0.0};
+                    Real massDiv = 0.0;
+                    for (int a = 0; a < dim; ++a) {
+                        const Axis e(a);
+                        // side 0: low face of (i,j,k), between L = c - e and c;
+                        // side 1: low face of c + e, between c and c + e.
+                        for (int side = 0; side < 2; ++side) {
+                            const int ri = i + side * e.di;
+                            const int rj = j + side * e.dj;
+                            const int rk = k + side * e.dk;
+                            const int li = ri - e.di;
+                            const int lj = rj - e.dj;
+                            const int lk = rk - e.dk;
+                            const Real sign = side == 0 ? -1.0 : 1.0;
+                            const Real massFlux = 0.5 * (rho(li, lj, lk) + rho(ri, rj, rk)) * uf[a](ri, rj, rk);
+                            const Real muF = 0.5 * (mu(li, lj, lk) + mu(ri, rj, rk));
+                            massDiv += sign * massFlux;
+                            for (int m = 0; m < dim; ++m) {
+                                const Real uFace = 0.5 * (u[m](li, lj, lk) + u[m](ri, rj, rk));
+                                // Normal derivative compact across the face; the
+                                // transposed gradient's tangential part averaged
+                                // from the two cells' central differences.
+                                Real tau = (u[m](ri, rj, rk) - u[m](li, lj, lk)) * invH;
+                                if (m == a) {
+                                    tau *= 2.0;
+                                } else {
+                                    const Axis t(m);
+                                    const Real dRight = u[a](ri + t.di, rj + t.dj, rk + t.dk) -
+                                                        u[a](ri - t.di, rj - t.dj, rk - t.dk);
+                                    const Real dLeft = u[a](li + t.di, lj + t.dj, lk + t.dk) -
+                                                       u[a](li - t.di, lj - t.dj, lk - t.dk);
+                                    tau += 0.25 * (dRight + dLeft) * invH;
+                                }
+                                acc[m] += sign * (muF * tau - massFlux * uFace);
+                            }
+                        }
+                    }
+                    // Subtracting u_c div(rho U) turns the conservative flux
+                    // difference into rho u.grad u: the predictor divides by
+                    // rho^n, which is only consistent with the advective form.
+                    for (int m = 0; m < dim; ++m) {
+                        r[m](i, j, k) = invH * (acc[m] + u[m](i, j, k) * massDiv);
+                    }
+                }
+            }
+        }
+    }
+}
+
+void FluidSolver::predict(double dt) {
+    momentumRhs(m_rhs);
+    Real b0 = 1.0;
+    Real b1 = 0.0;
+    if (m_state.hasRhsHistory) {
+        const Real ratio = dt / m_state.dtPrev;
+        b0 = 1.0 + 0.5 * ratio;
+        b1 = 0.5 * ratio;
+    }
+    const CubeLayout& L = m_state.layout();
+    faceAccelerations(m_state.pressure, m_gravity, m_faceAccel); // a_f(p^n)
+    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+        const ConstFieldView rho = m_state.density.view(cube);
+        for (int m = 0; m < L.dim; ++m) {
+            const Axis e(m);
+            const ConstFieldView u = m_state.velocity.view(cube, m);
+            const ConstFieldView r = m_rhs.view(cube, m);
+            const ConstFieldView rPrev = m_state.momentumRhsPrev.view(cube, m);
+            const ConstFieldView af = static_cast<const Field&>(m_faceAccel).view(cube, m);
+            const FieldView us = m_predicted.view(cube, m);
+            for (int k = 0; k < L.nz(); ++k) {
+                for (int j = 0; j < L.n; ++j) {
+                    for (int i = 0; i < L.n; ++i) {
+                        const Real cellAccel = 0.5 * (af(i, j, k) + af(i + e.di, j + e.dj, k + e.dk));
+                        us(i, j, k) = u(i, j, k) + dt / rho(i, j, k) * (b0 * r(i, j, k) - b1 * rPrev(i, j, k)) +
+                                      dt * cellAccel;
+                    }
+                }
+            }
+        }
+    }
+    std::swap(m_rhs.data(), m_state.momentumRhsPrev.data());
+    m_state.dtPrev = dt;
+    m_state.hasRhsHistory = true;
+    m_halo.exchange(m_predicted);
+    m_boundary.fillVector(m_predicted);
+}
+
+void FluidSolver::faceAccelerations(const Field& p, const Vec3& gravity, Field& out) const {
+    const CubeLayout& L = m_state.layout();
+    const Real invH = 1.0 / m_state.grid().dx();
+    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+        const ConstFieldView pv = p.view(cube);
+        const ConstFieldView rho = m_state.density.view(cube);
+        for (int a = 0; a < L.dim; ++a) {
+            const Axis e(a);
+            const FieldView af = out.view(cube, a);
+            const Real g = gravity[a];
+            // Faces -1..n+1 along a (one beyond each end, for the neighbours'
+            // cell accelerations in the Rhie-Chow interpolation).
+            const int lo[3] = {-e.di, -e.dj, L.dim == 3 ? -e.dk : 0};
+            const int hi[3] = {L.n + 2 * e.di, L.n + 2 * e.dj, L.nz() + (L.dim == 3 ? 2 * e.dk : 0)};
+            for (int k = lo[2]; k < hi[2]; ++k) {
+                for (int j = lo[1]; j < hi[1]; ++j) {
+                    for (int i = lo[0]; i < hi[0]; ++i) {
+                        const int li = i - e.di, lj = j - e.dj, lk = k - e.dk;
+                        const Real rhoF = 0.5 * (rho(li, lj, lk) + rho(i, j, k));
+                        af(i, j, k) = g - (pv(i, j, k) - pv(li, lj, lk)) * invH / rhoF;
+                    }
+                }
+            }
+        }
+    }
+    // A wall, slip or inflow face prescribes the normal velocity: no force acts
+    // through it. The wall cell takes the acceleration of its inner face, which
+    // keeps a hydrostatic pressure exactly in balance with gravity.
+    forEachPrescribedBoundaryFace(m_state, m_boundary, [&](int cube, int a, int i, int j, int k, int inward) {
+        const Axis e(a);
+        const FieldView af = out.view(cube, a);
+        af(i, j, k) = af(i + inward * e.di, j + inward * e.dj, k + inward * e.dk);
+    });
+}
+
+void FluidSolver::faceVelocitiesFrom(const Field& cellVelocity, double dt) {
+    const CubeLayout& L = m_state.layout();
+    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+        for (int a = 0; a < L.dim; ++a) {
+            const Axis e(a);
+            const ConstFieldView us = cellVelocity.view(cube, a);
+            const ConstFieldView af = static_cast<const Field&>(m_faceAccel).view(cube, a);
+            const FieldView uf = m_state.faceVelocity.view(cube, a);
+            // Faces 0..n along a: the cube's own low faces and its last high face.
+            const int ni = L.n + e.di;
+            const int nj = L.n + e.dj;
+            const int nk = L.nz() + (L.dim == 3 ? e.dk : 0);
+            for (int k = 0; k < nk; ++k) {
+                for (int j = 0; j < nj; ++j) {
+                    for (int i = 0; i < ni; ++i) {
+                        const int li = i - e.di, lj = j - e.dj, lk = k - e.dk;
+                        // Rhie-Chow: take the cells' (face-averaged) acceleration
+                        // out of u* and put the face's own back in.
+                        const Real accelL = 0.5 * (af(li, lj, lk) + af(i, j, k));
+                        const Real accelR = 0.5 * (af(i, j, k) + af(i + e.di, j + e.dj, k + e.dk));
+                        uf(i, j, k) = 0.5 * (us(li, lj, lk) + us(i, j, k)) +
+                                      dt * (af(i, j, k) - 0.5 * (accelL + accelR));
+                    }
+                }
+            }
+        }
+    }
+    // Where the boundary prescribes the normal velocity, U*_f is the face
+    // average of u* and its ghost, i.e. u_b . n.
+    forEachPrescribedBoundaryFace(m_state, m_boundary, [&](int cube, int a, int i, int j, int k, int) {
+        const Axis e(a);
+        const ConstFieldView us = cellVelocity.view(cube, a);
+        m_state.faceVelocity.view(cube, a)(i, j, k) = 0.5 * (us(i - e.di, j - e.dj, k - e.dk) + us(i, j, k));
+    });
+}
+
+void FluidSolver::divergenceRhs(double dt) {
+    const CubeLayout& L = m_state.layout();
+    const Real scale = 1.0 / (m_state.grid().dx() * dt);
+    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+        const FieldView rhs = m_poissonRhs.view(cube);
+        for (int k = 0; k < L.nz(); ++k) {
+            for (int j = 0; j < L.n; ++j) {
+                for (int i = 0; i < L.n; ++i) {
+                    Real div = 0.0;
+                    for (int a = 0; a < L.dim; ++a) {
+                        const Axis e(a);
+                        const ConstFieldView uf = static_cast<const Field&>(m_state.faceVelocity).view(cube, a);
+                        div += uf(i + e.di, j + e.dj, k + e.dk) - uf(i, j, k);
+                    }
+                    rhs(i, j, k) = div * scale;
+                }
+            }
+        }
+    }
+}
+
+void FluidSolver::correct(double dt, const Vec3& gravity) {
+    const CubeLayout& L = m_state.layout();
+    const Real invH = 1.0 / m_state.grid().dx();
+    // U_f = U*_f - dt/rho_f (grad dp)_f on every face; at walls dp's even
+    // mirror makes the correction vanish, at outflow faces its odd mirror
+    // gives the Dirichlet flux.
+    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+        const ConstFieldView dp = static_cast<const Field&>(m_pressureIncrement).view(cube);
+        const ConstFieldView rho = static_cast<const Field&>(m_state.density).view(cube);
+        for (int a = 0; a < L.dim; ++a) {
+            const Axis e(a);
+            const FieldView uf = m_state.faceVelocity.view(cube, a);
+            const int ni = L.n + e.di;
+            const int nj = L.n + e.dj;
+            const int nk = L.nz() + (L.dim == 3 ? e.dk : 0);
+            for (int k = 0; k < nk; ++k) {
+                for (int j = 0; j < nj; ++j) {
+                    for (int i = 0; i < ni; ++i) {
+                        const int li = i - e.di, lj = j - e.dj, lk = k - e.dk;
+                        const Real rhoF = 0.5 * (rho(li, lj, lk) + rho(i, j, k));
+                        uf(i, j, k) -= dt * invH / rhoF * (dp(i, j, k) - dp(li, lj, lk));
+                    }
+                }
+            }
+        }
+    }
+    // p^{n+1} = p^n + dp, ghosts included (dp's are valid after the solve).
+    std::vector<Real>& pressure = m_state.pressure.data();
+    const std::vector<Real>& increment = m_pressureIncrement.data();
+    for (std::size_t n = 0; n < pressure.size(); ++n) {
+        pressure[n] += increment[n];
+    }
+    // u^{n+1} = u* + dt (a_c(p^{n+1}) - a_c(p^n)): the cell velocity changes
+    // by the face-averaged change of acceleration (balanced-force form).
+    faceAccelerations(m_state.pressure, gravity, m_faceAccelNew);
+    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+        for (int a = 0; a < L.dim; ++a) {
+            const Axis e(a);
+            const ConstFieldView us = static_cast<const Field&>(m_predicted).view(cube, a);
+            const ConstFieldView oldA = static_cast<const Field&>(m_faceAccel).view(cube, a);
+            const ConstFieldView newA = static_cast<const Field&>(m_faceAccelNew).view(cube, a);
+            const FieldView u = m_state.velocity.view(cube, a);
+            for (int k = 0; k < L.nz(); ++k) {
+                for (int j = 0; j < L.n; ++j) {
+                    for (int i = 0; i < L.n; ++i) {
+                        const int ri = i + e.di, rj = j + e.dj, rk = k + e.dk;
+                        u(i, j, k) = us(i, j, k) + 0.5 * dt * (newA(i, j, k) + newA(ri, rj, rk) - oldA(i, j, k) -
+                                                               oldA(ri, rj, rk));
+                    }
+                }
+            }
+        }
+    }
+    m_halo.exchange(m_state.velocity);
+    m_boundary.fillVector(m_state.velocity);
+}
+
+double FluidSolver::maxFaceDivergence() const {
+    const CubeLayout& L = m_state.layout();
+    const Real invH = 1.0 / m_state.grid().dx();
+    Real worst = 0.0;
+    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+        for (int k = 0; k < L.nz(); ++k) {
+            for (int j = 0; j < L.n; ++j) {
+                for (int i = 0; i < L.n; ++i) {
+                    Real div = 0.0;
+                    for (int a = 0; a < L.dim; ++a) {
+                        const Axis e(a);
+                        const ConstFieldView uf = m_state.faceVelocity.view(cube, a);
+                        div += uf(i + e.di, j + e.dj, k + e.dk) - uf(i, j, k);
+                    }
+                    worst = std::max(worst, std::abs(div * invH));
+                }
+            }
+        }
+    }
+    return m_comm.max(worst);
+}
+
+FluidStepStats FluidSolver::step(double dt) {
+    FluidStepStats stats;
+    predict(dt);                     // u*: AB2 on advection, viscous stress, body force
+    faceVelocitiesFrom(m_predicted, dt); // Rhie-Chow: U*_f from u* and p^n
+    divergenceRhs(dt);                   // div U*_f / dt
+    stats.maxPredictedDivergence = maxFaceDivergence();
+    stats.poisson = m_poisson.solve(m_pressureIncrement, m_poissonRhs);
+    correct(dt, m_gravity);              // U_f with grad_f dp; p += dp; u with a_c
+    stats.maxDivergence = maxFaceDivergence();
+    return stats;
+}
+
+FluidStepStats FluidSolver::projectVelocity() {
+    // A unit pseudo-step from p = 0: u* = u, then the usual projection. The
+    // pseudo-pressure is not a pressure of the flow, so p is reset after.
+    m_state.pressure.fill(0.0);
+    m_pressureIncrement.fill(0.0);
+    m_faceAccel.fill(0.0);
+    m_predicted.data() = m_state.velocity.data();
+    faceVelocitiesFrom(m_predicted, 1.0);
+    divergenceRhs(1.0);
+    FluidStepStats stats;
+    stats.poisson = m_poisson.solve(m_pressureIncrement, m_poissonRhs);
+    correct(1.0, Vec3::Zero());
+    m_state.pressure.fill(0.0);
+    m_pressureIncrement.fill(0.0);
+    stats.maxDivergence = maxFaceDivergence();
+    return stats;
+}
+
+} // namespace cubefsi

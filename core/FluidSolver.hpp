@@ -1,0 +1,95 @@
+// FluidSolver: one fractional step of the incompressible mixture equations on
+// the collocated cube mesh (DESIGN.md section 4).
+//
+// Pressure and body force act through face accelerations
+//   a_f = g - (grad p)_f / rho_f          (compact gradient, rho_f = mean of the two cells)
+// and the cell acceleration a_c = mean of the cell's two faces per axis, so
+// that a hydrostatic p balances g exactly (balanced-force form); a face that
+// prescribes the normal velocity (wall, slip, inflow) passes its inner face's
+// value to the wall cell.
+//
+//   predictor   u* = u^n + dt/rho^n (b0 R^n - b1 R^{n-1}) + dt a_c(p^n),
+//               AB2 (Euler first; variable-step weights b0 = 1 + dt/(2 dt'),
+//               b1 = dt/(2 dt')), R = -rho u.grad u (conservative face-flux
+//               discretisation) + div(2 mu D) (stress on faces) + div(sigma_s)
+//   Rhie-Chow   U*_f = avg(u* - dt a_c(p^n)) + dt a_f(p^n)   (u_b . n on walls)
+//               div(1/rho_f grad dp) = div U*_f / dt,   p^{n+1} = p^n + dp
+//   correction  U_f = U*_f - dt/rho_f (grad dp)_f   (compact: discretely solenoidal)
+//               u   = u* + dt (a_c(p^{n+1}) - a_c(p^n))
+//
+// With constant density a_c is the central pressure gradient, and in the
+// interior this is the paper's scheme (Poisson for p^{n+1}, U_f = average of
+// the pressure-free predictor minus dt grad_f p^{n+1} / rho_f). Solving for
+// the increment dp only changes what the wall ghosts of u* mean: they carry
+// u_b(t^{n+1}) for a velocity that already includes grad p^n, which removes
+// the O(dt) slip error the pressure-free form leaves at Dirichlet walls
+// (Kim & Moin's boundary correction, in increment form).
+//
+// All calls are collective. On entry to step() the ghosts of u, p, rho, mu
+// are valid (exchanged + boundary-filled); on return u and p have valid
+// ghosts and U_f holds every face of every owned cell.
+#pragma once
+
+#include "core/PoissonSolver.hpp"
+#include "core/SimulationState.hpp"
+#include "core/base/Types.hpp"
+#include "cube/BoundaryFill.hpp"
+#include "cube/HaloExchanger.hpp"
+
+namespace cubefsi {
+
+struct FluidStepStats {
+    PoissonStats poisson;
+    double maxDivergence = 0.0;          // max |div U_f| over cells after projection
+    double maxPredictedDivergence = 0.0; // max |div U*_f| before it
+};
+
+class FluidSolver {
+public:
+    FluidSolver(SimulationState& state, const Comm& comm, HaloExchanger& halo, BoundaryFill& boundary,
+                PoissonSolver& poisson, const Vec3& gravity);
+
+    // Advance u, p, U_f from t^n to t^n + dt. The boundary must already hold
+    // the wall velocities of t^n + dt (time-dependent walls).
+    FluidStepStats step(double dt);
+
+    // The momentum right-hand side R of the current state (no history update).
+    void momentumRhs(Field& out) const;
+
+    // Projects the current u (e.g. an initial condition) onto divergence-free
+    // face velocities: U_f = face average of u minus a pressure gradient, and u
+    // corrected with it. Leaves the AB2 history alone.
+    FluidStepStats projectVelocity();
+
+    // The Poisson coefficients 1/rho_f are rebuilt only when told: call after
+    // the mixture density changed.
+    void densityChanged() { m_poisson.setDensity(m_state.density); }
+
+    // max over cells of |div U_f| (collective).
+    double maxFaceDivergence() const;
+    // The Poisson right-hand side of the last step: div U*_f / dt.
+    const Field& poissonRhs() const { return m_poissonRhs; }
+
+private:
+    void predict(double dt);
+    void faceVelocitiesFrom(const Field& cellVelocity, double dt);
+    void divergenceRhs(double dt);
+    void correct(double dt, const Vec3& gravity);
+    // a_f of pressure p on faces -1..n+1 along each axis (boundary rule applied).
+    void faceAccelerations(const Field& p, const Vec3& gravity, Field& out) const;
+
+    SimulationState& m_state;
+    Comm m_comm;
+    HaloExchanger& m_halo;
+    BoundaryFill& m_boundary;
+    PoissonSolver& m_poisson;
+    Vec3 m_gravity;
+    Field m_rhs;       // R^n
+    Field m_predicted; // u*
+    Field m_poissonRhs;
+    Field m_pressureIncrement; // dp; also the next solve's initial guess
+    Field m_faceAccel;         // a_f(p^n)
+    Field m_faceAccelNew;      // a_f(p^{n+1})
+};
+
+} // namespace cubefsi

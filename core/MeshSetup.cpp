@@ -1,0 +1,25 @@
+#include "core/MeshSetup.hpp"
+
+namespace cubefsi {
+
+CubeGrid makeGrid(const CaseConfig& config) {
+    const auto& d = config.domain;
+    std::array<bool, 3> periodic{};
+    for (int a = 0; a < 3; ++a) {
+        periodic[static_cast<std::size_t>(a)] = a < d.dimension && config.boundary.periodic(a);
+    }
+    return CubeGrid(d.dimension, config.mesh.cubes, config.mesh.cellsPerCube,
+                    Vec3(d.lo[0], d.lo[1], d.dimension == 3 ? d.lo[2] : 0.0), config.dx(), periodic);
+}
+
+std::array<FaceBoundary, kNumFaces> makeFaceBoundaries(const CaseConfig& config) {
+    std::array<FaceBoundary, kNumFaces> faces{};
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+        const FaceConfig& fc = config.boundary.faces[f];
+        faces[f].type = fc.type;
+        faces[f].velocity = Vec3(fc.velocity[0], fc.velocity[1], fc.velocity[2]);
+    }
+    return faces;
+}
+
+} // namespace cubefsi

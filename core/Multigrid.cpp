@@ -1,0 +1,106 @@
+#include "core/Multigrid.hpp"
+
+#include "core/PoissonTransfer.hpp"
+#include "core/base/Error.hpp"
+#include "cube/BoundaryFill.hpp"
+#include "cube/CubeGrid.hpp"
+#include "cube/Partition.hpp"
+
+#include <string>
+
+namespace cubefsi {
+
+namespace {
+
+int checkedLevels(int n) {
+    if (n < 1 || (n & (n - 1)) != 0) {
+        throw InputError("poisson: multigrid needs cells_per_cube to be a power of two (got " +
+                         std::to_string(n) + ")");
+    }
+    int levels = 0;
+    while ((n >> levels) > 1) {
+        ++levels;
+    }
+    return levels; // number of coarse levels below the finest
+}
+
+} // namespace
+
+Multigrid::Multigrid(PoissonLevel& fine, const Comm& comm, const BoundaryFill& fill, bool singular,
+                     const MultigridOptions& options)
+    : m_fine(fine), m_options(options),
+      m_lattice(fine.grid(), fine.partition(), comm, fill, singular) {
+    const int coarse = checkedLevels(fine.n());
+    const int dim = fine.dim();
+    const int cubes = fine.numCubes();
+    m_r.emplace_back("mg_r0", fine.layout(), cubes);
+    Real h = fine.h();
+    for (int l = 1; l <= coarse; ++l) {
+        const int n = fine.n() >> l;
+        h *= 2.0;
+        m_coarse.push_back(
+            std::make_unique<PoissonLevel>(fine.grid(), fine.partition(), comm, fill, n, 1, h));
+        const CubeLayout L{dim, n, 1};
+        m_x.emplace_back("mg_x" + std::to_string(l), L, cubes);
+        m_b.emplace_back("mg_b" + std::to_string(l), L, cubes);
+        if (l < coarse) {
+            m_r.emplace_back("mg_r" + std::to_string(l), L, cubes);
+        }
+    }
+}
+
+void Multigrid::setDensity(const Field& density) {
+    // Raw coefficients on every level first: coarse boundary faces average
+    // the raw fine ones, before finalise() folds them into the diagonals.
+    m_fine.setRawFromDensity(density);
+    for (int l = 1; l < numLevels(); ++l) {
+        level(l).setRawFromFiner(level(l - 1));
+    }
+    for (int l = 0; l < numLevels(); ++l) {
+        level(l).finalise();
+    }
+    m_lattice.factorise(level(numLevels() - 1));
+}
+
+void Multigrid::smooth(PoissonLevel& lev, Field& x, const Field& b, int sweeps, int firstColour) {
+    for (int s = 0; s < sweeps; ++s) {
+        lev.relax(x, b, firstColour, m_options.omega);
+        lev.exchange(x);
+        lev.relax(x, b, 1 - firstColour, m_options.omega);
+        lev.exchange(x);
+    }
+}
+
+void Multigrid::cycle(int l, Field& x, const Field& b) {
+    const int coarsest = numLevels() - 1;
+    if (l == coarsest) {
+        m_lattice.solve(b, x);
+        return;
+    }
+    PoissonLevel& lev = level(l);
+    smooth(lev, x, b, m_options.preSmoothing, 0);
+    Field& r = m_r[static_cast<std::size_t>(l)];
+    lev.residual(x, b, r);
+    Field& xc = m_x[static_cast<std::size_t>(l)];
+    Field& bc = m_b[static_cast<std::size_t>(l)];
+    if (m_options.restriction == MultigridOptions::Restriction::Transposed) {
+        // The 4^d-point stencil reads the residual's first ghost layer.
+        lev.exchange(r);
+        restrictTransposed(r, bc);
+    } else {
+        restrictAverage(r, bc);
+    }
+    xc.fill(0.0);
+    cycle(l + 1, xc, bc);
+    // The coarse correction's ghosts are valid on return (exchanged or, on
+    // the lattice level, written from the global solution; then filled).
+    prolongAdd(xc, x);
+    lev.exchange(x);
+    smooth(lev, x, b, m_options.postSmoothing, 1);
+}
+
+void Multigrid::vcycle(Field& x, const Field& b) {
+    cycle(0, x, b);
+}
+
+} // namespace cubefsi

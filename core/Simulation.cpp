@@ -1,0 +1,101 @@
+#include "core/Simulation.hpp"
+
+#include "core/ExactSolutions.hpp"
+#include "core/MeshSetup.hpp"
+#include "core/TimeStepControl.hpp"
+
+#include <cmath>
+#include <iomanip>
+
+namespace cubefsi {
+
+Simulation::Simulation(const CaseConfig& config, const Comm& comm) : m_config(config), m_comm(comm) {
+    CubeGrid grid = makeGrid(config);
+    Partition partition = Partition::build(grid, comm);
+    m_state = std::make_unique<SimulationState>(std::move(grid), std::move(partition));
+    SimulationState& s = *m_state;
+    m_halo = std::make_unique<HaloExchanger>(s.grid(), s.partition(), comm, s.layout(), kGhostWidth);
+    m_boundary = std::make_unique<BoundaryFill>(s.grid(), s.partition(), makeFaceBoundaries(config));
+    s.density.fill(config.fluid.density);
+    s.viscosity.fill(config.fluid.viscosity);
+    m_halo->exchange({&s.velocity, &s.pressure, &s.density, &s.viscosity});
+    m_boundary->fillVector(s.velocity);
+    m_boundary->fillScalar(s.pressure, ScalarBoundary::Pressure);
+    m_boundary->fillScalar(s.density, ScalarBoundary::ZeroGradient);
+    m_boundary->fillScalar(s.viscosity, ScalarBoundary::ZeroGradient);
+    m_poisson = PoissonSolver::create(config.poisson, s.grid(), s.partition(), comm, *m_halo, *m_boundary);
+    const auto& g = config.fluid.gravity;
+    m_fluid = std::make_unique<FluidSolver>(s, comm, *m_halo, *m_boundary, *m_poisson, Vec3(g[0], g[1], g[2]));
+    for (int f = 0; f < kNumFaces; ++f) {
+        if (config.boundary.faces[static_cast<std::size_t>(f)].exactProfile) {
+            m_boundary->setProfile(f, [this](const Vec3& x, double t) { return exactVelocity(m_config, x, t); });
+        }
+    }
+    if (config.initial.velocity != InitialVelocity::Rest) {
+        setVelocity([this](const Vec3& x) { return exactVelocity(m_config, x, 0.0); });
+    }
+}
+
+void Simulation::setVelocity(const std::function<Vec3(const Vec3&)>& f) {
+    SimulationState& s = *m_state;
+    const CubeLayout& L = s.layout();
+    const Real h = s.grid().dx();
+    for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
+        const Vec3 lo = s.grid().cubeLo(s.partition().myCubes()[static_cast<std::size_t>(cube)]);
+        for (int k = 0; k < L.nz(); ++k) {
+            for (int j = 0; j < L.n; ++j) {
+                for (int i = 0; i < L.n; ++i) {
+                    const Vec3 x = lo + h * Vec3(i + 0.5, j + 0.5, L.dim == 3 ? k + 0.5 : 0.0);
+                    const Vec3 u = f(x);
+                    for (int a = 0; a < L.dim; ++a) {
+                        s.velocity.view(cube, a)(i, j, k) = u[a];
+                    }
+                }
+            }
+        }
+    }
+    m_halo->exchange(s.velocity);
+    m_boundary->fillVector(s.velocity);
+    m_fluid->projectVelocity();
+}
+
+bool Simulation::finished() const {
+    const SimulationState& s = *m_state;
+    const TimeConfig& t = m_config.time;
+    return s.time >= t.end * (1.0 - 1e-14) || (t.maxSteps > 0 && s.step >= t.maxSteps);
+}
+
+StepReport Simulation::step(double dt) {
+    SimulationState& s = *m_state;
+    StepReport report;
+    report.dt = dt > 0.0 ? dt : nextTimeStep(s, m_config.time, m_comm);
+    m_boundary->setTime(s.time + report.dt); // boundary data of t^{n+1}
+    report.fluid = m_fluid->step(report.dt); // predictor, pressure Poisson, correction
+    s.time += report.dt;
+    ++s.step;
+    checkHealth(s, report.dt, m_comm);       // NaN or CFL > 1 stops the run here
+    return report;
+}
+
+void Simulation::run(std::ostream& progress, bool quiet) {
+    const double wallStart = MPI_Wtime();
+    const SimulationState& s = *m_state;
+    const long long every = std::max(1LL, m_config.monitors.progressEvery);
+    while (!finished()) {
+        const StepReport r = step();
+        if (!quiet && (s.step % every == 0 || finished())) {
+            const double wall = MPI_Wtime() - wallStart;
+            const double perStep = wall / static_cast<double>(s.step);
+            const double fraction = s.time / m_config.time.end;
+            const double eta = fraction > 0.0 ? wall * (1.0 - fraction) / fraction : 0.0;
+            progress << "step " << std::setw(7) << s.step << "  t " << std::setprecision(5) << std::setw(9)
+                     << s.time << " / " << m_config.time.end << "  dt " << std::setprecision(3) << r.dt
+                     << "  poisson " << std::setw(3) << r.fluid.poisson.iterations << " it"
+                     << "  max|div| " << r.fluid.maxDivergence << "  " << std::setprecision(3)
+                     << perStep * 1e3 << " ms/step  ETA " << std::setprecision(4) << eta << " s\n"
+                     << std::flush;
+        }
+    }
+}
+
+} // namespace cubefsi

@@ -1,0 +1,56 @@
+// Simulation: the time loop of a case. Owns the state, the halo plan, the
+// boundary fill, the Poisson solver and the fluid solver; step() reads as
+// the method's recipe. All calls are collective.
+#pragma once
+
+#include "core/CaseParameters.hpp"
+#include "core/FluidSolver.hpp"
+#include "core/PoissonSolver.hpp"
+#include "core/SimulationState.hpp"
+#include "core/base/Comm.hpp"
+#include "cube/BoundaryFill.hpp"
+#include "cube/HaloExchanger.hpp"
+
+#include <functional>
+#include <memory>
+#include <ostream>
+
+namespace cubefsi {
+
+struct StepReport {
+    double dt = 0.0;
+    FluidStepStats fluid;
+};
+
+class Simulation {
+public:
+    Simulation(const CaseConfig& config, const Comm& comm);
+
+    SimulationState& state() { return *m_state; }
+    const SimulationState& state() const { return *m_state; }
+    const CaseConfig& config() const { return m_config; }
+    HaloExchanger& halo() { return *m_halo; }
+    BoundaryFill& boundary() { return *m_boundary; }
+    FluidSolver& fluid() { return *m_fluid; }
+
+    // Sets u at every cell centre from f(x) and projects it (initial data).
+    void setVelocity(const std::function<Vec3(const Vec3&)>& f);
+
+    // One step of size dt (or the controller's choice when dt <= 0).
+    StepReport step(double dt = 0.0);
+    bool finished() const;
+    // Steps until t_end (or time.max_steps), printing a progress line every
+    // monitors.progress_every steps on rank 0 unless quiet.
+    void run(std::ostream& progress, bool quiet);
+
+private:
+    CaseConfig m_config;
+    Comm m_comm;
+    std::unique_ptr<SimulationState> m_state;
+    std::unique_ptr<HaloExchanger> m_halo;
+    std::unique_ptr<BoundaryFill> m_boundary;
+    std::unique_ptr<PoissonSolver> m_poisson;
+    std::unique_ptr<FluidSolver> m_fluid;
+};
+
+} // namespace cubefsi

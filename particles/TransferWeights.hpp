@@ -1,0 +1,37 @@
+// TransferWeights: the one-dimensional tent stencil shared by every
+// particle <-> mesh kernel of Transfer.cpp. Along one axis, nodes sit at
+// integer positions t = s - shift, where s = (x - cubeLo) / h is the particle
+// position in cell units (shift = 1/2 for cell centres, 0 along the normal of
+// a face family). A particle has weight 1 - f on node i0 and f on node i0 + 1
+// (a tent of support one cell each side, i.e. linear interpolation).
+// Header-only, local, no allocation.
+#pragma once
+
+#include "core/base/Types.hpp"
+
+#include <cmath>
+
+namespace cubefsi {
+
+struct AxisStencil {
+    int i0 = 0;   // first node (cell or face index in the cube's block)
+    Real f = 0.0; // weight of node i0 + 1; node i0 has 1 - f
+};
+
+// s is clamped to [0, n] first (a set's particles lie in their cube; the clamp
+// only absorbs round-off and keeps every stencil inside ghost layer 1, even for
+// a NaN). maxBase caps i0 so that a particle exactly on the cube's high face
+// uses nodes (maxBase, maxBase + 1) with f = 1 instead of reaching a second
+// ghost layer: pass n - 1 in both cases (for cells floor(n - 1/2) = n - 1
+// already; for faces s = n would give n otherwise).
+inline AxisStencil axisStencil(Real x, Real lo, Real invH, Real shift, Real n, int maxBase) {
+    Real s = (x - lo) * invH;
+    s = s > 0.0 ? s : 0.0; // written so that NaN maps to 0
+    s = s < n ? s : n;
+    const Real t = s - shift;
+    int i = static_cast<int>(std::floor(t));
+    i = i < maxBase ? i : maxBase;
+    return AxisStencil{i, t - static_cast<Real>(i)};
+}
+
+} // namespace cubefsi

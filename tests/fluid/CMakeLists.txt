@@ -1,0 +1,7 @@
+cubefsi_add_mpi_test(test_taylor_green SOURCES test_taylor_green.cpp LIBS cubefsi_core TIMEOUT 300 LABELS fluid)
+cubefsi_add_mpi_test(test_rank_independence SOURCES test_rank_independence.cpp LIBS cubefsi_core TIMEOUT 300 LABELS fluid)
+cubefsi_add_mpi_test(test_cavity SOURCES test_cavity.cpp LIBS cubefsi_core RANKS 1 3 TIMEOUT 300 LABELS fluid)
+cubefsi_add_mpi_test(test_beltrami SOURCES test_beltrami.cpp LIBS cubefsi_core TIMEOUT 600 LABELS fluid)
+cubefsi_add_mpi_test(test_cavity3d SOURCES test_cavity3d.cpp LIBS cubefsi_core TIMEOUT 300 LABELS fluid)
+cubefsi_add_mpi_test(test_viscous_limit SOURCES test_viscous_limit.cpp LIBS cubefsi_core TIMEOUT 300 LABELS fluid)
+cubefsi_add_mpi_test(test_hydrostatic SOURCES test_hydrostatic.cpp LIBS cubefsi_core TIMEOUT 300 LABELS fluid)
