@@ -76,9 +76,6 @@ int run(const Comm& comm, int argc, char** argv) {
         return ExitOk;
     }
 
-    if (!config.solids.empty()) {
-        throw InputError("solids: marker-particle solids are not implemented in this version of cubefsi");
-    }
     if (!cl.quiet) {
         printDecomposition(out, config, grid, Partition::build(grid, comm));
     }

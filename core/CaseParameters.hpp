@@ -15,6 +15,7 @@ struct FaceConfig {
     FaceType type = FaceType::Wall;
     std::array<double, 3> velocity{0.0, 0.0, 0.0}; // wall (tangential) / inflow velocity
     bool exactProfile = false; // wall/inflow: velocity from the exact solution of `initial` at time t
+    double oscillation = 0.0;  // wall/inflow: omega > 0 makes the velocity velocity * sin(omega t)
     bool operator==(const FaceConfig&) const = default;
 };
 
@@ -63,6 +64,11 @@ struct MaterialConfig {
     double viscosity = 0.0;    // >= 0
     bool operator==(const MaterialConfig&) const = default;
 };
+
+// How particles get their velocity: `face` interpolates each component from
+// its own (divergence-free) face velocities, `cell` the paper's cell-centred
+// velocity (kept to show the difference, see DESIGN.md section 5).
+enum class ParticleVelocity { Face, Cell };
 
 struct SolidConfig {
     std::string name;                             // default "solid<index>"
@@ -135,6 +141,7 @@ struct CaseConfig {
     FluidConfig fluid;
     BoundaryConfig boundary;
     std::vector<SolidConfig> solids;
+    ParticleVelocity particleVelocity = ParticleVelocity::Face; // key solids_options.particle_velocity
     InitialConfig initial;
     TimeConfig time;
     PoissonConfig poisson;

@@ -68,11 +68,15 @@ void FluidSolver::momentumRhs(Field& out) const {
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
         ConstFieldView u[3];
         ConstFieldView uf[3];
+        ConstFieldView sigma[3][3];
         FieldView r[3];
         for (int a = 0; a < dim; ++a) {
             u[a] = m_state.velocity.view(cube, a);
             uf[a] = m_state.faceVelocity.view(cube, a);
             r[a] = out.view(cube, a);
+            for (int m = 0; m < dim; ++m) {
+                sigma[a][m] = m_state.solidStress.view(cube, a * dim + m);
+            }
         }
         const ConstFieldView rho = m_state.density.view(cube);
         const ConstFieldView mu = m_state.viscosity.view(cube);
@@ -112,7 +116,8 @@ void FluidSolver::momentumRhs(Field& out) const {
                                                        u[a](li - t.di, lj - t.dj, lk - t.dk);
                                     tau += 0.25 * (dRight + dLeft) * invH;
                                 }
-                                acc[m] += sign * (muF * tau - massFlux * uFace);
+                                // Fluid and solid stresses act through the face.
+                                acc[m] += sign * (muF * tau + sigma[a][m](ri, rj, rk) - massFlux * uFace);
                             }
                         }
                     }

@@ -27,9 +27,19 @@ Simulation::Simulation(const CaseConfig& config, const Comm& comm) : m_config(co
     const auto& g = config.fluid.gravity;
     m_fluid = std::make_unique<FluidSolver>(s, comm, *m_halo, *m_boundary, *m_poisson, Vec3(g[0], g[1], g[2]));
     for (int f = 0; f < kNumFaces; ++f) {
-        if (config.boundary.faces[static_cast<std::size_t>(f)].exactProfile) {
+        const FaceConfig& face = config.boundary.faces[static_cast<std::size_t>(f)];
+        if (face.exactProfile) {
             m_boundary->setProfile(f, [this](const Vec3& x, double t) { return exactVelocity(m_config, x, t); });
+        } else if (face.oscillation > 0.0) {
+            const Vec3 v(face.velocity[0], face.velocity[1], face.velocity[2]);
+            const double omega = face.oscillation;
+            m_boundary->setProfile(f, [v, omega](const Vec3&, double t) { return Vec3(v * std::sin(omega * t)); });
         }
+    }
+    if (!config.solids.empty()) {
+        m_solid = std::make_unique<SolidModel>(config, s, comm, *m_halo, *m_boundary);
+        m_solid->initialise(); // particles, phi, rho, mu, stress of the initial state
+        m_fluid->densityChanged();
     }
     if (config.initial.velocity != InitialVelocity::Rest) {
         setVelocity([this](const Vec3& x) { return exactVelocity(m_config, x, 0.0); });
@@ -68,9 +78,15 @@ bool Simulation::finished() const {
 StepReport Simulation::step(double dt) {
     SimulationState& s = *m_state;
     StepReport report;
-    report.dt = dt > 0.0 ? dt : nextTimeStep(s, m_config.time, m_comm);
+    const double waveSpeed = m_solid ? m_solid->maxWaveSpeed() : 0.0;
+    report.dt = dt > 0.0 ? dt : nextTimeStep(s, m_config.time, m_comm, waveSpeed);
     m_boundary->setTime(s.time + report.dt); // boundary data of t^{n+1}
     report.fluid = m_fluid->step(report.dt); // predictor, pressure Poisson, correction
+    if (m_solid) {
+        m_solid->advect(report.dt);          // particles move with U_f (AB2), migrate
+        m_solid->update();                   // X -> F -> sigma -> faces; phi -> rho, mu
+        m_fluid->densityChanged();           // the Poisson coefficients follow rho
+    }
     s.time += report.dt;
     ++s.step;
     checkHealth(s, report.dt, m_comm);       // NaN or CFL > 1 stops the run here
@@ -92,8 +108,23 @@ void Simulation::run(std::ostream& progress, bool quiet) {
                      << s.time << " / " << m_config.time.end << "  dt " << std::setprecision(3) << r.dt
                      << "  poisson " << std::setw(3) << r.fluid.poisson.iterations << " it"
                      << "  max|div| " << r.fluid.maxDivergence << "  " << std::setprecision(3)
-                     << perStep * 1e3 << " ms/step  ETA " << std::setprecision(4) << eta << " s\n"
-                     << std::flush;
+                     << perStep * 1e3 << " ms/step  ETA " << std::setprecision(4) << eta << " s\n";
+            if (m_solid) {
+                const SolidDiagnostics d = m_solid->diagnostics();
+                for (std::size_t b = 0; b < d.bodies.size(); ++b) {
+                    const Vec3& c = d.bodies[b].centroid;
+                    progress << "    " << m_config.solids[b].name << ": centroid (" << std::setprecision(5) << c[0]
+                             << ", " << c[1];
+                    if (s.dimension() == 3) {
+                        progress << ", " << c[2];
+                    }
+                    progress << ")";
+                }
+                progress << "  area/volume on mesh (clipped) " << std::setprecision(6) << d.clippedMeshVolume
+                         << "  det F [" << std::setprecision(4) << d.detFMin << ", " << d.detFMax << "]  max|sigma| "
+                         << d.maxStress << "\n";
+            }
+            progress << std::flush;
         }
     }
 }

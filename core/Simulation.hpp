@@ -6,6 +6,7 @@
 #include "core/CaseParameters.hpp"
 #include "core/FluidSolver.hpp"
 #include "core/PoissonSolver.hpp"
+#include "core/SolidModel.hpp"
 #include "core/SimulationState.hpp"
 #include "core/base/Comm.hpp"
 #include "cube/BoundaryFill.hpp"
@@ -32,6 +33,9 @@ public:
     HaloExchanger& halo() { return *m_halo; }
     BoundaryFill& boundary() { return *m_boundary; }
     FluidSolver& fluid() { return *m_fluid; }
+    // Null when the case has no solids.
+    SolidModel* solid() { return m_solid.get(); }
+    const SolidModel* solid() const { return m_solid.get(); }
 
     // Sets u at every cell centre from f(x) and projects it (initial data).
     void setVelocity(const std::function<Vec3(const Vec3&)>& f);
@@ -51,6 +55,7 @@ private:
     std::unique_ptr<BoundaryFill> m_boundary;
     std::unique_ptr<PoissonSolver> m_poisson;
     std::unique_ptr<FluidSolver> m_fluid;
+    std::unique_ptr<SolidModel> m_solid;
 };
 
 } // namespace cubefsi

@@ -16,12 +16,14 @@ SimulationState::SimulationState(CubeGrid grid, Partition partition)
       volumeFraction("volume_fraction", layoutFor(grid), partition.numMyCubes()),
       faceVelocity("face_velocity", layoutFor(grid), partition.numMyCubes(), grid.dimension()),
       momentumRhsPrev("momentum_rhs_prev", layoutFor(grid), partition.numMyCubes(), grid.dimension()),
+      solidStress("solid_stress", layoutFor(grid), partition.numMyCubes(), grid.dimension() * grid.dimension()),
+      particles(partition),
       m_grid(std::move(grid)), m_partition(std::move(partition)), m_layout(layoutFor(m_grid)) {}
 
 std::size_t SimulationState::bytes() const {
     std::size_t total = 0;
     for (const Field* f : {&velocity, &pressure, &density, &viscosity, &volumeFraction, &faceVelocity,
-                             &momentumRhsPrev}) {
+                             &momentumRhsPrev, &solidStress}) {
         total += f->data().size() * sizeof(Real);
     }
     return total;

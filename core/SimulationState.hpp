@@ -13,6 +13,7 @@
 #include "cube/CubeGrid.hpp"
 #include "cube/Field.hpp"
 #include "cube/Partition.hpp"
+#include "particles/ParticleContainer.hpp"
 
 namespace cubefsi {
 
@@ -34,11 +35,16 @@ public:
     Field volumeFraction; // solid phi
     Field faceVelocity;   // face-normal U_f (dimension components, low faces)
     Field momentumRhsPrev; // AB2 history: R^{n-1} of the predictor (dimension components)
+    // Solid stress on faces: component a * dim + m at the low face of family a
+    // is sigma_{a m} (the traction components a face of family a transmits).
+    Field solidStress;
+    ParticleContainer particles;
 
     long long step = 0;
     double time = 0.0;
     double dtPrev = 0.0;        // the step that produced R^{n-1}; 0 before the first step
     bool hasRhsHistory = false; // false: the next predictor is forward Euler
+    double particleDtPrev = 0.0; // the step of the particles' vPrev; 0: next update is Euler
 
     // Bytes of cell data held on this rank.
     std::size_t bytes() const;

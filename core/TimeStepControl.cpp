@@ -9,7 +9,7 @@
 
 namespace cubefsi {
 
-TimeStepLimits timeStepLimits(const SimulationState& state, const Comm& comm) {
+TimeStepLimits timeStepLimits(const SimulationState& state, const Comm& comm, double waveSpeed) {
     const CubeLayout& L = state.layout();
     const Real h = state.grid().dx();
     Real maxSpeed = 0.0;   // max sum_a |u_a|
@@ -35,15 +35,16 @@ TimeStepLimits timeStepLimits(const SimulationState& state, const Comm& comm) {
     TimeStepLimits limits;
     limits.advective = maxSpeed > 0.0 ? h / maxSpeed : 0.0;
     limits.viscous = maxNu > 0.0 ? h * h / (4.0 * (L.dim + 1) * maxNu) : 0.0;
+    limits.elastic = waveSpeed > 0.0 ? h / waveSpeed : 0.0;
     return limits;
 }
 
-double nextTimeStep(const SimulationState& state, const TimeConfig& time, const Comm& comm) {
+double nextTimeStep(const SimulationState& state, const TimeConfig& time, const Comm& comm, double waveSpeed) {
     double dt = time.dt;
     if (time.mode == TimeStepMode::Cfl) {
-        const TimeStepLimits limits = timeStepLimits(state, comm);
+        const TimeStepLimits limits = timeStepLimits(state, comm, waveSpeed);
         dt = std::numeric_limits<double>::infinity();
-        for (double limit : {limits.advective, limits.viscous}) {
+        for (double limit : {limits.advective, limits.viscous, limits.elastic}) {
             if (limit > 0.0) {
                 dt = std::min(dt, time.cfl * limit);
             }

@@ -22,12 +22,15 @@ namespace cubefsi {
 struct TimeStepLimits {
     double advective = 0.0; // 0 = no limit (fluid at rest)
     double viscous = 0.0;   // 0 = inviscid
+    double elastic = 0.0;   // 0 = no solid
 };
 
-TimeStepLimits timeStepLimits(const SimulationState& state, const Comm& comm);
+// waveSpeed: the fastest elastic wave sqrt(G / rho_s) of the solids (0: none).
+TimeStepLimits timeStepLimits(const SimulationState& state, const Comm& comm, double waveSpeed = 0.0);
 
 // The step to take from state.time: fixed dt or the CFL rule, never past t_end.
-double nextTimeStep(const SimulationState& state, const TimeConfig& time, const Comm& comm);
+double nextTimeStep(const SimulationState& state, const TimeConfig& time, const Comm& comm,
+                    double waveSpeed = 0.0);
 
 // Throws NumericalError naming step, time, cube and cell when u or p holds a
 // non-finite value or the advective CFL number dt sum|u_a|/h exceeds 1.

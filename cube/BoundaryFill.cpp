@@ -31,7 +31,7 @@ void BoundaryFill::setProfile(int face, VelocityProfile profile) {
     m_profiles[static_cast<std::size_t>(face)] = std::move(profile);
 }
 
-void BoundaryFill::fillProfile(Field& u, int face, int layers) const {
+void BoundaryFill::fillProfile(Field& u, int face, int layers, bool faceCentred) const {
     const CubeLayout& L = u.layout();
     const int axis = faceAxis(face);
     const int n = L.n;
@@ -60,14 +60,21 @@ void BoundaryFill::fillProfile(Field& u, int face, int layers) const {
                     for (int a = 0; a < L.dim; ++a) {
                         x[a] += a == axis ? (faceSide(face) == 0 ? 0.0 : n * h) : (idx[a] + 0.5) * h;
                     }
-                    const Vec3 ub = profile(x, m_time);
-                    for (int m = 0; m < layers; ++m) {
-                        int gi[3] = {i, j, k};
-                        int ii[3] = {i, j, k};
-                        gi[axis] = faceSide(face) == 0 ? -1 - m : n + m;
-                        ii[axis] = faceSide(face) == 0 ? m : n - 1 - m;
-                        for (int c = 0; c < L.dim; ++c) {
-                            v[c](gi[0], gi[1], gi[2]) = 2.0 * ub[c] - v[c](ii[0], ii[1], ii[2]);
+                    for (int c = 0; c < L.dim; ++c) {
+                        if (faceCentred && c == axis) {
+                            continue; // the boundary face itself is a computed value
+                        }
+                        Vec3 xc = x;
+                        if (faceCentred) {
+                            xc[c] -= 0.5 * h; // component c lives on the low face of family c
+                        }
+                        const Real ub = profile(xc, m_time)[c];
+                        for (int m = 0; m < layers; ++m) {
+                            int gi[3] = {i, j, k};
+                            int ii[3] = {i, j, k};
+                            gi[axis] = faceSide(face) == 0 ? -1 - m : n + m;
+                            ii[axis] = faceSide(face) == 0 ? m : n - 1 - m;
+                            v[c](gi[0], gi[1], gi[2]) = 2.0 * ub - v[c](ii[0], ii[1], ii[2]);
                         }
                     }
                 }
@@ -76,7 +83,8 @@ void BoundaryFill::fillProfile(Field& u, int face, int layers) const {
     }
 }
 
-void BoundaryFill::fill(Field& f, int face, int layers, const Real* sign, const Real* value) const {
+void BoundaryFill::fill(Field& f, int face, int layers, const Real* sign, const Real* value,
+                        int skipComponent) const {
     const CubeLayout& L = f.layout();
     const int axis = faceAxis(face);
     const int n = L.n;
@@ -90,6 +98,9 @@ void BoundaryFill::fill(Field& f, int face, int layers, const Real* sign, const 
         }
         const int local = m_partition.localIndex(cube);
         for (int c = 0; c < f.numComponents(); ++c) {
+            if (c == skipComponent) {
+                continue;
+            }
             const FieldView v = f.view(local, c);
             const Real s = sign[c];
             const Real b = value[c];
@@ -117,7 +128,11 @@ void BoundaryFill::fill(Field& f, int face, int layers, const Real* sign, const 
     }
 }
 
-void BoundaryFill::fillVector(Field& u, int layers) const {
+void BoundaryFill::fillVector(Field& u, int layers) const { fillVectorRules(u, layers, false); }
+
+void BoundaryFill::fillFaceVector(Field& uf, int layers) const { fillVectorRules(uf, layers, true); }
+
+void BoundaryFill::fillVectorRules(Field& u, int layers, bool faceCentred) const {
     const int dim = m_grid.dimension();
     if (u.numComponents() != dim) {
         throw InternalError("BoundaryFill::fillVector: field '" + u.name() + "' is not a vector");
@@ -135,7 +150,7 @@ void BoundaryFill::fillVector(Field& u, int layers) const {
         case FaceType::Wall:
         case FaceType::Inflow:
             if (m_profiles[static_cast<std::size_t>(face)]) {
-                fillProfile(u, face, layers);
+                fillProfile(u, face, layers, faceCentred);
                 continue;
             }
             for (int c = 0; c < dim; ++c) {
@@ -149,7 +164,7 @@ void BoundaryFill::fillVector(Field& u, int layers) const {
         case FaceType::Outflow:
             break;
         }
-        fill(u, face, layers, sign, value);
+        fill(u, face, layers, sign, value, faceCentred ? faceAxis(face) : -1);
     }
 }
 
@@ -166,7 +181,7 @@ void BoundaryFill::fillScalar(Field& s, ScalarBoundary kind, int layers) const {
             continue;
         }
         const bool dirichlet = kind == ScalarBoundary::Pressure && type == FaceType::Outflow;
-        std::fill(sign.begin(), sign.end(), dirichlet ? -1.0 : 1.0);
+        std::fill(sign.begin(), sign.end(), kind == ScalarBoundary::Zero ? 0.0 : dirichlet ? -1.0 : 1.0);
         fill(s, face, layers, sign.data(), value.data());
     }
 }

@@ -31,7 +31,8 @@ struct FaceBoundary {
     Vec3 velocity = Vec3::Zero(); // wall or inflow velocity
 };
 
-enum class ScalarBoundary { ZeroGradient, Pressure };
+// Zero sets the ghosts beyond walls to 0 (masks: nothing valid outside).
+enum class ScalarBoundary { ZeroGradient, Pressure, Zero };
 
 using VelocityProfile = std::function<Vec3(const Vec3& x, double t)>;
 
@@ -51,12 +52,22 @@ public:
 
     // Fill `layers` ghost layers (default: all of the field's ghosts).
     void fillVector(Field& u, int layers = -1) const;
+    // The same for face-normal velocities (component a on the low faces of
+    // family a, as SimulationState::faceVelocity): the tangential ghosts of
+    // each component follow the vector rules; component a is left alone along
+    // its own axis a, where the boundary face itself (index 0 or N) is a real,
+    // computed value and no further ghost is needed.
+    void fillFaceVector(Field& uf, int layers = -1) const;
     void fillScalar(Field& s, ScalarBoundary kind, int layers = -1) const;
 
 private:
     // sign[c] and value[c]: ghost = sign * interior + value, per component.
-    void fill(Field& f, int face, int layers, const Real* sign, const Real* value) const;
-    void fillProfile(Field& u, int face, int layers) const;
+    // skipComponent: a component not to touch (-1: none).
+    void fill(Field& f, int face, int layers, const Real* sign, const Real* value,
+              int skipComponent = -1) const;
+    // faceCentred: component c sits on the low faces of family c.
+    void fillProfile(Field& u, int face, int layers, bool faceCentred = false) const;
+    void fillVectorRules(Field& u, int layers, bool faceCentred) const;
 
     const CubeGrid& m_grid;
     const Partition& m_partition;

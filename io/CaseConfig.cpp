@@ -142,7 +142,15 @@ void readFace(NodeReader& r, FaceConfig& f, int face, int dim) {
     bool hasVelocity = r.getVector("velocity", f.velocity, dim, 0.0);
     std::string profile = "constant";
     const bool hasProfile = r.get("profile", profile);
+    const bool hasOscillation = r.get("oscillation", f.oscillation, Range::greaterThan(0.0));
     r.finish();
+    if (hasOscillation && f.type != FaceType::Wall && f.type != FaceType::Inflow) {
+        r.fail("oscillation", std::string("an oscillation is not allowed for type ") + faceTypeName(f.type) +
+                                  "; only wall and inflow faces take one");
+    }
+    if (hasOscillation && hasProfile && profile == "exact") {
+        r.fail("oscillation", "oscillation and profile: exact exclude each other");
+    }
     if (hasProfile) {
         if (profile != "constant" && profile != "exact") {
             r.fail("profile", "'" + profile + "' is not a profile; allowed: constant, exact");
@@ -439,6 +447,11 @@ void readCase(NodeReader& r, CaseConfig& c) {
         readBoundary(*boundary, c.boundary, dim);
     }
     readSolids(r, c);
+    if (std::optional<NodeReader> s = r.section("solid_model")) {
+        s->getEnum("particle_velocity", c.particleVelocity,
+                   {{"face", ParticleVelocity::Face}, {"cell", ParticleVelocity::Cell}});
+        s->finish();
+    }
     if (std::optional<NodeReader> s = r.section("initial")) {
         readInitial(*s, c.initial);
     }
@@ -779,6 +792,10 @@ std::string toYaml(const CaseConfig& c) {
             if (face.exactProfile) {
                 e << YAML::Key << "profile" << YAML::Value << "exact";
             }
+            if (face.oscillation > 0.0) {
+                e << YAML::Key << "oscillation" << YAML::Value;
+                emitNumber(e, face.oscillation);
+            }
         }
         e << YAML::EndMap;
     }
@@ -825,6 +842,11 @@ std::string toYaml(const CaseConfig& c) {
     e << YAML::Key << "max_steps" << YAML::Value << c.time.maxSteps;
     e << YAML::Key << "walltime_limit" << YAML::Value;
     emitNumber(e, c.time.walltimeLimit);
+    e << YAML::EndMap;
+
+    e << YAML::Key << "solid_model" << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << "particle_velocity" << YAML::Value
+      << (c.particleVelocity == ParticleVelocity::Face ? "face" : "cell");
     e << YAML::EndMap;
 
     e << YAML::Key << "initial" << YAML::Value << YAML::BeginMap;

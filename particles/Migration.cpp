@@ -63,8 +63,13 @@ struct DomainWrap {
                 continue;
             }
             const std::span<Real> x = set.x(a);
+            const std::span<Real> shift = set.wrapShift(a);
             for (std::size_t p = 0; p < x.size(); ++p) {
-                x[p] = wrapCoordinate(x[p], lo[a], length[a]);
+                const Real wrapped = wrapCoordinate(x[p], lo[a], length[a]);
+                if (wrapped != x[p]) {
+                    shift[p] += wrapped - x[p]; // the translation, a multiple of the length
+                    x[p] = wrapped;
+                }
             }
         }
     }

@@ -51,6 +51,9 @@ template <class Fn> void ParticleSet::forEachArray(Fn&& fn) {
     for (auto& a : m_vPrev) {
         fn(a);
     }
+    for (auto& a : m_wrapShift) {
+        fn(a);
+    }
     for (auto& a : m_defGrad) {
         fn(a);
     }
@@ -84,6 +87,7 @@ void ParticleSet::push(const Particle& particle) {
         m_x[idx(a)].push_back(particle.x[a]);
         m_refMap[idx(a)].push_back(particle.X[a]);
         m_vPrev[idx(a)].push_back(particle.vPrev[a]);
+        m_wrapShift[idx(a)].push_back(particle.wrapShift[a]);
     }
     m_volume.push_back(particle.volume);
     pushWorkDefaults();
@@ -96,6 +100,7 @@ void ParticleSet::append(const ParticleSet& from, std::size_t p) {
         m_x[a].push_back(from.m_x[a][p]);
         m_refMap[a].push_back(from.m_refMap[a][p]);
         m_vPrev[a].push_back(from.m_vPrev[a][p]);
+        m_wrapShift[a].push_back(from.m_wrapShift[a][p]);
     }
     m_volume.push_back(from.m_volume[p]);
     pushWorkDefaults();
@@ -109,6 +114,7 @@ Particle ParticleSet::particle(std::size_t p) const {
         q.x[static_cast<int>(a)] = m_x[a][p];
         q.X[static_cast<int>(a)] = m_refMap[a][p];
         q.vPrev[static_cast<int>(a)] = m_vPrev[a][p];
+        q.wrapShift[static_cast<int>(a)] = m_wrapShift[a][p];
     }
     q.volume = m_volume[p];
     return q;
@@ -159,6 +165,9 @@ void ParticleSet::pack(std::size_t begin, std::size_t end, std::int64_t* out) co
         for (std::size_t a = 0; a < 3; ++a) {
             *out++ = word(m_vPrev[a][p]);
         }
+        for (std::size_t a = 0; a < 3; ++a) {
+            *out++ = word(m_wrapShift[a][p]);
+        }
     }
 }
 
@@ -180,6 +189,9 @@ void ParticleSet::unpack(const std::int64_t* in, std::size_t count) {
         m_volume.push_back(real(*in++));
         for (std::size_t a = 0; a < 3; ++a) {
             m_vPrev[a].push_back(real(*in++));
+        }
+        for (std::size_t a = 0; a < 3; ++a) {
+            m_wrapShift[a].push_back(real(*in++));
         }
         pushWorkDefaults();
     }

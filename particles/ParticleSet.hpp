@@ -2,9 +2,12 @@
 // that kernels are plain loops over contiguous memory (`auto x = set.x(0);
 // for (p...) x[p] += ...`). A particle carries its 64-bit global id (unique for
 // the whole run), its body index, position x, reference map X (its initial
-// position; never advected and never wrapped by periodicity), volume and the
-// previous velocity vPrev (AB2 history): that is the state a restart needs and
-// what migration moves. The deformation gradient F (9, row-major) and stress
+// position; never advected and never wrapped by periodicity), volume, the
+// previous velocity vPrev (AB2 history) and wrapShift, the sum of the periodic
+// translations applied to x so far (x = unwrapped position + wrapShift, so
+// X + wrapShift is the reference map seen from the wrapped x, continuous
+// across periodic faces): that is the state a restart needs and what
+// migration moves. The deformation gradient F (9, row-major) and stress
 // sigma (6: xx yy zz xy yz zx) are work arrays recomputed every step: they stay
 // the same length as the set and are permuted and compacted with it, but they
 // are never sent; a particle pushed or received starts with F = I, sigma = 0.
@@ -31,6 +34,7 @@ struct Particle {
     Vec3 X = Vec3::Zero();
     Real volume = 0.0;
     Vec3 vPrev = Vec3::Zero();
+    Vec3 wrapShift = Vec3::Zero();
 };
 
 // Index of each component in the stress work array (symmetric tensor).
@@ -39,9 +43,9 @@ enum StressComponent : int { SigmaXX = 0, SigmaYY, SigmaZZ, SigmaXY, SigmaYZ, Si
 class ParticleSet {
 public:
     // 8-byte words one particle takes in a message: id, body, x[3], X[3],
-    // volume, vPrev[3]. Doubles travel as their bit patterns in int64 words,
+    // volume, vPrev[3], wrapShift[3]. Doubles travel as their bit patterns in int64 words,
     // so one integer message carries everything and copies are bit-exact.
-    static constexpr std::size_t kPackedWords = 12;
+    static constexpr std::size_t kPackedWords = 15;
     static constexpr int kDefGradComponents = 9;
     static constexpr int kStressComponents = 6;
     static constexpr int defGradIndex(int row, int col) { return 3 * row + col; }
@@ -85,6 +89,8 @@ public:
     std::span<const Real> volume() const { return m_volume; }
     std::span<Real> vPrev(int axis) { return m_vPrev[idx(axis)]; }
     std::span<const Real> vPrev(int axis) const { return m_vPrev[idx(axis)]; }
+    std::span<Real> wrapShift(int axis) { return m_wrapShift[idx(axis)]; }
+    std::span<const Real> wrapShift(int axis) const { return m_wrapShift[idx(axis)]; }
     // Work arrays: F component defGradIndex(row, col), sigma component c.
     std::span<Real> defGrad(int component) { return m_defGrad[idx(component)]; }
     std::span<const Real> defGrad(int component) const { return m_defGrad[idx(component)]; }
@@ -107,6 +113,7 @@ private:
     std::array<std::vector<Real>, 3> m_refMap;
     std::vector<Real> m_volume;
     std::array<std::vector<Real>, 3> m_vPrev;
+    std::array<std::vector<Real>, 3> m_wrapShift;
     std::array<std::vector<Real>, kDefGradComponents> m_defGrad;
     std::array<std::vector<Real>, kStressComponents> m_sigma;
 };

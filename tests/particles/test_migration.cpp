@@ -261,6 +261,12 @@ TEST_CASE("A particle jumping two cubes is a NumericalError on every rank") {
                 ++found;
                 CHECK(s.x(0)[p] == Approx(grid.hi()[0] - 0.2 * width));
                 CHECK(s.refMap(0)[p] < grid.lo()[0] + width);
+                // The translation is recorded: x - wrapShift is the unwrapped
+                // position, and X + wrapShift is continuous with the wrapped x.
+                const Real length = grid.hi()[0] - grid.lo()[0];
+                CHECK(s.wrapShift(0)[p] == Approx(length));
+                CHECK(s.x(0)[p] - s.wrapShift(0)[p] == Approx(grid.lo()[0] - 0.2 * width));
+                CHECK(s.wrapShift(1)[p] == 0.0);
             }
         }
     }

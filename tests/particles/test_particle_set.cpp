@@ -28,6 +28,7 @@ Particle makeParticle(GlobalId id) {
     p.X = Vec3(-v, -v - 0.25, -v - 0.5);
     p.volume = 0.125 * v;
     p.vPrev = Vec3(2.0 * v, 3.0 * v, 4.0 * v);
+    p.wrapShift = Vec3(-v, 0.0, 5.0 * v);
     return p;
 }
 
@@ -50,7 +51,7 @@ bool consistent(const ParticleSet& s) {
         const Particle q = s.particle(p);
         const Particle e = makeParticle(id);
         if (q.body != e.body || q.x != e.x || q.X != e.X || q.volume != e.volume ||
-            q.vPrev != e.vPrev) {
+            q.vPrev != e.vPrev || q.wrapShift != e.wrapShift) {
             return false;
         }
         const Real v = static_cast<Real>(id);

@@ -1,0 +1,115 @@
+// SolidModel: the marker-particle solid of DESIGN.md section 5. Each step,
+// after the fluid step, it moves the particles with the face velocities and
+// rebuilds the solid's influence on the mesh:
+//
+//   advect()    v_p from U_f (or the cell velocity), x += dt (b0 v - b1 vPrev)
+//               (Euler first), kept inside walls, then migrate
+//   update()    reference map to cells -> F^-1 -> F (valid cells, extended
+//               two cells) -> F at particles (masked) -> sigma_p = G (B - I)
+//               -> stress on faces (normalised inside the solid) -> phi -> rho, mu
+//
+// F at a cell uses the same weights for the reference map and for the mean
+// particle position: with W = sum w V_p, the offset of the particles' mean
+// from the cell centre d_c = sum w V_p (x_p - x_c) / W and the mean
+// displacement D_c = sum w V_p (x_p - X_p) / W (X + wrapShift, so periodic
+// seams do not show), F^-1 = I - M_D M_x^-1 where the columns of M_x and M_D
+// are the central (one-sided at the edge of the valid set) differences of
+// x_c + d_c and D_c. This is exact for any affine map: a body at rest is
+// stress-free to round-off, however partly its cells are covered. A cell is
+// valid when W >= V_cell / 2.
+//
+// The solid stress reaches the fluid through state.solidStress on faces:
+// sigma_f = (sum w sigma_p / sum w) min(phi_f, 1), so particle-density noise
+// does not become force. All calls are collective.
+#pragma once
+
+#include "core/CaseParameters.hpp"
+#include "core/SimulationState.hpp"
+#include "core/base/Comm.hpp"
+#include "cube/BoundaryFill.hpp"
+#include "cube/HaloExchanger.hpp"
+#include "particles/Migration.hpp"
+#include "particles/Transfer.hpp"
+
+#include <vector>
+
+namespace cubefsi {
+
+struct SolidBodyDiagnostics {
+    Vec3 centroid = Vec3::Zero();      // volume-weighted mean of x - wrapShift
+    Vec3 meanVelocity = Vec3::Zero();  // volume-weighted mean of vPrev
+    double particleVolume = 0.0;       // sum V_p
+    long long particles = 0;
+};
+
+struct SolidDiagnostics {
+    std::vector<SolidBodyDiagnostics> bodies;
+    double meshVolume = 0.0;        // sum phi V_cell (conserved by the weights)
+    double clippedMeshVolume = 0.0; // sum min(phi, 1) V_cell (what is meaningful)
+    double overfullFraction = 0.0;  // solid cells (phi > 0.5) with phi > 1.05, fraction
+    double detFMin = 0.0, detFMax = 0.0;
+    double detFP01 = 0.0, detFP99 = 0.0; // 1st and 99th percentiles over particles
+    long long detFOutside = 0;           // particles with det F outside [0.5, 2]
+    double maxStress = 0.0;              // max |sigma_p| (Frobenius)
+};
+
+class SolidModel {
+public:
+    SolidModel(const CaseConfig& config, SimulationState& state, const Comm& comm, HaloExchanger& halo,
+               BoundaryFill& boundary);
+
+    bool empty() const { return m_materials.empty(); }
+
+    // Seeds every body (deterministic, rank-independent) and computes F, sigma,
+    // phi, rho and mu of the initial state.
+    void initialise();
+    // Moves the particles over dt with the current (end-of-step) velocities.
+    void advect(double dt);
+    // Rebuilds F, sigma on particles, stress on faces, phi, rho, mu.
+    void update();
+
+    // The fastest elastic wave speed sqrt(G / rho_s) over the bodies (0: none).
+    double maxWaveSpeed() const;
+
+    SolidDiagnostics diagnostics() const;
+    // Particles that found no valid cell for F in the last update (collective sum).
+    long long unsupportedParticles() const { return m_unsupported; }
+
+private:
+    void depositReferenceMap();
+    void computeDeformationGradient();
+    void extendDeformationGradient();
+    void particleStress();
+    void faceStress();
+    void volumeFractionAndMixture();
+
+    struct Material {
+        double density, shearModulus, viscosity;
+    };
+
+    CaseConfig m_config;
+    SimulationState& m_state;
+    Comm m_comm;
+    HaloExchanger& m_halo;
+    BoundaryFill& m_boundary;
+    ParticleTransfer m_transfer;
+    MigrationPlan m_migration;
+    std::vector<Material> m_materials;
+    int m_dim;
+    int m_tensorComponents; // dim * dim
+
+    Field m_weight;    // sum w V (not folded: the particles' own average)
+    Field m_moments;   // sum w V D_a (a < dim), then sum w V (x - x_c)_a
+    Field m_mask;      // 1 where F is known (valid or extended)
+    Field m_maskNext;
+    Field m_defGrad;   // F at cells, row-major dim x dim
+    Field m_phiWeight; // folded sum w V: phi V_cell
+    Field m_faceWeight;
+    Field m_faceValues;
+    ParticleValues m_velocity;
+    ParticleValues m_frameX; // x - cubeLo, then D per particle
+    ParticleValues m_particleF;
+    long long m_unsupported = 0;
+};
+
+} // namespace cubefsi
