@@ -1,0 +1,161 @@
+// The solid model's kinematics and statics: F from the reference map is exact
+// for affine maps (rigid rotation -> F = R, det F = 1, sigma = 0; a uniform
+// stretch -> the expected B and sigma), a stress-free disc at rest stays at
+// rest, and a short disc-in-cavity run does not depend on the rank count.
+#include "tests/support/FluidCases.hpp"
+
+#include <Eigen/Dense>
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace cubefsi;
+
+namespace {
+
+CaseConfig discCase(double lid, int cubes, int n) {
+    CaseConfig c;
+    c.domain.dimension = 2;
+    c.domain.lo = {0.0, 0.0, 0.0};
+    c.domain.hi = {1.0, 1.0, 1.0};
+    c.mesh.cubes = {cubes, cubes, 1};
+    c.mesh.cellsPerCube = n;
+    c.fluid.viscosity = 0.01;
+    c.boundary.faces[3].velocity = {lid, 0.0, 0.0};
+    SolidConfig disc;
+    disc.name = "disc";
+    disc.shape.kind = ShapeKind::Circle;
+    disc.shape.center = {0.6, 0.5, 0.0};
+    disc.shape.radius = 0.2;
+    disc.material = {1.0, 0.1, 0.01};
+    disc.particlesPerCell = {2, 2, 1};
+    c.solids.push_back(disc);
+    c.time.end = 1.0;
+    c.time.mode = TimeStepMode::Cfl;
+    c.time.cfl = 0.5;
+    return c;
+}
+
+// Replaces every particle's reference map by X = A^-1 (x - c) + c, so F = A.
+void setAffineReferenceMap(Simulation& sim, const Eigen::Matrix2d& A) {
+    const Eigen::Matrix2d inv = A.inverse();
+    ParticleContainer& particles = sim.state().particles;
+    for (int l = 0; l < particles.numSets(); ++l) {
+        ParticleSet& set = particles.set(l);
+        for (std::size_t p = 0; p < set.size(); ++p) {
+            const Eigen::Vector2d x(set.x(0)[p] - 0.6, set.x(1)[p] - 0.5);
+            const Eigen::Vector2d X = inv * x;
+            set.refMap(0)[p] = X[0] + 0.6;
+            set.refMap(1)[p] = X[1] + 0.5;
+        }
+    }
+    sim.solid()->update();
+}
+
+// Max over particles of |F_p - A| and |sigma_p - G (A A^T - I)|.
+std::pair<double, double> affineErrors(const Simulation& sim, const Eigen::Matrix2d& A, double G, const Comm& comm) {
+    const Eigen::Matrix2d sigma = G * (A * A.transpose() - Eigen::Matrix2d::Identity());
+    double errF = 0.0;
+    double errS = 0.0;
+    const ParticleContainer& particles = sim.state().particles;
+    for (int l = 0; l < particles.numSets(); ++l) {
+        const ParticleSet& set = particles.set(l);
+        for (std::size_t p = 0; p < set.size(); ++p) {
+            for (int r = 0; r < 2; ++r) {
+                for (int c = 0; c < 2; ++c) {
+                    errF = std::max(errF, std::abs(set.defGrad(ParticleSet::defGradIndex(r, c))[p] - A(r, c)));
+                }
+            }
+            errS = std::max(errS, std::abs(set.sigma(SigmaXX)[p] - sigma(0, 0)));
+            errS = std::max(errS, std::abs(set.sigma(SigmaYY)[p] - sigma(1, 1)));
+            errS = std::max(errS, std::abs(set.sigma(SigmaXY)[p] - sigma(0, 1)));
+            errS = std::max(errS, std::abs(set.sigma(SigmaZZ)[p]));
+        }
+    }
+    return {comm.max(errF), comm.max(errS)};
+}
+
+} // namespace
+
+TEST_CASE("F from the reference map is exact for a rigid rotation and a stretch", "[solid][mpi]") {
+    const Comm comm;
+    Simulation sim(discCase(0.0, 4, 16), comm);
+    const double angle = 0.7;
+    Eigen::Matrix2d R;
+    R << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
+    setAffineReferenceMap(sim, R);
+    auto [errF, errS] = affineErrors(sim, R, 0.1, comm);
+    CHECK(errF < 1e-12);
+    CHECK(errS < 1e-12);
+    const SolidDiagnostics d = sim.solid()->diagnostics();
+    CHECK(d.detFMin == Approx(1.0).margin(1e-12));
+    CHECK(d.detFMax == Approx(1.0).margin(1e-12));
+    CHECK(sim.solid()->unsupportedParticles() == 0);
+
+    Eigen::Matrix2d stretch;
+    stretch << 1.2, 0.0, 0.0, 1.0 / 1.2;
+    setAffineReferenceMap(sim, stretch);
+    std::tie(errF, errS) = affineErrors(sim, stretch, 0.1, comm);
+    CHECK(errF < 1e-12);
+    CHECK(errS < 1e-12);
+}
+
+TEST_CASE("A stress-free disc at rest stays at rest", "[solid][mpi]") {
+    const Comm comm;
+    CaseConfig c = discCase(0.0, 4, 8);
+    c.time.mode = TimeStepMode::Fixed;
+    c.time.dt = 0.002;
+    c.time.maxSteps = 100;
+    Simulation sim(c, comm);
+    while (!sim.finished()) {
+        sim.step();
+    }
+    double maxSpeed = 0.0;
+    for (int comp = 0; comp < 2; ++comp) {
+        for (double v : test::gatherCells(sim, sim.state().velocity, comp, comm)) {
+            maxSpeed = std::max(maxSpeed, std::abs(v));
+        }
+    }
+    CHECK(maxSpeed <= 1e-10);
+    CHECK(sim.solid()->diagnostics().maxStress < 1e-12);
+}
+
+TEST_CASE("Disc in the lid cavity: 40 steps do not depend on the rank count", "[solid][mpi]") {
+    const Comm world;
+    CaseConfig c = discCase(1.0, 4, 8);
+    c.time.maxSteps = 40;
+    Simulation parallel(c, world);
+    while (!parallel.finished()) {
+        parallel.step();
+    }
+    const auto u = test::gatherCells(parallel, parallel.state().velocity, 0, world);
+    const auto phi = test::gatherCells(parallel, parallel.state().volumeFraction, 0, world);
+    const Vec3 centroid = parallel.solid()->diagnostics().bodies[0].centroid;
+    MPI_Comm self;
+    MPI_Comm_split(world.raw(), world.rank() == 0 ? 0 : MPI_UNDEFINED, 0, &self);
+    int ok = 1;
+    if (world.rank() == 0) {
+        const Comm one(self);
+        Simulation serial(c, one);
+        while (!serial.finished()) {
+            serial.step();
+        }
+        const auto us = test::gatherCells(serial, serial.state().velocity, 0, one);
+        const auto phis = test::gatherCells(serial, serial.state().volumeFraction, 0, one);
+        double du = 0.0, dphi = 0.0, scale = 0.0;
+        for (std::size_t m = 0; m < u.size(); ++m) {
+            du = std::max(du, std::abs(u[m] - us[m]));
+            dphi = std::max(dphi, std::abs(phi[m] - phis[m]));
+            scale = std::max(scale, std::abs(us[m]));
+        }
+        const double dc = (serial.solid()->diagnostics().bodies[0].centroid - centroid).norm();
+        INFO("max |du| " << du << " (scale " << scale << "), max |dphi| " << dphi << ", centroid " << dc);
+        CHECK(du <= 1e-12 * scale);
+        CHECK(dphi <= 1e-12);
+        CHECK(dc <= 1e-12);
+        ok = du <= 1e-12 * scale && dphi <= 1e-12 && dc <= 1e-12;
+        MPI_Comm_free(&self);
+    }
+    MPI_Bcast(&ok, 1, MPI_INT, 0, world.raw());
+    CHECK(ok == 1);
+}
