@@ -14,6 +14,7 @@ const char* usageText() {
            "                         (or for RANKS ranks), and exit\n"
            "  --restart FILE|latest  continue from a checkpoint\n"
            "  --quiet                no progress lines (batch logs)\n"
+           "  --print-output-directory  print the case's output directory and exit (for scripts)\n"
            "  --version, --help\n"
            "exit status: 0 ok, 2 bad input, 3 numerical failure, 4 I/O failure\n";
 }
@@ -43,6 +44,8 @@ CommandLine parseCommandLine(int argc, char** argv) {
             cl.help = true;
         } else if (arg == "--version") {
             cl.version = true;
+        } else if (arg == "--print-output-directory") {
+            cl.printOutputDirectory = true;
         } else if (arg == "--quiet" || arg == "-q") {
             cl.quiet = true;
         } else if (arg == "--dry-run") {

@@ -20,6 +20,7 @@ struct CommandLine {
     std::string restart;
     bool help = false;
     bool version = false;
+    bool printOutputDirectory = false; // print output.directory of the case and exit
 };
 
 CommandLine parseCommandLine(int argc, char** argv);

@@ -11,6 +11,7 @@
 #include "core/base/Log.hpp"
 #include "cube/Partition.hpp"
 #include "io/CaseConfig.hpp"
+#include "io/MonitorWriter.hpp"
 
 #include <fstream>
 #include <iostream>
@@ -54,6 +55,10 @@ int run(const Comm& comm, int argc, char** argv) {
         return ExitOk;
     }
     const CaseConfig config = parseCase(readCaseText(comm, cl.casePath), cl.casePath, cl.overrides);
+    if (cl.printOutputDirectory) {
+        out << config.output.directory << "\n";
+        return ExitOk;
+    }
     const int ranks = cl.dryRun && cl.dryRunRanks > 0 ? cl.dryRunRanks : comm.size();
     validateForRanks(config, ranks);
     if (!cl.restart.empty()) {
@@ -79,10 +84,18 @@ int run(const Comm& comm, int argc, char** argv) {
     if (!cl.quiet) {
         printDecomposition(out, config, grid, Partition::build(grid, comm));
     }
+    prepareOutputDirectory(config, comm);
     Simulation simulation(config, comm);
-    simulation.run(out, cl.quiet);
+    MonitorWriter monitors(config, comm);
+    const long long every = config.monitors.everySteps;
+    simulation.run(out, cl.quiet, [&](const StepReport& r, double wall) {
+        if (simulation.state().step % every == 0 || simulation.finished()) {
+            monitors.write(simulation, r, wall);
+        }
+    });
     const SimulationState& state = simulation.state();
-    out << "finished: " << state.step << " steps, t = " << state.time << "\n";
+    out << "finished: " << state.step << " steps, t = " << state.time << "; monitors in " << monitors.path()
+        << "\n";
     return ExitOk;
 }
 

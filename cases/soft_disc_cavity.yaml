@@ -38,3 +38,7 @@ output:
   directory: output/soft_disc_cavity
   every_time: 0.1
   fields: [velocity, pressure, volume_fraction, particles]
+
+monitors:
+  every_steps: 20
+  progress_every: 1000

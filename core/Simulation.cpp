@@ -93,12 +93,38 @@ StepReport Simulation::step(double dt) {
     return report;
 }
 
-void Simulation::run(std::ostream& progress, bool quiet) {
+double Simulation::kineticEnergy() const {
+    const SimulationState& s = *m_state;
+    const CubeLayout& L = s.layout();
+    const double cell = std::pow(s.grid().dx(), L.dim);
+    std::vector<double> perCube(static_cast<std::size_t>(s.partition().numMyCubes()), 0.0);
+    for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
+        const ConstFieldView rho = s.density.view(cube);
+        double e = 0.0;
+        for (int a = 0; a < L.dim; ++a) {
+            const ConstFieldView u = s.velocity.view(cube, a);
+            for (int k = 0; k < L.nz(); ++k) {
+                for (int j = 0; j < L.n; ++j) {
+                    for (int i = 0; i < L.n; ++i) {
+                        e += 0.5 * rho(i, j, k) * u(i, j, k) * u(i, j, k);
+                    }
+                }
+            }
+        }
+        perCube[static_cast<std::size_t>(cube)] = e * cell;
+    }
+    return m_comm.sumOrdered(perCube, s.partition().myCubes(), s.grid().numCubes());
+}
+
+void Simulation::run(std::ostream& progress, bool quiet, const StepObserver& afterStep) {
     const double wallStart = MPI_Wtime();
     const SimulationState& s = *m_state;
     const long long every = std::max(1LL, m_config.monitors.progressEvery);
     while (!finished()) {
         const StepReport r = step();
+        if (afterStep) {
+            afterStep(r, MPI_Wtime() - wallStart);
+        }
         if (!quiet && (s.step % every == 0 || finished())) {
             const double wall = MPI_Wtime() - wallStart;
             const double perStep = wall / static_cast<double>(s.step);

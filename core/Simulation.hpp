@@ -44,8 +44,13 @@ public:
     StepReport step(double dt = 0.0);
     bool finished() const;
     // Steps until t_end (or time.max_steps), printing a progress line every
-    // monitors.progress_every steps on rank 0 unless quiet.
-    void run(std::ostream& progress, bool quiet);
+    // monitors.progress_every steps on rank 0 unless quiet, and calling
+    // afterStep (if given) after every step.
+    using StepObserver = std::function<void(const StepReport&, double wallSeconds)>;
+    void run(std::ostream& progress, bool quiet, const StepObserver& afterStep = {});
+
+    // sum over cells of rho |u|^2 / 2 V_cell (collective, rank-independent).
+    double kineticEnergy() const;
 
 private:
     CaseConfig m_config;

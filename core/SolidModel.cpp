@@ -474,6 +474,29 @@ void SolidModel::volumeFractionAndMixture() {
     m_boundary.fillScalar(m_state.viscosity, ScalarBoundary::ZeroGradient);
 }
 
+void SolidModel::referenceMapAtCells(Field& out) const {
+    const CubeLayout& L = m_state.layout();
+    const Real h = m_state.grid().dx();
+    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+        const Vec3 lo = m_state.grid().cubeLo(m_state.partition().myCubes()[static_cast<std::size_t>(cube)]);
+        const ConstFieldView w = m_weight.view(cube);
+        for (int a = 0; a < m_dim; ++a) {
+            const ConstFieldView disp = m_moments.view(cube, a);
+            const ConstFieldView offset = m_moments.view(cube, m_dim + a);
+            const FieldView X = out.view(cube, a);
+            for (int k = 0; k < L.nz(); ++k) {
+                for (int j = 0; j < L.n; ++j) {
+                    for (int i = 0; i < L.n; ++i) {
+                        const int idx[3] = {i, j, k};
+                        const Real centre = lo[a] + (idx[a] + 0.5) * h;
+                        X(i, j, k) = w(i, j, k) > 0.0 ? centre + offset(i, j, k) - disp(i, j, k) : 0.0;
+                    }
+                }
+            }
+        }
+    }
+}
+
 SolidDiagnostics SolidModel::diagnostics() const {
     SolidDiagnostics out;
     const ParticleContainer& particles = m_state.particles;

@@ -72,6 +72,15 @@ public:
     double maxWaveSpeed() const;
 
     SolidDiagnostics diagnostics() const;
+
+    // Output hooks (cell fields of the last update; particles are in
+    // state.particles with x, X, sigma and F). F at cells, row-major dim x dim,
+    // zero where unknown; the mask is 1 at valid cells, 2 at extended ones.
+    const Field& deformationGradient() const { return m_defGrad; }
+    const Field& deformationMask() const { return m_mask; }
+    // X at cell centres, X_c = x_c + d_c - D_c, where the cell has particles
+    // (W > 0); 0 elsewhere. out: dim components, state layout. Local.
+    void referenceMapAtCells(Field& out) const;
     // Particles that found no valid cell for F in the last update (collective sum).
     long long unsupportedParticles() const { return m_unsupported; }
 

@@ -1,14 +1,19 @@
 #!/usr/bin/env bash
-# Builds if needed, then runs cubefsi on a case (default: the 2D lid-driven
-# cavity) with NP ranks (default 2). Extra arguments go to cubefsi.
-#   scripts/run.sh                          default case, 2 ranks
+# Builds if needed, then runs cubefsi on a case with NP ranks (default 2) and
+# plots its monitors. The default case is the soft disc in the lid-driven
+# cavity (BENCHMARKS.md S2) at 64^2 to t = 8; its plot (centroid path, kinetic
+# energy, det F percentiles) ends up in output/soft_disc_cavity/monitors.png.
+# Extra arguments go to cubefsi. A rerun replaces the previous run's output.
+#   scripts/run.sh
 #   NP=4 scripts/run.sh cases/cavity3d_re1000.yaml --set time.end=1
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 "$CUBEFSI_ROOT/scripts/setup.sh" > /dev/null
 
-case_file=${1:-$CUBEFSI_ROOT/cases/cavity2d_re100.yaml}
+case_file=${1:-$CUBEFSI_ROOT/cases/soft_disc_cavity.yaml}
 [ $# -gt 0 ] && shift
 np=${NP:-2}
 # shellcheck disable=SC2046
-exec mpirun $(cubefsi_mpirun_flags "$np") "$CUBEFSI_BUILD/app/cubefsi" "$case_file" "$@"
+mpirun $(cubefsi_mpirun_flags "$np") "$CUBEFSI_BUILD/app/cubefsi" "$case_file" --set output.overwrite=true "$@"
+dir=$("$CUBEFSI_BUILD/app/cubefsi" "$case_file" "$@" --print-output-directory)
+"$CUBEFSI_PYTHON" "$CUBEFSI_ROOT/scripts/plot_monitors.py" "$dir/monitors.csv"

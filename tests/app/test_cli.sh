@@ -51,10 +51,6 @@ printf 'domain:\n  dimension: 2\n  lo: [0, 0]\n  hi: [1, 1]\nmesh:\n  cubes: [2,
 expect 2 2 "bad.yaml:7:" "$work/bad.yaml"
 expect 1 0 "usage: cubefsi" --help
 
-# A step far beyond the CFL limit stops with exit 3, naming step, cube and cell.
-expect 2 3 "advective CFL number" "$cases/cavity2d_re100.yaml" --set time.cfl=null --set time.dt=0.5
-grep -q "at step 1, t = 0.5, cube [0-9]*, cell (" <<<"$LAST_OUT" || fail "CFL message lacks step/cube/cell: $LAST_OUT"
-
 # Nothing was written by any of the failing runs (only bad.yaml is here).
 left=$(ls -A "$work")
 [ "$left" = "bad.yaml" ] || fail "files left behind: $left"
@@ -64,6 +60,18 @@ expect 2 0 "finished: " "$cases/cavity2d_re100.yaml" --set time.end=0.05
 grep -q "^step .* poisson .* ETA" <<<"$LAST_OUT" || fail "no progress line in the output"
 expect 3 0 "finished: " "$cases/taylor_green2d.yaml" --set time.end=0.01 --quiet
 grep -q "^step" <<<"$LAST_OUT" && fail "--quiet still printed progress lines"
+[ -s output/cavity2d_re100/monitors.csv ] || fail "no monitors.csv written"
+head -1 output/cavity2d_re100/monitors.csv | grep -q "^t,step,dt,kinetic_energy" || fail "monitors.csv header"
+# A second run into the same directory is refused unless told to overwrite.
+expect 1 2 "holds the files of a previous run" "$cases/cavity2d_re100.yaml" --set time.end=0.01
+expect 1 0 "finished: " "$cases/cavity2d_re100.yaml" --set time.end=0.01 --set output.overwrite=true
+# A step far beyond the CFL limit stops with exit 3, naming step, cube and cell.
+expect 2 3 "advective CFL number" "$cases/cavity2d_re100.yaml" --set time.cfl=null --set time.dt=0.5 \
+  --set output.directory=output/blowup
+grep -q "at step 1, t = 0.5, cube [0-9]*, cell (" <<<"$LAST_OUT" || fail "CFL message lacks step/cube/cell: $LAST_OUT"
+# A solid case runs and reports its body.
+expect 2 0 "disc: centroid" "$cases/soft_disc_cavity.yaml" --set time.end=0.05 --set monitors.progress_every=10
+grep -q "disc_centroid_x" output/soft_disc_cavity/monitors.csv || fail "no body columns in monitors.csv"
 
 if [ "$failures" -ne 0 ]; then
   echo "$failures check(s) failed"

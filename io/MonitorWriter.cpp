@@ -1,0 +1,86 @@
+#include "io/MonitorWriter.hpp"
+
+#include "core/base/Error.hpp"
+
+#include <filesystem>
+#include <iomanip>
+
+namespace cubefsi {
+
+void prepareOutputDirectory(const CaseConfig& config, const Comm& comm) {
+    std::string problem;
+    if (comm.isRoot()) {
+        const std::filesystem::path dir(config.output.directory);
+        std::error_code ec;
+        if (std::filesystem::exists(dir / "monitors.csv") && !config.output.overwrite) {
+            problem = "output.directory: '" + dir.string() +
+                      "' holds the files of a previous run; choose another directory or set "
+                      "output.overwrite: true (e.g. --set output.overwrite=true)";
+        } else if (!std::filesystem::create_directories(dir, ec) && ec) {
+            problem = "output.directory: cannot create '" + dir.string() + "': " + ec.message();
+        }
+    }
+    comm.broadcast(problem);
+    if (!problem.empty()) {
+        throw InputError(problem);
+    }
+}
+
+MonitorWriter::MonitorWriter(const CaseConfig& config, const Comm& comm)
+    : m_comm(comm), m_path((std::filesystem::path(config.output.directory) / "monitors.csv").string()),
+      m_bodies(static_cast<int>(config.solids.size())), m_dim(config.domain.dimension) {
+    if (!comm.isRoot()) {
+        return;
+    }
+    m_out.open(m_path, std::ios::trunc);
+    if (!m_out) {
+        throw IoError("cannot write monitor file '" + m_path + "'");
+    }
+    m_out << "t,step,dt,kinetic_energy,max_div_uf,poisson_iterations";
+    const char* axes = "xyz";
+    for (const SolidConfig& s : config.solids) {
+        for (int a = 0; a < m_dim; ++a) {
+            m_out << "," << s.name << "_centroid_" << axes[a];
+        }
+        for (int a = 0; a < m_dim; ++a) {
+            m_out << "," << s.name << "_velocity_" << axes[a];
+        }
+        m_out << "," << s.name << "_volume_particles";
+    }
+    if (m_bodies > 0) {
+        m_out << ",solid_volume_mesh,solid_volume_mesh_clipped,detF_min,detF_max,detF_p01,detF_p99,max_stress";
+    }
+    m_out << ",wall_seconds\n";
+    m_out << std::setprecision(12);
+}
+
+void MonitorWriter::write(const Simulation& simulation, const StepReport& report, double wallSeconds) {
+    const SimulationState& s = simulation.state();
+    const double energy = simulation.kineticEnergy();
+    SolidDiagnostics d;
+    if (simulation.solid() != nullptr) {
+        d = simulation.solid()->diagnostics();
+    }
+    if (!m_comm.isRoot()) {
+        return;
+    }
+    m_out << s.time << "," << s.step << "," << report.dt << "," << energy << "," << report.fluid.maxDivergence << ","
+          << report.fluid.poisson.iterations;
+    for (const SolidBodyDiagnostics& b : d.bodies) {
+        for (int a = 0; a < m_dim; ++a) {
+            m_out << "," << b.centroid[a];
+        }
+        for (int a = 0; a < m_dim; ++a) {
+            m_out << "," << b.meanVelocity[a];
+        }
+        m_out << "," << b.particleVolume;
+    }
+    if (m_bodies > 0) {
+        m_out << "," << d.meshVolume << "," << d.clippedMeshVolume << "," << d.detFMin << "," << d.detFMax << ","
+              << d.detFP01 << "," << d.detFP99 << "," << d.maxStress;
+    }
+    m_out << "," << wallSeconds << "\n";
+    m_out.flush();
+}
+
+} // namespace cubefsi

@@ -1,0 +1,39 @@
+// MonitorWriter: the per-step CSV monitor of a run (DESIGN.md section 6),
+// written by rank 0 to <output.directory>/monitors.csv. One header line
+// naming every column with its unit, then one row every monitors.every_steps
+// steps. Construction is collective (it checks, on rank 0, that it will not
+// overwrite another run's file unless output.overwrite is set, and every
+// rank gets the same verdict); write() is collective (diagnostics reduce).
+#pragma once
+
+#include "core/CaseParameters.hpp"
+#include "core/Simulation.hpp"
+#include "core/base/Comm.hpp"
+
+#include <fstream>
+#include <string>
+
+namespace cubefsi {
+
+class MonitorWriter {
+public:
+    MonitorWriter(const CaseConfig& config, const Comm& comm);
+
+    const std::string& path() const { return m_path; }
+    // Appends one row for the current state (every rank must call).
+    void write(const Simulation& simulation, const StepReport& report, double wallSeconds);
+
+private:
+    Comm m_comm;
+    std::string m_path;
+    std::ofstream m_out;
+    int m_bodies;
+    int m_dim;
+};
+
+// Creates the output directory (rank 0) after refusing to overwrite a previous
+// run's monitors unless output.overwrite is true (InputError, exit 2).
+// Collective.
+void prepareOutputDirectory(const CaseConfig& config, const Comm& comm);
+
+} // namespace cubefsi
