@@ -1,0 +1,41 @@
+# A heavy elastic disc settling in a closed box under gravity until it rests
+# on the bottom (BENCHMARKS.md S5, a robustness case: stability, volume
+# conservation, no particle below y = 0). Density ratio 2, G = 10.
+name: heavy_disc_settling
+
+domain:
+  dimension: 2
+  lo: [0, 0]
+  hi: [1, 2]
+
+mesh:
+  cubes: [2, 4]        # 64 x 128 cells
+  cells_per_cube: 32
+
+fluid:
+  density: 1
+  viscosity: 0.01
+  gravity: [0, -1]
+
+boundary: {}           # no-slip walls all round (faces not listed are walls)
+
+solids:
+  - name: disc
+    shape: {type: circle, center: [0.5, 1.5], radius: 0.125}
+    material:
+      density: 2
+      shear_modulus: 10
+      viscosity: 0.01
+    particles_per_cell: 2
+
+time:
+  end: 10
+  cfl: 0.5
+
+poisson:
+  solver: multigrid
+
+output:
+  directory: output/heavy_disc_settling
+  every_time: 0.1
+  fields: [velocity, pressure, volume_fraction, particles]
