@@ -9,13 +9,20 @@
 //   s2_centroid_<n>.csv         t, x, y (+ area change, det F percentiles, max |sigma|)
 //   s2_shape_<n>_t<T>.csv       disc outline (outermost particle per reference angle)
 //   s3_centroid_<n>.csv         t, x, y, z (+ volume change, det F percentiles)
-//   s4_energy_<n>.csv           t, kinetic, strain, dissipated, total
-//   s5_centroid_<n>.csv         t, x, y, vx, vy, volume change, lowest particle y
+//   s4_energy_<n>.csv           t, kinetic, strain, dissipated, total (+ kinetic from U_f)
+//   s5_centroid_<n>.csv         t, x, y, vx, vy, volume change, lowest particle y, det F range
+// A run that fails numerically (NaN, CFL > 1) records the time and step of
+// the failure ("NUMERICAL FAILURE at t") with what it measured until then, and
+// fails its test case. Time steps: the case's CFL controller (cfl 0.5), the
+// last steps before a sample time shortened so that samples land exactly.
 //
 // Environment (all optional):
 //   CUBEFSI_S2_END, CUBEFSI_S2_END_<n>, CUBEFSI_S2_SIZES (default 64,128,256)
 //   CUBEFSI_S3_END, CUBEFSI_S3_END_<n>, CUBEFSI_S3_SIZES (default 32,64)
 //   CUBEFSI_S4_END (default 1), CUBEFSI_S5_END (default 10)
+//   CUBEFSI_S4_CELLS, CUBEFSI_S4_CFL: studies only (the benchmark is 128^2, cfl 0.5)
+// Resolutions may run in separate processes: the path comparisons read the
+// other resolution's centroid CSV from the report directory.
 //
 // Energy of S4 (2D, every step):
 //   kinetic     sum_cells 1/2 rho |u|^2 h^2   (cell-centred u, mixture rho)
@@ -26,7 +33,13 @@
 //               velocity; at the walls the ghost cells of the slip boundary
 //               fill (mirror: tangential even, normal odd) close the stencil.
 //   dissipated  the trapezoid-rule time integral of the rate over the steps.
+//   kinetic_faces  sum_faces 1/2 rho_f U_f^2 h^2 (rho_f the mean of the two
+//               cells): the kinetic energy of the projected face velocities,
+//               recorded as a cross-check of the cell-centred one.
+// The target (total within 2 %) is checked with the cell-centred kinetic
+// energy, as specified.
 #include "core/TimeStepControl.hpp"
+#include "core/base/Error.hpp"
 #include "tests/support/FluidCases.hpp"
 
 #include <catch2/catch.hpp>
@@ -120,6 +133,23 @@ void advanceTo(Simulation& sim, double t, const Comm& comm, const std::function<
         if (afterStep) {
             afterStep(r.dt);
         }
+    }
+}
+
+// Runs body(); a NumericalError (NaN, CFL > 1: thrown on every rank) is
+// recorded as the time and step of failure and reported; returns false then.
+bool guarded(const Comm& comm, const Simulation& sim, const std::string& bench, const std::string& run,
+             const std::function<void()>& body) {
+    try {
+        body();
+        return true;
+    } catch (const NumericalError& e) {
+        record(comm, bench, run, "NUMERICAL FAILURE at t", sim.state().time);
+        record(comm, bench, run, "NUMERICAL FAILURE at step", static_cast<double>(sim.state().step));
+        if (comm.isRoot()) {
+            std::cout << bench << " | " << run << " | failure: " << e.what() << std::endl;
+        }
+        return false;
     }
 }
 
@@ -275,7 +305,8 @@ Trajectory readTrajectory(const std::string& path, int dim) {
 }
 
 // Runs the path comparison between resolutions a < b (in memory, else from
-// the CSV files of the report directory) and records it.
+// the CSV files of the report directory, so resolutions can run in separate
+// processes) and records it when at least one of them ran in this process.
 void comparePaths(const Comm& comm, const std::string& bench, const std::map<int, Trajectory>& runs, int a, int b,
                   int dim) {
     auto find = [&](int n) {
@@ -285,6 +316,9 @@ void comparePaths(const Comm& comm, const std::string& bench, const std::map<int
         const std::string dir = reportDir();
         return dir.empty() ? Trajectory{} : readTrajectory(dir + "/" + bench + "_centroid_" + std::to_string(n) + ".csv", dim);
     };
+    if (runs.count(a) == 0 && runs.count(b) == 0) {
+        return; // neither ran in this process: an earlier run has reported the pair
+    }
     const Trajectory ta = find(a), tb = find(b);
     if (ta.empty() || tb.empty()) {
         return;
@@ -490,14 +524,15 @@ struct EnergyBudget {
     std::vector<std::array<double, 6>> rows; // t, kinetic, strain, dissipated, total, kinetic from U_f
     double maxRelativeDrift = 0.0;            // max |total - total(0)| / total(0)
     double timeOfMaxDrift = 0.0;
+    double maxRelativeDriftFaces = 0.0;       // the same with the kinetic energy of U_f
     double finalRelativeDrift = 0.0;
     long long steps = 0;
 };
 
-// Runs S4 to `end`, evaluating the energies after every step.
-EnergyBudget runS4(Simulation& sim, const Comm& comm, double end, double sampleEvery) {
+// Runs S4 to `end`, evaluating the energies after every step into `budget`
+// (filled as it goes, so a run that fails keeps what it had).
+void runS4(Simulation& sim, const Comm& comm, double end, double sampleEvery, EnergyBudget& budget) {
     sim.setVelocity(s4Velocity);
-    EnergyBudget budget;
     Energy e = energy(sim, comm);
     double dissipated = 0.0;
     double prevRate = e.dissipationRate;
@@ -520,11 +555,12 @@ EnergyBudget runS4(Simulation& sim, const Comm& comm, double end, double sampleE
                 budget.maxRelativeDrift = std::abs(total - total0) / total0;
                 budget.timeOfMaxDrift = sim.state().time;
             }
+            const double totalFaces = e.kineticFaces + e.strain + dissipated;
+            budget.maxRelativeDriftFaces = std::max(budget.maxRelativeDriftFaces, std::abs(totalFaces - total0) / total0);
             ++budget.steps;
         });
         push();
     }
-    return budget;
 }
 
 } // namespace
@@ -576,7 +612,8 @@ TEST_CASE("S4 smoke: disc in a Taylor-Green vortex, 32^2 to t = 0.1, energy budg
           "[solid][mpi][benchmarks]") {
     const Comm comm;
     Simulation sim(s4Case(4, 8, 0.1), comm);
-    const EnergyBudget b = runS4(sim, comm, 0.1, 0.02);
+    EnergyBudget b;
+    runS4(sim, comm, 0.1, 0.02, b);
     const auto& last = b.rows.back();
     INFO("kinetic " << b.rows.front()[1] << " -> " << last[1] << ", strain " << last[2] << ", dissipated " << last[3]
                     << ", max drift " << b.maxRelativeDrift);
@@ -715,11 +752,13 @@ TEST_CASE("S2 soft disc in the lid cavity at 64^2, 128^2, 256^2", "[.validation]
                           << d.detFP99 << ", wall " << seconds(wall) << " s" << std::endl;
             }
         };
-        sample();
-        for (long long k = 1; sim.state().time < end - 1e-12; ++k) {
-            advanceTo(sim, std::min(end, 0.02 * k), comm);
+        const bool ok = guarded(comm, sim, "s2", run, [&]() {
             sample();
-        }
+            for (long long k = 1; sim.state().time < end - 1e-12; ++k) {
+                advanceTo(sim, std::min(end, 0.02 * k), comm);
+                sample();
+            }
+        });
         const double areaChange = (d.clippedMeshVolume - area0) / area0;
         const Vec3 c = d.bodies[0].centroid;
         record(comm, "s2", run, "wall seconds", seconds(wall));
@@ -741,6 +780,7 @@ TEST_CASE("S2 soft disc in the lid cavity at 64^2, 128^2, 256^2", "[.validation]
         record(comm, "s2", run, "overfull solid cell fraction at end", d.overfullFraction);
         record(comm, "s2", run, "unsupported particles at end", static_cast<double>(sim.solid()->unsupportedParticles()));
         runs[cells] = path;
+        CHECK(ok);
         CHECK(std::isfinite(c[0]));
         if (cells == 128) {
             CHECK(maxAreaChange <= 0.01); // target: clipped area change <= 1 % at 128^2
@@ -793,11 +833,13 @@ TEST_CASE("S3 soft sphere in the lid cube at 32^3 and 64^3", "[.validation][s3]"
                           << d.detFP01 << "/" << d.detFP99 << ", wall " << seconds(wall) << " s" << std::endl;
             }
         };
-        sample();
-        for (long long k = 1; sim.state().time < end - 1e-12; ++k) {
-            advanceTo(sim, std::min(end, 0.02 * k), comm);
+        const bool ok = guarded(comm, sim, "s3", run, [&]() {
             sample();
-        }
+            for (long long k = 1; sim.state().time < end - 1e-12; ++k) {
+                advanceTo(sim, std::min(end, 0.02 * k), comm);
+                sample();
+            }
+        });
         const double volumeChange = (d.clippedMeshVolume - volume0) / volume0;
         const Vec3 c = d.bodies[0].centroid;
         record(comm, "s3", run, "wall seconds", seconds(wall));
@@ -814,6 +856,7 @@ TEST_CASE("S3 soft sphere in the lid cube at 32^3 and 64^3", "[.validation][s3]"
         record(comm, "s3", run, "max particles with det F outside [0.5; 2] over run", static_cast<double>(maxOutside));
         record(comm, "s3", run, "max |sigma| over run", maxStress);
         runs[cells] = path;
+        CHECK(ok);
         CHECK(std::isfinite(c[0]));
         CHECK(maxVolumeChange <= 0.01); // target: volume change <= 1 %
     }
@@ -833,7 +876,8 @@ TEST_CASE("S4 soft disc in a Taylor-Green vortex at 128^2: energy budget", "[.va
     Simulation sim(c, comm);
     const auto wall = std::chrono::steady_clock::now();
     const double area0 = sim.solid()->diagnostics().clippedMeshVolume;
-    const EnergyBudget b = runS4(sim, comm, end, 0.01);
+    EnergyBudget b;
+    const bool ok = guarded(comm, sim, "s4", run, [&]() { runS4(sim, comm, end, 0.01, b); });
     const SolidDiagnostics d = sim.solid()->diagnostics();
     if (const std::string dir = reportDir(); !dir.empty() && comm.isRoot()) {
         std::ofstream csv(dir + "/s4_energy_" + std::to_string(cells) +
@@ -866,6 +910,7 @@ TEST_CASE("S4 soft disc in a Taylor-Green vortex at 128^2: energy budget", "[.va
     record(comm, "s4", run, "total energy at end / initial", last[4] / first[4]);
     record(comm, "s4", run, "max |total - initial| / initial (every step)", b.maxRelativeDrift);
     record(comm, "s4", run, "time of the max energy drift", b.timeOfMaxDrift);
+    record(comm, "s4", run, "max |total with KE(faces) - initial| / initial", b.maxRelativeDriftFaces);
     double maxFaceGap = 0.0; // max |kinetic(cells) - kinetic(faces)| / initial kinetic
     for (const auto& r : b.rows) {
         maxFaceGap = std::max(maxFaceGap, std::abs(r[1] - r[5]) / first[1]);
@@ -874,6 +919,7 @@ TEST_CASE("S4 soft disc in a Taylor-Green vortex at 128^2: energy budget", "[.va
     record(comm, "s4", run, "clipped area change at end", (d.clippedMeshVolume - area0) / area0);
     record(comm, "s4", run, "det F min at end", d.detFMin);
     record(comm, "s4", run, "det F max at end", d.detFMax);
+    CHECK(ok);
     CHECK(b.maxRelativeDrift <= 0.02); // target: the sum stays within 2 %
 }
 
@@ -931,11 +977,13 @@ TEST_CASE("S5 heavy elastic disc settling at 64 x 128", "[.validation][s5]") {
                       << seconds(wall) << " s" << std::endl;
         }
     };
-    sample();
-    for (long long k = 1; sim.state().time < end - 1e-12 && !resting; ++k) {
-        advanceTo(sim, std::min(end, 0.02 * k), comm);
+    const bool ok = guarded(comm, sim, "s5", run, [&]() {
         sample();
-    }
+        for (long long k = 1; sim.state().time < end - 1e-12 && !resting; ++k) {
+            advanceTo(sim, std::min(end, 0.02 * k), comm);
+            sample();
+        }
+    });
     const double volumeChange = (d.clippedMeshVolume - volume0) / volume0;
     const Vec3 c = d.bodies[0].centroid;
     const ParticleExtent e = particleExtent(sim, comm);
@@ -956,6 +1004,7 @@ TEST_CASE("S5 heavy elastic disc settling at 64 x 128", "[.validation][s5]") {
     record(comm, "s5", run, "min det F over run", minDetF);
     record(comm, "s5", run, "max det F over run", maxDetF);
     record(comm, "s5", run, "max particles with det F outside [0.5; 2]", static_cast<double>(maxDetFOutside));
+    CHECK(ok);
     CHECK(std::isfinite(c[1]));
     CHECK(maxVolumeChange <= 0.01); // target: clipped volume change <= 1 %
     CHECK(lowest >= 0.0);           // no particle below y = 0
