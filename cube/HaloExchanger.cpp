@@ -13,12 +13,16 @@ namespace {
 // Each exchanger gets its own tag so that two plans in flight never match
 // each other's messages. Exchangers are built collectively, in the same order
 // on every rank, so the counters agree.
-constexpr int kTagBase = 1000;
-constexpr int kTagRange = 15000; // exchange tags; accumulate uses tag + kTagRange (< 32767)
+// Each exchanger talks on its own duplicate of the communicator, so its
+// messages can never match another plan's (or another solver's) whatever the
+// order plans are built in; within a plan, exchange and accumulate differ by tag.
+constexpr int kExchangeTag = 1;
+constexpr int kAccumulateTag = 2;
 
-int nextTag() {
-    static int counter = 0;
-    return kTagBase + (counter++ % kTagRange);
+MPI_Comm duplicate(MPI_Comm comm) {
+    MPI_Comm copy = MPI_COMM_NULL;
+    MPI_Comm_dup(comm, &copy);
+    return copy;
 }
 
 bool itemLess(int recvA, int offA, int recvB, int offB) {
@@ -46,10 +50,14 @@ std::size_t HaloExchanger::Box::volume() const {
     return v;
 }
 
+HaloExchanger::~HaloExchanger() {
+    MPI_Comm handle = m_comm.raw();
+    MPI_Comm_free(&handle);
+}
+
 HaloExchanger::HaloExchanger(const CubeGrid& grid, const Partition& partition, const Comm& comm,
                              const CubeLayout& layout, int width)
-    : m_grid(grid), m_partition(partition), m_comm(comm), m_layout(layout), m_width(width),
-      m_tag(nextTag()) {
+    : m_grid(grid), m_partition(partition), m_comm(duplicate(comm.raw())), m_layout(layout), m_width(width) {
     if (width < 1 || width > layout.ghost || width > layout.n) {
         throw InternalError("HaloExchanger: width must be in [1, min(ghost, n)]");
     }
@@ -167,7 +175,7 @@ void HaloExchanger::start(const std::vector<Field*>& fields) {
         }
         p.recvBuffer.resize(count);
         m_requests.emplace_back();
-        MPI_Irecv(p.recvBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, m_tag,
+        MPI_Irecv(p.recvBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, kExchangeTag,
                   m_comm.raw(), &m_requests.back());
     }
     for (Peer& p : m_peers) {
@@ -181,7 +189,7 @@ void HaloExchanger::start(const std::vector<Field*>& fields) {
             pack(fields, it, m_sourceBox[static_cast<std::size_t>(it.offset)], false, out);
         }
         m_requests.emplace_back();
-        MPI_Isend(p.sendBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, m_tag,
+        MPI_Isend(p.sendBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, kExchangeTag,
                   m_comm.raw(), &m_requests.back());
     }
     for (const Item& it : m_local) {
@@ -241,7 +249,7 @@ void HaloExchanger::accumulate(const std::vector<Field*>& fields) {
         }
         p.recvBuffer.resize(count);
         requests.emplace_back();
-        MPI_Irecv(p.recvBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, m_tag + kTagRange,
+        MPI_Irecv(p.recvBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, kAccumulateTag,
                   m_comm.raw(), &requests.back());
     }
     for (Peer& p : m_peers) {
@@ -255,7 +263,7 @@ void HaloExchanger::accumulate(const std::vector<Field*>& fields) {
             pack(fields, it, m_ghostBox[static_cast<std::size_t>(it.offset)], true, out);
         }
         requests.emplace_back();
-        MPI_Isend(p.sendBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, m_tag + kTagRange,
+        MPI_Isend(p.sendBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, kAccumulateTag,
                   m_comm.raw(), &requests.back());
     }
     MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);

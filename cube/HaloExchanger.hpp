@@ -27,6 +27,7 @@ class HaloExchanger {
 public:
     HaloExchanger(const CubeGrid& grid, const Partition& partition, const Comm& comm,
                   const CubeLayout& layout, int width);
+    ~HaloExchanger(); // collective: frees the plan's communicator
     HaloExchanger(const HaloExchanger&) = delete;
     HaloExchanger& operator=(const HaloExchanger&) = delete;
 
@@ -76,10 +77,9 @@ private:
 
     const CubeGrid& m_grid;
     const Partition& m_partition;
-    Comm m_comm;
+    Comm m_comm; // a duplicate owned by this plan
     CubeLayout m_layout;
     int m_width;
-    int m_tag;
     std::vector<Box> m_ghostBox;  // per offset: ghost cells of the receiver
     std::vector<Box> m_sourceBox; // per offset: interior cells of the source
     std::vector<Item> m_local;    // both cubes mine
