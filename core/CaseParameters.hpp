@@ -141,7 +141,10 @@ struct CaseConfig {
     FluidConfig fluid;
     BoundaryConfig boundary;
     std::vector<SolidConfig> solids;
-    ParticleVelocity particleVelocity = ParticleVelocity::Face; // key solids_options.particle_velocity
+    ParticleVelocity particleVelocity = ParticleVelocity::Face; // key solid_model.particle_velocity
+    // Numerical Kelvin-Voigt damping of the solids, key solid_model.artificial_viscosity:
+    // each body's viscosity gains alpha rho_s c_s h (c_s = sqrt(G / rho_s)), O(h).
+    double artificialViscosity = 0.1;
     InitialConfig initial;
     TimeConfig time;
     PoissonConfig poisson;

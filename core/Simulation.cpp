@@ -81,9 +81,12 @@ StepReport Simulation::step(double dt) {
     const double waveSpeed = m_solid ? m_solid->maxWaveSpeed() : 0.0;
     report.dt = dt > 0.0 ? dt : nextTimeStep(s, m_config.time, m_comm, waveSpeed);
     m_boundary->setTime(s.time + report.dt); // boundary data of t^{n+1}
+    if (m_solid) {
+        m_solid->sampleVelocity();           // v^n at the particles, from U_f^n
+    }
     report.fluid = m_fluid->step(report.dt); // predictor, pressure Poisson, correction
     if (m_solid) {
-        m_solid->advect(report.dt);          // particles move with U_f (AB2), migrate
+        m_solid->advect(report.dt);          // x^{n+1} by AB2 from v^n, v^{n-1}; migrate
         m_solid->update();                   // X -> F -> sigma -> faces; phi -> rho, mu
         m_fluid->densityChanged();           // the Poisson coefficients follow rho
     }

@@ -75,8 +75,20 @@ SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const C
       m_phiWeight("phi_weight", state.layout(), state.partition().numMyCubes(), 1),
       m_faceWeight("face_weight", state.layout(), state.partition().numMyCubes(), 1),
       m_faceValues("face_values", state.layout(), state.partition().numMyCubes(), state.dimension()) {
+    // The marker particles sample the mesh at offsets that change as the solid
+    // moves; the transfers are then not adjoint to each other and a purely
+    // elastic solid (mu_s = 0) has grid modes that grow from round-off
+    // (measured in the Couette sandwich: rate ~2 per unit time at h = 1/32,
+    // ~5 at 1/64; Eastwood 1987 describes the same anti-diffusion of shifted
+    // particle quadrature). A Kelvin-Voigt damping alpha rho_s c_s h removes
+    // them; it vanishes as O(h) and, relative to the elastic stress, is
+    // alpha (omega h / c_s) for a motion of frequency omega.
+    const double h = state.grid().dx();
     for (const SolidConfig& s : config.solids) {
-        m_materials.push_back(Material{s.material.density, s.material.shearModulus, s.material.viscosity});
+        const double waveSpeed = std::sqrt(s.material.shearModulus / s.material.density);
+        const double damping = config.artificialViscosity * s.material.density * waveSpeed * h;
+        m_materials.push_back(
+            Material{s.material.density, s.material.shearModulus, s.material.viscosity + damping});
     }
 }
 
@@ -102,7 +114,7 @@ double SolidModel::maxWaveSpeed() const {
     return c;
 }
 
-void SolidModel::advect(double dt) {
+void SolidModel::sampleVelocity() {
     ParticleContainer& particles = m_state.particles;
     // Particle velocity: the projected face velocities (divergence-free), or
     // the paper's cell-centred velocity.
@@ -113,6 +125,10 @@ void SolidModel::advect(double dt) {
     } else {
         m_transfer.interpolateCells(m_state.velocity, particles, m_velocity);
     }
+}
+
+void SolidModel::advect(double dt) {
+    ParticleContainer& particles = m_state.particles;
     Real b0 = 1.0;
     Real b1 = 0.0;
     if (m_state.particleDtPrev > 0.0) {

@@ -2,8 +2,11 @@
 // after the fluid step, it moves the particles with the face velocities and
 // rebuilds the solid's influence on the mesh:
 //
-//   advect()    v_p from U_f (or the cell velocity), x += dt (b0 v - b1 vPrev)
-//               (Euler first), kept inside walls, then migrate
+//   sampleVelocity()  v^n_p = U_f^n at x^n_p (or the cell velocity), before
+//               the fluid step
+//   advect()    x^{n+1} = x^n + dt (3/2 v^n - 1/2 v^{n-1}) (AB2 as the paper's
+//               eq. 10, variable-dt weights, Euler first), kept inside walls,
+//               then migrate
 //   update()    reference map to cells -> F^-1 -> F (valid cells, extended
 //               two cells) -> F at particles (masked) -> sigma_p = G (B - I)
 //               -> stress on faces (normalised inside the solid) -> phi -> rho, mu
@@ -63,7 +66,9 @@ public:
     // Seeds every body (deterministic, rank-independent) and computes F, sigma,
     // phi, rho and mu of the initial state.
     void initialise();
-    // Moves the particles over dt with the current (end-of-step) velocities.
+    // Interpolates the current velocity to the particles (v^n at x^n).
+    void sampleVelocity();
+    // Moves the particles over dt with v^n and v^{n-1} (AB2); vPrev becomes v^n.
     void advect(double dt);
     // Rebuilds F, sigma on particles, stress on faces, phi, rho, mu.
     void update();

@@ -450,6 +450,7 @@ void readCase(NodeReader& r, CaseConfig& c) {
     if (std::optional<NodeReader> s = r.section("solid_model")) {
         s->getEnum("particle_velocity", c.particleVelocity,
                    {{"face", ParticleVelocity::Face}, {"cell", ParticleVelocity::Cell}});
+        s->get("artificial_viscosity", c.artificialViscosity, Range::atLeast(0.0));
         s->finish();
     }
     if (std::optional<NodeReader> s = r.section("initial")) {
@@ -847,6 +848,8 @@ std::string toYaml(const CaseConfig& c) {
     e << YAML::Key << "solid_model" << YAML::Value << YAML::BeginMap;
     e << YAML::Key << "particle_velocity" << YAML::Value
       << (c.particleVelocity == ParticleVelocity::Face ? "face" : "cell");
+    e << YAML::Key << "artificial_viscosity" << YAML::Value;
+    emitNumber(e, c.artificialViscosity);
     e << YAML::EndMap;
 
     e << YAML::Key << "initial" << YAML::Value << YAML::BeginMap;

@@ -20,7 +20,8 @@
 //   CUBEFSI_S2_END, CUBEFSI_S2_END_<n>, CUBEFSI_S2_SIZES (default 64,128,256)
 //   CUBEFSI_S3_END, CUBEFSI_S3_END_<n>, CUBEFSI_S3_SIZES (default 32,64)
 //   CUBEFSI_S4_END (default 1), CUBEFSI_S5_END (default 10)
-//   CUBEFSI_S4_CELLS, CUBEFSI_S4_CFL: studies only (the benchmark is 128^2, cfl 0.5)
+//   CUBEFSI_S4_CELLS, CUBEFSI_S4_CFL, CUBEFSI_S4_ALPHA (solid_model.artificial_viscosity):
+//   studies only (the benchmark is 128^2, cfl 0.5, alpha 0.1)
 // Resolutions may run in separate processes: the path comparisons read the
 // other resolution's centroid CSV from the report directory.
 //
@@ -33,6 +34,10 @@
 //               velocity; at the walls the ghost cells of the slip boundary
 //               fill (mirror: tangential even, normal odd) close the stencil.
 //   dissipated  the trapezoid-rule time integral of the rate over the steps.
+//   scheme power  (cross-check) -sum_cells u_c . (div tau)_c h^2 with the
+//               predictor's own face stresses: what the discrete viscous term
+//               removes, grid-scale motion included (which central
+//               differences do not see).
 //   kinetic_faces  sum_faces 1/2 rho_f U_f^2 h^2 (rho_f the mean of the two
 //               cells): the kinetic energy of the projected face velocities,
 //               recorded as a cross-check of the cell-centred one.
@@ -408,6 +413,7 @@ CaseConfig s4Case(int cubes, int n, double end) {
     disc.shape.center = {0.5, 0.5, 0.0};
     disc.shape.radius = 0.2;
     disc.material = {1.0, kS4G, 0.0};
+    c.artificialViscosity = envDouble("CUBEFSI_S4_ALPHA", c.artificialViscosity);
     disc.particlesPerCell = {2, 2, 1};
     c.solids.push_back(disc);
     c.time.end = end;
@@ -451,6 +457,7 @@ CaseConfig s5Case(int n, double end) {
 
 struct Energy {
     double kinetic = 0.0, strain = 0.0, dissipationRate = 0.0;
+    double schemePower = 0.0;  // what the discrete viscous term removes (a cross-check)
     double kineticFaces = 0.0; // the same from the face velocities U_f (a cross-check)
 };
 
@@ -460,7 +467,7 @@ Energy energy(const Simulation& sim, const Comm& comm) {
     const int d = s.dimension();
     const double h = s.grid().dx();
     const double cell = std::pow(h, d);
-    double kinetic = 0.0, rate = 0.0, kineticFaces = 0.0;
+    double kinetic = 0.0, rate = 0.0, kineticFaces = 0.0, power = 0.0;
     for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
         const ConstFieldView rho = s.density.view(cube);
         const ConstFieldView mu = s.viscosity.view(cube);
@@ -487,6 +494,33 @@ Energy energy(const Simulation& sim, const Comm& comm) {
                             const double D = 0.5 * (grad[a][b] + grad[b][a]);
                             dd += D * D;
                         }
+                    }
+                    // The viscous power of the scheme, -u_c . (div tau)_c V with
+                    // the predictor's face stresses (compact normal derivative,
+                    // averaged tangential ones, mean face viscosity).
+                    double divTau[3] = {0.0, 0.0, 0.0};
+                    for (int a = 0; a < d; ++a) {
+                        const int ea[3] = {a == 0, a == 1, a == 2};
+                        for (int side = 0; side < 2; ++side) {
+                            const int ri = i + side * ea[0], rj = j + side * ea[1], rk = k + side * ea[2];
+                            const int li = ri - ea[0], lj = rj - ea[1], lk = rk - ea[2];
+                            const double muF = 0.5 * (mu(li, lj, lk) + mu(ri, rj, rk));
+                            for (int m = 0; m < d; ++m) {
+                                double tau = (u[m](ri, rj, rk) - u[m](li, lj, lk)) / h;
+                                if (m == a) {
+                                    tau *= 2.0;
+                                } else {
+                                    const int t[3] = {m == 0, m == 1, m == 2};
+                                    tau += 0.25 / h *
+                                           (u[a](ri + t[0], rj + t[1], rk + t[2]) - u[a](ri - t[0], rj - t[1], rk - t[2]) +
+                                            u[a](li + t[0], lj + t[1], lk + t[2]) - u[a](li - t[0], lj - t[1], lk - t[2]));
+                                }
+                                divTau[m] += (side == 0 ? -1.0 : 1.0) * muF * tau / h;
+                            }
+                        }
+                    }
+                    for (int m = 0; m < d; ++m) {
+                        power -= u[m](i, j, k) * divTau[m] * cell;
                     }
                     kinetic += 0.5 * rho(i, j, k) * u2 * cell;
                     rate += 2.0 * mu(i, j, k) * dd * cell;
@@ -517,7 +551,7 @@ Energy energy(const Simulation& sim, const Comm& comm) {
             strain += set.volume()[p] * 0.5 * G * (trB - d);
         }
     }
-    return Energy{comm.sum(kinetic), comm.sum(strain), comm.sum(rate), comm.sum(kineticFaces)};
+    return Energy{comm.sum(kinetic), comm.sum(strain), comm.sum(rate), comm.sum(power), comm.sum(kineticFaces)};
 }
 
 struct EnergyBudget {
@@ -525,6 +559,7 @@ struct EnergyBudget {
     double maxRelativeDrift = 0.0;            // max |total - total(0)| / total(0)
     double timeOfMaxDrift = 0.0;
     double maxRelativeDriftFaces = 0.0;       // the same with the kinetic energy of U_f
+    double maxRelativeDriftScheme = 0.0;      // the same with the scheme's viscous power
     double finalRelativeDrift = 0.0;
     long long steps = 0;
 };
@@ -534,8 +569,8 @@ struct EnergyBudget {
 void runS4(Simulation& sim, const Comm& comm, double end, double sampleEvery, EnergyBudget& budget) {
     sim.setVelocity(s4Velocity);
     Energy e = energy(sim, comm);
-    double dissipated = 0.0;
-    double prevRate = e.dissipationRate;
+    double dissipated = 0.0, dissipatedScheme = 0.0;
+    double prevRate = e.dissipationRate, prevPower = e.schemePower;
     const double total0 = e.kinetic + e.strain;
     auto push = [&]() {
         const double total = e.kinetic + e.strain + dissipated;
@@ -550,6 +585,11 @@ void runS4(Simulation& sim, const Comm& comm, double end, double sampleEvery, En
             e = energy(sim, comm);
             dissipated += 0.5 * dt * (prevRate + e.dissipationRate);
             prevRate = e.dissipationRate;
+            dissipatedScheme += 0.5 * dt * (prevPower + e.schemePower);
+            prevPower = e.schemePower;
+            budget.maxRelativeDriftScheme =
+                std::max(budget.maxRelativeDriftScheme,
+                         std::abs(e.kinetic + e.strain + dissipatedScheme - total0) / total0);
             const double total = e.kinetic + e.strain + dissipated;
             if (std::abs(total - total0) / total0 > budget.maxRelativeDrift) {
                 budget.maxRelativeDrift = std::abs(total - total0) / total0;
@@ -911,6 +951,8 @@ TEST_CASE("S4 soft disc in a Taylor-Green vortex at 128^2: energy budget", "[.va
     record(comm, "s4", run, "max |total - initial| / initial (every step)", b.maxRelativeDrift);
     record(comm, "s4", run, "time of the max energy drift", b.timeOfMaxDrift);
     record(comm, "s4", run, "max |total with KE(faces) - initial| / initial", b.maxRelativeDriftFaces);
+    record(comm, "s4", run, "max |total with the scheme's viscous power - initial| / initial",
+           b.maxRelativeDriftScheme);
     double maxFaceGap = 0.0; // max |kinetic(cells) - kinetic(faces)| / initial kinetic
     for (const auto& r : b.rows) {
         maxFaceGap = std::max(maxFaceGap, std::abs(r[1] - r[5]) / first[1]);

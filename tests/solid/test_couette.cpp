@@ -163,6 +163,8 @@ TEST_CASE("Couette sandwich against the exact periodic solution", "[.validation]
         }
         CHECK(d.detFMin >= 0.95);
         CHECK(d.detFMax <= 1.05);
+        CHECK(repeat <= 1e-3);              // the periodic state is reached
+        CHECK(phase08.maxXSpread <= 1e-3); // no x-dependent mode (it grew to 0.06 without damping)
     }
     const double order = std::log2(errors[0] / errors[1]);
     if (comm.isRoot()) {
@@ -171,4 +173,76 @@ TEST_CASE("Couette sandwich against the exact periodic solution", "[.validation]
     CHECK(errors[0] <= 0.03);
     CHECK(errors[1] <= 0.015);
     CHECK(order >= 0.9);
+}
+
+// Study (not a pass/fail test): the growth of x-dependent modes from
+// round-off. Prints, every 0.25, the largest amplitude over the rows of each
+// x-Fourier mode k = 1 .. n/2 of u and v, and the x-spread of u and v per row
+// at the end. This is how the instability of the purely elastic slab was
+// measured (README, "Artificial viscosity"). Environment:
+// CUBEFSI_COUETTE_CELLS (8: h = 1/32; 16: 1/64), CUBEFSI_COUETTE_END (4),
+// CUBEFSI_COUETTE_ALPHA (solid_model.artificial_viscosity),
+// CUBEFSI_COUETTE_CELL_VELOCITY=1 (the paper's cell-velocity particles).
+TEST_CASE("Couette sandwich: growth of x-modes (study)", "[.study][couette-modes]") {
+    const Comm comm;
+    const char* cells = std::getenv("CUBEFSI_COUETTE_CELLS");
+    const char* endText = std::getenv("CUBEFSI_COUETTE_END");
+    const char* alpha = std::getenv("CUBEFSI_COUETTE_ALPHA");
+    const int n = cells != nullptr ? std::atoi(cells) : 8;
+    const double end = endText != nullptr ? std::atof(endText) : 4.0;
+    CaseConfig c = couetteCase(n, 8);
+    c.time.end = end;
+    if (alpha != nullptr) {
+        c.artificialViscosity = std::atof(alpha);
+    }
+    if (std::getenv("CUBEFSI_COUETTE_CELL_VELOCITY") != nullptr) {
+        c.particleVelocity = ParticleVelocity::Cell;
+    }
+    Simulation sim(c, comm);
+    const int rows = sim.state().grid().globalCells()[1];
+    auto at = [n](int i, int gj) { return static_cast<std::size_t>((gj / n) * n * n + i + n * (gj % n)); };
+    for (double t = 0.25; t <= end + 1e-9; t += 0.25) {
+        runTo(sim, t);
+        const auto u = test::gatherCells(sim, sim.state().velocity, 0, comm);
+        const auto v = test::gatherCells(sim, sim.state().velocity, 1, comm);
+        std::vector<double> ampU(static_cast<std::size_t>(n / 2 + 1), 0.0), ampV(ampU.size(), 0.0);
+        for (int gj = 0; gj < rows; ++gj) {
+            for (int k = 1; k <= n / 2; ++k) {
+                std::complex<double> cu, cv;
+                for (int i = 0; i < n; ++i) {
+                    const std::complex<double> e = std::polar(1.0 / n, 2.0 * M_PI * k * i / n);
+                    cu += u[at(i, gj)] * e;
+                    cv += v[at(i, gj)] * e;
+                }
+                ampU[static_cast<std::size_t>(k)] = std::max(ampU[static_cast<std::size_t>(k)], std::abs(cu));
+                ampV[static_cast<std::size_t>(k)] = std::max(ampV[static_cast<std::size_t>(k)], std::abs(cv));
+            }
+        }
+        const SolidDiagnostics d = sim.solid()->diagnostics();
+        if (comm.isRoot()) {
+            std::cout << "t " << t << " error " << compare(sim, comm).maxError << " det F [" << d.detFMin << ", "
+                      << d.detFMax << "] |u_k|";
+            for (int k = 1; k <= n / 2; ++k) {
+                std::cout << " " << ampU[static_cast<std::size_t>(k)];
+            }
+            std::cout << " |v_k|";
+            for (int k = 1; k <= n / 2; ++k) {
+                std::cout << " " << ampV[static_cast<std::size_t>(k)];
+            }
+            std::cout << std::endl;
+        }
+        if (t > end - 0.1 && comm.isRoot()) {
+            for (int gj = 0; gj < rows; ++gj) {
+                double lo = 1e300, hi = -1e300, loV = 1e300, hiV = -1e300;
+                for (int i = 0; i < n; ++i) {
+                    lo = std::min(lo, u[at(i, gj)]);
+                    hi = std::max(hi, u[at(i, gj)]);
+                    loV = std::min(loV, v[at(i, gj)]);
+                    hiV = std::max(hiV, v[at(i, gj)]);
+                }
+                std::cout << "y " << -1.0 + (gj + 0.5) * sim.state().grid().dx() << " x-spread u " << hi - lo
+                          << " v " << hiV - loV << "\n";
+            }
+        }
+    }
 }
