@@ -4,6 +4,7 @@
 // documented exit status; nothing is written before the input is validated.
 #include "app/CommandLine.hpp"
 #include "app/Decomposition.hpp"
+#include "app/RunControl.hpp"
 #include "core/MeshSetup.hpp"
 #include "core/Simulation.hpp"
 #include "core/base/Comm.hpp"
@@ -11,6 +12,7 @@
 #include "core/base/Log.hpp"
 #include "cube/Partition.hpp"
 #include "io/CaseConfig.hpp"
+#include "io/Checkpoint.hpp"
 #include "io/MonitorWriter.hpp"
 
 #include <fstream>
@@ -61,9 +63,6 @@ int run(const Comm& comm, int argc, char** argv) {
     }
     const int ranks = cl.dryRun && cl.dryRunRanks > 0 ? cl.dryRunRanks : comm.size();
     validateForRanks(config, ranks);
-    if (!cl.restart.empty()) {
-        throw InputError("--restart: checkpoints are not implemented in this version of cubefsi");
-    }
     CubeGrid grid = makeGrid(config);
 
     if (cl.dryRun) {
@@ -81,21 +80,59 @@ int run(const Comm& comm, int argc, char** argv) {
         return ExitOk;
     }
 
+    // A restart reads its checkpoint's header before anything is written.
+    std::string restartFile;
+    if (!cl.restart.empty()) {
+        restartFile = cl.restart == "latest" ? latestCheckpoint(config, comm) : cl.restart;
+        readCheckpointHeader(restartFile, comm);
+    }
     if (!cl.quiet) {
         printDecomposition(out, config, grid, Partition::build(grid, comm));
     }
-    prepareOutputDirectory(config, comm);
-    Simulation simulation(config, comm);
-    MonitorWriter monitors(config, comm);
+    prepareOutputDirectory(config, comm, !restartFile.empty());
+    const Simulation::Start start = restartFile.empty() ? Simulation::Start::Fresh : Simulation::Start::FromCheckpoint;
+    Simulation simulation(config, comm, start);
+    if (!restartFile.empty()) {
+        const CheckpointHeader h = readCheckpoint(restartFile, simulation.state(), config, comm);
+        simulation.restored();
+        out << "restarted from " << restartFile << ": step " << h.step << ", t = " << h.time << " (written by "
+            << h.ranks << " ranks)\n";
+    }
+    MonitorWriter monitors(config, comm, restartFile.empty() ? -1 : simulation.state().step);
+    RunControl control(config, comm, simulation.state().time);
+    installStopSignalHandlers();
     const long long every = config.monitors.everySteps;
+    std::string lastCheckpoint;
+    RunControl::Decision stopped;
     simulation.run(out, cl.quiet, [&](const StepReport& r, double wall) {
-        if (simulation.state().step % every == 0 || simulation.finished()) {
+        const SimulationState& s = simulation.state();
+        if (s.step % every == 0 || simulation.finished()) {
             monitors.write(simulation, r, wall);
         }
+        const RunControl::Decision d = control.afterStep(s, simulation.finished(), wall);
+        if (d.checkpoint) {
+            lastCheckpoint = checkpointPath(config, s.step);
+            writeCheckpoint(lastCheckpoint, s, config, comm);
+            pruneCheckpoints(config, config.checkpoint.keep, comm);
+            control.checkpointWritten(wall);
+        }
+        if (d.stop) {
+            stopped = d;
+        }
+        return !d.stop;
     });
     const SimulationState& state = simulation.state();
-    out << "finished: " << state.step << " steps, t = " << state.time << "; monitors in " << monitors.path()
-        << "\n";
+    if (stopped.stop) {
+        out << "stopped by " << stopped.reason << " at step " << state.step << ", t = " << state.time
+            << "; checkpoint " << lastCheckpoint << "\nresume with: mpirun -n " << comm.size() << " cubefsi "
+            << cl.casePath << " --restart latest\n";
+        return ExitOk;
+    }
+    out << "finished: " << state.step << " steps, t = " << state.time << "; monitors in " << monitors.path();
+    if (!lastCheckpoint.empty()) {
+        out << "; last checkpoint " << lastCheckpoint;
+    }
+    out << "\n";
     return ExitOk;
 }
 

@@ -54,7 +54,6 @@ FluidSolver::FluidSolver(SimulationState& state, const Comm& comm, HaloExchanger
       m_rhs("momentum_rhs", state.layout(), state.partition().numMyCubes(), state.dimension()),
       m_predicted("predicted_velocity", state.layout(), state.partition().numMyCubes(), state.dimension()),
       m_poissonRhs("poisson_rhs", state.layout(), state.partition().numMyCubes(), 1),
-      m_pressureIncrement("pressure_increment", state.layout(), state.partition().numMyCubes(), 1),
       m_faceAccel("face_acceleration", state.layout(), state.partition().numMyCubes(), state.dimension()),
       m_faceAccelNew("face_acceleration_new", state.layout(), state.partition().numMyCubes(), state.dimension()) {
     m_poisson.setDensity(m_state.density);
@@ -270,7 +269,7 @@ void FluidSolver::correct(double dt, const Vec3& gravity) {
     // mirror makes the correction vanish, at outflow faces its odd mirror
     // gives the Dirichlet flux.
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const ConstFieldView dp = static_cast<const Field&>(m_pressureIncrement).view(cube);
+        const ConstFieldView dp = static_cast<const Field&>(m_state.pressureIncrement).view(cube);
         const ConstFieldView rho = static_cast<const Field&>(m_state.density).view(cube);
         for (int a = 0; a < L.dim; ++a) {
             const Axis e(a);
@@ -291,7 +290,7 @@ void FluidSolver::correct(double dt, const Vec3& gravity) {
     }
     // p^{n+1} = p^n + dp, ghosts included (dp's are valid after the solve).
     std::vector<Real>& pressure = m_state.pressure.data();
-    const std::vector<Real>& increment = m_pressureIncrement.data();
+    const std::vector<Real>& increment = m_state.pressureIncrement.data();
     for (std::size_t n = 0; n < pressure.size(); ++n) {
         pressure[n] += increment[n];
     }
@@ -348,7 +347,7 @@ FluidStepStats FluidSolver::step(double dt) {
     faceVelocitiesFrom(m_predicted, dt); // Rhie-Chow: U*_f from u* and p^n
     divergenceRhs(dt);                   // div U*_f / dt
     stats.maxPredictedDivergence = maxFaceDivergence();
-    stats.poisson = m_poisson.solve(m_pressureIncrement, m_poissonRhs);
+    stats.poisson = m_poisson.solve(m_state.pressureIncrement, m_poissonRhs);
     correct(dt, m_gravity);              // U_f with grad_f dp; p += dp; u with a_c
     stats.maxDivergence = maxFaceDivergence();
     return stats;
@@ -358,16 +357,16 @@ FluidStepStats FluidSolver::projectVelocity() {
     // A unit pseudo-step from p = 0: u* = u, then the usual projection. The
     // pseudo-pressure is not a pressure of the flow, so p is reset after.
     m_state.pressure.fill(0.0);
-    m_pressureIncrement.fill(0.0);
+    m_state.pressureIncrement.fill(0.0);
     m_faceAccel.fill(0.0);
     m_predicted.data() = m_state.velocity.data();
     faceVelocitiesFrom(m_predicted, 1.0);
     divergenceRhs(1.0);
     FluidStepStats stats;
-    stats.poisson = m_poisson.solve(m_pressureIncrement, m_poissonRhs);
+    stats.poisson = m_poisson.solve(m_state.pressureIncrement, m_poissonRhs);
     correct(1.0, Vec3::Zero());
     m_state.pressure.fill(0.0);
-    m_pressureIncrement.fill(0.0);
+    m_state.pressureIncrement.fill(0.0);
     stats.maxDivergence = maxFaceDivergence();
     return stats;
 }

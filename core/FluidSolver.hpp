@@ -87,7 +87,6 @@ private:
     Field m_rhs;       // R^n
     Field m_predicted; // u*
     Field m_poissonRhs;
-    Field m_pressureIncrement; // dp; also the next solve's initial guess
     Field m_faceAccel;         // a_f(p^n)
     Field m_faceAccelNew;      // a_f(p^{n+1})
 };

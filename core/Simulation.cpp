@@ -9,7 +9,8 @@
 
 namespace cubefsi {
 
-Simulation::Simulation(const CaseConfig& config, const Comm& comm) : m_config(config), m_comm(comm) {
+Simulation::Simulation(const CaseConfig& config, const Comm& comm, Start start)
+    : m_config(config), m_comm(comm) {
     CubeGrid grid = makeGrid(config);
     Partition partition = Partition::build(grid, comm);
     m_state = std::make_unique<SimulationState>(std::move(grid), std::move(partition));
@@ -38,10 +39,12 @@ Simulation::Simulation(const CaseConfig& config, const Comm& comm) : m_config(co
     }
     if (!config.solids.empty()) {
         m_solid = std::make_unique<SolidModel>(config, s, comm, *m_halo, *m_boundary);
-        m_solid->initialise(); // particles, phi, rho, mu, stress of the initial state
-        m_fluid->densityChanged();
+        if (start == Start::Fresh) {
+            m_solid->initialise(); // particles, phi, rho, mu, stress of the initial state
+            m_fluid->densityChanged();
+        }
     }
-    if (config.initial.velocity != InitialVelocity::Rest) {
+    if (start == Start::Fresh && config.initial.velocity != InitialVelocity::Rest) {
         setVelocity([this](const Vec3& x) { return exactVelocity(m_config, x, 0.0); });
     }
 }
@@ -67,6 +70,16 @@ void Simulation::setVelocity(const std::function<Vec3(const Vec3&)>& f) {
     m_halo->exchange(s.velocity);
     m_boundary->fillVector(s.velocity);
     m_fluid->projectVelocity();
+}
+
+void Simulation::restored() {
+    // The checkpoint holds every field with its ghost layers as they were
+    // (halo copies do not depend on the partition), so nothing is refilled:
+    // refilling would not reproduce the running state bit for bit.
+    if (m_solid) {
+        m_solid->update(); // F, sigma on particles, phi, mixture: as the last step left them
+    }
+    m_fluid->densityChanged();
 }
 
 bool Simulation::finished() const {
@@ -123,15 +136,15 @@ void Simulation::run(std::ostream& progress, bool quiet, const StepObserver& aft
     const double wallStart = MPI_Wtime();
     const SimulationState& s = *m_state;
     const long long every = std::max(1LL, m_config.monitors.progressEvery);
+    const long long firstStep = s.step;
+    const double firstTime = s.time;
     while (!finished()) {
         const StepReport r = step();
-        if (afterStep) {
-            afterStep(r, MPI_Wtime() - wallStart);
-        }
-        if (!quiet && (s.step % every == 0 || finished())) {
+        const bool goOn = !afterStep || afterStep(r, MPI_Wtime() - wallStart);
+        if (!quiet && (s.step % every == 0 || finished() || !goOn)) {
             const double wall = MPI_Wtime() - wallStart;
-            const double perStep = wall / static_cast<double>(s.step);
-            const double fraction = s.time / m_config.time.end;
+            const double perStep = wall / static_cast<double>(s.step - firstStep);
+            const double fraction = (s.time - firstTime) / (m_config.time.end - firstTime);
             const double eta = fraction > 0.0 ? wall * (1.0 - fraction) / fraction : 0.0;
             progress << "step " << std::setw(7) << s.step << "  t " << std::setprecision(5) << std::setw(9)
                      << s.time << " / " << m_config.time.end << "  dt " << std::setprecision(3) << r.dt
@@ -154,6 +167,9 @@ void Simulation::run(std::ostream& progress, bool quiet, const StepObserver& aft
                          << d.maxStress << "\n";
             }
             progress << std::flush;
+        }
+        if (!goOn) {
+            break;
         }
     }
 }

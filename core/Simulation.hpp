@@ -25,7 +25,16 @@ struct StepReport {
 
 class Simulation {
 public:
-    Simulation(const CaseConfig& config, const Comm& comm);
+    // Fresh: seeds the solids and sets the initial velocity. FromCheckpoint:
+    // leaves particles empty and the fields at rest; the caller fills state()
+    // (io/Checkpoint) and then calls restored().
+    enum class Start { Fresh, FromCheckpoint };
+    Simulation(const CaseConfig& config, const Comm& comm, Start start = Start::Fresh);
+
+    // After state() was filled from a checkpoint: rebuilds what follows from
+    // it (solid stress, phi, mixture, Poisson coefficients) exactly as the end
+    // of the step that wrote it did.
+    void restored();
 
     SimulationState& state() { return *m_state; }
     const SimulationState& state() const { return *m_state; }
@@ -45,8 +54,9 @@ public:
     bool finished() const;
     // Steps until t_end (or time.max_steps), printing a progress line every
     // monitors.progress_every steps on rank 0 unless quiet, and calling
-    // afterStep (if given) after every step.
-    using StepObserver = std::function<void(const StepReport&, double wallSeconds)>;
+    // afterStep (if given) after every step; the run stops early when
+    // afterStep returns false.
+    using StepObserver = std::function<bool(const StepReport&, double wallSeconds)>;
     void run(std::ostream& progress, bool quiet, const StepObserver& afterStep = {});
 
     // sum over cells of rho |u|^2 / 2 V_cell (collective, rank-independent).

@@ -16,6 +16,7 @@ SimulationState::SimulationState(CubeGrid grid, Partition partition)
       volumeFraction("volume_fraction", layoutFor(grid), partition.numMyCubes()),
       faceVelocity("face_velocity", layoutFor(grid), partition.numMyCubes(), grid.dimension()),
       momentumRhsPrev("momentum_rhs_prev", layoutFor(grid), partition.numMyCubes(), grid.dimension()),
+      pressureIncrement("pressure_increment", layoutFor(grid), partition.numMyCubes(), 1),
       solidStress("solid_stress", layoutFor(grid), partition.numMyCubes(), grid.dimension() * grid.dimension()),
       particles(partition),
       m_grid(std::move(grid)), m_partition(std::move(partition)), m_layout(layoutFor(m_grid)) {}

@@ -35,6 +35,7 @@ public:
     Field volumeFraction; // solid phi
     Field faceVelocity;   // face-normal U_f (dimension components, low faces)
     Field momentumRhsPrev; // AB2 history: R^{n-1} of the predictor (dimension components)
+    Field pressureIncrement; // the last step's dp: the next Poisson solve's initial guess
     // Solid stress on faces: component a * dim + m at the low face of family a
     // is sigma_{a m} (the traction components a face of family a transmits).
     Field solidStress;

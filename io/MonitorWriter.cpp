@@ -2,17 +2,18 @@
 
 #include "core/base/Error.hpp"
 
+#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 
 namespace cubefsi {
 
-void prepareOutputDirectory(const CaseConfig& config, const Comm& comm) {
+void prepareOutputDirectory(const CaseConfig& config, const Comm& comm, bool restart) {
     std::string problem;
     if (comm.isRoot()) {
         const std::filesystem::path dir(config.output.directory);
         std::error_code ec;
-        if (std::filesystem::exists(dir / "monitors.csv") && !config.output.overwrite) {
+        if (std::filesystem::exists(dir / "monitors.csv") && !config.output.overwrite && !restart) {
             problem = "output.directory: '" + dir.string() +
                       "' holds the files of a previous run; choose another directory or set "
                       "output.overwrite: true (e.g. --set output.overwrite=true)";
@@ -26,10 +27,32 @@ void prepareOutputDirectory(const CaseConfig& config, const Comm& comm) {
     }
 }
 
-MonitorWriter::MonitorWriter(const CaseConfig& config, const Comm& comm)
+MonitorWriter::MonitorWriter(const CaseConfig& config, const Comm& comm, long long resumeStep)
     : m_comm(comm), m_path((std::filesystem::path(config.output.directory) / "monitors.csv").string()),
       m_bodies(static_cast<int>(config.solids.size())), m_dim(config.domain.dimension) {
     if (!comm.isRoot()) {
+        return;
+    }
+    if (resumeStep >= 0 && std::filesystem::exists(m_path)) {
+        // Keep the header and the rows up to the checkpoint's step: the rows a
+        // killed run wrote after its last checkpoint are written again.
+        std::ifstream in(m_path);
+        std::string kept, line;
+        for (bool header = true; std::getline(in, line); header = false) {
+            if (!header) {
+                const std::size_t comma = line.find(',');
+                if (comma == std::string::npos || std::atoll(line.c_str() + comma + 1) > resumeStep) {
+                    break;
+                }
+            }
+            kept += line + "\n";
+        }
+        in.close();
+        m_out.open(m_path, std::ios::trunc);
+        m_out << kept << std::setprecision(12);
+        if (!m_out) {
+            throw IoError("cannot write monitor file '" + m_path + "'");
+        }
         return;
     }
     m_out.open(m_path, std::ios::trunc);

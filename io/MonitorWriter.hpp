@@ -17,7 +17,9 @@ namespace cubefsi {
 
 class MonitorWriter {
 public:
-    MonitorWriter(const CaseConfig& config, const Comm& comm);
+    // resumeStep >= 0 (a restart): keeps the existing file's header and its
+    // rows up to that step, and appends after them (no duplicate rows).
+    MonitorWriter(const CaseConfig& config, const Comm& comm, long long resumeStep = -1);
 
     const std::string& path() const { return m_path; }
     // Appends one row for the current state (every rank must call).
@@ -32,8 +34,8 @@ private:
 };
 
 // Creates the output directory (rank 0) after refusing to overwrite a previous
-// run's monitors unless output.overwrite is true (InputError, exit 2).
-// Collective.
-void prepareOutputDirectory(const CaseConfig& config, const Comm& comm);
+// run's monitors unless output.overwrite is true or the run restarts
+// (InputError, exit 2). Collective.
+void prepareOutputDirectory(const CaseConfig& config, const Comm& comm, bool restart = false);
 
 } // namespace cubefsi

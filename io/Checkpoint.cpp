@@ -1,0 +1,633 @@
+#include "io/Checkpoint.hpp"
+
+#include "core/base/Error.hpp"
+#include "io/CaseConfig.hpp"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <regex>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+namespace cubefsi {
+
+namespace {
+
+// RAII for one HDF5 identifier.
+class H5Id {
+public:
+    H5Id(hid_t id, herr_t (*close)(hid_t)) : m_id(id), m_close(close) {}
+    H5Id(const H5Id&) = delete;
+    H5Id& operator=(const H5Id&) = delete;
+    ~H5Id() {
+        if (m_id >= 0) {
+            m_close(m_id);
+        }
+    }
+    hid_t get() const { return m_id; }
+    bool valid() const { return m_id >= 0; }
+
+private:
+    hid_t m_id;
+    herr_t (*m_close)(hid_t);
+};
+
+// The cell fields a checkpoint holds, by data set name.
+std::vector<std::pair<std::string, const Field*>> cellFields(const SimulationState& s) {
+    return {{"velocity", &s.velocity},
+            {"pressure", &s.pressure},
+            {"density", &s.density},
+            {"viscosity", &s.viscosity},
+            {"volume_fraction", &s.volumeFraction},
+            {"face_velocity", &s.faceVelocity},
+            {"momentum_rhs_prev", &s.momentumRhsPrev},
+            {"pressure_increment", &s.pressureIncrement},
+            {"solid_stress", &s.solidStress}};
+}
+
+void silenceHdf5() {
+    static bool done = false;
+    if (!done) {
+        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // errors become IoError messages instead
+        done = true;
+    }
+}
+
+template <class T>
+hid_t nativeType();
+template <>
+hid_t nativeType<int>() {
+    return H5T_NATIVE_INT;
+}
+template <>
+hid_t nativeType<long long>() {
+    return H5T_NATIVE_LLONG;
+}
+template <>
+hid_t nativeType<double>() {
+    return H5T_NATIVE_DOUBLE;
+}
+
+template <class T>
+void writeAttribute(hid_t where, const char* name, const T* values, hsize_t count) {
+    H5Id space(H5Screate_simple(1, &count, nullptr), H5Sclose);
+    H5Id attr(H5Acreate2(where, name, nativeType<T>(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    if (!attr.valid() || H5Awrite(attr.get(), nativeType<T>(), values) < 0) {
+        throw IoError(std::string("checkpoint: cannot write attribute ") + name);
+    }
+}
+
+template <class T>
+void writeAttribute(hid_t where, const char* name, T value) {
+    writeAttribute(where, name, &value, 1);
+}
+
+void writeStringAttribute(hid_t where, const char* name, const std::string& value) {
+    H5Id type(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(type.get(), std::max<std::size_t>(1, value.size()));
+    H5Tset_strpad(type.get(), H5T_STR_NULLTERM);
+    H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
+    H5Id attr(H5Acreate2(where, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    std::string padded = value.empty() ? std::string(1, '\0') : value;
+    if (!attr.valid() || H5Awrite(attr.get(), type.get(), padded.data()) < 0) {
+        throw IoError(std::string("checkpoint: cannot write attribute ") + name);
+    }
+}
+
+// Readers return false when the attribute is missing or of the wrong shape.
+template <class T>
+bool readAttribute(hid_t where, const char* name, T* values, hsize_t count) {
+    if (H5Aexists(where, name) <= 0) {
+        return false;
+    }
+    H5Id attr(H5Aopen(where, name, H5P_DEFAULT), H5Aclose);
+    H5Id space(H5Aget_space(attr.get()), H5Sclose);
+    if (H5Sget_simple_extent_npoints(space.get()) != static_cast<hssize_t>(count)) {
+        return false;
+    }
+    return H5Aread(attr.get(), nativeType<T>(), values) >= 0;
+}
+
+bool readStringAttribute(hid_t where, const char* name, std::string& out) {
+    if (H5Aexists(where, name) <= 0) {
+        return false;
+    }
+    H5Id attr(H5Aopen(where, name, H5P_DEFAULT), H5Aclose);
+    H5Id type(H5Aget_type(attr.get()), H5Tclose);
+    if (H5Tget_class(type.get()) != H5T_STRING) {
+        return false;
+    }
+    const std::size_t size = H5Tget_size(type.get());
+    std::string buffer(size, '\0');
+    H5Id memType(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(memType.get(), size);
+    if (H5Aread(attr.get(), memType.get(), buffer.data()) < 0) {
+        return false;
+    }
+    out = buffer.substr(0, buffer.find('\0'));
+    return true;
+}
+
+// A selection of whole rows [first, first + count) of a [rows, width] data
+// set, one block per entry (in increasing row order).
+struct RowBlocks {
+    std::vector<hsize_t> first, count;
+    hsize_t rows() const {
+        hsize_t n = 0;
+        for (const hsize_t c : count) {
+            n += c;
+        }
+        return n;
+    }
+};
+
+void selectRows(hid_t fileSpace, const RowBlocks& blocks, hsize_t width, int rank) {
+    H5Sselect_none(fileSpace);
+    for (std::size_t b = 0; b < blocks.first.size(); ++b) {
+        if (blocks.count[b] == 0) {
+            continue;
+        }
+        const hsize_t start[2] = {blocks.first[b], 0};
+        const hsize_t count[2] = {blocks.count[b], width};
+        H5Sselect_hyperslab(fileSpace, H5S_SELECT_OR, start, nullptr, count, nullptr);
+    }
+    (void)rank;
+}
+
+template <class T>
+void writeRows(hid_t group, const char* name, hsize_t totalRows, hsize_t width, const RowBlocks& blocks,
+               const std::vector<T>& local, hid_t collective) {
+    const int rankOfSpace = width == 1 ? 1 : 2;
+    const hsize_t dims[2] = {totalRows, width};
+    H5Id fileSpace(H5Screate_simple(rankOfSpace, dims, nullptr), H5Sclose);
+    H5Id set(H5Dcreate2(group, name, nativeType<T>(), fileSpace.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+             H5Dclose);
+    if (!set.valid()) {
+        throw IoError(std::string("checkpoint: cannot create data set ") + name);
+    }
+    const hsize_t mine = blocks.rows() * width;
+    H5Id memSpace(H5Screate_simple(1, &mine, nullptr), H5Sclose);
+    if (rankOfSpace == 1) {
+        H5Sselect_none(fileSpace.get());
+        for (std::size_t b = 0; b < blocks.first.size(); ++b) {
+            if (blocks.count[b] > 0) {
+                H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_OR, &blocks.first[b], nullptr, &blocks.count[b],
+                                    nullptr);
+            }
+        }
+    } else {
+        selectRows(fileSpace.get(), blocks, width, 0);
+    }
+    if (mine == 0) {
+        H5Sselect_none(memSpace.get());
+    }
+    if (H5Dwrite(set.get(), nativeType<T>(), memSpace.get(), fileSpace.get(), collective, local.data()) < 0) {
+        throw IoError(std::string("checkpoint: cannot write data set ") + name);
+    }
+}
+
+// Reads rows of a data set independently; false on any failure (the caller
+// reduces the verdict over the ranks).
+template <class T>
+bool readRows(hid_t group, const char* name, hsize_t expectRows, hsize_t width, const RowBlocks& blocks,
+              std::vector<T>& local) {
+    if (H5Lexists(group, name, H5P_DEFAULT) <= 0) {
+        return false;
+    }
+    H5Id set(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose);
+    H5Id fileSpace(H5Dget_space(set.get()), H5Sclose);
+    const int rankOfSpace = H5Sget_simple_extent_ndims(fileSpace.get());
+    hsize_t dims[2] = {0, 1};
+    H5Sget_simple_extent_dims(fileSpace.get(), dims, nullptr);
+    if (rankOfSpace != (width == 1 ? 1 : 2) || dims[0] != expectRows || (rankOfSpace == 2 && dims[1] != width)) {
+        return false;
+    }
+    const hsize_t mine = blocks.rows() * width;
+    local.assign(static_cast<std::size_t>(mine), T{});
+    H5Id memSpace(H5Screate_simple(1, &mine, nullptr), H5Sclose);
+    if (rankOfSpace == 1) {
+        H5Sselect_none(fileSpace.get());
+        for (std::size_t b = 0; b < blocks.first.size(); ++b) {
+            if (blocks.count[b] > 0) {
+                H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_OR, &blocks.first[b], nullptr, &blocks.count[b],
+                                    nullptr);
+            }
+        }
+    } else {
+        selectRows(fileSpace.get(), blocks, width, 0);
+    }
+    if (mine == 0) {
+        H5Sselect_none(memSpace.get());
+    }
+    return H5Dread(set.get(), nativeType<T>(), memSpace.get(), fileSpace.get(), H5P_DEFAULT, local.data()) >= 0;
+}
+
+std::string describeMesh(int dim, int n, const std::array<int, 3>& cubes, const std::array<double, 3>& lo,
+                         const std::array<double, 3>& hi) {
+    std::ostringstream s;
+    s << dim << "D, cubes " << cubes[0] << "x" << cubes[1];
+    if (dim == 3) {
+        s << "x" << cubes[2];
+    }
+    s << " of " << n << " cells, [" << lo[0] << ", " << hi[0] << "] x [" << lo[1] << ", " << hi[1] << "]";
+    if (dim == 3) {
+        s << " x [" << lo[2] << ", " << hi[2] << "]";
+    }
+    return s.str();
+}
+
+struct FileHeader {
+    CheckpointHeader header;
+    int dim = 0, cellsPerCube = 0, ghost = 0, bodies = 0;
+    std::array<int, 3> cubes{0, 0, 0};
+    std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0};
+    double dtPrev = 0.0, particleDtPrev = 0.0;
+    int hasRhsHistory = 0;
+};
+
+// Reads the header of an open file; returns an error text ("" when fine).
+std::string readHeader(hid_t file, const std::string& path, FileHeader& h) {
+    if (!readAttribute(file, "format_version", &h.header.formatVersion, 1)) {
+        return "'" + path + "' is not a cubefsi checkpoint (no format_version)";
+    }
+    if (h.header.formatVersion > kCheckpointFormatVersion) {
+        return "'" + path + "' has checkpoint format " + std::to_string(h.header.formatVersion) +
+               ", newer than this cubefsi reads (" + std::to_string(kCheckpointFormatVersion) + ")";
+    }
+    bool ok = readStringAttribute(file, "cubefsi_version", h.header.version) &&
+              readStringAttribute(file, "case_name", h.header.caseName) &&
+              readStringAttribute(file, "case_yaml", h.header.caseText) &&
+              readAttribute(file, "step", &h.header.step, 1) && readAttribute(file, "time", &h.header.time, 1) &&
+              readAttribute(file, "ranks", &h.header.ranks, 1) && readAttribute(file, "dimension", &h.dim, 1) &&
+              readAttribute(file, "cells_per_cube", &h.cellsPerCube, 1) &&
+              readAttribute(file, "ghost_width", &h.ghost, 1) && readAttribute(file, "cubes", h.cubes.data(), 3) &&
+              readAttribute(file, "lo", h.lo.data(), 3) && readAttribute(file, "hi", h.hi.data(), 3) &&
+              readAttribute(file, "num_bodies", &h.bodies, 1) && readAttribute(file, "dt_prev", &h.dtPrev, 1) &&
+              readAttribute(file, "particle_dt_prev", &h.particleDtPrev, 1) &&
+              readAttribute(file, "has_rhs_history", &h.hasRhsHistory, 1);
+    if (!ok) {
+        return "'" + path + "' lacks a header attribute (a damaged or incomplete checkpoint)";
+    }
+    return "";
+}
+
+std::string checkMatchesCase(const FileHeader& h, const CaseConfig& c, const std::string& path) {
+    const int dim = c.domain.dimension;
+    std::array<int, 3> cubes = c.mesh.cubes;
+    std::array<double, 3> lo = c.domain.lo, hi = c.domain.hi;
+    if (dim == 2) {
+        cubes[2] = 1;
+        lo[2] = h.lo[2];
+        hi[2] = h.hi[2];
+    }
+    std::array<int, 3> fileCubes = h.cubes;
+    if (h.dim == 2) {
+        fileCubes[2] = 1;
+    }
+    const bool sameMesh = h.dim == dim && h.cellsPerCube == c.mesh.cellsPerCube && fileCubes == cubes &&
+                          h.lo == lo && h.hi == hi && h.ghost == kGhostWidth;
+    if (!sameMesh) {
+        return "'" + path + "' is from another case: its mesh is " +
+               describeMesh(h.dim, h.cellsPerCube, fileCubes, h.lo, h.hi) + ", the case's is " +
+               describeMesh(dim, c.mesh.cellsPerCube, cubes, lo, hi);
+    }
+    if (h.bodies != static_cast<int>(c.solids.size())) {
+        return "'" + path + "' is from another case: it holds " + std::to_string(h.bodies) +
+               " solid bodies, the case has " + std::to_string(c.solids.size());
+    }
+    return "";
+}
+
+RowBlocks myCubeRows(const SimulationState& s) {
+    RowBlocks rows;
+    for (const int id : s.partition().myCubes()) {
+        rows.first.push_back(static_cast<hsize_t>(id));
+        rows.count.push_back(1);
+    }
+    return rows;
+}
+
+void requireAscending(const SimulationState& s) {
+    const std::vector<int>& mine = s.partition().myCubes();
+    if (!std::is_sorted(mine.begin(), mine.end())) {
+        throw InternalError("checkpoint: the partition's local cubes are not in increasing id order");
+    }
+}
+
+} // namespace
+
+std::string checkpointDirectory(const CaseConfig& config) {
+    return (std::filesystem::path(config.output.directory) / "checkpoints").string();
+}
+
+std::string checkpointPath(const CaseConfig& config, long long step) {
+    char name[64];
+    std::snprintf(name, sizeof name, "checkpoint_%09lld.h5", step);
+    return (std::filesystem::path(checkpointDirectory(config)) / name).string();
+}
+
+void writeCheckpoint(const std::string& path, const SimulationState& state, const CaseConfig& config,
+                     const Comm& comm) {
+    silenceHdf5();
+    requireAscending(state);
+    const std::string tmp = path + ".tmp";
+    if (comm.isRoot()) {
+        std::error_code ec;
+        std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
+    }
+    comm.barrier();
+    {
+        H5Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+        H5Pset_fapl_mpio(fapl.get(), comm.raw(), MPI_INFO_NULL);
+        H5Id file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
+        if (!file.valid()) {
+            throw IoError("checkpoint: cannot create '" + tmp + "'");
+        }
+        const hid_t root = file.get();
+        writeAttribute(root, "format_version", kCheckpointFormatVersion);
+        writeStringAttribute(root, "cubefsi_version", CUBEFSI_VERSION);
+        writeStringAttribute(root, "case_name", config.name);
+        writeStringAttribute(root, "case_yaml", toYaml(config));
+        writeAttribute(root, "step", state.step);
+        writeAttribute(root, "time", state.time);
+        writeAttribute(root, "dt_prev", state.dtPrev);
+        writeAttribute(root, "particle_dt_prev", state.particleDtPrev);
+        writeAttribute(root, "has_rhs_history", state.hasRhsHistory ? 1 : 0);
+        writeAttribute(root, "ranks", comm.size());
+        writeAttribute(root, "dimension", config.domain.dimension);
+        writeAttribute(root, "cells_per_cube", config.mesh.cellsPerCube);
+        writeAttribute(root, "ghost_width", kGhostWidth);
+        std::array<int, 3> cubes = config.mesh.cubes;
+        if (config.domain.dimension == 2) {
+            cubes[2] = 1;
+        }
+        writeAttribute(root, "cubes", cubes.data(), 3);
+        writeAttribute(root, "lo", config.domain.lo.data(), 3);
+        writeAttribute(root, "hi", config.domain.hi.data(), 3);
+        writeAttribute(root, "num_bodies", static_cast<int>(config.solids.size()));
+
+        H5Id dxpl(H5Pcreate(H5P_DATASET_XFER), H5Pclose);
+        H5Pset_dxpl_mpio(dxpl.get(), H5FD_MPIO_COLLECTIVE);
+        const hsize_t numCubes = static_cast<hsize_t>(state.grid().numCubes());
+        const RowBlocks cubeRows = myCubeRows(state);
+        H5Id fields(H5Gcreate2(root, "fields", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+        for (const auto& [name, field] : cellFields(state)) {
+            const hsize_t width = static_cast<hsize_t>(field->numComponents()) * field->layout().blockSize();
+            writeRows(fields.get(), name.c_str(), numCubes, width, cubeRows, field->data(), dxpl.get());
+        }
+
+        // Particles: per-cube counts, then every member in (cube, id) order.
+        const ParticleContainer& particles = state.particles;
+        std::vector<long long> counts(static_cast<std::size_t>(numCubes), 0);
+        for (int l = 0; l < particles.numSets(); ++l) {
+            counts[static_cast<std::size_t>(particles.cube(l))] = static_cast<long long>(particles.set(l).size());
+        }
+        MPI_Allreduce(MPI_IN_PLACE, counts.data(), static_cast<int>(counts.size()), MPI_LONG_LONG, MPI_SUM,
+                      comm.raw());
+        std::vector<long long> offsets(counts.size() + 1, 0);
+        for (std::size_t c = 0; c < counts.size(); ++c) {
+            offsets[c + 1] = offsets[c] + counts[c];
+        }
+        const hsize_t total = static_cast<hsize_t>(offsets.back());
+        RowBlocks particleRows;
+        std::vector<long long> ids;
+        std::vector<int> bodies;
+        std::vector<double> x, X, volume, vPrev, wrap;
+        for (int l = 0; l < particles.numSets(); ++l) {
+            const ParticleSet& set = particles.set(l);
+            particleRows.first.push_back(static_cast<hsize_t>(offsets[static_cast<std::size_t>(particles.cube(l))]));
+            particleRows.count.push_back(set.size());
+            for (std::size_t p = 0; p < set.size(); ++p) {
+                ids.push_back(static_cast<long long>(set.ids()[p]));
+                bodies.push_back(set.bodies()[p]);
+                volume.push_back(set.volume()[p]);
+                for (int a = 0; a < 3; ++a) {
+                    x.push_back(set.x(a)[p]);
+                    X.push_back(set.refMap(a)[p]);
+                    vPrev.push_back(set.vPrev(a)[p]);
+                    wrap.push_back(set.wrapShift(a)[p]);
+                }
+            }
+        }
+        H5Id group(H5Gcreate2(root, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+        RowBlocks offsetRows;
+        if (comm.isRoot()) {
+            offsetRows.first.push_back(0);
+            offsetRows.count.push_back(offsets.size());
+        }
+        std::vector<long long> rootOffsets = comm.isRoot() ? offsets : std::vector<long long>{};
+        writeRows(group.get(), "cube_offsets", offsets.size(), 1, offsetRows, rootOffsets, dxpl.get());
+        writeRows(group.get(), "id", total, 1, particleRows, ids, dxpl.get());
+        writeRows(group.get(), "body", total, 1, particleRows, bodies, dxpl.get());
+        writeRows(group.get(), "x", total, 3, particleRows, x, dxpl.get());
+        writeRows(group.get(), "reference_map", total, 3, particleRows, X, dxpl.get());
+        writeRows(group.get(), "volume", total, 1, particleRows, volume, dxpl.get());
+        writeRows(group.get(), "v_prev", total, 3, particleRows, vPrev, dxpl.get());
+        writeRows(group.get(), "wrap_shift", total, 3, particleRows, wrap, dxpl.get());
+        if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) {
+            throw IoError("checkpoint: cannot flush '" + tmp + "'");
+        }
+        // Test hook: widen the window in which a kill leaves a partial .tmp.
+        if (const char* delay = std::getenv("CUBEFSI_TEST_CHECKPOINT_DELAY")) {
+            std::this_thread::sleep_for(std::chrono::duration<double>(std::atof(delay)));
+        }
+    }
+    comm.barrier();
+    std::string problem;
+    if (comm.isRoot()) {
+        std::error_code ec;
+        std::filesystem::rename(tmp, path, ec);
+        if (ec) {
+            problem = "checkpoint: cannot rename '" + tmp + "' to '" + path + "': " + ec.message();
+        }
+    }
+    comm.broadcast(problem);
+    if (!problem.empty()) {
+        throw IoError(problem);
+    }
+}
+
+CheckpointHeader readCheckpointHeader(const std::string& path, const Comm& comm) {
+    silenceHdf5();
+    std::string problem;
+    FileHeader h;
+    if (comm.isRoot()) {
+        if (!std::filesystem::is_regular_file(path)) {
+            problem = "checkpoint '" + path + "' does not exist";
+        } else {
+            H5Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+            problem = file.valid() ? readHeader(file.get(), path, h)
+                                   : "cannot open checkpoint '" + path + "' (truncated or not an HDF5 file)";
+        }
+    }
+    comm.broadcast(problem);
+    if (!problem.empty()) {
+        throw IoError(problem);
+    }
+    comm.broadcast(h.header.version);
+    comm.broadcast(h.header.caseName);
+    comm.broadcast(h.header.caseText);
+    MPI_Bcast(&h.header.step, 1, MPI_LONG_LONG, 0, comm.raw());
+    MPI_Bcast(&h.header.time, 1, MPI_DOUBLE, 0, comm.raw());
+    MPI_Bcast(&h.header.ranks, 1, MPI_INT, 0, comm.raw());
+    MPI_Bcast(&h.header.formatVersion, 1, MPI_INT, 0, comm.raw());
+    return h.header;
+}
+
+CheckpointHeader readCheckpoint(const std::string& path, SimulationState& state, const CaseConfig& config,
+                                const Comm& comm) {
+    silenceHdf5();
+    requireAscending(state);
+    readCheckpointHeader(path, comm); // existence, openable, format (same verdict everywhere)
+    H5Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    H5Pset_fapl_mpio(fapl.get(), comm.raw(), MPI_INFO_NULL);
+    H5Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get()), H5Fclose);
+    if (!file.valid()) {
+        throw IoError("cannot open checkpoint '" + path + "' (truncated or not an HDF5 file)");
+    }
+    FileHeader h;
+    std::string problem = readHeader(file.get(), path, h);
+    if (problem.empty()) {
+        problem = checkMatchesCase(h, config, path);
+    }
+    if (!problem.empty()) {
+        throw IoError(problem); // every rank read the same attributes
+    }
+    // Data: independent reads, then one verdict for all ranks.
+    std::string missing;
+    auto verdict = [&](bool ok, const std::string& what) {
+        if (comm.anyTrue(!ok) && missing.empty()) {
+            missing = what;
+        }
+    };
+    const hsize_t numCubes = static_cast<hsize_t>(state.grid().numCubes());
+    const RowBlocks cubeRows = myCubeRows(state);
+    const bool hasFields = H5Lexists(file.get(), "fields", H5P_DEFAULT) > 0;
+    verdict(hasFields, "/fields");
+    if (hasFields) {
+        H5Id fields(H5Gopen2(file.get(), "fields", H5P_DEFAULT), H5Gclose);
+        for (auto& [name, constField] : cellFields(state)) {
+            Field* field = const_cast<Field*>(constField); // the state is ours to fill
+            const hsize_t width = static_cast<hsize_t>(field->numComponents()) * field->layout().blockSize();
+            std::vector<double> values;
+            const bool ok = readRows(fields.get(), name.c_str(), numCubes, width, cubeRows, values);
+            verdict(ok, "/fields/" + name);
+            if (ok && missing.empty()) {
+                field->data() = std::move(values);
+            }
+        }
+    }
+    const bool hasParticles = H5Lexists(file.get(), "particles", H5P_DEFAULT) > 0;
+    verdict(hasParticles, "/particles");
+    if (!missing.empty()) {
+        throw IoError("checkpoint '" + path + "' lacks the data set " + missing + " or it is damaged");
+    }
+    H5Id group(H5Gopen2(file.get(), "particles", H5P_DEFAULT), H5Gclose);
+    std::vector<long long> offsets;
+    RowBlocks all;
+    all.first.push_back(0);
+    all.count.push_back(numCubes + 1);
+    verdict(readRows(group.get(), "cube_offsets", numCubes + 1, 1, all, offsets), "/particles/cube_offsets");
+    if (!missing.empty()) {
+        throw IoError("checkpoint '" + path + "' lacks the data set " + missing + " or it is damaged");
+    }
+    const hsize_t total = static_cast<hsize_t>(offsets.back());
+    RowBlocks particleRows;
+    ParticleContainer& particles = state.particles;
+    for (int l = 0; l < particles.numSets(); ++l) {
+        const auto c = static_cast<std::size_t>(particles.cube(l));
+        particleRows.first.push_back(static_cast<hsize_t>(offsets[c]));
+        particleRows.count.push_back(static_cast<hsize_t>(offsets[c + 1] - offsets[c]));
+    }
+    std::vector<long long> ids;
+    std::vector<int> bodies;
+    std::vector<double> x, X, volume, vPrev, wrap;
+    verdict(readRows(group.get(), "id", total, 1, particleRows, ids), "/particles/id");
+    verdict(readRows(group.get(), "body", total, 1, particleRows, bodies), "/particles/body");
+    verdict(readRows(group.get(), "x", total, 3, particleRows, x), "/particles/x");
+    verdict(readRows(group.get(), "reference_map", total, 3, particleRows, X), "/particles/reference_map");
+    verdict(readRows(group.get(), "volume", total, 1, particleRows, volume), "/particles/volume");
+    verdict(readRows(group.get(), "v_prev", total, 3, particleRows, vPrev), "/particles/v_prev");
+    verdict(readRows(group.get(), "wrap_shift", total, 3, particleRows, wrap), "/particles/wrap_shift");
+    if (!missing.empty()) {
+        throw IoError("checkpoint '" + path + "' lacks the data set " + missing + " or it is damaged");
+    }
+    std::size_t at = 0;
+    for (int l = 0; l < particles.numSets(); ++l) {
+        ParticleSet& set = particles.set(l);
+        set.clear();
+        for (hsize_t n = 0; n < particleRows.count[static_cast<std::size_t>(l)]; ++n, ++at) {
+            Particle p;
+            p.id = static_cast<GlobalId>(ids[at]);
+            p.body = bodies[at];
+            p.volume = volume[at];
+            p.x = Vec3(x[3 * at], x[3 * at + 1], x[3 * at + 2]);
+            p.X = Vec3(X[3 * at], X[3 * at + 1], X[3 * at + 2]);
+            p.vPrev = Vec3(vPrev[3 * at], vPrev[3 * at + 1], vPrev[3 * at + 2]);
+            p.wrapShift = Vec3(wrap[3 * at], wrap[3 * at + 1], wrap[3 * at + 2]);
+            set.push(p);
+        }
+    }
+    state.step = h.header.step;
+    state.time = h.header.time;
+    state.dtPrev = h.dtPrev;
+    state.particleDtPrev = h.particleDtPrev;
+    state.hasRhsHistory = h.hasRhsHistory != 0;
+    return h.header;
+}
+
+std::string latestCheckpoint(const CaseConfig& config, const Comm& comm) {
+    std::vector<std::string> candidates;
+    if (comm.isRoot()) {
+        const std::regex pattern("checkpoint_([0-9]+)\\.h5");
+        std::error_code ec;
+        for (const auto& entry : std::filesystem::directory_iterator(checkpointDirectory(config), ec)) {
+            if (std::regex_match(entry.path().filename().string(), pattern)) {
+                candidates.push_back(entry.path().string());
+            }
+        }
+        std::sort(candidates.rbegin(), candidates.rend()); // fixed-width step: newest first
+    }
+    std::string list;
+    for (const std::string& c : candidates) {
+        list += c + "\n";
+    }
+    comm.broadcast(list);
+    std::istringstream in(list);
+    for (std::string c; std::getline(in, c);) {
+        try {
+            readCheckpointHeader(c, comm);
+            return c;
+        } catch (const IoError&) {
+            // an unreadable file: try the next older one
+        }
+    }
+    throw IoError("--restart latest: no readable checkpoint in '" + checkpointDirectory(config) + "'");
+}
+
+void pruneCheckpoints(const CaseConfig& config, int keep, const Comm& comm) {
+    if (comm.isRoot()) {
+        const std::regex pattern("checkpoint_([0-9]+)\\.h5");
+        std::vector<std::filesystem::path> files;
+        std::error_code ec;
+        for (const auto& entry : std::filesystem::directory_iterator(checkpointDirectory(config), ec)) {
+            if (std::regex_match(entry.path().filename().string(), pattern)) {
+                files.push_back(entry.path());
+            }
+        }
+        std::sort(files.begin(), files.end());
+        for (std::size_t n = 0; n + static_cast<std::size_t>(keep) < files.size(); ++n) {
+            std::filesystem::remove(files[n], ec);
+        }
+    }
+    comm.barrier();
+}
+
+} // namespace cubefsi
