@@ -14,6 +14,7 @@
 #include "io/CaseConfig.hpp"
 #include "io/Checkpoint.hpp"
 #include "io/MonitorWriter.hpp"
+#include "io/SnapshotWriter.hpp"
 
 #include <fstream>
 #include <iostream>
@@ -98,7 +99,12 @@ int run(const Comm& comm, int argc, char** argv) {
         out << "restarted from " << restartFile << ": step " << h.step << ", t = " << h.time << " (written by "
             << h.ranks << " ranks)\n";
     }
-    MonitorWriter monitors(config, comm, restartFile.empty() ? -1 : simulation.state().step);
+    const long long resumeStep = restartFile.empty() ? -1 : simulation.state().step;
+    MonitorWriter monitors(config, comm, resumeStep);
+    SnapshotWriter snapshots(config, comm, resumeStep);
+    if (snapshots.due(simulation.state())) {
+        snapshots.write(simulation); // the initial state
+    }
     RunControl control(config, comm, simulation.state().time);
     installStopSignalHandlers();
     const long long every = config.monitors.everySteps;
@@ -110,6 +116,9 @@ int run(const Comm& comm, int argc, char** argv) {
             monitors.write(simulation, r, wall);
         }
         const RunControl::Decision d = control.afterStep(s, simulation.finished(), wall);
+        if (snapshots.due(s, simulation.finished() || d.stop)) {
+            snapshots.write(simulation);
+        }
         if (d.checkpoint) {
             lastCheckpoint = checkpointPath(config, s.step);
             writeCheckpoint(lastCheckpoint, s, config, comm);
@@ -129,6 +138,9 @@ int run(const Comm& comm, int argc, char** argv) {
         return ExitOk;
     }
     out << "finished: " << state.step << " steps, t = " << state.time << "; monitors in " << monitors.path();
+    if (snapshots.enabled()) {
+        out << "; ParaView: " << snapshots.fieldsXdmfPath();
+    }
     if (!lastCheckpoint.empty()) {
         out << "; last checkpoint " << lastCheckpoint;
     }

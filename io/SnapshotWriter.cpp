@@ -1,0 +1,379 @@
+#include "io/SnapshotWriter.hpp"
+
+#include "core/base/Error.hpp"
+#include "io/Hdf5.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iomanip>
+#include <sstream>
+
+namespace cubefsi {
+
+using namespace hdf5;
+
+namespace {
+
+std::string snapshotName(long long step) {
+    char name[64];
+    std::snprintf(name, sizeof name, "snapshot_%09lld.h5", step);
+    return std::string("snapshots/") + name;
+}
+
+bool wants(const CaseConfig& c, const char* field) {
+    return std::find(c.output.fields.begin(), c.output.fields.end(), field) != c.output.fields.end();
+}
+
+// Cell fields a snapshot can hold: name, components (1 scalar, 3 vector,
+// 9 tensor) and whether the case can provide it.
+struct CellOutput {
+    const char* name;
+    int components;
+};
+
+std::vector<CellOutput> cellOutputs(const CaseConfig& c) {
+    std::vector<CellOutput> out;
+    const bool solid = !c.solids.empty();
+    for (const CellOutput& o : {CellOutput{"velocity", 3}, CellOutput{"pressure", 1}, CellOutput{"density", 1},
+                                CellOutput{"viscosity", 1}, CellOutput{"volume_fraction", 1},
+                                CellOutput{"divergence", 1}, CellOutput{"reference_map", 3},
+                                CellOutput{"deformation", 9}}) {
+        const std::string n = o.name;
+        if (wants(c, o.name) && (solid || (n != "reference_map" && n != "deformation"))) {
+            out.push_back(o);
+        }
+    }
+    return out;
+}
+
+// A global cell array [z][y][x][component] written block by block: each
+// cube's n^d cells (independent writes; the data set is created by all).
+void writeCells(hid_t file, const char* name, const SimulationState& s, int comps,
+                const std::function<double(int cube, int i, int j, int k, int c)>& value) {
+    const CubeGrid& g = s.grid();
+    const int d = g.dimension();
+    const int n = g.cellsPerCube();
+    const Int3 cells = g.globalCells();
+    std::vector<hsize_t> dims;
+    if (d == 3) {
+        dims.push_back(static_cast<hsize_t>(cells[2]));
+    }
+    dims.push_back(static_cast<hsize_t>(cells[1]));
+    dims.push_back(static_cast<hsize_t>(cells[0]));
+    if (comps > 1) {
+        dims.push_back(static_cast<hsize_t>(comps));
+    }
+    H5Id space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
+    H5Id set(H5Dcreate2(file, name, H5T_NATIVE_DOUBLE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+             H5Dclose);
+    if (!set.valid()) {
+        throw IoError(std::string("snapshot: cannot create data set ") + name);
+    }
+    const int nz = d == 3 ? n : 1;
+    std::vector<double> block(static_cast<std::size_t>(n) * n * nz * comps);
+    for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
+        const Int3 origin = g.cellOrigin(s.partition().myCubes()[static_cast<std::size_t>(cube)]);
+        std::size_t at = 0;
+        for (int k = 0; k < nz; ++k) {
+            for (int j = 0; j < n; ++j) {
+                for (int i = 0; i < n; ++i) {
+                    for (int c = 0; c < comps; ++c) {
+                        block[at++] = value(cube, i, j, k, c);
+                    }
+                }
+            }
+        }
+        std::vector<hsize_t> start, count;
+        if (d == 3) {
+            start.push_back(static_cast<hsize_t>(origin[2]));
+            count.push_back(static_cast<hsize_t>(n));
+        }
+        start.push_back(static_cast<hsize_t>(origin[1]));
+        start.push_back(static_cast<hsize_t>(origin[0]));
+        count.push_back(static_cast<hsize_t>(n));
+        count.push_back(static_cast<hsize_t>(n));
+        if (comps > 1) {
+            start.push_back(0);
+            count.push_back(static_cast<hsize_t>(comps));
+        }
+        H5Id fileSpace(H5Dget_space(set.get()), H5Sclose);
+        H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+        const hsize_t size = block.size();
+        H5Id memSpace(H5Screate_simple(1, &size, nullptr), H5Sclose);
+        if (H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, memSpace.get(), fileSpace.get(), H5P_DEFAULT, block.data()) < 0) {
+            throw IoError(std::string("snapshot: cannot write data set ") + name);
+        }
+    }
+}
+
+std::string attributeType(int comps) {
+    return comps == 1 ? "Scalar" : comps == 3 ? "Vector" : comps == 6 ? "Tensor6" : "Tensor";
+}
+
+} // namespace
+
+SnapshotWriter::SnapshotWriter(const CaseConfig& config, const Comm& comm, long long resumeStep)
+    : m_config(config), m_comm(comm), m_everySteps(config.output.everySteps), m_everyTime(config.output.everyTime) {
+    const std::filesystem::path index = std::filesystem::path(config.output.directory) / "snapshots.csv";
+    std::string kept;
+    if (comm.isRoot() && resumeStep >= 0) {
+        std::ifstream in(index);
+        std::string line;
+        std::getline(in, line); // header
+        while (std::getline(in, line)) {
+            long long step = 0, count = 0;
+            double time = 0.0;
+            if (std::sscanf(line.c_str(), "%lld,%lf,%lld", &step, &time, &count) == 3 && step <= resumeStep) {
+                kept += line + "\n";
+            }
+        }
+    }
+    comm.broadcast(kept);
+    std::istringstream rows(kept);
+    for (std::string line; std::getline(rows, line);) {
+        Entry e{0, 0.0, 0};
+        std::sscanf(line.c_str(), "%lld,%lf,%lld", &e.step, &e.time, &e.particles);
+        m_series.push_back(e);
+    }
+    if (!m_series.empty() && m_everyTime > 0.0) {
+        m_nextTime = (std::floor(m_series.back().time / m_everyTime + 1e-9) + 1.0) * m_everyTime;
+    }
+}
+
+std::string SnapshotWriter::fieldsXdmfPath() const {
+    return (std::filesystem::path(m_config.output.directory) / "fields.xmf").string();
+}
+
+std::string SnapshotWriter::particlesXdmfPath() const {
+    return (std::filesystem::path(m_config.output.directory) / "particles.xmf").string();
+}
+
+bool SnapshotWriter::due(const SimulationState& state, bool last) {
+    if (!enabled() || (!m_series.empty() && m_series.back().step == state.step)) {
+        return false; // off, or already written (e.g. the restart step)
+    }
+    bool due = last || (m_everySteps > 0 && state.step % m_everySteps == 0);
+    if (m_everyTime > 0.0 && state.time >= m_nextTime * (1.0 - 1e-12)) {
+        due = true;
+        while (m_nextTime <= state.time * (1.0 + 1e-12)) {
+            m_nextTime += m_everyTime;
+        }
+    }
+    return due;
+}
+
+void SnapshotWriter::write(const Simulation& simulation) {
+    silenceHdf5();
+    const SimulationState& s = simulation.state();
+    const CubeLayout& L = s.layout();
+    const int d = s.dimension();
+    const std::filesystem::path dir(m_config.output.directory);
+    const std::string relative = snapshotName(s.step);
+    const std::string path = (dir / relative).string();
+    if (m_comm.isRoot()) {
+        std::error_code ec;
+        std::filesystem::create_directories(dir / "snapshots", ec);
+    }
+    m_comm.barrier();
+    long long particleCount = 0;
+    {
+        H5Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+        H5Pset_fapl_mpio(fapl.get(), m_comm.raw(), MPI_INFO_NULL);
+        H5Id file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
+        if (!file.valid()) {
+            throw IoError("snapshot: cannot create '" + path + "'");
+        }
+        writeAttribute(file.get(), "step", s.step);
+        writeAttribute(file.get(), "time", s.time);
+        H5Id cells(H5Gcreate2(file.get(), "cells", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+        const SolidModel* solid = simulation.solid();
+        Field referenceMap("reference_map", L, s.partition().numMyCubes(), d);
+        if (solid != nullptr && wants(m_config, "reference_map")) {
+            solid->referenceMapAtCells(referenceMap);
+        }
+        const Real invH = 1.0 / s.grid().dx();
+        for (const CellOutput& o : cellOutputs(m_config)) {
+            const std::string name = o.name;
+            std::function<double(int, int, int, int, int)> value;
+            if (name == "velocity") {
+                value = [&](int cube, int i, int j, int k, int c) {
+                    return c < d ? s.velocity.view(cube, c)(i, j, k) : 0.0;
+                };
+            } else if (name == "pressure" || name == "density" || name == "viscosity" || name == "volume_fraction") {
+                const Field& f = name == "pressure"  ? s.pressure
+                                 : name == "density" ? s.density
+                                 : name == "viscosity" ? s.viscosity
+                                                       : s.volumeFraction;
+                value = [&f](int cube, int i, int j, int k, int) { return f.view(cube)(i, j, k); };
+            } else if (name == "divergence") {
+                value = [&](int cube, int i, int j, int k, int) {
+                    double div = 0.0;
+                    for (int a = 0; a < d; ++a) {
+                        const ConstFieldView uf = s.faceVelocity.view(cube, a);
+                        div += uf(i + (a == 0), j + (a == 1), k + (a == 2)) - uf(i, j, k);
+                    }
+                    return div * invH;
+                };
+            } else if (name == "reference_map") {
+                value = [&](int cube, int i, int j, int k, int c) {
+                    return c < d ? static_cast<const Field&>(referenceMap).view(cube, c)(i, j, k) : 0.0;
+                };
+            } else { // deformation: F at cells, 3x3 row-major (identity rows/cols padded in 2D)
+                value = [&](int cube, int i, int j, int k, int c) {
+                    const int r = c / 3, col = c % 3;
+                    if (r >= d || col >= d) {
+                        return r == col ? 1.0 : 0.0;
+                    }
+                    return solid->deformationGradient().view(cube, r * d + col)(i, j, k);
+                };
+            }
+            writeCells(cells.get(), o.name, s, o.components, value);
+        }
+        if (wants(m_config, "particles")) {
+            const ParticleContainer& particles = s.particles;
+            std::vector<long long> counts(static_cast<std::size_t>(s.grid().numCubes()), 0);
+            for (int l = 0; l < particles.numSets(); ++l) {
+                counts[static_cast<std::size_t>(particles.cube(l))] = static_cast<long long>(particles.set(l).size());
+            }
+            MPI_Allreduce(MPI_IN_PLACE, counts.data(), static_cast<int>(counts.size()), MPI_LONG_LONG, MPI_SUM,
+                          m_comm.raw());
+            std::vector<long long> offsets(counts.size() + 1, 0);
+            for (std::size_t c = 0; c < counts.size(); ++c) {
+                offsets[c + 1] = offsets[c] + counts[c];
+            }
+            particleCount = offsets.back();
+            RowBlocks rows;
+            std::vector<long long> ids;
+            std::vector<int> bodies;
+            std::vector<double> x, X, detF, sigma;
+            for (int l = 0; l < particles.numSets(); ++l) {
+                const ParticleSet& set = particles.set(l);
+                rows.first.push_back(static_cast<hsize_t>(offsets[static_cast<std::size_t>(particles.cube(l))]));
+                rows.count.push_back(set.size());
+                for (std::size_t p = 0; p < set.size(); ++p) {
+                    ids.push_back(static_cast<long long>(set.ids()[p]));
+                    bodies.push_back(set.bodies()[p]);
+                    Eigen::Matrix3d F;
+                    for (int a = 0; a < 3; ++a) {
+                        x.push_back(set.x(a)[p]);
+                        X.push_back(set.refMap(a)[p]);
+                        for (int b = 0; b < 3; ++b) {
+                            F(a, b) = set.defGrad(ParticleSet::defGradIndex(a, b))[p];
+                        }
+                    }
+                    detF.push_back(F.determinant());
+                    for (int c = 0; c < ParticleSet::kStressComponents; ++c) {
+                        sigma.push_back(set.sigma(c)[p]);
+                    }
+                }
+            }
+            H5Id dxpl(H5Pcreate(H5P_DATASET_XFER), H5Pclose);
+            H5Pset_dxpl_mpio(dxpl.get(), H5FD_MPIO_COLLECTIVE);
+            const hsize_t total = static_cast<hsize_t>(particleCount);
+            H5Id group(H5Gcreate2(file.get(), "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+            writeRows(group.get(), "x", total, 3, rows, x, dxpl.get());
+            writeRows(group.get(), "reference_map", total, 3, rows, X, dxpl.get());
+            writeRows(group.get(), "id", total, 1, rows, ids, dxpl.get());
+            writeRows(group.get(), "body", total, 1, rows, bodies, dxpl.get());
+            writeRows(group.get(), "det_F", total, 1, rows, detF, dxpl.get());
+            writeRows(group.get(), "sigma", total, 6, rows, sigma, dxpl.get());
+        }
+    }
+    m_series.push_back(Entry{s.step, s.time, particleCount});
+    if (m_comm.isRoot()) {
+        std::ofstream index(dir / "snapshots.csv", std::ios::trunc);
+        index << "step,time,particles\n" << std::setprecision(17);
+        for (const Entry& e : m_series) {
+            index << e.step << "," << e.time << "," << e.particles << "\n";
+        }
+        writeXdmf();
+    }
+}
+
+void SnapshotWriter::writeXdmf() const {
+    const int d = m_config.domain.dimension;
+    const Int3 cubes{m_config.mesh.cubes[0], m_config.mesh.cubes[1], d == 3 ? m_config.mesh.cubes[2] : 1};
+    const int n = m_config.mesh.cellsPerCube;
+    const double h = m_config.dx();
+    const auto& lo = m_config.domain.lo;
+    std::ostringstream cellDims, nodeDims, origin, spacing;
+    if (d == 3) {
+        cellDims << cubes[2] * n << " ";
+        nodeDims << cubes[2] * n + 1 << " ";
+        origin << lo[2] << " ";
+        spacing << h << " ";
+    }
+    cellDims << cubes[1] * n << " " << cubes[0] * n;
+    nodeDims << cubes[1] * n + 1 << " " << cubes[0] * n + 1;
+    origin << std::setprecision(17) << lo[1] << " " << lo[0];
+    spacing << std::setprecision(17) << h << " " << h;
+    const std::string mesh = d == 3 ? "3DCoRectMesh" : "2DCoRectMesh";
+    const std::string geometry = d == 3 ? "ORIGIN_DXDYDZ" : "ORIGIN_DXDY";
+    auto header = [](std::ostream& o, const char* name) {
+        o << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"2.0\">\n <Domain>\n"
+          << "  <Grid Name=\"" << name << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    };
+    auto footer = [](std::ostream& o) { o << "  </Grid>\n </Domain>\n</Xdmf>\n"; };
+    const std::vector<CellOutput> outputs = cellOutputs(m_config);
+    if (!outputs.empty()) {
+        std::ofstream x(fieldsXdmfPath(), std::ios::trunc);
+        header(x, "fields");
+        for (const Entry& e : m_series) {
+            const std::string file = snapshotName(e.step);
+            x << "   <Grid Name=\"mesh\" GridType=\"Uniform\">\n    <Time Value=\"" << std::setprecision(17) << e.time
+              << "\"/>\n    <Topology TopologyType=\"" << mesh << "\" Dimensions=\"" << nodeDims.str() << "\"/>\n"
+              << "    <Geometry GeometryType=\"" << geometry << "\">\n"
+              << "     <DataItem Format=\"XML\" Dimensions=\"" << d << "\">" << origin.str() << "</DataItem>\n"
+              << "     <DataItem Format=\"XML\" Dimensions=\"" << d << "\">" << spacing.str() << "</DataItem>\n"
+              << "    </Geometry>\n";
+            for (const CellOutput& o : outputs) {
+                x << "    <Attribute Name=\"" << o.name << "\" AttributeType=\"" << attributeType(o.components)
+                  << "\" Center=\"Cell\">\n     <DataItem Format=\"HDF\" NumberType=\"Float\" Precision=\"8\" "
+                  << "Dimensions=\"" << cellDims.str() << (o.components > 1 ? " " + std::to_string(o.components) : "")
+                  << "\">" << file << ":/cells/" << o.name << "</DataItem>\n    </Attribute>\n";
+            }
+            x << "   </Grid>\n";
+        }
+        footer(x);
+    }
+    if (wants(m_config, "particles")) {
+        std::ofstream x(particlesXdmfPath(), std::ios::trunc);
+        header(x, "particles");
+        for (const Entry& e : m_series) {
+            const std::string file = snapshotName(e.step);
+            const std::string count = std::to_string(e.particles);
+            auto item = [&](const char* name, int comps, const char* type) {
+                std::ostringstream o;
+                o << "<DataItem Format=\"HDF\" NumberType=\"" << type << "\" Precision=\"" << (std::string(type) == "Int" && std::string(name) == "body" ? 4 : 8)
+                  << "\" Dimensions=\"" << count << (comps > 1 ? " " + std::to_string(comps) : "") << "\">" << file
+                  << ":/particles/" << name << "</DataItem>";
+                return o.str();
+            };
+            x << "   <Grid Name=\"particles\" GridType=\"Uniform\">\n    <Time Value=\"" << std::setprecision(17)
+              << e.time << "\"/>\n    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << count
+              << "\" NodesPerElement=\"1\"/>\n    <Geometry GeometryType=\"XYZ\">\n     " << item("x", 3, "Float")
+              << "\n    </Geometry>\n";
+            const struct {
+                const char* name;
+                int comps;
+                const char* type;
+            } attributes[] = {{"reference_map", 3, "Float"}, {"det_F", 1, "Float"}, {"sigma", 6, "Float"},
+                              {"body", 1, "Int"}, {"id", 1, "Int"}};
+            for (const auto& a : attributes) {
+                x << "    <Attribute Name=\"" << a.name << "\" AttributeType=\"" << attributeType(a.comps)
+                  << "\" Center=\"Node\">\n     " << item(a.name, a.comps, a.type) << "\n    </Attribute>\n";
+            }
+            x << "   </Grid>\n";
+        }
+        footer(x);
+    }
+}
+
+} // namespace cubefsi

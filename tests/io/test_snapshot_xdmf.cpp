@@ -1,0 +1,206 @@
+// ParaView output: a soft disc in the cavity writes snapshots; the XDMF
+// reference library (libXdmf, what ParaView's XDMF3 reader is built on) reads
+// fields.xmf and particles.xmf as a consumer would, dereferences the HDF5
+// data sets, and the values equal the in-memory state at every snapshot.
+// Runs at 1-4 ranks (each rank writes its own cubes' blocks).
+#include "io/SnapshotWriter.hpp"
+#include "tests/support/FluidCases.hpp"
+
+#include <XdmfAttribute.hpp>
+#include <XdmfDomain.hpp>
+#include <XdmfGeometry.hpp>
+#include <XdmfGridCollection.hpp>
+#include <XdmfReader.hpp>
+#include <XdmfRegularGrid.hpp>
+#include <XdmfTime.hpp>
+#include <XdmfUnstructuredGrid.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <map>
+
+using namespace cubefsi;
+
+namespace {
+
+CaseConfig discCase(const std::string& dir) {
+    CaseConfig c;
+    c.name = "snapshot_test";
+    c.domain.dimension = 2;
+    c.domain.lo = {0.0, 0.0, 0.0};
+    c.domain.hi = {1.0, 1.0, 1.0};
+    c.mesh.cubes = {4, 4, 1};
+    c.mesh.cellsPerCube = 8;
+    c.fluid.viscosity = 0.01;
+    c.boundary.faces[3].velocity = {1.0, 0.0, 0.0};
+    SolidConfig disc;
+    disc.name = "disc";
+    disc.shape.kind = ShapeKind::Circle;
+    disc.shape.center = {0.6, 0.5, 0.0};
+    disc.shape.radius = 0.2;
+    disc.material = {1.0, 0.1, 0.01};
+    c.solids.push_back(disc);
+    c.time.mode = TimeStepMode::Cfl;
+    c.time.cfl = 0.5;
+    c.time.end = 0.1;
+    c.output.directory = dir;
+    c.output.everySteps = 10;
+    c.output.fields = {"velocity", "pressure", "volume_fraction", "reference_map", "deformation", "particles"};
+    return c;
+}
+
+// Particle positions by id, gathered on every rank.
+std::map<long long, Vec3> particlePositions(const Simulation& sim, const Comm& comm) {
+    std::vector<double> mine;
+    const ParticleContainer& particles = sim.state().particles;
+    for (int l = 0; l < particles.numSets(); ++l) {
+        const ParticleSet& set = particles.set(l);
+        for (std::size_t p = 0; p < set.size(); ++p) {
+            mine.insert(mine.end(), {static_cast<double>(set.ids()[p]), set.x(0)[p], set.x(1)[p], set.x(2)[p]});
+        }
+    }
+    int count = static_cast<int>(mine.size());
+    std::vector<int> counts(static_cast<std::size_t>(comm.size()));
+    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm.raw());
+    std::vector<int> displs(counts.size(), 0);
+    for (std::size_t r = 1; r < counts.size(); ++r) {
+        displs[r] = displs[r - 1] + counts[r - 1];
+    }
+    std::vector<double> all(static_cast<std::size_t>(displs.back() + counts.back()));
+    MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm.raw());
+    std::map<long long, Vec3> out;
+    for (std::size_t n = 0; n + 3 < all.size(); n += 4) {
+        out[static_cast<long long>(all[n])] = Vec3(all[n + 1], all[n + 2], all[n + 3]);
+    }
+    return out;
+}
+
+struct Expected {
+    double time;
+    std::vector<double> pressure, u, v, phi;
+    std::map<long long, Vec3> particles;
+};
+
+// Cell (global gi, gj) of the gathered arrays (cube order, then cell order).
+double cellValue(const std::vector<double>& cubeOrder, const CubeGrid& g, int gi, int gj) {
+    const int n = g.cellsPerCube();
+    const int cube = g.id(Int3{gi / n, gj / n, 0});
+    return cubeOrder[static_cast<std::size_t>(cube * n * n + (gi % n) + n * (gj % n))];
+}
+
+} // namespace
+
+TEST_CASE("Snapshots are read back by the XDMF library with the in-memory values", "[io][mpi]") {
+    const Comm comm;
+    const std::string dir =
+        (std::filesystem::temp_directory_path() / ("cubefsi_snapshots_np" + std::to_string(comm.size()))).string();
+    if (comm.isRoot()) {
+        std::filesystem::remove_all(dir);
+    }
+    comm.barrier();
+    const CaseConfig c = discCase(dir);
+    Simulation sim(c, comm);
+    SnapshotWriter writer(c, comm);
+    std::vector<Expected> expected;
+    auto snapshot = [&]() {
+        writer.write(sim);
+        Expected e;
+        e.time = sim.state().time;
+        e.pressure = test::gatherCells(sim, sim.state().pressure, 0, comm);
+        e.u = test::gatherCells(sim, sim.state().velocity, 0, comm);
+        e.v = test::gatherCells(sim, sim.state().velocity, 1, comm);
+        e.phi = test::gatherCells(sim, sim.state().volumeFraction, 0, comm);
+        e.particles = particlePositions(sim, comm);
+        expected.push_back(e);
+    };
+    REQUIRE(writer.due(sim.state()));
+    snapshot();
+    while (!sim.finished()) {
+        sim.step();
+        if (writer.due(sim.state(), sim.finished())) {
+            snapshot();
+        }
+    }
+    REQUIRE(expected.size() >= 3);
+    comm.barrier();
+    if (!comm.isRoot()) {
+        return;
+    }
+    const CubeGrid& g = sim.state().grid();
+    const int nx = g.globalCells()[0];
+    const int ny = g.globalCells()[1];
+
+    shared_ptr<XdmfReader> reader = XdmfReader::New();
+    shared_ptr<XdmfDomain> fields = shared_dynamic_cast<XdmfDomain>(reader->read(writer.fieldsXdmfPath()));
+    REQUIRE(fields);
+    REQUIRE(fields->getNumberGridCollections() == 1);
+    shared_ptr<XdmfGridCollection> series = fields->getGridCollection(0);
+    CHECK(series->getType() == XdmfGridCollectionType::Temporal());
+    REQUIRE(series->getNumberRegularGrids() == expected.size());
+    for (unsigned s = 0; s < expected.size(); ++s) {
+        const Expected& e = expected[s];
+        shared_ptr<XdmfRegularGrid> grid = series->getRegularGrid(s);
+        CHECK(grid->getTime()->getValue() == Approx(e.time).epsilon(1e-15));
+        shared_ptr<XdmfArray> dims = grid->getDimensions(); // nodes, slowest axis first
+        REQUIRE(dims->getSize() == 2);
+        CHECK(dims->getValue<unsigned>(0) == static_cast<unsigned>(ny + 1));
+        CHECK(dims->getValue<unsigned>(1) == static_cast<unsigned>(nx + 1));
+        CHECK(grid->getBrickSize()->getValue<double>(0) == Approx(g.dx()));
+        CHECK(grid->getOrigin()->getValue<double>(0) == Approx(0.0));
+        for (const char* name : {"velocity", "pressure", "volume_fraction", "reference_map", "deformation"}) {
+            INFO("attribute " << name);
+            CHECK(grid->getAttribute(name) != nullptr);
+        }
+        shared_ptr<XdmfAttribute> p = grid->getAttribute("pressure");
+        shared_ptr<XdmfAttribute> u = grid->getAttribute("velocity");
+        shared_ptr<XdmfAttribute> phi = grid->getAttribute("volume_fraction");
+        CHECK(p->getCenter() == XdmfAttributeCenter::Cell());
+        CHECK(u->getType() == XdmfAttributeType::Vector());
+        p->read();
+        u->read();
+        phi->read();
+        REQUIRE(p->getSize() == static_cast<unsigned>(nx * ny));
+        REQUIRE(u->getSize() == static_cast<unsigned>(3 * nx * ny));
+        double worst = 0.0;
+        for (int gj = 0; gj < ny; ++gj) {
+            for (int gi = 0; gi < nx; ++gi) {
+                const unsigned at = static_cast<unsigned>(gi + nx * gj);
+                worst = std::max(worst, std::abs(p->getValue<double>(at) - cellValue(e.pressure, g, gi, gj)));
+                worst = std::max(worst, std::abs(u->getValue<double>(3 * at) - cellValue(e.u, g, gi, gj)));
+                worst = std::max(worst, std::abs(u->getValue<double>(3 * at + 1) - cellValue(e.v, g, gi, gj)));
+                worst = std::max(worst, std::abs(phi->getValue<double>(at) - cellValue(e.phi, g, gi, gj)));
+            }
+        }
+        CHECK(worst == 0.0);
+    }
+
+    shared_ptr<XdmfDomain> particles = shared_dynamic_cast<XdmfDomain>(reader->read(writer.particlesXdmfPath()));
+    REQUIRE(particles);
+    shared_ptr<XdmfGridCollection> pseries = particles->getGridCollection(0);
+    REQUIRE(pseries->getNumberUnstructuredGrids() == expected.size());
+    for (unsigned s = 0; s < expected.size(); ++s) {
+        const Expected& e = expected[s];
+        shared_ptr<XdmfUnstructuredGrid> grid = pseries->getUnstructuredGrid(s);
+        CHECK(grid->getTime()->getValue() == Approx(e.time).epsilon(1e-15));
+        shared_ptr<XdmfGeometry> geometry = grid->getGeometry();
+        geometry->read();
+        REQUIRE(geometry->getNumberPoints() == e.particles.size());
+        shared_ptr<XdmfAttribute> ids = grid->getAttribute("id");
+        REQUIRE(ids != nullptr);
+        ids->read();
+        for (const char* name : {"reference_map", "det_F", "sigma", "body"}) {
+            INFO("particle attribute " << name);
+            CHECK(grid->getAttribute(name) != nullptr);
+        }
+        double worst = 0.0;
+        for (unsigned n = 0; n < geometry->getNumberPoints(); ++n) {
+            const auto it = e.particles.find(ids->getValue<long long>(n));
+            REQUIRE(it != e.particles.end());
+            for (int a = 0; a < 3; ++a) {
+                worst = std::max(worst, std::abs(geometry->getValue<double>(3 * n + a) - it->second[a]));
+            }
+        }
+        CHECK(worst == 0.0);
+    }
+}
