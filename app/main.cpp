@@ -10,12 +10,14 @@
 #include "core/base/Comm.hpp"
 #include "core/base/Error.hpp"
 #include "core/base/Log.hpp"
+#include "core/base/Timer.hpp"
 #include "cube/Partition.hpp"
 #include "io/CaseConfig.hpp"
 #include "io/Checkpoint.hpp"
 #include "io/MonitorWriter.hpp"
 #include "io/SnapshotWriter.hpp"
 
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -44,6 +46,25 @@ std::string readCaseText(const Comm& comm, const std::string& path) {
     }
     comm.broadcast(text);
     return text;
+}
+
+// Per-stage wall time, min and max over the ranks (rank 0 prints).
+void printTimingSummary(std::ostream& out, const Comm& comm, const Simulation& simulation, double io,
+                        double total) {
+    const Simulation::StageTimes t = simulation.stageTimes();
+    const std::pair<const char*, double> rows[] = {
+        {"fluid predictor + correction", t.fluid - t.poisson}, {"pressure Poisson", t.poisson},
+        {"particles (velocity, AB2)", t.particles - t.migration}, {"particle migration", t.migration},
+        {"solid update (X, F, sigma, phi)", t.solidUpdate},     {"I/O (monitors, snapshots, checkpoints)", io},
+        {"  of these: halo exchange", t.halo},                   {"total run loop", total}};
+    out << "timing (wall seconds, min / max over " << comm.size() << " ranks):\n";
+    for (const auto& [name, seconds] : rows) {
+        const double lo = comm.min(seconds);
+        const double hi = comm.max(seconds);
+        char line[160];
+        std::snprintf(line, sizeof line, "  %-40s %10.3f / %10.3f\n", name, lo, hi);
+        out << line;
+    }
 }
 
 int run(const Comm& comm, int argc, char** argv) {
@@ -110,7 +131,10 @@ int run(const Comm& comm, int argc, char** argv) {
     const long long every = config.monitors.everySteps;
     std::string lastCheckpoint;
     RunControl::Decision stopped;
+    Timer ioTimer;
+    const double loopStart = MPI_Wtime();
     simulation.run(out, cl.quiet, [&](const StepReport& r, double wall) {
+        const ScopedTimer timedIo(ioTimer);
         const SimulationState& s = simulation.state();
         if (s.step % every == 0 || simulation.finished()) {
             monitors.write(simulation, r, wall);
@@ -131,6 +155,7 @@ int run(const Comm& comm, int argc, char** argv) {
         return !d.stop;
     });
     const SimulationState& state = simulation.state();
+    printTimingSummary(out, comm, simulation, ioTimer.seconds(), MPI_Wtime() - loopStart);
     if (stopped.stop) {
         out << "stopped by " << stopped.reason << " at step " << state.step << ", t = " << state.time
             << "; checkpoint " << lastCheckpoint << "\nresume with: mpirun -n " << comm.size() << " cubefsi "

@@ -347,7 +347,9 @@ FluidStepStats FluidSolver::step(double dt) {
     faceVelocitiesFrom(m_predicted, dt); // Rhie-Chow: U*_f from u* and p^n
     divergenceRhs(dt);                   // div U*_f / dt
     stats.maxPredictedDivergence = maxFaceDivergence();
+    m_poissonTimer.start();
     stats.poisson = m_poisson.solve(m_state.pressureIncrement, m_poissonRhs);
+    m_poissonTimer.stop();
     correct(dt, m_gravity);              // U_f with grad_f dp; p += dp; u with a_c
     stats.maxDivergence = maxFaceDivergence();
     return stats;

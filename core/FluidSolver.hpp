@@ -70,7 +70,11 @@ public:
     // The Poisson right-hand side of the last step: div U*_f / dt.
     const Field& poissonRhs() const { return m_poissonRhs; }
 
+    // Wall seconds this rank spent in the pressure solves.
+    double poissonSeconds() const { return m_poissonTimer.seconds(); }
+
 private:
+    Timer m_poissonTimer;
     void predict(double dt);
     void faceVelocitiesFrom(const Field& cellVelocity, double dt);
     void divergenceRhs(double dt);

@@ -95,11 +95,17 @@ StepReport Simulation::step(double dt) {
     report.dt = dt > 0.0 ? dt : nextTimeStep(s, m_config.time, m_comm, waveSpeed);
     m_boundary->setTime(s.time + report.dt); // boundary data of t^{n+1}
     if (m_solid) {
+        const ScopedTimer timed(m_particleTimer);
         m_solid->sampleVelocity();           // v^n at the particles, from U_f^n
     }
+    m_fluidTimer.start();
     report.fluid = m_fluid->step(report.dt); // predictor, pressure Poisson, correction
+    m_fluidTimer.stop();
     if (m_solid) {
+        m_particleTimer.start();
         m_solid->advect(report.dt);          // x^{n+1} by AB2 from v^n, v^{n-1}; migrate
+        m_particleTimer.stop();
+        const ScopedTimer timed(m_solidUpdateTimer);
         m_solid->update();                   // X -> F -> sigma -> faces; phi -> rho, mu
         m_fluid->densityChanged();           // the Poisson coefficients follow rho
     }
@@ -107,6 +113,17 @@ StepReport Simulation::step(double dt) {
     ++s.step;
     checkHealth(s, report.dt, m_comm);       // NaN or CFL > 1 stops the run here
     return report;
+}
+
+Simulation::StageTimes Simulation::stageTimes() const {
+    StageTimes t;
+    t.fluid = m_fluidTimer.seconds();
+    t.poisson = m_fluid->poissonSeconds();
+    t.particles = m_particleTimer.seconds();
+    t.migration = m_solid ? m_solid->migrationSeconds() : 0.0;
+    t.solidUpdate = m_solidUpdateTimer.seconds();
+    t.halo = m_halo->seconds();
+    return t;
 }
 
 double Simulation::kineticEnergy() const {

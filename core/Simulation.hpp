@@ -9,6 +9,7 @@
 #include "core/SolidModel.hpp"
 #include "core/SimulationState.hpp"
 #include "core/base/Comm.hpp"
+#include "core/base/Timer.hpp"
 #include "cube/BoundaryFill.hpp"
 #include "cube/HaloExchanger.hpp"
 
@@ -59,6 +60,13 @@ public:
     using StepObserver = std::function<bool(const StepReport&, double wallSeconds)>;
     void run(std::ostream& progress, bool quiet, const StepObserver& afterStep = {});
 
+    // Wall seconds of this rank per stage since construction. fluid includes
+    // poisson, particles includes migration, halo is spent inside the others.
+    struct StageTimes {
+        double fluid = 0.0, poisson = 0.0, particles = 0.0, migration = 0.0, solidUpdate = 0.0, halo = 0.0;
+    };
+    StageTimes stageTimes() const;
+
     // sum over cells of rho |u|^2 / 2 V_cell (collective, rank-independent).
     double kineticEnergy() const;
 
@@ -71,6 +79,7 @@ private:
     std::unique_ptr<PoissonSolver> m_poisson;
     std::unique_ptr<FluidSolver> m_fluid;
     std::unique_ptr<SolidModel> m_solid;
+    Timer m_fluidTimer, m_particleTimer, m_solidUpdateTimer;
 };
 
 } // namespace cubefsi

@@ -157,6 +157,7 @@ void SolidModel::advect(double dt) {
         }
     }
     m_state.particleDtPrev = dt;
+    const ScopedTimer timed(m_migrationTimer);
     migrate(particles, m_migration);
 }
 

@@ -29,6 +29,7 @@
 #include "core/CaseParameters.hpp"
 #include "core/SimulationState.hpp"
 #include "core/base/Comm.hpp"
+#include "core/base/Timer.hpp"
 #include "cube/BoundaryFill.hpp"
 #include "cube/HaloExchanger.hpp"
 #include "particles/Migration.hpp"
@@ -77,6 +78,8 @@ public:
     double maxWaveSpeed() const;
 
     SolidDiagnostics diagnostics() const;
+    // Wall seconds this rank spent migrating particles.
+    double migrationSeconds() const { return m_migrationTimer.seconds(); }
 
     // Output hooks (cell fields of the last update; particles are in
     // state.particles with x, X, sigma and F). F at cells, row-major dim x dim,
@@ -124,6 +127,7 @@ private:
     ParticleValues m_frameX; // x - cubeLo, then D per particle
     ParticleValues m_particleF;
     long long m_unsupported = 0;
+    Timer m_migrationTimer;
 };
 
 } // namespace cubefsi

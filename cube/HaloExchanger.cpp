@@ -161,6 +161,7 @@ void HaloExchanger::pack(const std::vector<Field*>& fields, const Item& item, co
 }
 
 void HaloExchanger::start(const std::vector<Field*>& fields) {
+    const ScopedTimer timed(m_timer);
     if (!m_inFlight.empty()) {
         throw InternalError("HaloExchanger::start: previous exchange not finished");
     }
@@ -211,6 +212,7 @@ void HaloExchanger::start(const std::vector<Field*>& fields) {
 }
 
 void HaloExchanger::finish() {
+    const ScopedTimer timed(m_timer);
     MPI_Waitall(static_cast<int>(m_requests.size()), m_requests.data(), MPI_STATUSES_IGNORE);
     for (Peer& p : m_peers) {
         const Real* in = p.recvBuffer.data();
@@ -235,6 +237,7 @@ void HaloExchanger::exchange(const std::vector<Field*>& fields) {
 }
 
 void HaloExchanger::accumulate(const std::vector<Field*>& fields) {
+    const ScopedTimer timed(m_timer);
     if (!m_inFlight.empty()) {
         throw InternalError("HaloExchanger::accumulate: an exchange is in flight");
     }

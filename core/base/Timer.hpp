@@ -18,4 +18,16 @@ private:
     double m_total = 0.0;
 };
 
+// Times the enclosing scope into a Timer.
+class ScopedTimer {
+public:
+    explicit ScopedTimer(Timer& timer) : m_timer(timer) { m_timer.start(); }
+    ScopedTimer(const ScopedTimer&) = delete;
+    ScopedTimer& operator=(const ScopedTimer&) = delete;
+    ~ScopedTimer() { m_timer.stop(); }
+
+private:
+    Timer& m_timer;
+};
+
 } // namespace cubefsi
