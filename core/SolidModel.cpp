@@ -69,9 +69,14 @@ SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const C
       m_weight("solid_weight", state.layout(), state.partition().numMyCubes(), 1),
       m_moments("solid_moments", state.layout(), state.partition().numMyCubes(), 2 * state.dimension()),
       m_mask("solid_mask", state.layout(), state.partition().numMyCubes(), 1),
+      m_owner("solid_owner", state.layout(), state.partition().numMyCubes(), 1),
       m_maskNext("solid_mask_next", state.layout(), state.partition().numMyCubes(), 1),
       m_defGrad("deformation_gradient", state.layout(), state.partition().numMyCubes(),
                 state.dimension() * state.dimension()),
+      m_bodyWeight("body_weight", state.layout(),
+                   config.solids.size() > 1 ? state.partition().numMyCubes() : 0, 1),
+      m_bodyMoments("body_moments", state.layout(),
+                    config.solids.size() > 1 ? state.partition().numMyCubes() : 0, 2 * state.dimension()),
       m_phiWeight("phi_weight", state.layout(), state.partition().numMyCubes(), 1),
       m_faceWeight("face_weight", state.layout(), state.partition().numMyCubes(), 1),
       m_faceValues("face_values", state.layout(), state.partition().numMyCubes(), state.dimension()) {
@@ -170,6 +175,36 @@ void SolidModel::update() {
     volumeFractionAndMixture();   // phi, rho, mu (ghosts valid)
 }
 
+void SolidModel::depositBodyMoments(int body, Field& weight, Field& moments) {
+    ParticleContainer& particles = m_state.particles;
+    const CubeLayout& L = m_state.layout();
+    const Real h = m_state.grid().dx();
+    const int d = m_dim;
+    ParticleColumns columns(particles);
+    for (int c = 0; c < 2 * d; ++c) {
+        columns.addValues(m_frameX, c);
+    }
+    m_transfer.depositToCells(particles, columns, weight, moments, body);
+    // sum w V x_local - x_c sum w V = sum w V (x_p - x_c), in the depositing
+    // cube's frame, for every cell it wrote (interior and ghost layer 1).
+    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+        const ConstFieldView w = static_cast<const Field&>(weight).view(cube);
+        for (int a = 0; a < d; ++a) {
+            const FieldView m = moments.view(cube, d + a);
+            for (int k = -L.gz() + (d == 3 ? 1 : 0); k < L.nz() + (d == 3 ? 1 : 0); ++k) {
+                for (int j = -1; j < L.n + 1; ++j) {
+                    for (int i = -1; i < L.n + 1; ++i) {
+                        const int idx[3] = {i, j, k};
+                        m(i, j, k) -= (idx[a] + 0.5) * h * w(i, j, k);
+                    }
+                }
+            }
+        }
+    }
+    // Deposits beyond walls belong to no particle average: accumulate drops them.
+    m_halo.accumulate({&weight, &moments});
+}
+
 void SolidModel::depositReferenceMap() {
     ParticleContainer& particles = m_state.particles;
     const CubeLayout& L = m_state.layout();
@@ -193,29 +228,39 @@ void SolidModel::depositReferenceMap() {
             }
         }
     }
-    ParticleColumns columns(particles);
-    for (int c = 0; c < 2 * d; ++c) {
-        columns.addValues(m_frameX, c);
-    }
-    m_transfer.depositToCells(particles, columns, m_weight, m_moments);
-    // sum w V x_local - x_c sum w V = sum w V (x_p - x_c), in the depositing
-    // cube's frame, for every cell it wrote (interior and ghost layer 1).
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const ConstFieldView w = static_cast<const Field&>(m_weight).view(cube);
-        for (int a = 0; a < d; ++a) {
-            const FieldView m = m_moments.view(cube, d + a);
-            for (int k = -L.gz() + (d == 3 ? 1 : 0); k < L.nz() + (d == 3 ? 1 : 0); ++k) {
-                for (int j = -1; j < L.n + 1; ++j) {
-                    for (int i = -1; i < L.n + 1; ++i) {
-                        const int idx[3] = {i, j, k};
-                        m(i, j, k) -= (idx[a] + 0.5) * h * w(i, j, k);
+    const int bodies = static_cast<int>(m_materials.size());
+    m_owner.fill(0.0);
+    if (bodies == 1) {
+        depositBodyMoments(kAllBodies, m_weight, m_moments);
+    } else {
+        // Bodies do not mix their reference maps: a cell takes the moments of
+        // the body with the largest weight in it (the lowest index on a tie).
+        m_weight.fill(0.0);
+        m_moments.fill(0.0);
+        for (int b = 0; b < bodies; ++b) {
+            depositBodyMoments(b, m_bodyWeight, m_bodyMoments);
+            for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+                const ConstFieldView wb = static_cast<const Field&>(m_bodyWeight).view(cube);
+                const FieldView w = m_weight.view(cube);
+                const FieldView owner = m_owner.view(cube);
+                for (int k = 0; k < L.nz(); ++k) {
+                    for (int j = 0; j < L.n; ++j) {
+                        for (int i = 0; i < L.n; ++i) {
+                            if (wb(i, j, k) <= w(i, j, k)) {
+                                continue;
+                            }
+                            w(i, j, k) = wb(i, j, k);
+                            owner(i, j, k) = b;
+                            for (int c = 0; c < 2 * d; ++c) {
+                                m_moments.view(cube, c)(i, j, k) =
+                                    static_cast<const Field&>(m_bodyMoments).view(cube, c)(i, j, k);
+                            }
+                        }
                     }
                 }
             }
         }
     }
-    // Deposits beyond walls belong to no particle average: accumulate drops them.
-    m_halo.accumulate({&m_weight, &m_moments});
     const Real fullCell = std::pow(h, d);
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
         const ConstFieldView w = static_cast<const Field&>(m_weight).view(cube);
@@ -234,7 +279,7 @@ void SolidModel::depositReferenceMap() {
             }
         }
     }
-    m_halo.exchange({&m_moments, &m_mask});
+    m_halo.exchange({&m_moments, &m_mask, &m_owner});
     m_boundary.fillScalar(m_mask, ScalarBoundary::Zero);
 }
 
@@ -244,6 +289,7 @@ void SolidModel::computeDeformationGradient() {
     const int d = m_dim;
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
         const ConstFieldView mask = static_cast<const Field&>(m_mask).view(cube);
+        const ConstFieldView owner = static_cast<const Field&>(m_owner).view(cube);
         const FieldView next = m_maskNext.view(cube);
         ConstFieldView disp[3];
         ConstFieldView offset[3];
@@ -263,8 +309,13 @@ void SolidModel::computeDeformationGradient() {
                     Eigen::Matrix3d MD = Eigen::Matrix3d::Zero();
                     for (int b = 0; b < d && ok; ++b) {
                         const Axis e(b);
-                        const bool plus = mask(i + e.di, j + e.dj, k + e.dk) > 0.5;
-                        const bool minus = mask(i - e.di, j - e.dj, k - e.dk) > 0.5;
+                        // A neighbour counts when it is valid and holds the same
+                        // body's reference map (bodies are not differenced across).
+                        const Real self = owner(i, j, k);
+                        const bool plus = mask(i + e.di, j + e.dj, k + e.dk) > 0.5 &&
+                                          owner(i + e.di, j + e.dj, k + e.dk) == self;
+                        const bool minus = mask(i - e.di, j - e.dj, k - e.dk) > 0.5 &&
+                                           owner(i - e.di, j - e.dj, k - e.dk) == self;
                         if (!plus && !minus) {
                             ok = false;
                             break;

@@ -19,7 +19,9 @@
 // are the central (one-sided at the edge of the valid set) differences of
 // x_c + d_c and D_c. This is exact for any affine map: a body at rest is
 // stress-free to round-off, however partly its cells are covered. A cell is
-// valid when W >= V_cell / 2.
+// valid when W >= V_cell / 2. With several bodies a cell holds the moments of
+// the body with the largest W there, and differences are taken only between
+// cells of the same body, so bodies in contact do not mix reference maps.
 //
 // The solid stress reaches the fluid through state.solidStress on faces:
 // sigma_f = (sum w sigma_p / sum w) min(phi_f, 1), so particle-density noise
@@ -94,6 +96,7 @@ public:
 
 private:
     void depositReferenceMap();
+    void depositBodyMoments(int body, Field& weight, Field& moments);
     void computeDeformationGradient();
     void extendDeformationGradient();
     void particleStress();
@@ -118,8 +121,10 @@ private:
     Field m_weight;    // sum w V (not folded: the particles' own average)
     Field m_moments;   // sum w V D_a (a < dim), then sum w V (x - x_c)_a
     Field m_mask;      // 1 where F is known (valid or extended)
+    Field m_owner;     // the body whose reference map a cell holds (several bodies)
     Field m_maskNext;
     Field m_defGrad;   // F at cells, row-major dim x dim
+    Field m_bodyWeight, m_bodyMoments; // one body's deposits (several bodies only)
     Field m_phiWeight; // folded sum w V: phi V_cell
     Field m_faceWeight;
     Field m_faceValues;

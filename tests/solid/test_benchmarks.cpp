@@ -20,8 +20,8 @@
 //   CUBEFSI_S2_END, CUBEFSI_S2_END_<n>, CUBEFSI_S2_SIZES (default 64,128,256)
 //   CUBEFSI_S3_END, CUBEFSI_S3_END_<n>, CUBEFSI_S3_SIZES (default 32,64)
 //   CUBEFSI_S4_END (default 1), CUBEFSI_S5_END (default 10)
-//   CUBEFSI_S4_CELLS, CUBEFSI_S4_CFL, CUBEFSI_S4_ALPHA (solid_model.artificial_viscosity):
-//   studies only (the benchmark is 128^2, cfl 0.5, alpha 0.1)
+//   CUBEFSI_S4_CELLS, CUBEFSI_S4_CFL, CUBEFSI_S4_ALPHA (solid_model.artificial_viscosity),
+//   CUBEFSI_S5_CFL, CUBEFSI_S5_ALPHA: studies only (the benchmarks use cfl 0.5, alpha 0.1)
 // Resolutions may run in separate processes: the path comparisons read the
 // other resolution's centroid CSV from the report directory.
 //
@@ -449,7 +449,8 @@ CaseConfig s5Case(int n, double end) {
     c.solids.push_back(disc);
     c.time.end = end;
     c.time.mode = TimeStepMode::Cfl;
-    c.time.cfl = 0.5;
+    c.time.cfl = envDouble("CUBEFSI_S5_CFL", 0.5);
+    c.artificialViscosity = envDouble("CUBEFSI_S5_ALPHA", c.artificialViscosity);
     return c;
 }
 

@@ -159,3 +159,39 @@ TEST_CASE("Disc in the lid cavity: 40 steps do not depend on the rank count", "[
     MPI_Bcast(&ok, 1, MPI_INT, 0, world.raw());
     CHECK(ok == 1);
 }
+
+TEST_CASE("Two bodies in contact do not mix their reference maps", "[solid][mpi]") {
+    // Two blocks side by side; the right one is then translated rigidly by a
+    // third of a cell away from the left one, so cells near the gap hold
+    // particles of both bodies with reference maps that differ by that shift.
+    // Each body is stress-free (F = I to round-off) only if a cell takes one
+    // body's reference map and differences do not straddle the bodies; the
+    // average over all particles gives det F far from 1 there.
+    const Comm comm;
+    CaseConfig c = discCase(0.0, 4, 8);
+    c.solids.clear();
+    for (int b = 0; b < 2; ++b) {
+        SolidConfig block;
+        block.name = b == 0 ? "left" : "right";
+        block.shape.kind = ShapeKind::Rectangle;
+        block.shape.lo = {b == 0 ? 0.2 : 0.5, 0.3, 0.0};
+        block.shape.hi = {b == 0 ? 0.5 : 0.8, 0.7, 0.0};
+        block.material = {1.0, 0.1, 0.01};
+        c.solids.push_back(block);
+    }
+    Simulation sim(c, comm);
+    const double shift = sim.state().grid().dx() / 3.0;
+    ParticleContainer& particles = sim.state().particles;
+    for (int l = 0; l < particles.numSets(); ++l) {
+        ParticleSet& set = particles.set(l);
+        for (std::size_t p = 0; p < set.size(); ++p) {
+            if (set.bodies()[p] == 1) {
+                set.x(0)[p] += shift; // X stays: a rigid translation
+            }
+        }
+    }
+    sim.solid()->update();
+    const auto [errF, errS] = affineErrors(sim, Eigen::Matrix2d::Identity(), 0.1, comm);
+    CHECK(errF < 1e-12);
+    CHECK(errS < 1e-12);
+}
