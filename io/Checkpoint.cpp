@@ -4,6 +4,7 @@
 #include "io/CaseConfig.hpp"
 
 #include "io/Hdf5.hpp"
+#include "io/ParticleRows.hpp"
 
 #include <algorithm>
 #include <array>
@@ -189,27 +190,17 @@ void writeCheckpoint(const std::string& path, const SimulationState& state, cons
             writeRows(fields.get(), name.c_str(), numCubes, width, cubeRows, field->data(), dxpl.get());
         }
 
-        // Particles: per-cube counts, then every member in (cube, id) order.
+        // Particles: every member in (cube, id) order.
         const ParticleContainer& particles = state.particles;
-        std::vector<long long> counts(static_cast<std::size_t>(numCubes), 0);
-        for (int l = 0; l < particles.numSets(); ++l) {
-            counts[static_cast<std::size_t>(particles.cube(l))] = static_cast<long long>(particles.set(l).size());
-        }
-        MPI_Allreduce(MPI_IN_PLACE, counts.data(), static_cast<int>(counts.size()), MPI_LONG_LONG, MPI_SUM,
-                      comm.raw());
-        std::vector<long long> offsets(counts.size() + 1, 0);
-        for (std::size_t c = 0; c < counts.size(); ++c) {
-            offsets[c + 1] = offsets[c] + counts[c];
-        }
-        const hsize_t total = static_cast<hsize_t>(offsets.back());
-        RowBlocks particleRows;
+        const ParticleRows layout = particleRows(particles, state.grid().numCubes(), comm);
+        const std::vector<long long>& offsets = layout.offsets;
+        const hsize_t total = static_cast<hsize_t>(layout.total());
+        const RowBlocks& particleRows = layout.rows;
         std::vector<long long> ids;
         std::vector<int> bodies;
         std::vector<double> x, X, volume, vPrev, wrap;
         for (int l = 0; l < particles.numSets(); ++l) {
             const ParticleSet& set = particles.set(l);
-            particleRows.first.push_back(static_cast<hsize_t>(offsets[static_cast<std::size_t>(particles.cube(l))]));
-            particleRows.count.push_back(set.size());
             for (std::size_t p = 0; p < set.size(); ++p) {
                 ids.push_back(static_cast<long long>(set.ids()[p]));
                 bodies.push_back(set.bodies()[p]);

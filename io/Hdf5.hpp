@@ -129,7 +129,7 @@ struct RowBlocks {
     }
 };
 
-inline void selectRows(hid_t fileSpace, const RowBlocks& blocks, hsize_t width, int rank) {
+inline void selectRows(hid_t fileSpace, const RowBlocks& blocks, hsize_t width) {
     H5Sselect_none(fileSpace);
     for (std::size_t b = 0; b < blocks.first.size(); ++b) {
         if (blocks.count[b] == 0) {
@@ -137,9 +137,8 @@ inline void selectRows(hid_t fileSpace, const RowBlocks& blocks, hsize_t width, 
         }
         const hsize_t start[2] = {blocks.first[b], 0};
         const hsize_t count[2] = {blocks.count[b], width};
-        H5Sselect_hyperslab(fileSpace, H5S_SELECT_OR, start, nullptr, count, nullptr);
+        H5Sselect_hyperslab(fileSpace, H5S_SELECT_OR, start, nullptr, count, nullptr); // 1D: first entries only
     }
-    (void)rank;
 }
 
 template <class T>
@@ -155,17 +154,7 @@ void writeRows(hid_t group, const char* name, hsize_t totalRows, hsize_t width, 
     }
     const hsize_t mine = blocks.rows() * width;
     H5Id memSpace(H5Screate_simple(1, &mine, nullptr), H5Sclose);
-    if (rankOfSpace == 1) {
-        H5Sselect_none(fileSpace.get());
-        for (std::size_t b = 0; b < blocks.first.size(); ++b) {
-            if (blocks.count[b] > 0) {
-                H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_OR, &blocks.first[b], nullptr, &blocks.count[b],
-                                    nullptr);
-            }
-        }
-    } else {
-        selectRows(fileSpace.get(), blocks, width, 0);
-    }
+    selectRows(fileSpace.get(), blocks, width);
     if (mine == 0) {
         H5Sselect_none(memSpace.get());
     }
@@ -193,17 +182,7 @@ bool readRows(hid_t group, const char* name, hsize_t expectRows, hsize_t width, 
     const hsize_t mine = blocks.rows() * width;
     local.assign(static_cast<std::size_t>(mine), T{});
     H5Id memSpace(H5Screate_simple(1, &mine, nullptr), H5Sclose);
-    if (rankOfSpace == 1) {
-        H5Sselect_none(fileSpace.get());
-        for (std::size_t b = 0; b < blocks.first.size(); ++b) {
-            if (blocks.count[b] > 0) {
-                H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_OR, &blocks.first[b], nullptr, &blocks.count[b],
-                                    nullptr);
-            }
-        }
-    } else {
-        selectRows(fileSpace.get(), blocks, width, 0);
-    }
+    selectRows(fileSpace.get(), blocks, width);
     if (mine == 0) {
         H5Sselect_none(memSpace.get());
     }

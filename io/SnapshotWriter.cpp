@@ -2,6 +2,7 @@
 
 #include "core/base/Error.hpp"
 #include "io/Hdf5.hpp"
+#include "io/ParticleRows.hpp"
 
 #include <Eigen/Dense>
 
@@ -238,25 +239,14 @@ void SnapshotWriter::write(const Simulation& simulation) {
         }
         if (wants(m_config, "particles")) {
             const ParticleContainer& particles = s.particles;
-            std::vector<long long> counts(static_cast<std::size_t>(s.grid().numCubes()), 0);
-            for (int l = 0; l < particles.numSets(); ++l) {
-                counts[static_cast<std::size_t>(particles.cube(l))] = static_cast<long long>(particles.set(l).size());
-            }
-            MPI_Allreduce(MPI_IN_PLACE, counts.data(), static_cast<int>(counts.size()), MPI_LONG_LONG, MPI_SUM,
-                          m_comm.raw());
-            std::vector<long long> offsets(counts.size() + 1, 0);
-            for (std::size_t c = 0; c < counts.size(); ++c) {
-                offsets[c + 1] = offsets[c] + counts[c];
-            }
-            particleCount = offsets.back();
-            RowBlocks rows;
+            const ParticleRows layout = particleRows(particles, s.grid().numCubes(), m_comm);
+            particleCount = layout.total();
+            const RowBlocks& rows = layout.rows;
             std::vector<long long> ids;
             std::vector<int> bodies;
             std::vector<double> x, X, detF, sigma;
             for (int l = 0; l < particles.numSets(); ++l) {
                 const ParticleSet& set = particles.set(l);
-                rows.first.push_back(static_cast<hsize_t>(offsets[static_cast<std::size_t>(particles.cube(l))]));
-                rows.count.push_back(set.size());
                 for (std::size_t p = 0; p < set.size(); ++p) {
                     ids.push_back(static_cast<long long>(set.ids()[p]));
                     bodies.push_back(set.bodies()[p]);

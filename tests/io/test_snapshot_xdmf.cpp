@@ -5,6 +5,7 @@
 // Runs at 1-4 ranks (each rank writes its own cubes' blocks).
 #include "io/SnapshotWriter.hpp"
 #include "tests/support/FluidCases.hpp"
+#include "tests/support/SolidCases.hpp"
 
 #include <XdmfAttribute.hpp>
 #include <XdmfDomain.hpp>
@@ -25,24 +26,8 @@ using namespace cubefsi;
 namespace {
 
 CaseConfig discCase(const std::string& dir) {
-    CaseConfig c;
+    CaseConfig c = test::discInCavityCase(1.0, 4, 8);
     c.name = "snapshot_test";
-    c.domain.dimension = 2;
-    c.domain.lo = {0.0, 0.0, 0.0};
-    c.domain.hi = {1.0, 1.0, 1.0};
-    c.mesh.cubes = {4, 4, 1};
-    c.mesh.cellsPerCube = 8;
-    c.fluid.viscosity = 0.01;
-    c.boundary.faces[3].velocity = {1.0, 0.0, 0.0};
-    SolidConfig disc;
-    disc.name = "disc";
-    disc.shape.kind = ShapeKind::Circle;
-    disc.shape.center = {0.6, 0.5, 0.0};
-    disc.shape.radius = 0.2;
-    disc.material = {1.0, 0.1, 0.01};
-    c.solids.push_back(disc);
-    c.time.mode = TimeStepMode::Cfl;
-    c.time.cfl = 0.5;
     c.time.end = 0.1;
     c.output.directory = dir;
     c.output.everySteps = 10;

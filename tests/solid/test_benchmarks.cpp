@@ -46,6 +46,7 @@
 #include "core/TimeStepControl.hpp"
 #include "core/base/Error.hpp"
 #include "tests/support/FluidCases.hpp"
+#include "tests/support/SolidCases.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -339,27 +340,9 @@ void comparePaths(const Comm& comm, const std::string& bench, const std::map<int
 
 // S2: soft disc in the Re 100 lid cavity (Zhao, Freund & Moser 2008).
 CaseConfig s2Case(int cubes, int n, double end) {
-    CaseConfig c;
+    CaseConfig c = test::discInCavityCase(1.0, cubes, n);
     c.name = "soft_disc_cavity";
-    c.domain.dimension = 2;
-    c.domain.lo = {0.0, 0.0, 0.0};
-    c.domain.hi = {1.0, 1.0, 1.0};
-    c.mesh.cubes = {cubes, cubes, 1};
-    c.mesh.cellsPerCube = n;
-    c.fluid.density = 1.0;
-    c.fluid.viscosity = 0.01;
-    c.boundary.faces[3].velocity = {1.0, 0.0, 0.0}; // lid y = 1
-    SolidConfig disc;
-    disc.name = "disc";
-    disc.shape.kind = ShapeKind::Circle;
-    disc.shape.center = {0.6, 0.5, 0.0};
-    disc.shape.radius = 0.2;
-    disc.material = {1.0, 0.1, 0.01};
-    disc.particlesPerCell = {2, 2, 1};
-    c.solids.push_back(disc);
     c.time.end = end;
-    c.time.mode = TimeStepMode::Cfl;
-    c.time.cfl = 0.5;
     return c;
 }
 

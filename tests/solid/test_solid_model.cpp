@@ -3,6 +3,7 @@
 // stretch -> the expected B and sigma), a stress-free disc at rest stays at
 // rest, and a short disc-in-cavity run does not depend on the rank count.
 #include "tests/support/FluidCases.hpp"
+#include "tests/support/SolidCases.hpp"
 
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
@@ -13,28 +14,7 @@ using namespace cubefsi;
 
 namespace {
 
-CaseConfig discCase(double lid, int cubes, int n) {
-    CaseConfig c;
-    c.domain.dimension = 2;
-    c.domain.lo = {0.0, 0.0, 0.0};
-    c.domain.hi = {1.0, 1.0, 1.0};
-    c.mesh.cubes = {cubes, cubes, 1};
-    c.mesh.cellsPerCube = n;
-    c.fluid.viscosity = 0.01;
-    c.boundary.faces[3].velocity = {lid, 0.0, 0.0};
-    SolidConfig disc;
-    disc.name = "disc";
-    disc.shape.kind = ShapeKind::Circle;
-    disc.shape.center = {0.6, 0.5, 0.0};
-    disc.shape.radius = 0.2;
-    disc.material = {1.0, 0.1, 0.01};
-    disc.particlesPerCell = {2, 2, 1};
-    c.solids.push_back(disc);
-    c.time.end = 1.0;
-    c.time.mode = TimeStepMode::Cfl;
-    c.time.cfl = 0.5;
-    return c;
-}
+CaseConfig discCase(double lid, int cubes, int n) { return test::discInCavityCase(lid, cubes, n); }
 
 // Replaces every particle's reference map by X = A^-1 (x - c) + c, so F = A.
 void setAffineReferenceMap(Simulation& sim, const Eigen::Matrix2d& A) {
