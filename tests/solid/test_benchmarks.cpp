@@ -21,6 +21,7 @@
 //   CUBEFSI_S3_END, CUBEFSI_S3_END_<n>, CUBEFSI_S3_SIZES (default 32,64)
 //   CUBEFSI_S4_END (default 1), CUBEFSI_S5_END (default 10)
 //   CUBEFSI_S4_CELLS, CUBEFSI_S4_CFL, CUBEFSI_S4_ALPHA (solid_model.artificial_viscosity),
+//   CUBEFSI_S4_PPC (particles per cell and direction),
 //   CUBEFSI_S5_CFL, CUBEFSI_S5_ALPHA: studies only (the benchmarks use cfl 0.5, alpha 0.1)
 // Resolutions may run in separate processes: the path comparisons read the
 // other resolution's centroid CSV from the report directory.
@@ -397,7 +398,8 @@ CaseConfig s4Case(int cubes, int n, double end) {
     disc.shape.radius = 0.2;
     disc.material = {1.0, kS4G, 0.0};
     c.artificialViscosity = envDouble("CUBEFSI_S4_ALPHA", c.artificialViscosity);
-    disc.particlesPerCell = {2, 2, 1};
+    const int ppc = static_cast<int>(envDouble("CUBEFSI_S4_PPC", 2));
+    disc.particlesPerCell = {ppc, ppc, 1};
     c.solids.push_back(disc);
     c.time.end = end;
     c.time.mode = TimeStepMode::Cfl;
