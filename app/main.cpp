@@ -18,6 +18,7 @@
 #include "io/SnapshotWriter.hpp"
 
 #include <cstdio>
+#include <sys/resource.h>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -65,6 +66,13 @@ void printTimingSummary(std::ostream& out, const Comm& comm, const Simulation& s
         std::snprintf(line, sizeof line, "  %-40s %10.3f / %10.3f\n", name, lo, hi);
         out << line;
     }
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    const double mib = static_cast<double>(usage.ru_maxrss) / 1024.0; // ru_maxrss is in KiB on Linux
+    char line[160];
+    std::snprintf(line, sizeof line, "  %-40s %10.1f / %10.1f\n", "peak resident memory per rank (MiB)",
+                  comm.min(mib), comm.max(mib));
+    out << line;
 }
 
 int run(const Comm& comm, int argc, char** argv) {
