@@ -177,8 +177,8 @@ TEST_CASE("Couette sandwich against the exact periodic solution", "[.validation]
 
 // Study (not a pass/fail test): the growth of x-dependent modes from
 // round-off. Prints, every 0.25, the largest amplitude over the rows of each
-// x-Fourier mode k = 1 .. n/2 of u and v, and the x-spread of u and v per row
-// at the end. This is how the instability of the purely elastic slab was
+// x-Fourier mode k = 1 .. n/2 of u and v, and per row at the end the x-spread
+// of u and v and the error of the row mean against the exact solution. This is how the instability of the purely elastic slab was
 // measured (README, "Artificial viscosity"). Environment:
 // CUBEFSI_COUETTE_CELLS (8: h = 1/32; 16: 1/64), CUBEFSI_COUETTE_END (4),
 // CUBEFSI_COUETTE_ALPHA (solid_model.artificial_viscosity),
@@ -240,8 +240,13 @@ TEST_CASE("Couette sandwich: growth of x-modes (study)", "[.study][couette-modes
                     loV = std::min(loV, v[at(i, gj)]);
                     hiV = std::max(hiV, v[at(i, gj)]);
                 }
-                std::cout << "y " << -1.0 + (gj + 0.5) * sim.state().grid().dx() << " x-spread u " << hi - lo
-                          << " v " << hiV - loV << "\n";
+                double mean = 0.0;
+                for (int i = 0; i < n; ++i) {
+                    mean += u[at(i, gj)] / n;
+                }
+                const double y = -1.0 + (gj + 0.5) * sim.state().grid().dx();
+                std::cout << "y " << y << " x-spread u " << hi - lo << " v " << hiV - loV << " |mean u - exact| "
+                          << std::abs(mean - exactCouette(y, sim.state().time)) << "\n";
             }
         }
     }
