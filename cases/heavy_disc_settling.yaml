@@ -28,6 +28,11 @@ solids:
       viscosity: 0.01
     particles_per_cell: 2
 
+# The default 0.1 ends in a CFL failure at t = 8.06 near the floor, 0.2 at
+# t = 10.76; 0.3 runs on (README, S5).
+solid_model:
+  artificial_viscosity: 0.3
+
 time:
   end: 10
   cfl: 0.5

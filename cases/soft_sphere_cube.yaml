@@ -30,6 +30,11 @@ solids:
       viscosity: 0.01
     particles_per_cell: 2
 
+# The default 0.1 ends in a CFL failure at t = 4.98 at 32^3 (sphere pressed
+# against the lid); 0.2 runs to t = 8 (README, S3).
+solid_model:
+  artificial_viscosity: 0.2
+
 time:
   end: 8
   cfl: 0.5

@@ -22,7 +22,8 @@
 //   CUBEFSI_S4_END (default 1), CUBEFSI_S5_END (default 10)
 //   CUBEFSI_S4_CELLS, CUBEFSI_S4_CFL, CUBEFSI_S4_ALPHA (solid_model.artificial_viscosity),
 //   CUBEFSI_S4_PPC (particles per cell and direction),
-//   CUBEFSI_S5_CFL, CUBEFSI_S5_ALPHA: studies only (the benchmarks use cfl 0.5, alpha 0.1)
+//   CUBEFSI_S3_ALPHA, CUBEFSI_S5_CFL, CUBEFSI_S5_ALPHA: studies only (the benchmarks use
+//   cfl 0.5 and alpha 0.1, except S3: 0.2 and S5: 0.3, as their case files)
 // Resolutions may run in separate processes: the path comparisons read the
 // other resolution's centroid CSV from the report directory.
 //
@@ -339,6 +340,10 @@ void comparePaths(const Comm& comm, const std::string& bench, const std::map<int
 
 // ---------------------------------------------------------------- cases
 
+// solid_model.artificial_viscosity of the S3 and S5 case files.
+constexpr double kS3Alpha = 0.2;
+constexpr double kS5Alpha = 0.3;
+
 // S2: soft disc in the Re 100 lid cavity (Zhao, Freund & Moser 2008).
 CaseConfig s2Case(int cubes, int n, double end) {
     CaseConfig c = test::discInCavityCase(1.0, cubes, n);
@@ -370,6 +375,9 @@ CaseConfig s3Case(int cubes, int n, double end) {
     c.time.end = end;
     c.time.mode = TimeStepMode::Cfl;
     c.time.cfl = 0.5;
+    // At 32^3 alpha = 0.1 ends in a CFL failure at t = 4.98 (the sphere pressed
+    // against the lid); 0.2 and 0.3 run to t = 8 (README, S3).
+    c.artificialViscosity = envDouble("CUBEFSI_S3_ALPHA", kS3Alpha);
     return c;
 }
 
@@ -435,7 +443,8 @@ CaseConfig s5Case(int n, double end) {
     c.time.end = end;
     c.time.mode = TimeStepMode::Cfl;
     c.time.cfl = envDouble("CUBEFSI_S5_CFL", 0.5);
-    c.artificialViscosity = envDouble("CUBEFSI_S5_ALPHA", c.artificialViscosity);
+    // alpha = 0.1 ends in a CFL failure at t = 8.06, 0.2 at 10.76 (README, S5).
+    c.artificialViscosity = envDouble("CUBEFSI_S5_ALPHA", kS5Alpha);
     return c;
 }
 
