@@ -38,10 +38,7 @@ void installStopSignalHandlers() {
 }
 
 RunControl::RunControl(const CaseConfig& config, const Comm& comm, double startTime)
-    : m_config(config), m_comm(comm) {
-    const double every = config.checkpoint.everyTime;
-    m_nextTime = every > 0.0 ? (std::floor(startTime / every + 1e-9) + 1.0) * every : 0.0;
-}
+    : m_config(config), m_comm(comm), m_everyTime(config.checkpoint.everyTime, startTime) {}
 
 bool RunControl::checkpointsEnabled() const {
     const CheckpointConfig& c = m_config.checkpoint;
@@ -57,20 +54,15 @@ RunControl::Decision RunControl::afterStep(const SimulationState& state, bool fi
     // rank counts.
     int signal = static_cast<int>(g_stopSignal);
     MPI_Allreduce(MPI_IN_PLACE, &signal, 1, MPI_INT, MPI_MAX, m_comm.raw());
-    int flags[3] = {0, 0, 0}; // walltime, minutes due, time due
+    int flags[2] = {0, 0}; // walltime reached, every_minutes due
     if (m_comm.isRoot()) {
         const double limit = m_config.time.walltimeLimit;
         // Stop while two more of the slowest steps still fit.
         flags[0] = limit > 0.0 && wallSeconds + 2.0 * m_maxStepWall >= limit;
         flags[1] = c.everyMinutes > 0.0 && wallSeconds - m_lastCheckpointWall >= 60.0 * c.everyMinutes;
     }
-    MPI_Bcast(flags, 3, MPI_INT, 0, m_comm.raw());
-    if (c.everyTime > 0.0 && state.time >= m_nextTime * (1.0 - 1e-12)) {
-        flags[2] = 1;
-        while (m_nextTime <= state.time * (1.0 + 1e-12)) {
-            m_nextTime += c.everyTime;
-        }
-    }
+    MPI_Bcast(flags, 2, MPI_INT, 0, m_comm.raw());
+    const bool timeDue = m_everyTime.due(state.time); // simulated time: the same on every rank
     if (signal != 0) {
         d.stop = true;
         d.reason = signalName(signal);
@@ -78,7 +70,7 @@ RunControl::Decision RunControl::afterStep(const SimulationState& state, bool fi
         d.stop = true;
         d.reason = "time.walltime_limit";
     }
-    d.checkpoint = d.stop || flags[1] || flags[2] || (c.everySteps > 0 && state.step % c.everySteps == 0) ||
+    d.checkpoint = d.stop || flags[1] || timeDue || (c.everySteps > 0 && state.step % c.everySteps == 0) ||
                    (finished && checkpointsEnabled());
     return d;
 }

@@ -12,6 +12,7 @@
 #include "core/CaseParameters.hpp"
 #include "core/SimulationState.hpp"
 #include "core/base/Comm.hpp"
+#include "core/base/TimeSchedule.hpp"
 
 #include <string>
 
@@ -36,7 +37,7 @@ public:
 private:
     CaseConfig m_config;
     Comm m_comm;
-    double m_nextTime;
+    TimeSchedule m_everyTime;
     double m_lastCheckpointWall = 0.0;
     double m_lastWall = 0.0;
     double m_maxStepWall = 0.0;

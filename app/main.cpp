@@ -131,8 +131,8 @@ int run(const Comm& comm, int argc, char** argv) {
     const long long resumeStep = restartFile.empty() ? -1 : simulation.state().step;
     MonitorWriter monitors(config, comm, resumeStep);
     SnapshotWriter snapshots(config, comm, resumeStep);
-    if (snapshots.due(simulation.state())) {
-        snapshots.write(simulation); // the initial state
+    if (snapshots.due(simulation.state(), restartFile.empty())) {
+        snapshots.write(simulation); // the initial state of a fresh run
     }
     RunControl control(config, comm, simulation.state().time);
     installStopSignalHandlers();

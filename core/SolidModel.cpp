@@ -243,6 +243,12 @@ void SolidModel::depositReferenceMap() {
                 const ConstFieldView wb = static_cast<const Field&>(m_bodyWeight).view(cube);
                 const FieldView w = m_weight.view(cube);
                 const FieldView owner = m_owner.view(cube);
+                ConstFieldView from[6];
+                FieldView to[6];
+                for (int c = 0; c < 2 * d; ++c) {
+                    from[c] = static_cast<const Field&>(m_bodyMoments).view(cube, c);
+                    to[c] = m_moments.view(cube, c);
+                }
                 for (int k = 0; k < L.nz(); ++k) {
                     for (int j = 0; j < L.n; ++j) {
                         for (int i = 0; i < L.n; ++i) {
@@ -252,8 +258,7 @@ void SolidModel::depositReferenceMap() {
                             w(i, j, k) = wb(i, j, k);
                             owner(i, j, k) = b;
                             for (int c = 0; c < 2 * d; ++c) {
-                                m_moments.view(cube, c)(i, j, k) =
-                                    static_cast<const Field&>(m_bodyMoments).view(cube, c)(i, j, k);
+                                to[c](i, j, k) = from[c](i, j, k);
                             }
                         }
                     }

@@ -121,7 +121,8 @@ std::string attributeType(int comps) {
 } // namespace
 
 SnapshotWriter::SnapshotWriter(const CaseConfig& config, const Comm& comm, long long resumeStep)
-    : m_config(config), m_comm(comm), m_everySteps(config.output.everySteps), m_everyTime(config.output.everyTime) {
+    : m_config(config), m_comm(comm), m_everySteps(config.output.everySteps),
+      m_everyTime(config.output.everyTime, 0.0) {
     const std::filesystem::path index = std::filesystem::path(config.output.directory) / "snapshots.csv";
     std::string kept;
     if (comm.isRoot() && resumeStep >= 0) {
@@ -143,8 +144,8 @@ SnapshotWriter::SnapshotWriter(const CaseConfig& config, const Comm& comm, long 
         std::sscanf(line.c_str(), "%lld,%lf,%lld", &e.step, &e.time, &e.particles);
         m_series.push_back(e);
     }
-    if (!m_series.empty() && m_everyTime > 0.0) {
-        m_nextTime = (std::floor(m_series.back().time / m_everyTime + 1e-9) + 1.0) * m_everyTime;
+    if (!m_series.empty()) {
+        m_everyTime = TimeSchedule(config.output.everyTime, m_series.back().time);
     }
 }
 
@@ -156,18 +157,12 @@ std::string SnapshotWriter::particlesXdmfPath() const {
     return (std::filesystem::path(m_config.output.directory) / "particles.xmf").string();
 }
 
-bool SnapshotWriter::due(const SimulationState& state, bool last) {
+bool SnapshotWriter::due(const SimulationState& state, bool force) {
     if (!enabled() || (!m_series.empty() && m_series.back().step == state.step)) {
         return false; // off, or already written (e.g. the restart step)
     }
-    bool due = last || (m_everySteps > 0 && state.step % m_everySteps == 0);
-    if (m_everyTime > 0.0 && state.time >= m_nextTime * (1.0 - 1e-12)) {
-        due = true;
-        while (m_nextTime <= state.time * (1.0 + 1e-12)) {
-            m_nextTime += m_everyTime;
-        }
-    }
-    return due;
+    const bool timeDue = m_everyTime.due(state.time);
+    return timeDue || force || (m_everySteps > 0 && state.step % m_everySteps == 0);
 }
 
 void SnapshotWriter::write(const Simulation& simulation) {

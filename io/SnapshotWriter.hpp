@@ -14,6 +14,7 @@
 #include "core/CaseParameters.hpp"
 #include "core/Simulation.hpp"
 #include "core/base/Comm.hpp"
+#include "core/base/TimeSchedule.hpp"
 
 #include <string>
 #include <utility>
@@ -26,10 +27,11 @@ public:
     // resumeStep >= 0: a restart (earlier snapshots stay in the series).
     SnapshotWriter(const CaseConfig& config, const Comm& comm, long long resumeStep = -1);
 
-    bool enabled() const { return m_everySteps > 0 || m_everyTime > 0.0; }
-    // True when the state just reached is an output time, or the last state
-    // of the run (collective-safe: depends only on step and time).
-    bool due(const SimulationState& state, bool last = false);
+    bool enabled() const { return m_everySteps > 0 || m_everyTime.enabled(); }
+    // True when the state just reached is an output time, or when `force`
+    // (the first or last state of a run), unless this step is already written.
+    // Collective-safe: depends only on step and time.
+    bool due(const SimulationState& state, bool force = false);
     void write(const Simulation& simulation);
 
     std::string fieldsXdmfPath() const;
@@ -41,8 +43,7 @@ private:
     CaseConfig m_config;
     Comm m_comm;
     long long m_everySteps;
-    double m_everyTime;
-    double m_nextTime = 0.0;
+    TimeSchedule m_everyTime;
     struct Entry {
         long long step;
         double time;
