@@ -4,3 +4,7 @@ target_link_libraries(cubefsi_app_lib PUBLIC cubefsi_io cubefsi_core)
 
 add_executable(cubefsi main.cpp)
 target_link_libraries(cubefsi PRIVATE cubefsi_app_lib)
+
+# Benchmark B4 (scripts/bench/run_bench.py): the Poisson solve alone.
+add_executable(cubefsi-poisson-bench PoissonBench.cpp)
+target_link_libraries(cubefsi-poisson-bench PRIVATE cubefsi_core)

@@ -37,11 +37,12 @@ void printDecomposition(std::ostream& out, const CaseConfig& config, const CubeG
                                                                ? " (METIS recursive bisection)"
                                                                : " (METIS k-way)")
         << "\n";
-    out << "  rank   cubes        cells  neighbour ranks\n";
+    out << "  rank   cubes        cells  halo face cells  neighbour ranks\n";
     for (int r = 0; r < partition.numParts(); ++r) {
         const auto ur = static_cast<std::size_t>(r);
         out << "  " << std::setw(4) << r << "  " << std::setw(6) << s.cubesPerRank[ur] << "  "
-            << std::setw(11) << s.cellsPerRank[ur] << "  ";
+            << std::setw(11) << s.cellsPerRank[ur] << "  " << std::setw(15) << s.haloFaceCellsPerRank[ur]
+            << "  ";
         if (s.neighbourRanks[ur].empty()) {
             out << "-";
         }

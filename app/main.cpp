@@ -8,6 +8,7 @@
 #include "core/MeshSetup.hpp"
 #include "core/Simulation.hpp"
 #include "core/base/Comm.hpp"
+#include "core/base/CommCounters.hpp"
 #include "core/base/Error.hpp"
 #include "core/base/Log.hpp"
 #include "core/base/Timer.hpp"
@@ -17,6 +18,7 @@
 #include "io/MonitorWriter.hpp"
 #include "io/SnapshotWriter.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <sys/resource.h>
 #include <fstream>
@@ -51,7 +53,8 @@ std::string readCaseText(const Comm& comm, const std::string& path) {
 
 // Per-stage wall time, min and max over the ranks (rank 0 prints).
 void printTimingSummary(std::ostream& out, const Comm& comm, const Simulation& simulation, double io,
-                        double total) {
+                        double total, long long steps) {
+    const CommCounters sent = commCounters(); // before this summary's own reductions
     const Simulation::StageTimes t = simulation.stageTimes();
     const std::pair<const char*, double> rows[] = {
         {"fluid predictor + correction", t.fluid - t.poisson}, {"pressure Poisson", t.poisson},
@@ -73,6 +76,20 @@ void printTimingSummary(std::ostream& out, const Comm& comm, const Simulation& s
     std::snprintf(line, sizeof line, "  %-40s %10.1f / %10.1f\n", "peak resident memory per rank (MiB)",
                   comm.min(mib), comm.max(mib));
     out << line;
+    // What a rank sends per step (the scaling model's input).
+    const double perStep = 1.0 / static_cast<double>(std::max(steps, 1LL));
+    const std::pair<const char*, double> sends[] = {
+        {"halo exchanges + accumulates", static_cast<double>(sent.haloCalls)},
+        {"halo messages to other ranks", static_cast<double>(sent.haloMessages)},
+        {"halo bytes to other ranks", sent.haloBytes},
+        {"collectives (allreduce, allgather)", static_cast<double>(sent.collectives)},
+        {"collective bytes contributed", sent.collectiveBytes}};
+    out << "communication per step (min / max over ranks):\n";
+    for (const auto& [name, count] : sends) {
+        std::snprintf(line, sizeof line, "  %-40s %10.1f / %10.1f\n", name, comm.min(count * perStep),
+                      comm.max(count * perStep));
+        out << line;
+    }
 }
 
 int run(const Comm& comm, int argc, char** argv) {
@@ -140,6 +157,8 @@ int run(const Comm& comm, int argc, char** argv) {
     std::string lastCheckpoint;
     RunControl::Decision stopped;
     Timer ioTimer;
+    commCounters() = CommCounters{};
+    const long long firstStep = simulation.state().step;
     const double loopStart = MPI_Wtime();
     simulation.run(out, cl.quiet, [&](const StepReport& r, double wall) {
         const ScopedTimer timedIo(ioTimer);
@@ -163,7 +182,7 @@ int run(const Comm& comm, int argc, char** argv) {
         return !d.stop;
     });
     const SimulationState& state = simulation.state();
-    printTimingSummary(out, comm, simulation, ioTimer.seconds(), MPI_Wtime() - loopStart);
+    printTimingSummary(out, comm, simulation, ioTimer.seconds(), MPI_Wtime() - loopStart, state.step - firstStep);
     if (stopped.stop) {
         out << "stopped by " << stopped.reason << " at step " << state.step << ", t = " << state.time
             << "; checkpoint " << lastCheckpoint << "\nresume with: mpirun -n " << comm.size() << " cubefsi "

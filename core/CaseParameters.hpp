@@ -70,6 +70,10 @@ struct MaterialConfig {
 // velocity (kept to show the difference, see DESIGN.md section 5).
 enum class ParticleVelocity { Face, Cell };
 
+// Kernel of the volume-fraction deposit (key solid_model.volume_fraction_kernel):
+// the quadratic B-spline (default) or the tent of the other transfers.
+enum class VolumeFractionKernel { Quadratic, Tent };
+
 struct SolidConfig {
     std::string name;                             // default "solid<index>"
     ShapeConfig shape;
@@ -145,6 +149,7 @@ struct CaseConfig {
     // Numerical Kelvin-Voigt damping of the solids, key solid_model.artificial_viscosity:
     // each body's viscosity gains alpha rho_s c_s h (c_s = sqrt(G / rho_s)), O(h).
     double artificialViscosity = 0.1;
+    VolumeFractionKernel volumeFractionKernel = VolumeFractionKernel::Quadratic;
     InitialConfig initial;
     TimeConfig time;
     PoissonConfig poisson;

@@ -1,5 +1,7 @@
 #include "core/PoissonLatticeSolver.hpp"
 
+#include "core/base/CommCounters.hpp"
+
 #include "core/PoissonLevel.hpp"
 #include "core/base/Error.hpp"
 #include "cube/BoundaryFill.hpp"
@@ -51,6 +53,7 @@ std::vector<double> PoissonLatticeSolver::gather(const std::vector<double>& mine
         offset += counts[r];
     }
     std::vector<double> slots(static_cast<std::size_t>(offset));
+    countCollective(8.0 * static_cast<double>(slots.size()));
     MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, slots.data(),
                    counts.data(), displs.data(), MPI_DOUBLE, m_comm.raw());
     std::vector<double> global(slots.size());

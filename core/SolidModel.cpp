@@ -501,11 +501,14 @@ void SolidModel::volumeFractionAndMixture() {
     const Real fullCell = std::pow(m_state.grid().dx(), m_dim);
     const double rhoF = m_config.fluid.density;
     const double muF = m_config.fluid.viscosity;
+    const CellKernel kernel = m_config.volumeFractionKernel == VolumeFractionKernel::Quadratic
+                                  ? CellKernel::QuadraticBSpline
+                                  : CellKernel::Tent;
     m_state.volumeFraction.fill(0.0);
     m_state.density.fill(0.0);   // sum_b phi_b rho_b, then the mixture
     m_state.viscosity.fill(0.0); // sum_b phi_b mu_b, then the mixture
     for (std::size_t b = 0; b < m_materials.size(); ++b) {
-        m_transfer.depositToCells(particles, m_phiWeight, static_cast<int>(b));
+        m_transfer.depositToCells(particles, m_phiWeight, static_cast<int>(b), kernel);
         m_transfer.completeDeposit(m_halo, DepositFields{&m_phiWeight, nullptr, kCellCentred});
         const Material& mat = m_materials[b];
         for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {

@@ -1,5 +1,6 @@
 #include "cube/HaloExchanger.hpp"
 
+#include "core/base/CommCounters.hpp"
 #include "core/base/Error.hpp"
 
 #include <algorithm>
@@ -9,6 +10,12 @@
 namespace cubefsi {
 
 namespace {
+
+void countHaloMessage(std::size_t values) {
+    CommCounters& c = commCounters();
+    ++c.haloMessages;
+    c.haloBytes += static_cast<double>(values * sizeof(Real));
+}
 
 // Each exchanger gets its own tag so that two plans in flight never match
 // each other's messages. Exchangers are built collectively, in the same order
@@ -162,6 +169,7 @@ void HaloExchanger::pack(const std::vector<Field*>& fields, const Item& item, co
 
 void HaloExchanger::start(const std::vector<Field*>& fields) {
     const ScopedTimer timed(m_timer);
+    ++commCounters().haloCalls;
     if (!m_inFlight.empty()) {
         throw InternalError("HaloExchanger::start: previous exchange not finished");
     }
@@ -190,6 +198,7 @@ void HaloExchanger::start(const std::vector<Field*>& fields) {
             pack(fields, it, m_sourceBox[static_cast<std::size_t>(it.offset)], false, out);
         }
         m_requests.emplace_back();
+        countHaloMessage(count);
         MPI_Isend(p.sendBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, kExchangeTag,
                   m_comm.raw(), &m_requests.back());
     }
@@ -242,6 +251,7 @@ void HaloExchanger::accumulate(const std::vector<Field*>& fields) {
         throw InternalError("HaloExchanger::accumulate: an exchange is in flight");
     }
     checkFields(fields);
+    ++commCounters().haloCalls;
     const std::size_t perCell = valuesPerCell(fields);
     // Reverse traffic: my ghost regions (recv items) go to the source owners.
     std::vector<MPI_Request> requests;
@@ -266,6 +276,7 @@ void HaloExchanger::accumulate(const std::vector<Field*>& fields) {
             pack(fields, it, m_ghostBox[static_cast<std::size_t>(it.offset)], true, out);
         }
         requests.emplace_back();
+        countHaloMessage(count);
         MPI_Isend(p.sendBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, kAccumulateTag,
                   m_comm.raw(), &requests.back());
     }

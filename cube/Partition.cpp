@@ -315,10 +315,14 @@ PartitionStats Partition::stats(const CubeGrid& grid, const std::vector<long lon
         }
     }
     const auto adj = faceAdjacency(grid);
+    s.haloFaceCellsPerRank.assign(np, 0);
     for (int c = 0; c < grid.numCubes(); ++c) {
         for (const auto& [n, w] : adj[static_cast<std::size_t>(c)]) {
-            if (n > c && owner(n) != owner(c)) {
-                s.edgeCut += w;
+            if (owner(n) != owner(c)) {
+                s.haloFaceCellsPerRank[static_cast<std::size_t>(owner(c))] += w;
+                if (n > c) {
+                    s.edgeCut += w;
+                }
             }
         }
     }

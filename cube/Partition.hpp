@@ -20,6 +20,10 @@ struct PartitionStats {
     std::vector<long long> weightPerRank;
     double imbalance = 0.0; // max weight / mean weight - 1
     long long edgeCut = 0;  // cells on cube faces whose two sides have different owners
+    // Per rank: cells on its cubes' faces whose other side another rank owns
+    // (what one exchange of one ghost layer of one field sends, edges and
+    // corners aside).
+    std::vector<long long> haloFaceCellsPerRank;
     std::vector<std::vector<int>> neighbourRanks; // halo partners per rank (26/8-neighbourhood)
 };
 

@@ -451,6 +451,8 @@ void readCase(NodeReader& r, CaseConfig& c) {
         s->getEnum("particle_velocity", c.particleVelocity,
                    {{"face", ParticleVelocity::Face}, {"cell", ParticleVelocity::Cell}});
         s->get("artificial_viscosity", c.artificialViscosity, Range::atLeast(0.0));
+        s->getEnum("volume_fraction_kernel", c.volumeFractionKernel,
+                   {{"quadratic", VolumeFractionKernel::Quadratic}, {"tent", VolumeFractionKernel::Tent}});
         s->finish();
     }
     if (std::optional<NodeReader> s = r.section("initial")) {
@@ -850,6 +852,8 @@ std::string toYaml(const CaseConfig& c) {
       << (c.particleVelocity == ParticleVelocity::Face ? "face" : "cell");
     e << YAML::Key << "artificial_viscosity" << YAML::Value;
     emitNumber(e, c.artificialViscosity);
+    e << YAML::Key << "volume_fraction_kernel" << YAML::Value
+      << (c.volumeFractionKernel == VolumeFractionKernel::Quadratic ? "quadratic" : "tent");
     e << YAML::EndMap;
 
     e << YAML::Key << "initial" << YAML::Value << YAML::BeginMap;

@@ -188,6 +188,38 @@ void depositSet(const ParticleSet& set, const CubeGeometry& g, const std::array<
     }
 }
 
+// Adds V_p w of every particle of the set with quadratic B-spline weights
+// (3^Dim cells, inside ghost layer 1).
+template <int Dim>
+void depositQuadraticSet(const ParticleSet& set, const CubeGeometry& g, int body, Real* weight,
+                         std::ptrdiff_t sy, std::ptrdiff_t sz) {
+    const std::array<const Real*, 3> x = positionArrays(set);
+    const Real* volume = set.volume().data();
+    const int* bodies = set.bodies().data();
+    const std::size_t count = set.size();
+    for (std::size_t p = 0; p < count; ++p) {
+        if (body != kAllBodies && bodies[p] != body) {
+            continue;
+        }
+        QuadraticAxisStencil st[3];
+        for (int a = 0; a < Dim; ++a) {
+            st[a] = quadraticCellStencil(x[static_cast<std::size_t>(a)][p], g.lo[a], g.invH, g.n);
+        }
+        const int nk = Dim == 3 ? 3 : 1;
+        const std::ptrdiff_t k0 = Dim == 3 ? st[2].i0 : 0;
+        for (int dk = 0; dk < nk; ++dk) {
+            const Real wz = volume[p] * (Dim == 3 ? st[2].w[dk] : 1.0);
+            for (int dj = 0; dj < 3; ++dj) {
+                const Real wyz = wz * st[1].w[dj];
+                Real* row = weight + (k0 + dk) * sz + (st[1].i0 + dj) * sy + st[0].i0;
+                row[0] += wyz * st[0].w[0];
+                row[1] += wyz * st[0].w[1];
+                row[2] += wyz * st[0].w[2];
+            }
+        }
+    }
+}
+
 // Calls fn(i, j, k) for every index of the plane `at` along `axis`, over the
 // full block (ghosts included) or only the interior along the other axes.
 template <class Fn>
@@ -443,9 +475,25 @@ void ParticleTransfer::depositToCells(const ParticleContainer& particles,
     deposit(kCellCentred, particles, &columns, weight, &values, body);
 }
 
-void ParticleTransfer::depositToCells(const ParticleContainer& particles, Field& weight,
-                                      int body) const {
-    deposit(kCellCentred, particles, nullptr, weight, nullptr, body);
+void ParticleTransfer::depositToCells(const ParticleContainer& particles, Field& weight, int body,
+                                      CellKernel kernel) const {
+    if (kernel == CellKernel::Tent) {
+        deposit(kCellCentred, particles, nullptr, weight, nullptr, body);
+        return;
+    }
+    checkField(weight, "depositToCells", 1);
+    checkParticles(particles, "depositToCells");
+    weight.fill(0.0);
+    const CubeLayout& layout = weight.layout();
+    for (int l = 0; l < particles.numSets(); ++l) {
+        const CubeGeometry g = geometryOf(m_grid, particles.cube(l));
+        Real* w = weight.view(l, 0).origin;
+        if (m_grid.dimension() == 2) {
+            depositQuadraticSet<2>(particles.set(l), g, body, w, layout.sy(), layout.sz());
+        } else {
+            depositQuadraticSet<3>(particles.set(l), g, body, w, layout.sy(), layout.sz());
+        }
+    }
 }
 
 void ParticleTransfer::depositToFaces(int axis, const ParticleContainer& particles,

@@ -80,6 +80,13 @@ constexpr int kCellCentred = -1;
 // Deposit every particle, whatever its body.
 constexpr int kAllBodies = -1;
 
+// Weights of a cell-centred weight-only deposit. The tent is the kernel of
+// every other transfer; the quadratic B-spline (3 cells per axis) is for the
+// volume fraction: a homogeneously stretched particle lattice (stretch 1.25,
+// 2 per cell) sampled by the tent gives phi ripples of +-7 % and loses 1.5-2 %
+// of the clipped area sum min(phi, 1); the B-spline about a fifth of that.
+enum class CellKernel { Tent, QuadraticBSpline };
+
 // Per-particle results for every set of a container: numComponents arrays per
 // set, each as long as the set (SoA like ParticleSet, so that an update is a
 // plain loop: x(a)[p] += dt * (1.5 * v.values(l, a)[p] - 0.5 * vPrev(a)[p])).
@@ -183,7 +190,7 @@ public:
     void depositToCells(const ParticleContainer& particles, const ParticleColumns& columns,
                         Field& weight, Field& values, int body = kAllBodies) const;
     void depositToCells(const ParticleContainer& particles, Field& weight,
-                        int body = kAllBodies) const;
+                        int body = kAllBodies, CellKernel kernel = CellKernel::Tent) const;
     // The same at the faces normal to `axis` (< dimension), nodes at the face
     // positions of that family.
     void depositToFaces(int axis, const ParticleContainer& particles,

@@ -4,7 +4,8 @@
 // position in cell units (shift = 1/2 for cell centres, 0 along the normal of
 // a face family). A particle has weight 1 - f on node i0 and f on node i0 + 1
 // (a tent of support one cell each side, i.e. linear interpolation).
-// Header-only, local, no allocation.
+// Header-only, local, no allocation. The quadratic B-spline below is the
+// smoother alternative for the volume-fraction deposit.
 #pragma once
 
 #include "core/base/Types.hpp"
@@ -32,6 +33,32 @@ inline AxisStencil axisStencil(Real x, Real lo, Real invH, Real shift, Real n, i
     int i = static_cast<int>(std::floor(t));
     i = i < maxBase ? i : maxBase;
     return AxisStencil{i, t - static_cast<Real>(i)};
+}
+
+// Quadratic B-spline stencil of cell-centred nodes along one axis: weights of
+// cells i0, i0 + 1, i0 + 2, where i0 + 1 is the cell holding the particle and
+// xi in [-1/2, 1/2] its offset from that centre: (1/2 - xi)^2 / 2,
+// 3/4 - xi^2, (1/2 + xi)^2 / 2 (they sum to 1). Support 3/2 cells each side
+// of a node, still inside ghost layer 1 (i0 >= -1, i0 + 2 <= n).
+struct QuadraticAxisStencil {
+    int i0 = 0;
+    Real w[3] = {0.0, 0.0, 0.0};
+};
+
+inline QuadraticAxisStencil quadraticCellStencil(Real x, Real lo, Real invH, Real n) {
+    Real s = (x - lo) * invH;
+    s = s > 0.0 ? s : 0.0; // NaN maps to 0
+    s = s < n ? s : n;
+    int c = static_cast<int>(std::floor(s));
+    const int last = static_cast<int>(n) - 1;
+    c = c < last ? c : last;
+    const Real xi = s - (static_cast<Real>(c) + 0.5);
+    QuadraticAxisStencil st;
+    st.i0 = c - 1;
+    st.w[0] = 0.5 * (0.5 - xi) * (0.5 - xi);
+    st.w[1] = 0.75 - xi * xi;
+    st.w[2] = 0.5 * (0.5 + xi) * (0.5 + xi);
+    return st;
 }
 
 } // namespace cubefsi

@@ -1,5 +1,6 @@
 #include "Comm.hpp"
 
+#include "CommCounters.hpp"
 #include "Error.hpp"
 
 namespace cubefsi {
@@ -29,30 +30,35 @@ void Comm::barrier() const { MPI_Barrier(m_comm); }
 
 double Comm::sum(double local) const {
     double global = 0.0;
+    countCollective(sizeof(local));
     MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_SUM, m_comm);
     return global;
 }
 
 long long Comm::sum(long long local) const {
     long long global = 0;
+    countCollective(sizeof(local));
     MPI_Allreduce(&local, &global, 1, MPI_LONG_LONG, MPI_SUM, m_comm);
     return global;
 }
 
 double Comm::max(double local) const {
     double global = 0.0;
+    countCollective(sizeof(local));
     MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, m_comm);
     return global;
 }
 
 double Comm::min(double local) const {
     double global = 0.0;
+    countCollective(sizeof(local));
     MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MIN, m_comm);
     return global;
 }
 
 long long Comm::max(long long local) const {
     long long global = 0;
+    countCollective(sizeof(local));
     MPI_Allreduce(&local, &global, 1, MPI_LONG_LONG, MPI_MAX, m_comm);
     return global;
 }
@@ -60,6 +66,7 @@ long long Comm::max(long long local) const {
 bool Comm::anyTrue(bool local) const {
     int l = local ? 1 : 0;
     int g = 0;
+    countCollective(sizeof(l));
     MPI_Allreduce(&l, &g, 1, MPI_INT, MPI_LOR, m_comm);
     return g != 0;
 }
@@ -67,6 +74,7 @@ bool Comm::anyTrue(bool local) const {
 bool Comm::allTrue(bool local) const {
     int l = local ? 1 : 0;
     int g = 0;
+    countCollective(sizeof(l));
     MPI_Allreduce(&l, &g, 1, MPI_INT, MPI_LAND, m_comm);
     return g != 0;
 }
@@ -83,6 +91,7 @@ double Comm::sumOrdered(const std::vector<double>& partialsByCube, const std::ve
         local[static_cast<std::size_t>(cubeIds[n])] = partialsByCube[n];
     }
     std::vector<double> global(local.size(), 0.0);
+    countCollective(8.0 * numCubes);
     MPI_Allreduce(local.data(), global.data(), numCubes, MPI_DOUBLE, MPI_SUM, m_comm);
     double total = 0.0;
     for (double v : global) {

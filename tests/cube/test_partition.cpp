@@ -67,6 +67,12 @@ TEST_CASE("Partition: balanced, deterministic, sensible edge cut", "[cube]") {
             if (grid.numCubes() >= 4 * parts) {
                 CHECK(s.imbalance <= std::max(0.05, granularity(grid.numCubes(), parts)) + 1e-12);
             }
+            // Every cut face cell is sent by both of its ranks.
+            long long halo = 0;
+            for (long long h : s.haloFaceCellsPerRank) {
+                halo += h;
+            }
+            CHECK(halo == 2 * s.edgeCut);
             if (parts == 1) {
                 CHECK(s.edgeCut == 0);
                 CHECK(s.imbalance == 0.0);
@@ -77,6 +83,7 @@ TEST_CASE("Partition: balanced, deterministic, sensible edge cut", "[cube]") {
     const CubeGrid square(2, Int3{4, 4, 1}, 16, Vec3::Zero(), 1.0, {false, false, false});
     const Partition halves(square, Partition::computeOwners(square, 2), 2, 0);
     CHECK(halves.stats(square).edgeCut == 4 * 16);
+    CHECK(halves.stats(square).haloFaceCellsPerRank == std::vector<long long>{4 * 16, 4 * 16});
 }
 
 TEST_CASE("Partition: extra per-cube weight moves cubes between parts", "[cube]") {

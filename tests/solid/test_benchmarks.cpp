@@ -22,6 +22,7 @@
 //   CUBEFSI_S4_END (default 1), CUBEFSI_S5_END (default 10)
 //   CUBEFSI_S4_CELLS, CUBEFSI_S4_CFL, CUBEFSI_S4_ALPHA (solid_model.artificial_viscosity),
 //   CUBEFSI_S4_PPC (particles per cell and direction),
+//   CUBEFSI_VF_KERNEL=tent (solid_model.volume_fraction_kernel),
 //   CUBEFSI_S3_ALPHA, CUBEFSI_S5_CFL, CUBEFSI_S5_ALPHA: studies only (the benchmarks use
 //   cfl 0.5 and alpha 0.1, except S3: 0.2 and S5: 0.3, as their case files)
 // Resolutions may run in separate processes: the path comparisons read the
@@ -340,6 +341,16 @@ void comparePaths(const Comm& comm, const std::string& bench, const std::map<int
 
 // ---------------------------------------------------------------- cases
 
+// CUBEFSI_VF_KERNEL=tent (study): the volume fraction from the tent instead of
+// the quadratic B-spline, to show the difference.
+CaseConfig withStudyKernel(CaseConfig c) {
+    const char* kernel = std::getenv("CUBEFSI_VF_KERNEL");
+    if (kernel != nullptr && std::string(kernel) == "tent") {
+        c.volumeFractionKernel = VolumeFractionKernel::Tent;
+    }
+    return c;
+}
+
 // solid_model.artificial_viscosity of the S3 and S5 case files.
 constexpr double kS3Alpha = 0.2;
 constexpr double kS5Alpha = 0.3;
@@ -349,7 +360,7 @@ CaseConfig s2Case(int cubes, int n, double end) {
     CaseConfig c = test::discInCavityCase(1.0, cubes, n);
     c.name = "soft_disc_cavity";
     c.time.end = end;
-    return c;
+    return withStudyKernel(c);
 }
 
 // S3: soft sphere in the lid cube (lid z = 1 moving in +x).
@@ -378,7 +389,7 @@ CaseConfig s3Case(int cubes, int n, double end) {
     // At 32^3 alpha = 0.1 ends in a CFL failure at t = 4.98 (the sphere pressed
     // against the lid); 0.2 and 0.3 run to t = 8 (README, S3).
     c.artificialViscosity = envDouble("CUBEFSI_S3_ALPHA", kS3Alpha);
-    return c;
+    return withStudyKernel(c);
 }
 
 // S4: soft disc in a Taylor-Green vortex (Jain, Kamrin & Mani 2019), free-slip box.
@@ -412,7 +423,7 @@ CaseConfig s4Case(int cubes, int n, double end) {
     c.time.end = end;
     c.time.mode = TimeStepMode::Cfl;
     c.time.cfl = 0.5;
-    return c;
+    return withStudyKernel(c);
 }
 
 Vec3 s4Velocity(const Vec3& x) {
@@ -445,7 +456,7 @@ CaseConfig s5Case(int n, double end) {
     c.time.cfl = envDouble("CUBEFSI_S5_CFL", 0.5);
     // alpha = 0.1 ends in a CFL failure at t = 8.06, 0.2 at 10.76 (README, S5).
     c.artificialViscosity = envDouble("CUBEFSI_S5_ALPHA", kS5Alpha);
-    return c;
+    return withStudyKernel(c);
 }
 
 // ---------------------------------------------------------------- S4 energy

@@ -198,6 +198,9 @@ TEST_CASE("Couette sandwich: growth of x-modes (study)", "[.study][couette-modes
     if (std::getenv("CUBEFSI_COUETTE_CELL_VELOCITY") != nullptr) {
         c.particleVelocity = ParticleVelocity::Cell;
     }
+    if (std::getenv("CUBEFSI_COUETTE_TENT_VOLUME") != nullptr) {
+        c.volumeFractionKernel = VolumeFractionKernel::Tent;
+    }
     Simulation sim(c, comm);
     const int rows = sim.state().grid().globalCells()[1];
     auto at = [n](int i, int gj) { return static_cast<std::size_t>((gj / n) * n * n + i + n * (gj % n)); };
