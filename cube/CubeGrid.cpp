@@ -35,6 +35,17 @@ CubeGrid::CubeGrid(int dimension, Int3 cubes, int cellsPerCube, Vec3 lo, Real dx
             }
         }
     }
+    m_boundaryFaces.assign(static_cast<std::size_t>(numCubes()), 0);
+    for (int id = 0; id < numCubes(); ++id) {
+        const Int3 c = lattice(id);
+        for (int face = 0; face < 2 * m_dim; ++face) {
+            const auto axis = static_cast<std::size_t>(faceAxis(face));
+            const bool boundary = !m_periodic[axis] && (faceSide(face) == 0 ? c[axis] == 0 : c[axis] == m_cubes[axis] - 1);
+            if (boundary) {
+                m_boundaryFaces[static_cast<std::size_t>(id)] |= static_cast<unsigned char>(1u << face);
+            }
+        }
+    }
 }
 
 long long CubeGrid::cellsPerCubeTotal() const {
@@ -96,15 +107,6 @@ int CubeGrid::offsetIndex(const Offset& o) const {
     throw InternalError("CubeGrid::offsetIndex: not a neighbour offset");
 }
 
-bool CubeGrid::isBoundaryFace(int id, int face) const {
-    const int axis = faceAxis(face);
-    if (axis >= m_dim || m_periodic[static_cast<std::size_t>(axis)]) {
-        return false;
-    }
-    const Int3 c = lattice(id);
-    return faceSide(face) == 0 ? c[static_cast<std::size_t>(axis)] == 0
-                               : c[static_cast<std::size_t>(axis)] == m_cubes[static_cast<std::size_t>(axis)] - 1;
-}
 
 int CubeGrid::cubeContaining(const Vec3& x) const {
     Int3 c{0, 0, 0};

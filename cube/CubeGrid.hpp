@@ -54,8 +54,11 @@ public:
     int offsetIndex(const Offset& o) const;
 
     // True when face f (x_lo .. z_hi) of this cube lies on a non-periodic
-    // domain boundary. In 2D the z faces are never boundaries.
-    bool isBoundaryFace(int id, int face) const;
+    // domain boundary. In 2D the z faces are never boundaries. A table lookup:
+    // boundary fills and face kernels ask per cube and face on every level.
+    bool isBoundaryFace(int id, int face) const {
+        return (m_boundaryFaces[static_cast<std::size_t>(id)] >> face) & 1;
+    }
 
     // Cube containing point x (clamped to the domain for points on its
     // boundary); -1 when x is outside a non-periodic direction.
@@ -69,6 +72,7 @@ private:
     Real m_dx;
     std::array<bool, 3> m_periodic;
     std::vector<Offset> m_offsets;
+    std::vector<unsigned char> m_boundaryFaces; // per cube: bit f set when face f is a boundary
 };
 
 } // namespace cubefsi

@@ -130,6 +130,16 @@ HaloExchanger::HaloExchanger(const CubeGrid& grid, const Partition& partition, c
             p.sends.push_back(Item{recv, static_cast<int>(o), src});
         }
     }
+    const std::ptrdiff_t sy = layout.sy();
+    const std::ptrdiff_t sz = layout.sz();
+    for (const Item& it : m_local) {
+        const Box& g = m_ghostBox[static_cast<std::size_t>(it.offset)];
+        const Box& src = m_sourceBox[static_cast<std::size_t>(it.offset)];
+        m_localCopies.push_back(LocalCopy{partition.localIndex(it.recvCube), partition.localIndex(it.srcCube),
+                                          it.offset, g.lo[0] + sy * g.lo[1] + sz * g.lo[2],
+                                          (src.lo[0] - g.lo[0]) + sy * (src.lo[1] - g.lo[1]) +
+                                              sz * (src.lo[2] - g.lo[2])});
+    }
     for (auto& [rank, peer] : peers) {
         auto byKey = [](const Item& a, const Item& b) {
             return itemLess(a.recvCube, a.offset, b.recvCube, b.offset);
@@ -202,19 +212,27 @@ void HaloExchanger::start(const std::vector<Field*>& fields) {
         MPI_Isend(p.sendBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, kExchangeTag,
                   m_comm.raw(), &m_requests.back());
     }
-    for (const Item& it : m_local) {
-        const Box& g = m_ghostBox[static_cast<std::size_t>(it.offset)];
-        const Box& s = m_sourceBox[static_cast<std::size_t>(it.offset)];
-        const int recv = m_partition.localIndex(it.recvCube);
-        const int src = m_partition.localIndex(it.srcCube);
-        const int di = s.lo[0] - g.lo[0];
-        const int dj = s.lo[1] - g.lo[1];
-        const int dk = s.lo[2] - g.lo[2];
-        for (Field* f : fields) {
-            for (int c = 0; c < f->numComponents(); ++c) {
-                const FieldView to = f->view(recv, c);
-                const FieldView from = f->view(src, c);
-                forBox(g.lo, g.hi, [&](int i, int j, int k) { to(i, j, k) = from(i + di, j + dj, k + dk); });
+    // Same-rank neighbours: row copies within each field's storage.
+    const std::ptrdiff_t sy = m_layout.sy();
+    const std::ptrdiff_t sz = m_layout.sz();
+    for (Field* f : fields) {
+        for (int c = 0; c < f->numComponents(); ++c) {
+            for (const LocalCopy& lc : m_localCopies) {
+                const Box& g = m_ghostBox[static_cast<std::size_t>(lc.offset)];
+                const int nx = g.hi[0] - g.lo[0];
+                const int ny = g.hi[1] - g.lo[1];
+                const int nz = g.hi[2] - g.lo[2];
+                Real* to = f->view(lc.recv, c).origin + lc.start;
+                const Real* from = to - f->view(lc.recv, c).origin + f->view(lc.src, c).origin + lc.shift;
+                for (int k = 0; k < nz; ++k) {
+                    for (int j = 0; j < ny; ++j) {
+                        Real* t = to + j * sy + k * sz;
+                        const Real* s = from + j * sy + k * sz;
+                        for (int i = 0; i < nx; ++i) {
+                            t[i] = s[i];
+                        }
+                    }
+                }
             }
         }
     }

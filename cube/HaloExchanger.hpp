@@ -88,6 +88,17 @@ private:
     std::vector<Box> m_ghostBox;  // per offset: ghost cells of the receiver
     std::vector<Box> m_sourceBox; // per offset: interior cells of the source
     std::vector<Item> m_local;    // both cubes mine
+    // m_local as flat copies: ghost box start (index from a block's origin),
+    // and the constant shift from a ghost cell to its source cell (the same
+    // layout on both sides), local cube indices resolved once.
+    struct LocalCopy {
+        int recv;
+        int src;
+        int offset;
+        std::ptrdiff_t start;
+        std::ptrdiff_t shift;
+    };
+    std::vector<LocalCopy> m_localCopies;
     std::vector<Peer> m_peers;    // sorted by rank
     std::vector<MPI_Request> m_requests;
     std::vector<Field*> m_inFlight;

@@ -2,7 +2,7 @@
 """cubefsi benchmark suite (issue 6): fixed cases, fixed step counts after a
 warm-up, per-stage split from cubefsi's own timing table.
 
-    scripts/bench/run_bench.py [--quick] [--only B1,B3-2D] [--out output/bench]
+    scripts/bench/run_bench.py [--quick] [--only B1,B3-2D,B4] [--out output/bench]
 
 Each case runs twice at each rank count, W and W + N steps; the difference of
 the two runs' wall times (stage by stage, max over ranks) is the cost of N
@@ -28,12 +28,54 @@ BUILD = os.environ.get("CUBEFSI_BUILD", os.path.join(ROOT, "build"))
 EXE = os.path.join(BUILD, "app", "cubefsi")
 
 # name, case file, overrides, cells, warm-up steps, measured steps, ranks
+# (particles: the seeding count of the case's body at 2 per cell and axis)
 CASES = [
     ("B1", "soft_disc_cavity.yaml", ["mesh.cubes=[8,8]", "mesh.cells_per_cube=16"], 128 ** 2, 20, 200, [1, 2]),
     ("B2", "soft_sphere_cube.yaml", ["mesh.cubes=[4,4,4]", "mesh.cells_per_cube=16"], 64 ** 3, 3, 15, [1, 2]),
     ("B3-2D", "cavity2d_re1000.yaml", ["mesh.cubes=[16,16]", "mesh.cells_per_cube=32"], 512 ** 2, 3, 20, [1, 2]),
     ("B3-3D", "cavity3d_re1000.yaml", ["mesh.cubes=[6,6,6]", "mesh.cells_per_cube=16"], 96 ** 3, 2, 8, [1, 2]),
 ]
+DIMENSION = {"B1": 2, "B2": 3, "B3-2D": 2, "B3-3D": 3}
+PARTICLES = {"B1": 3.14159 * 0.2 ** 2 * 128 ** 2 * 4, "B2": 4.18879 * 0.2 ** 3 * 64 ** 3 * 8}
+
+# Lower bounds of the memory traffic (bytes), each array a stage must read or
+# write streamed once (8-byte values, d = dimension; a write counts once):
+#   predictor + correction, per cell: predictor reads u (d), U_f (d), rho, mu,
+#     p, the AB2 history (d) and with solids the face stresses (d^2), writes
+#     the history (d) and u* (d); the Poisson rhs reads u* (d), p, rho and
+#     writes 1; the correction reads u* (d), the increment, rho, p and writes
+#     p, u (d), U_f (d)
+#   Poisson, per cell and V-cycle: 4 red-black sweeps (x read + write, b, d
+#     couplings, inverse diagonal), the residual (x, b, d couplings, diagonal,
+#     r), restriction (r + 1/2^d) and prolongation (x read + write + 1/2^d),
+#     times 2^d / (2^d - 1) for the coarse levels
+#   particles, per particle: x (d) read + write, v_prev (d) read + write
+#   solid update, per particle: displacement and frame position (x, X, shift
+#     read; 2d written, read back by the moment deposit), F interpolated (x
+#     read, d^2 written), stress (d^2 read, 9 + 6 written), face-stress deposit
+#     (x + d stress components per face family), phi (x, V); per cell: weight,
+#     2d moments, mask and owner written and read, F (d^2) written and read
+#     three times (differencing, two extension passes), face weights and
+#     values (1 + d per family) written and read, phi, rho, mu, d^2 face
+#     stresses written.
+def lower_bound_bytes(name, solids):
+    d = DIMENSION[name]
+    predictor = (d + d + 3 + d + (d * d if solids else 0)) + 2 * d
+    rhs = d + 2 + 1
+    correction = d + 4 + 1 + 2 * d
+    cycle_fine = 4 * (3 + d + 1) + (3 + d + 1) + (1 + 1.0 / 2 ** d) + (2 + 1.0 / 2 ** d)
+    cycle = cycle_fine * 2 ** d / (2 ** d - 1)
+    bounds = {"fluid predictor + correction": 8 * (predictor + rhs + correction), "poisson_per_cycle": 8 * cycle}
+    if solids:
+        n_p = PARTICLES[name]
+        per_particle = (3 * d + 2 * d + 2 * d) + (d + d * d) + (d * d + 15) + d * (d + d) + (d + 1)
+        per_cell = 2 * (1 + 2 * d + 2) + 4 * d * d + d * 2 * (1 + d) + 3 + d * d
+        bounds["particles (velocity, AB2)"] = 8 * 4 * d * n_p
+        bounds["solid update (X, F, sigma, phi)"] = 8 * per_particle * n_p
+        bounds["solid_per_cell"] = 8 * per_cell
+    return bounds
+COMM = ["halo exchanges + accumulates", "halo messages to other ranks", "halo bytes to other ranks",
+        "collectives (allreduce, allgather)", "collective bytes contributed"]
 STAGES = ["fluid predictor + correction", "pressure Poisson", "particles (velocity, AB2)", "particle migration",
           "solid update (X, F, sigma, phi)", "I/O (monitors, snapshots, checkpoints)", "of these: halo exchange",
           "total run loop"]
@@ -64,7 +106,16 @@ def run_case(case, overrides, ranks, steps, workdir):
         m = re.search(re.escape(name) + r"\s+([0-9.]+) /\s+([0-9.]+)", out.stdout)
         stages[name] = float(m.group(2)) if m else 0.0
     t = float(re.search(r"finished: \d+ steps, t = ([0-9.eE+-]+)", out.stdout).group(1))
-    return stages, t, rss
+    comm = {}
+    for name in COMM:  # per step, largest rank
+        m = re.search(re.escape(name) + r"\s+([0-9.]+) /\s+([0-9.]+)", out.stdout)
+        comm[name] = float(m.group(2)) if m else 0.0
+    return stages, t, rss, comm
+
+
+def communication(case, overrides, ranks, steps, workdir):
+    """What the largest rank sends per step (cubefsi's communication table)."""
+    return run_case(case, overrides, ranks, steps, workdir)[3]
 
 
 def poisson_iterations(case, overrides, workdir):
@@ -83,6 +134,59 @@ def stream_bandwidth(workdir):
     subprocess.run(["g++", "-O3", "-march=native", os.path.join(ROOT, "scripts", "bench", "stream.cpp"), "-o", exe],
                    check=True)
     return float(subprocess.run([exe], capture_output=True, text=True, check=True).stdout.split()[0])
+
+
+def poisson_alone(sizes):
+    """B4: cubefsi-poisson-bench at each size on 1 rank, the largest also on 2."""
+    exe = os.path.join(BUILD, "app", "cubefsi-poisson-bench")
+    runs = []
+    for cells, ranks in [(c, 1) for c in sizes] + [(sizes[-1], 2)]:
+        out = subprocess.run(mpirun(ranks) + [exe, "--cells", str(cells), "--repeat", "3"], capture_output=True,
+                             text=True, check=False)
+        if out.returncode != 0:
+            sys.exit("B4 failed: %s%s" % (out.stdout[-2000:], out.stderr[-2000:]))
+        r = json.loads(out.stdout.strip().splitlines()[-1])
+        print("B4     %d^3, %d rank(s): %d V-cycles, %.3f s" % (cells, ranks, r["iterations"], r["solve_seconds"]),
+              flush=True)
+        runs.append(r)
+    return runs
+
+
+def add_lower_bounds(results, bandwidth):
+    """Per stage at 1 rank: the model bound (lower_bound_bytes) as seconds at
+    the one-core triad bandwidth, and measured / bound."""
+    bw = bandwidth * 1e9
+    for e in results["cases"]:
+        one = [r for r in e["runs"] if r["ranks"] == 1]
+        if not one:
+            continue
+        s = one[0]["stages_seconds_per_step"]
+        solids = e["name"] in PARTICLES
+        b = lower_bound_bytes(e["name"], solids)
+        its = e["poisson_iterations"] or 1
+        bound = {"fluid predictor + correction": b["fluid predictor + correction"] * e["cells"] / bw,
+                 "pressure Poisson": b["poisson_per_cycle"] * its * e["cells"] / bw}
+        if solids:
+            bound["particles (velocity, AB2)"] = b["particles (velocity, AB2)"] / bw
+            bound["solid update (X, F, sigma, phi)"] = (b["solid update (X, F, sigma, phi)"] +
+                                                        b["solid_per_cell"] * e["cells"]) / bw
+        e["lower_bound_seconds_per_step_1rank"] = bound
+        e["measured_over_bound_1rank"] = {k: s[k] / v for k, v in bound.items()}
+    for r in results.get("B4", []):
+        cells = r["cells"] ** 3
+        r["stream_bytes_per_cell_cycle"] = bw * r["seconds_per_iteration"] * r["ranks"] / cells
+        r["bound_bytes_per_cell_cycle"] = lower_bound_bytes("B2", False)["poisson_per_cycle"]
+
+
+def bound_table(results):
+    lines = ["", "Stages against their memory-traffic lower bound (1 rank, bound = bytes / one-core triad "
+             "bandwidth; model in lower_bound_bytes):", "",
+             "| case | stage | measured ms/step | bound ms/step | measured / bound |", "|---|---|---|---|---|"]
+    for e in results["cases"]:
+        for k, v in e.get("lower_bound_seconds_per_step_1rank", {}).items():
+            m = [r for r in e["runs"] if r["ranks"] == 1][0]["stages_seconds_per_step"][k]
+            lines.append("| %s | %s | %.2f | %.2f | %.1f |" % (e["name"], k, 1e3 * m, 1e3 * v, m / v))
+    return lines
 
 
 def main():
@@ -105,8 +209,8 @@ def main():
             steps = max(2, steps // 10)
         entry = {"name": name, "case": case, "overrides": overrides, "cells": cells, "steps": steps, "runs": []}
         for ranks in ranks_list:
-            a, ta, _ = run_case(case, overrides, ranks, warm, os.path.join(work, name))
-            b, tb, rss = run_case(case, overrides, ranks, warm + steps, os.path.join(work, name))
+            a, ta, _, _ = run_case(case, overrides, ranks, warm, os.path.join(work, name))
+            b, tb, rss, _ = run_case(case, overrides, ranks, warm + steps, os.path.join(work, name))
             diff = {k: max(b[k] - a[k], 0.0) for k in STAGES}
             wall = diff["total run loop"]
             entry["runs"].append({
@@ -125,6 +229,9 @@ def main():
         if one and two:
             entry["efficiency_1_to_2"] = one[0]["us_per_cell_step"] / (2.0 * two[0]["us_per_cell_step"])
         results["cases"].append(entry)
+    if not only or "B4" in only:
+        results["B4"] = poisson_alone([32, 64] if args.quick else [32, 64, 128])
+    add_lower_bounds(results, bandwidth)
     with open(os.path.join(args.out, "results.json"), "w") as f:
         json.dump(results, f, indent=1)
     lines = ["Machine: %s, %s cores, STREAM triad (1 core) %.1f GB/s; %s" % (
@@ -143,6 +250,16 @@ def main():
                 pct(STAGES[0]), pct(STAGES[1]), pct(STAGES[2]), pct(STAGES[3]), pct(STAGES[4]), pct(STAGES[6]),
                 e["poisson_iterations"], r["peak_rss_bytes_per_cell_largest_rank"], r["stream_bytes_per_cell_step"],
                 "%.0f %%" % (100 * e["efficiency_1_to_2"]) if "efficiency_1_to_2" in e and r["ranks"] == 2 else ""))
+    lines += bound_table(results)
+    if "B4" in results:
+        lines += ["", "B4, Poisson alone (3D, walls, density ratio 1000 ball, rough rhs, multigrid to 1e-8 from 0):", "",
+                  "| cells | ranks | V-cycles | solve s | setDensity s | us per cell and V-cycle | B/cell per V-cycle "
+                  "(triad) | bound B | ratio |", "|---|---|---|---|---|---|---|---|---|"]
+        for r in results["B4"]:
+            lines.append("| %d^3 | %d | %d | %.4f | %.4f | %.4f | %.0f | %.0f | %.1f |" % (
+                r["cells"], r["ranks"], r["iterations"], r["solve_seconds"], r["set_density_seconds"],
+                r["us_per_cell_iteration"], r["stream_bytes_per_cell_cycle"], r["bound_bytes_per_cell_cycle"],
+                r["stream_bytes_per_cell_cycle"] / r["bound_bytes_per_cell_cycle"]))
     with open(os.path.join(args.out, "results.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -1,0 +1,170 @@
+#!/usr/bin/env python3
+"""Scaling projection for cubefsi past this machine (issue 6). A MODEL, not a
+measurement: measured single-node inputs, a stated network model.
+
+    scripts/bench/scaling_model.py [--latency 1.5e-6] [--bandwidth 6e9]
+                                   [--ranks 1,8,64,512,4096] [--out output/bench]
+
+Measured here (B2's case, the soft sphere in the lid cube, 16^3 cells per cube):
+  * compute seconds per cell-step at 1 rank (run loop minus halo time),
+    Poisson V-cycles per step;
+  * per step at 2 ranks, from cubefsi's "communication per step" table: halo
+    exchanges, halo bytes per halo face cell (with --dry-run's halo face cells
+    of the same partition), collectives and their bytes per cube (the
+    rank-independent sums gather one double per cube);
+  * the replicated cube-lattice direct solve (the coarsest multigrid level):
+    factorisation and solve times on 16^3 and 32^3 lattices
+    (cubefsi-poisson-bench --cube 2), fitted as a N^b.
+Partitions at the projected sizes come from `cubefsi --dry-run=P` (METIS):
+per rank cells, halo face cells, neighbour ranks.
+
+Model per step on rank r (the step takes the slowest rank):
+  compute    cells_r * t_cell
+  halo       E * (neighbours_r * latency) + beta * haloFaceCells_r / bandwidth
+  collective C * 2 log2(P) latency + 2 * gamma * numCubes / bandwidth
+  lattice    (factorise(numCubes) + V * solve(numCubes)) replicated on every
+             rank, plus its all-gather: V * (log2(P) latency + 8 numCubes / bandwidth)
+Weak scaling: 64 cubes of 16^3 per rank; strong scaling: 1024^3 cells
+(64^3 cubes). Writes scaling.json and scaling.md.
+"""
+import argparse
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import run_bench  # noqa: E402  (shares the run helpers)
+
+CASE = "soft_sphere_cube.yaml"
+N = 16  # cells per cube side
+
+
+def overrides(cubes):
+    return ["mesh.cubes=[%d,%d,%d]" % (cubes, cubes, cubes), "mesh.cells_per_cube=%d" % N]
+
+
+def dry_run(cubes, ranks):
+    cmd = [run_bench.EXE, os.path.join(run_bench.ROOT, "cases", CASE), "--dry-run=%d" % ranks]
+    for o in overrides(cubes):
+        cmd += ["--set", o]
+    out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
+    rows = []
+    for line in out.splitlines():
+        m = re.match(r"\s+(\d+)\s+(\d+)\s+(\d+)\s+(\d+)\s+(\S+)$", line)
+        if m:
+            nbrs = [] if m.group(5) == "-" else m.group(5).split(",")
+            rows.append({"cells": int(m.group(3)), "halo": int(m.group(4)), "neighbours": len(nbrs)})
+    return rows
+
+
+def lattice_costs():
+    exe = os.path.join(run_bench.BUILD, "app", "cubefsi-poisson-bench")
+    points = []
+    for cells in (32, 64):
+        out = subprocess.run([exe, "--cells", str(cells), "--cube", "2", "--repeat", "1"],
+                             capture_output=True, text=True, check=True).stdout
+        r = json.loads(out)
+        points.append(((cells // 2) ** 3, r["set_density_seconds"], r["seconds_per_iteration"]))
+
+    def fit(i):
+        (n0, *a), (n1, *b) = points
+        y0, y1 = a[i], b[i]
+        exp = math.log(y1 / y0) / math.log(n1 / n0)
+        return lambda n: y0 * (n / n0) ** exp, exp
+
+    return fit(0), fit(1), points
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--latency", type=float, default=1.5e-6, help="seconds per message (default 1.5e-6)")
+    p.add_argument("--bandwidth", type=float, default=6e9, help="bytes/s per rank (default 6e9)")
+    p.add_argument("--ranks", default="1,8,64,512,4096")
+    p.add_argument("--out", default=os.path.join(run_bench.ROOT, "output", "bench"))
+    args = p.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    work = tempfile.mkdtemp(prefix="cubefsi_scaling_")
+    L, B = args.latency, args.bandwidth
+
+    # 1. compute rate at 1 rank (B2: 4^3 cubes), differenced runs.
+    warm, steps = 3, 12
+    a = run_bench.run_case(CASE, overrides(4), 1, warm, work)[0]
+    b = run_bench.run_case(CASE, overrides(4), 1, warm + steps, work)[0]
+    cells_b2 = 64 ** 3
+    compute = ((b["total run loop"] - b["of these: halo exchange"]) -
+               (a["total run loop"] - a["of these: halo exchange"])) / (cells_b2 * steps)
+    vcycles = run_bench.poisson_iterations(CASE, overrides(4), work) or 8
+    # 2. communication per step at 2 ranks.
+    comm = run_bench.communication(CASE, overrides(4), 2, warm + steps, work)
+    two = dry_run(4, 2)
+    beta = comm["halo bytes to other ranks"] / max(r["halo"] for r in two)
+    exchanges = comm["halo exchanges + accumulates"]
+    collectives = comm["collectives (allreduce, allgather)"]
+    gamma = comm["collective bytes contributed"] / 64.0  # per cube per step
+    # 3. the lattice solve.
+    (factorise, fexp), (solve, sexp), points = lattice_costs()
+
+    def project(cubes, ranks):
+        rows = dry_run(cubes, ranks)
+        ncubes = cubes ** 3
+        lg = math.log2(ranks) if ranks > 1 else 0.0
+        worst = None
+        for r in rows:
+            parts = {
+                "compute": r["cells"] * compute,
+                "halo": (exchanges * r["neighbours"] * L + beta * r["halo"] / B) if ranks > 1 else 0.0,
+                "collectives": (collectives * 2 * lg * L + 2 * gamma * ncubes / B) if ranks > 1 else 0.0,
+                "lattice": factorise(ncubes) + vcycles * solve(ncubes) +
+                           (vcycles * (lg * L + 8.0 * ncubes / B) if ranks > 1 else 0.0),
+            }
+            total = sum(parts.values())
+            if worst is None or total > worst["total"]:
+                worst = dict(parts, total=total, cells=r["cells"])
+        return worst
+
+    ranks_list = [int(x) for x in args.ranks.split(",")]
+    weak, strong = [], []
+    for P in ranks_list:
+        side = round(4 * P ** (1.0 / 3.0))
+        if side ** 3 != 64 * P:
+            continue  # weak scaling needs a cube of cubes
+        weak.append(dict(project(side, P), ranks=P, cubes=side ** 3))
+        print("weak   P=%5d: %s" % (P, weak[-1]), flush=True)
+    for P in [r for r in ranks_list if r >= 512]:
+        strong.append(dict(project(64, P), ranks=P, cubes=64 ** 3))
+        print("strong P=%5d: %s" % (P, strong[-1]), flush=True)
+    for s in weak:
+        s["efficiency"] = weak[0]["total"] / s["total"]
+    for s in strong:
+        s["efficiency"] = strong[0]["total"] * strong[0]["ranks"] / (s["total"] * s["ranks"])
+
+    inputs = {"compute_seconds_per_cell_step": compute, "vcycles_per_step": vcycles,
+              "halo_exchanges_per_step": exchanges, "halo_bytes_per_halo_face_cell": beta,
+              "collectives_per_step": collectives, "collective_bytes_per_cube_step": gamma,
+              "lattice_points": points, "lattice_factorise_exponent": fexp, "lattice_solve_exponent": sexp,
+              "latency": L, "bandwidth": B}
+    with open(os.path.join(args.out, "scaling.json"), "w") as f:
+        json.dump({"inputs": inputs, "weak": weak, "strong": strong}, f, indent=1)
+    lines = ["PROJECTION (model, not measured): latency %.1f us, %.1f GB/s per rank; inputs measured on this "
+             "machine: %.3f us/cell-step compute, %d V-cycles/step, %.0f halo exchanges/step, %.1f B per halo "
+             "face cell/step, %.0f collectives/step with %.0f B per cube; lattice factorise ~ N^%.2f, solve ~ "
+             "N^%.2f." % (L * 1e6, B / 1e9, compute * 1e6, vcycles, exchanges, beta, collectives, gamma, fexp,
+                          sexp), "",
+             "| scaling | ranks | cubes | cells/rank | compute s | halo s | collectives s | lattice s | step s "
+             "| efficiency |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for name, rows in (("weak", weak), ("strong", strong)):
+        for s in rows:
+            lines.append("| %s | %d | %d | %d | %.3g | %.3g | %.3g | %.3g | %.3g | %.0f %% |" % (
+                name, s["ranks"], s["cubes"], s["cells"], s["compute"], s["halo"], s["collectives"],
+                s["lattice"], s["total"], 100 * s["efficiency"]))
+    with open(os.path.join(args.out, "scaling.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
