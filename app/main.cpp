@@ -60,7 +60,7 @@ void printTimingSummary(std::ostream& out, const Comm& comm, const Simulation& s
         {"fluid predictor + correction", t.fluid - t.poisson}, {"pressure Poisson", t.poisson},
         {"particles (velocity, AB2)", t.particles - t.migration}, {"particle migration", t.migration},
         {"solid update (X, F, sigma, phi)", t.solidUpdate},     {"I/O (monitors, snapshots, checkpoints)", io},
-        {"  of these: halo exchange", t.halo},                   {"total run loop", total}};
+        {"  of these: halo exchange", sent.haloSeconds},                   {"total run loop", total}};
     out << "timing (wall seconds, min / max over " << comm.size() << " ranks):\n";
     for (const auto& [name, seconds] : rows) {
         const double lo = comm.min(seconds);

@@ -66,20 +66,22 @@ SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const C
     : m_config(config), m_state(state), m_comm(comm), m_halo(halo), m_boundary(boundary),
       m_transfer(state.grid(), state.partition()), m_migration(state.grid(), state.partition(), comm),
       m_dim(state.dimension()), m_tensorComponents(state.dimension() * state.dimension()),
-      m_weight("solid_weight", state.layout(), state.partition().numMyCubes(), 1),
-      m_moments("solid_moments", state.layout(), state.partition().numMyCubes(), 2 * state.dimension()),
-      m_mask("solid_mask", state.layout(), state.partition().numMyCubes(), 1),
-      m_owner("solid_owner", state.layout(), state.partition().numMyCubes(), 1),
-      m_maskNext("solid_mask_next", state.layout(), state.partition().numMyCubes(), 1),
-      m_defGrad("deformation_gradient", state.layout(), state.partition().numMyCubes(),
+      m_workLayout{state.dimension(), state.layout().n, 1},
+      m_workHalo(state.grid(), state.partition(), comm, m_workLayout, 1),
+      m_weight("solid_weight", m_workLayout, state.partition().numMyCubes(), 1),
+      m_moments("solid_moments", m_workLayout, state.partition().numMyCubes(), 2 * state.dimension()),
+      m_mask("solid_mask", m_workLayout, state.partition().numMyCubes(), 1),
+      m_owner("solid_owner", m_workLayout, state.partition().numMyCubes(), 1),
+      m_maskNext("solid_mask_next", m_workLayout, state.partition().numMyCubes(), 1),
+      m_defGrad("deformation_gradient", m_workLayout, state.partition().numMyCubes(),
                 state.dimension() * state.dimension()),
-      m_bodyWeight("body_weight", state.layout(),
+      m_bodyWeight("body_weight", m_workLayout,
                    config.solids.size() > 1 ? state.partition().numMyCubes() : 0, 1),
-      m_bodyMoments("body_moments", state.layout(),
+      m_bodyMoments("body_moments", m_workLayout,
                     config.solids.size() > 1 ? state.partition().numMyCubes() : 0, 2 * state.dimension()),
-      m_phiWeight("phi_weight", state.layout(), state.partition().numMyCubes(), 1),
-      m_faceWeight("face_weight", state.layout(), state.partition().numMyCubes(), 1),
-      m_faceValues("face_values", state.layout(), state.partition().numMyCubes(), state.dimension()) {
+      m_phiWeight("phi_weight", m_workLayout, state.partition().numMyCubes(), 1),
+      m_faceWeight("face_weight", m_workLayout, state.partition().numMyCubes(), 1),
+      m_faceValues("face_values", m_workLayout, state.partition().numMyCubes(), state.dimension()) {
     // The marker particles sample the mesh at offsets that change as the solid
     // moves; the transfers are then not adjoint to each other and a purely
     // elastic solid (mu_s = 0) has grid modes that grow from round-off
@@ -191,7 +193,7 @@ void SolidModel::depositBodyMoments(int body, Field& weight, Field& moments) {
         const ConstFieldView w = static_cast<const Field&>(weight).view(cube);
         for (int a = 0; a < d; ++a) {
             const FieldView m = moments.view(cube, d + a);
-            for (int k = -L.gz() + (d == 3 ? 1 : 0); k < L.nz() + (d == 3 ? 1 : 0); ++k) {
+            for (int k = d == 3 ? -1 : 0; k < L.nz() + (d == 3 ? 1 : 0); ++k) {
                 for (int j = -1; j < L.n + 1; ++j) {
                     for (int i = -1; i < L.n + 1; ++i) {
                         const int idx[3] = {i, j, k};
@@ -202,7 +204,7 @@ void SolidModel::depositBodyMoments(int body, Field& weight, Field& moments) {
         }
     }
     // Deposits beyond walls belong to no particle average: accumulate drops them.
-    m_halo.accumulate({&weight, &moments});
+    m_workHalo.accumulate({&weight, &moments});
 }
 
 void SolidModel::depositReferenceMap() {
@@ -284,7 +286,7 @@ void SolidModel::depositReferenceMap() {
             }
         }
     }
-    m_halo.exchange({&m_moments, &m_mask, &m_owner});
+    m_workHalo.exchange({&m_moments, &m_mask, &m_owner});
     m_boundary.fillScalar(m_mask, ScalarBoundary::Zero);
 }
 
@@ -364,7 +366,7 @@ void SolidModel::extendDeformationGradient() {
     const CubeLayout& L = m_state.layout();
     const int d = m_dim;
     for (int pass = 0; pass < 2; ++pass) {
-        m_halo.exchange({&m_defGrad, &m_mask});
+        m_workHalo.exchange({&m_defGrad, &m_mask});
         m_boundary.fillScalar(m_mask, ScalarBoundary::Zero);
         for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
             const ConstFieldView mask = static_cast<const Field&>(m_mask).view(cube);
@@ -410,7 +412,7 @@ void SolidModel::extendDeformationGradient() {
         }
         std::swap(m_mask.data(), m_maskNext.data());
     }
-    m_halo.exchange({&m_defGrad, &m_mask});
+    m_workHalo.exchange({&m_defGrad, &m_mask});
     m_boundary.fillScalar(m_mask, ScalarBoundary::Zero);
 }
 
@@ -462,7 +464,7 @@ void SolidModel::faceStress() {
             columns.addStress(stressComponent(a, m));
         }
         m_transfer.depositToFaces(a, particles, columns, m_faceWeight, m_faceValues);
-        m_transfer.completeDeposit(m_halo, DepositFields{&m_faceWeight, &m_faceValues, a});
+        m_transfer.completeDeposit(m_workHalo, DepositFields{&m_faceWeight, &m_faceValues, a});
         const Axis e(a);
         for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
             const int id = m_state.partition().myCubes()[static_cast<std::size_t>(cube)];
@@ -509,7 +511,7 @@ void SolidModel::volumeFractionAndMixture() {
     m_state.viscosity.fill(0.0); // sum_b phi_b mu_b, then the mixture
     for (std::size_t b = 0; b < m_materials.size(); ++b) {
         m_transfer.depositToCells(particles, m_phiWeight, static_cast<int>(b), kernel);
-        m_transfer.completeDeposit(m_halo, DepositFields{&m_phiWeight, nullptr, kCellCentred});
+        m_transfer.completeDeposit(m_workHalo, DepositFields{&m_phiWeight, nullptr, kCellCentred});
         const Material& mat = m_materials[b];
         for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
             const ConstFieldView w = static_cast<const Field&>(m_phiWeight).view(cube);

@@ -117,6 +117,10 @@ private:
     std::vector<Material> m_materials;
     int m_dim;
     int m_tensorComponents; // dim * dim
+    // The model's own cell fields need one ghost layer (deposits and stencils
+    // reach layer 1 only), not the state's two: a third less memory in 3D.
+    CubeLayout m_workLayout;
+    HaloExchanger m_workHalo;
 
     Field m_weight;    // sum w V (not folded: the particles' own average)
     Field m_moments;   // sum w V D_a (a < dim), then sum w V (x - x_c)_a

@@ -11,6 +11,23 @@ namespace cubefsi {
 
 namespace {
 
+// Times one call into the exchanger's own timer and the process-wide total.
+class HaloTiming {
+public:
+    explicit HaloTiming(Timer& timer) : m_timer(timer), m_start(MPI_Wtime()) {}
+    HaloTiming(const HaloTiming&) = delete;
+    HaloTiming& operator=(const HaloTiming&) = delete;
+    ~HaloTiming() {
+        const double seconds = MPI_Wtime() - m_start;
+        m_timer.add(seconds);
+        commCounters().haloSeconds += seconds;
+    }
+
+private:
+    Timer& m_timer;
+    double m_start;
+};
+
 void countHaloMessage(std::size_t values) {
     CommCounters& c = commCounters();
     ++c.haloMessages;
@@ -178,7 +195,7 @@ void HaloExchanger::pack(const std::vector<Field*>& fields, const Item& item, co
 }
 
 void HaloExchanger::start(const std::vector<Field*>& fields) {
-    const ScopedTimer timed(m_timer);
+    const HaloTiming timed(m_timer);
     ++commCounters().haloCalls;
     if (!m_inFlight.empty()) {
         throw InternalError("HaloExchanger::start: previous exchange not finished");
@@ -239,7 +256,7 @@ void HaloExchanger::start(const std::vector<Field*>& fields) {
 }
 
 void HaloExchanger::finish() {
-    const ScopedTimer timed(m_timer);
+    const HaloTiming timed(m_timer);
     MPI_Waitall(static_cast<int>(m_requests.size()), m_requests.data(), MPI_STATUSES_IGNORE);
     for (Peer& p : m_peers) {
         const Real* in = p.recvBuffer.data();
@@ -264,7 +281,7 @@ void HaloExchanger::exchange(const std::vector<Field*>& fields) {
 }
 
 void HaloExchanger::accumulate(const std::vector<Field*>& fields) {
-    const ScopedTimer timed(m_timer);
+    const HaloTiming timed(m_timer);
     if (!m_inFlight.empty()) {
         throw InternalError("HaloExchanger::accumulate: an exchange is in flight");
     }

@@ -10,6 +10,7 @@ struct CommCounters {
     long long haloCalls = 0;    // exchange()/start() and accumulate() calls
     long long haloMessages = 0; // point-to-point messages to other ranks
     double haloBytes = 0.0;     // their payload
+    double haloSeconds = 0.0;   // wall time in every HaloExchanger (state, solid, multigrid levels)
     long long collectives = 0;  // allreduce / allgather calls
     double collectiveBytes = 0.0; // each call's contribution per rank
 };

@@ -31,12 +31,18 @@ EXE = os.path.join(BUILD, "app", "cubefsi")
 # (particles: the seeding count of the case's body at 2 per cell and axis)
 CASES = [
     ("B1", "soft_disc_cavity.yaml", ["mesh.cubes=[8,8]", "mesh.cells_per_cube=16"], 128 ** 2, 20, 200, [1, 2]),
+    ("B1-c64", "soft_disc_cavity.yaml", ["mesh.cubes=[2,2]", "mesh.cells_per_cube=64"], 128 ** 2, 20, 200, [1, 2]),
     ("B2", "soft_sphere_cube.yaml", ["mesh.cubes=[4,4,4]", "mesh.cells_per_cube=16"], 64 ** 3, 3, 15, [1, 2]),
+    ("B2-c32", "soft_sphere_cube.yaml", ["mesh.cubes=[2,2,2]", "mesh.cells_per_cube=32"], 64 ** 3, 3, 15, [1, 2]),
     ("B3-2D", "cavity2d_re1000.yaml", ["mesh.cubes=[16,16]", "mesh.cells_per_cube=32"], 512 ** 2, 3, 20, [1, 2]),
     ("B3-3D", "cavity3d_re1000.yaml", ["mesh.cubes=[6,6,6]", "mesh.cells_per_cube=16"], 96 ** 3, 2, 8, [1, 2]),
 ]
-DIMENSION = {"B1": 2, "B2": 3, "B3-2D": 2, "B3-3D": 3}
+# The same cases with larger cubes (the -cN variants): fewer, longer loops
+# and fewer ghost cells per cell; the cube size is a case choice.
+DIMENSION = {"B1": 2, "B1-c64": 2, "B2": 3, "B2-c32": 3, "B3-2D": 2, "B3-3D": 3}
 PARTICLES = {"B1": 3.14159 * 0.2 ** 2 * 128 ** 2 * 4, "B2": 4.18879 * 0.2 ** 3 * 64 ** 3 * 8}
+PARTICLES["B1-c64"] = PARTICLES["B1"]
+PARTICLES["B2-c32"] = PARTICLES["B2"]
 
 # Lower bounds of the memory traffic (bytes), each array a stage must read or
 # write streamed once (8-byte values, d = dimension; a write counts once):
@@ -140,14 +146,15 @@ def poisson_alone(sizes):
     """B4: cubefsi-poisson-bench at each size on 1 rank, the largest also on 2."""
     exe = os.path.join(BUILD, "app", "cubefsi-poisson-bench")
     runs = []
-    for cells, ranks in [(c, 1) for c in sizes] + [(sizes[-1], 2)]:
-        out = subprocess.run(mpirun(ranks) + [exe, "--cells", str(cells), "--repeat", "3"], capture_output=True,
-                             text=True, check=False)
+    for solver, cells, ranks in [(s, c, 1) for s in ("multigrid", "mgcg") for c in sizes] + \
+            [(s, sizes[-1], 2) for s in ("multigrid", "mgcg")]:
+        out = subprocess.run(mpirun(ranks) + [exe, "--cells", str(cells), "--solver", solver, "--repeat", "3"],
+                             capture_output=True, text=True, check=False)
         if out.returncode != 0:
             sys.exit("B4 failed: %s%s" % (out.stdout[-2000:], out.stderr[-2000:]))
         r = json.loads(out.stdout.strip().splitlines()[-1])
-        print("B4     %d^3, %d rank(s): %d V-cycles, %.3f s" % (cells, ranks, r["iterations"], r["solve_seconds"]),
-              flush=True)
+        print("B4     %s %d^3, %d rank(s): %d V-cycles, %.3f s" % (solver, cells, ranks, r["iterations"],
+                                                              r["solve_seconds"]), flush=True)
         runs.append(r)
     return runs
 
@@ -252,12 +259,13 @@ def main():
                 "%.0f %%" % (100 * e["efficiency_1_to_2"]) if "efficiency_1_to_2" in e and r["ranks"] == 2 else ""))
     lines += bound_table(results)
     if "B4" in results:
-        lines += ["", "B4, Poisson alone (3D, walls, density ratio 1000 ball, rough rhs, multigrid to 1e-8 from 0):", "",
-                  "| cells | ranks | V-cycles | solve s | setDensity s | us per cell and V-cycle | B/cell per V-cycle "
-                  "(triad) | bound B | ratio |", "|---|---|---|---|---|---|---|---|---|"]
+        lines += ["", "B4, Poisson alone (3D, walls, density ratio 1000 ball, rough rhs, to 1e-8 from p = 0; mgcg: "
+                  "CG preconditioned by one symmetric V-cycle per iteration):", "",
+                  "| solver | cells | ranks | V-cycles | solve s | setDensity s | us per cell and V-cycle | B/cell per "
+                  "V-cycle (triad) | bound B | ratio |", "|---|---|---|---|---|---|---|---|---|---|"]
         for r in results["B4"]:
-            lines.append("| %d^3 | %d | %d | %.4f | %.4f | %.4f | %.0f | %.0f | %.1f |" % (
-                r["cells"], r["ranks"], r["iterations"], r["solve_seconds"], r["set_density_seconds"],
+            lines.append("| %s | %d^3 | %d | %d | %.4f | %.4f | %.4f | %.0f | %.0f | %.1f |" % (
+                r["solver"], r["cells"], r["ranks"], r["iterations"], r["solve_seconds"], r["set_density_seconds"],
                 r["us_per_cell_iteration"], r["stream_bytes_per_cell_cycle"], r["bound_bytes_per_cell_cycle"],
                 r["stream_bytes_per_cell_cycle"] / r["bound_bytes_per_cell_cycle"]))
     with open(os.path.join(args.out, "results.md"), "w") as f:

@@ -83,7 +83,8 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--latency", type=float, default=1.5e-6, help="seconds per message (default 1.5e-6)")
     p.add_argument("--bandwidth", type=float, default=6e9, help="bytes/s per rank (default 6e9)")
-    p.add_argument("--ranks", default="1,8,64,512,4096")
+    p.add_argument("--ranks", default="1,8,64,512,4096", help="weak scaling (cubes of 64 cubes per rank)")
+    p.add_argument("--strong-ranks", default="512,1024,2048,4096", help="strong scaling of 1024^3 cells")
     p.add_argument("--out", default=os.path.join(run_bench.ROOT, "output", "bench"))
     args = p.parse_args()
     os.makedirs(args.out, exist_ok=True)
@@ -134,13 +135,21 @@ def main():
             continue  # weak scaling needs a cube of cubes
         weak.append(dict(project(side, P), ranks=P, cubes=side ** 3))
         print("weak   P=%5d: %s" % (P, weak[-1]), flush=True)
-    for P in [r for r in ranks_list if r >= 512]:
+    for P in [int(x) for x in args.strong_ranks.split(",")]:
         strong.append(dict(project(64, P), ranks=P, cubes=64 ** 3))
         print("strong P=%5d: %s" % (P, strong[-1]), flush=True)
+    # "without lattice": the same with the coarsest level's cost set to zero,
+    # i.e. what a distributed coarse solve that costs nothing would leave.
+    for rows in (weak, strong):
+        for s in rows:
+            s["total_without_lattice"] = s["total"] - s["lattice"]
     for s in weak:
         s["efficiency"] = weak[0]["total"] / s["total"]
+        s["efficiency_without_lattice"] = weak[0]["total_without_lattice"] / s["total_without_lattice"]
     for s in strong:
         s["efficiency"] = strong[0]["total"] * strong[0]["ranks"] / (s["total"] * s["ranks"])
+        s["efficiency_without_lattice"] = (strong[0]["total_without_lattice"] * strong[0]["ranks"] /
+                                           (s["total_without_lattice"] * s["ranks"]))
 
     inputs = {"compute_seconds_per_cell_step": compute, "vcycles_per_step": vcycles,
               "halo_exchanges_per_step": exchanges, "halo_bytes_per_halo_face_cell": beta,
@@ -155,12 +164,12 @@ def main():
              "N^%.2f." % (L * 1e6, B / 1e9, compute * 1e6, vcycles, exchanges, beta, collectives, gamma, fexp,
                           sexp), "",
              "| scaling | ranks | cubes | cells/rank | compute s | halo s | collectives s | lattice s | step s "
-             "| efficiency |", "|---|---|---|---|---|---|---|---|---|---|"]
+             "| efficiency | without lattice |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, rows in (("weak", weak), ("strong", strong)):
         for s in rows:
-            lines.append("| %s | %d | %d | %d | %.3g | %.3g | %.3g | %.3g | %.3g | %.0f %% |" % (
+            lines.append("| %s | %d | %d | %d | %.3g | %.3g | %.3g | %.3g | %.3g | %.0f %% | %.0f %% |" % (
                 name, s["ranks"], s["cubes"], s["cells"], s["compute"], s["halo"], s["collectives"],
-                s["lattice"], s["total"], 100 * s["efficiency"]))
+                s["lattice"], s["total"], 100 * s["efficiency"], 100 * s["efficiency_without_lattice"]))
     with open(os.path.join(args.out, "scaling.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))
