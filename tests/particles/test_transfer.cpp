@@ -891,6 +891,31 @@ TEST_CASE("Deposits beyond a wall and across a cube face land in the right cells
     }
 }
 
+// Particles (2 per cell and axis) filling the whole box, or the block of
+// cells [G/4, G - G/4) per axis (aligned with cell faces, crossing cube faces).
+struct SeededBlock {
+    Int3 first{0, 0, 0};
+    Int3 last{0, 0, 0};
+    ParticleContainer particles;
+};
+
+SeededBlock seedBlock(const CubeGrid& grid, const Partition& part, bool block) {
+    SeededBlock sb{Int3{0, 0, 0}, grid.globalCells(), ParticleContainer(part)};
+    Vec3 lo = grid.lo() - Vec3::Ones();
+    Vec3 hi = grid.hi() + Vec3::Ones();
+    if (block) {
+        for (int a = 0; a < grid.dimension(); ++a) {
+            const auto ua = static_cast<std::size_t>(a);
+            sb.first[ua] = sb.last[ua] / 4;
+            sb.last[ua] -= sb.last[ua] / 4;
+            lo[a] = grid.lo()[a] + sb.first[ua] * grid.dx();
+            hi[a] = grid.lo()[a] + sb.last[ua] * grid.dx();
+        }
+    }
+    seedBody(sb.particles, grid, part, Shape::box(lo, hi), 0, {2, 2, 2}, Vec3::Zero());
+    return sb;
+}
+
 TEST_CASE("A full box gives phi = 1, a block gives a sharp step") {
     const Comm comm;
     for (const TransferCase& tc : transferCases()) {
@@ -905,23 +930,10 @@ TEST_CASE("A full box gives phi = 1, a block gives a sharp step") {
 
         for (int block = 0; block < 2; ++block) {
             INFO((block == 1 ? "block" : "full box"));
-            // The block: cells [G/4, G - G/4) per axis (aligned with cell
-            // faces, crossing cube faces); the full box: everything.
-            Int3 first{0, 0, 0};
-            Int3 last = cells;
-            Vec3 lo = grid.lo() - Vec3::Ones();
-            Vec3 hi = grid.hi() + Vec3::Ones();
-            if (block == 1) {
-                for (int a = 0; a < dim; ++a) {
-                    const auto ua = static_cast<std::size_t>(a);
-                    first[ua] = cells[ua] / 4;
-                    last[ua] = cells[ua] - cells[ua] / 4;
-                    lo[a] = grid.lo()[a] + first[ua] * grid.dx();
-                    hi[a] = grid.lo()[a] + last[ua] * grid.dx();
-                }
-            }
-            ParticleContainer particles(part);
-            seedBody(particles, grid, part, Shape::box(lo, hi), 0, {2, 2, 2}, Vec3::Zero());
+            const SeededBlock sb = seedBlock(grid, part, block == 1);
+            const Int3& first = sb.first;
+            const Int3& last = sb.last;
+            const ParticleContainer& particles = sb.particles;
 
             std::vector<Field> w;
             std::vector<DepositFields> targets;
@@ -1105,21 +1117,10 @@ TEST_CASE("The quadratic B-spline deposit conserves, fills a box to 1 and matche
         }
         for (int block = 0; block < 2; ++block) {
             INFO((block == 1 ? "block" : "full box"));
-            Int3 first{0, 0, 0};
-            Int3 last = cells;
-            Vec3 lo = grid.lo() - Vec3::Ones();
-            Vec3 hi = grid.hi() + Vec3::Ones();
-            if (block == 1) {
-                for (int a = 0; a < dim; ++a) {
-                    const auto ua = static_cast<std::size_t>(a);
-                    first[ua] = cells[ua] / 4;
-                    last[ua] = cells[ua] - cells[ua] / 4;
-                    lo[a] = grid.lo()[a] + first[ua] * grid.dx();
-                    hi[a] = grid.lo()[a] + last[ua] * grid.dx();
-                }
-            }
-            ParticleContainer particles(part);
-            seedBody(particles, grid, part, Shape::box(lo, hi), 0, {2, 2, 2}, Vec3::Zero());
+            const SeededBlock sb = seedBlock(grid, part, block == 1);
+            const Int3& first = sb.first;
+            const Int3& last = sb.last;
+            const ParticleContainer& particles = sb.particles;
             Field w("w", layoutOf(grid), part.numMyCubes(), 1);
             transfer.depositToCells(particles, w, kAllBodies, CellKernel::QuadraticBSpline);
             transfer.completeDeposit(halo, DepositFields{&w, nullptr, kCellCentred});
