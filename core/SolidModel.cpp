@@ -71,8 +71,7 @@ SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const C
       m_weight("solid_weight", m_workLayout, state.partition().numMyCubes(), 1),
       m_moments("solid_moments", m_workLayout, state.partition().numMyCubes(), 2 * state.dimension()),
       m_mask("solid_mask", m_workLayout, state.partition().numMyCubes(), 1),
-      m_owner("solid_owner", m_workLayout, state.partition().numMyCubes(), 1),
-      m_maskNext("solid_mask_next", m_workLayout, state.partition().numMyCubes(), 1),
+      m_owner("solid_owner", m_workLayout, config.solids.size() > 1 ? state.partition().numMyCubes() : 0, 1),
       m_defGrad("deformation_gradient", m_workLayout, state.partition().numMyCubes(),
                 state.dimension() * state.dimension()),
       m_bodyWeight("body_weight", m_workLayout,
@@ -231,7 +230,9 @@ void SolidModel::depositReferenceMap() {
         }
     }
     const int bodies = static_cast<int>(m_materials.size());
-    m_owner.fill(0.0);
+    if (bodies > 1) {
+        m_owner.fill(0.0);
+    }
     if (bodies == 1) {
         depositBodyMoments(kAllBodies, m_weight, m_moments);
     } else {
@@ -286,7 +287,11 @@ void SolidModel::depositReferenceMap() {
             }
         }
     }
-    m_workHalo.exchange({&m_moments, &m_mask, &m_owner});
+    if (bodies > 1) {
+        m_workHalo.exchange({&m_moments, &m_mask, &m_owner});
+    } else {
+        m_workHalo.exchange({&m_moments, &m_mask});
+    }
     m_boundary.fillScalar(m_mask, ScalarBoundary::Zero);
 }
 
@@ -296,8 +301,10 @@ void SolidModel::computeDeformationGradient() {
     const int d = m_dim;
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
         const ConstFieldView mask = static_cast<const Field&>(m_mask).view(cube);
-        const ConstFieldView owner = static_cast<const Field&>(m_owner).view(cube);
-        const FieldView next = m_maskNext.view(cube);
+        // One body: every valid cell holds its map (no owner field).
+        const bool severalBodies = m_materials.size() > 1;
+        const ConstFieldView owner = severalBodies ? static_cast<const Field&>(m_owner).view(cube) : ConstFieldView{};
+        const FieldView next = maskScratch().view(cube);
         ConstFieldView disp[3];
         ConstFieldView offset[3];
         FieldView F[9];
@@ -318,11 +325,13 @@ void SolidModel::computeDeformationGradient() {
                         const Axis e(b);
                         // A neighbour counts when it is valid and holds the same
                         // body's reference map (bodies are not differenced across).
-                        const Real self = owner(i, j, k);
+                        auto sameBody = [&](int ii, int jj, int kk) {
+                            return !severalBodies || owner(ii, jj, kk) == owner(i, j, k);
+                        };
                         const bool plus = mask(i + e.di, j + e.dj, k + e.dk) > 0.5 &&
-                                          owner(i + e.di, j + e.dj, k + e.dk) == self;
+                                          sameBody(i + e.di, j + e.dj, k + e.dk);
                         const bool minus = mask(i - e.di, j - e.dj, k - e.dk) > 0.5 &&
-                                           owner(i - e.di, j - e.dj, k - e.dk) == self;
+                                           sameBody(i - e.di, j - e.dj, k - e.dk);
                         if (!plus && !minus) {
                             ok = false;
                             break;
@@ -359,7 +368,7 @@ void SolidModel::computeDeformationGradient() {
             }
         }
     }
-    std::swap(m_mask.data(), m_maskNext.data());
+    std::swap(m_mask.data(), maskScratch().data());
 }
 
 void SolidModel::extendDeformationGradient() {
@@ -370,7 +379,7 @@ void SolidModel::extendDeformationGradient() {
         m_boundary.fillScalar(m_mask, ScalarBoundary::Zero);
         for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
             const ConstFieldView mask = static_cast<const Field&>(m_mask).view(cube);
-            const FieldView next = m_maskNext.view(cube);
+            const FieldView next = maskScratch().view(cube);
             FieldView F[9];
             for (int c = 0; c < m_tensorComponents; ++c) {
                 F[c] = m_defGrad.view(cube, c);
@@ -410,7 +419,7 @@ void SolidModel::extendDeformationGradient() {
                 }
             }
         }
-        std::swap(m_mask.data(), m_maskNext.data());
+        std::swap(m_mask.data(), maskScratch().data());
     }
     m_workHalo.exchange({&m_defGrad, &m_mask});
     m_boundary.fillScalar(m_mask, ScalarBoundary::Zero);
@@ -419,7 +428,11 @@ void SolidModel::extendDeformationGradient() {
 void SolidModel::particleStress() {
     ParticleContainer& particles = m_state.particles;
     const int d = m_dim;
-    const long long unsupported = m_transfer.interpolateCellsMasked(m_defGrad, m_mask, particles, m_particleF);
+    // F straight into the particles' work arrays (row-major d x d components).
+    const long long unsupported =
+        m_transfer.interpolateCellsMasked(m_defGrad, m_mask, particles, [&](int l, int c) {
+            return particles.set(l).defGrad(ParticleSet::defGradIndex(c / d, c % d));
+        });
     m_unsupported = m_comm.sum(unsupported);
     for (int l = 0; l < particles.numSets(); ++l) {
         ParticleSet& set = particles.set(l);
@@ -429,7 +442,7 @@ void SolidModel::particleStress() {
             bool known = false;
             for (int r = 0; r < d; ++r) {
                 for (int c = 0; c < d; ++c) {
-                    F(r, c) = m_particleF.values(l, r * d + c)[p];
+                    F(r, c) = set.defGrad(ParticleSet::defGradIndex(r, c))[p];
                     known = known || F(r, c) != 0.0;
                 }
             }

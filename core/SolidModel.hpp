@@ -102,6 +102,9 @@ private:
     void particleStress();
     void faceStress();
     void volumeFractionAndMixture();
+    // The mask under construction while F is computed and extended: the
+    // storage of m_phiWeight, which the volume-fraction deposit refills later.
+    Field& maskScratch() { return m_phiWeight; }
 
     struct Material {
         double density, shearModulus, viscosity;
@@ -125,16 +128,14 @@ private:
     Field m_weight;    // sum w V (not folded: the particles' own average)
     Field m_moments;   // sum w V D_a (a < dim), then sum w V (x - x_c)_a
     Field m_mask;      // 1 where F is known (valid or extended)
-    Field m_owner;     // the body whose reference map a cell holds (several bodies)
-    Field m_maskNext;
+    Field m_owner;     // the body whose reference map a cell holds (several bodies only)
     Field m_defGrad;   // F at cells, row-major dim x dim
     Field m_bodyWeight, m_bodyMoments; // one body's deposits (several bodies only)
-    Field m_phiWeight; // folded sum w V: phi V_cell
+    Field m_phiWeight; // folded sum w V: phi V_cell; before that, the next mask (scratch)
     Field m_faceWeight;
     Field m_faceValues;
     ParticleValues m_velocity;
     ParticleValues m_frameX; // x - cubeLo, then D per particle
-    ParticleValues m_particleF;
     long long m_unsupported = 0;
     Timer m_migrationTimer;
 };

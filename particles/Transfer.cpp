@@ -397,19 +397,28 @@ void ParticleTransfer::interpolateCells(const Field& field, const ParticleContai
 long long ParticleTransfer::interpolateCellsMasked(const Field& field, const Field& mask,
                                                    const ParticleContainer& particles,
                                                    ParticleValues& out) const {
+    out.resize(particles, field.numComponents());
+    return interpolateCellsMasked(field, mask, particles, [&](int l, int c) { return out.values(l, c); });
+}
+
+long long ParticleTransfer::interpolateCellsMasked(
+    const Field& field, const Field& mask, const ParticleContainer& particles,
+    const std::function<std::span<Real>(int set, int comp)>& target) const {
     checkField(field, "interpolateCellsMasked", 1);
     checkField(mask, "interpolateCellsMasked", 1);
     checkParticles(particles, "interpolateCellsMasked");
     const int ncomp = field.numComponents();
     const auto blockStride = static_cast<std::ptrdiff_t>(field.layout().blockSize());
-    out.resize(particles, ncomp);
     std::vector<std::span<Real>> outs(static_cast<std::size_t>(ncomp));
     long long flagged = 0;
     for (int l = 0; l < particles.numSets(); ++l) {
         const ParticleSet& set = particles.set(l);
         const CubeGeometry g = geometryOf(m_grid, particles.cube(l));
         for (int c = 0; c < ncomp; ++c) {
-            outs[static_cast<std::size_t>(c)] = out.values(l, c);
+            outs[static_cast<std::size_t>(c)] = target(l, c);
+            if (outs[static_cast<std::size_t>(c)].size() != set.size()) {
+                throw InternalError("ParticleTransfer::interpolateCellsMasked: a target does not match its set");
+            }
         }
         const Real* origin = field.view(l, 0).origin;
         if (m_grid.dimension() == 2) {

@@ -69,6 +69,7 @@
 #include "particles/ParticleContainer.hpp"
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -180,6 +181,11 @@ public:
     // return value is the number of such particles on this rank.
     long long interpolateCellsMasked(const Field& field, const Field& mask,
                                      const ParticleContainer& particles, ParticleValues& out) const;
+    // The same into arrays the caller names: component c of set l goes to
+    // target(l, c), a span as long as the set (e.g. a ParticleSet work array,
+    // so no per-particle copy is held twice).
+    long long interpolateCellsMasked(const Field& field, const Field& mask, const ParticleContainer& particles,
+                                     const std::function<std::span<Real>(int set, int comp)>& target) const;
 
     // --- Deposition, step 1: local; zeroes the targets, writes interior and
     //     ghost layer 1 (see the header paragraph). ---
