@@ -29,7 +29,9 @@ solids:
     particles_per_cell: 2
 
 # The default 0.1 ends in a CFL failure at t = 8.06 near the floor, 0.2 at
-# t = 10.76; 0.3 runs on (README, S5).
+# t = 10.76; 0.3 runs to t = 10 (the disc reaches the floor at t ~ 9), but
+# not to rest: with time.end 16 a CFL failure under the disc at t = 13.98
+# (no contact model yet; README, S5).
 solid_model:
   artificial_viscosity: 0.3
 
