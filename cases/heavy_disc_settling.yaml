@@ -29,11 +29,11 @@ solids:
     particles_per_cell: 2
 
 # The default 0.1 ends in a CFL failure at t = 8.06 near the floor, 0.2 at
-# t = 10.76; 0.3 runs to t = 10 (the disc reaches the floor at t ~ 9), but
-# not to rest: with time.end 16 a CFL failure under the disc at t = 13.98
-# (no contact model yet; README, S5).
+# t = 10.76, 0.3 at t = 13.98 after the disc reached the floor (t ~ 9);
+# with 0.5 it comes to rest (|v| < 1e-3 from t = 11.4); a slow mode under the
+# disc grows again from t ~ 18 (README, S5; there is no contact model yet).
 solid_model:
-  artificial_viscosity: 0.3
+  artificial_viscosity: 0.5
 
 time:
   end: 10

@@ -24,7 +24,7 @@
 //   CUBEFSI_S4_PPC (particles per cell and direction),
 //   CUBEFSI_VF_KERNEL=tent (solid_model.volume_fraction_kernel),
 //   CUBEFSI_S3_ALPHA, CUBEFSI_S5_CFL, CUBEFSI_S5_ALPHA: studies only (the benchmarks use
-//   cfl 0.5 and alpha 0.1, except S3: 0.2 and S5: 0.3, as their case files)
+//   cfl 0.5 and alpha 0.1, except S3: 0.2 and S5: 0.5, as their case files)
 // Resolutions may run in separate processes: the path comparisons read the
 // other resolution's centroid CSV from the report directory.
 //
@@ -353,7 +353,7 @@ CaseConfig withStudyKernel(CaseConfig c) {
 
 // solid_model.artificial_viscosity of the S3 and S5 case files.
 constexpr double kS3Alpha = 0.2;
-constexpr double kS5Alpha = 0.3;
+constexpr double kS5Alpha = 0.5;
 
 // S2: soft disc in the Re 100 lid cavity (Zhao, Freund & Moser 2008).
 CaseConfig s2Case(int cubes, int n, double end) {
@@ -454,7 +454,7 @@ CaseConfig s5Case(int n, double end) {
     c.time.end = end;
     c.time.mode = TimeStepMode::Cfl;
     c.time.cfl = envDouble("CUBEFSI_S5_CFL", 0.5);
-    // alpha = 0.1 ends in a CFL failure at t = 8.06, 0.2 at 10.76 (README, S5).
+    // alpha = 0.1 ends in a CFL failure at t = 8.06, 0.2 at 10.76, 0.3 at 13.98 (README, S5).
     c.artificialViscosity = envDouble("CUBEFSI_S5_ALPHA", kS5Alpha);
     return withStudyKernel(c);
 }
