@@ -46,8 +46,9 @@ struct Options {
 };
 
 [[noreturn]] void usage(const std::string& message) {
-    throw InputError(message + "\nusage: cubefsi-poisson-bench [--dim 2|3] [--cells N] [--cube n] "
-                               "[--ratio R] [--solver multigrid|mgcg|rbsor] [--tolerance t] [--repeat k]");
+    throw InputError(message +
+                     "\nusage: cubefsi-poisson-bench [--dim 2|3] [--cells N] [--cube n] "
+                     "[--ratio R] [--solver multigrid|mgcg|rbsor] [--tolerance t] [--repeat k]");
 }
 
 Options parse(int argc, char** argv) {
@@ -92,7 +93,8 @@ Options parse(int argc, char** argv) {
     }
     if ((o.dim != 2 && o.dim != 3) || o.cube < 1 || o.cells < o.cube || o.cells % o.cube != 0 ||
         o.ratio < 1.0 || o.tolerance <= 0.0 || o.tolerance >= 1.0 || o.repeat < 1) {
-        usage("need dim 2 or 3, cells a multiple of cube, ratio >= 1, 0 < tolerance < 1, repeat >= 1");
+        usage("need dim 2 or 3, cells a multiple of cube, ratio >= 1, 0 < tolerance < 1, repeat >= "
+              "1");
     }
     return o;
 }
@@ -137,11 +139,11 @@ int run(const Options& o, const Comm& comm) {
                     const Vec3 centre(0.5, 0.5, o.dim == 3 ? 0.5 : 0.0);
                     const double d = (x - centre).norm() - 0.25;
                     r(i, j, k) = 1.0 + (o.ratio - 1.0) * 0.5 * (1.0 - std::tanh(d / delta));
-                    const std::uint64_t g =
-                        static_cast<std::uint64_t>(origin[0] + i) +
-                        static_cast<std::uint64_t>(total[0]) *
-                            (static_cast<std::uint64_t>(origin[1] + j) +
-                             static_cast<std::uint64_t>(total[1]) * static_cast<std::uint64_t>(origin[2] + k));
+                    const std::uint64_t g = static_cast<std::uint64_t>(origin[0] + i) +
+                                            static_cast<std::uint64_t>(total[0]) *
+                                                (static_cast<std::uint64_t>(origin[1] + j) +
+                                                 static_cast<std::uint64_t>(total[1]) *
+                                                     static_cast<std::uint64_t>(origin[2] + k));
                     b(i, j, k) = noise(g);
                 }
             }
@@ -175,13 +177,15 @@ int run(const Options& o, const Comm& comm) {
     const double solveSeconds = comm.max(median(solveTimes));
     const double cells = std::pow(static_cast<double>(o.cells), o.dim);
     if (comm.isRoot()) {
-        std::printf("{\"dim\": %d, \"cells\": %d, \"cells_per_cube\": %d, \"ranks\": %d, \"solver\": \"%s\", "
-                    "\"density_ratio\": %g, \"tolerance\": %g, \"iterations\": %d, \"relative_residual\": %.3e, "
+        std::printf("{\"dim\": %d, \"cells\": %d, \"cells_per_cube\": %d, \"ranks\": %d, "
+                    "\"solver\": \"%s\", "
+                    "\"density_ratio\": %g, \"tolerance\": %g, \"iterations\": %d, "
+                    "\"relative_residual\": %.3e, "
                     "\"converged\": %s, \"solve_seconds\": %.6f, \"set_density_seconds\": %.6f, "
                     "\"seconds_per_iteration\": %.6f, \"us_per_cell_iteration\": %.6f}\n",
                     o.dim, o.cells, o.cube, comm.size(), o.solverName.c_str(), o.ratio, o.tolerance,
-                    stats.iterations, stats.relativeResidual, stats.converged ? "true" : "false", solveSeconds,
-                    setSeconds, solveSeconds / std::max(stats.iterations, 1),
+                    stats.iterations, stats.relativeResidual, stats.converged ? "true" : "false",
+                    solveSeconds, setSeconds, solveSeconds / std::max(stats.iterations, 1),
                     1e6 * solveSeconds / std::max(stats.iterations, 1) / cells);
     }
     return stats.converged ? 0 : 3;
