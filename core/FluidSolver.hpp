@@ -32,6 +32,7 @@
 
 #include "core/PoissonSolver.hpp"
 #include "core/SimulationState.hpp"
+#include "core/base/Timer.hpp"
 #include "core/base/Types.hpp"
 #include "cube/BoundaryFill.hpp"
 #include "cube/HaloExchanger.hpp"

@@ -122,7 +122,6 @@ Simulation::StageTimes Simulation::stageTimes() const {
     t.particles = m_particleTimer.seconds();
     t.migration = m_solid ? m_solid->migrationSeconds() : 0.0;
     t.solidUpdate = m_solidUpdateTimer.seconds();
-    t.halo = m_halo->seconds();
     return t;
 }
 

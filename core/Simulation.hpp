@@ -61,9 +61,9 @@ public:
     void run(std::ostream& progress, bool quiet, const StepObserver& afterStep = {});
 
     // Wall seconds of this rank per stage since construction. fluid includes
-    // poisson, particles includes migration, halo is spent inside the others.
+    // poisson, particles includes migration (halo time: commCounters()).
     struct StageTimes {
-        double fluid = 0.0, poisson = 0.0, particles = 0.0, migration = 0.0, solidUpdate = 0.0, halo = 0.0;
+        double fluid = 0.0, poisson = 0.0, particles = 0.0, migration = 0.0, solidUpdate = 0.0;
     };
     StageTimes stageTimes() const;
 

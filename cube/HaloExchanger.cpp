@@ -11,20 +11,16 @@ namespace cubefsi {
 
 namespace {
 
-// Times one call into the exchanger's own timer and the process-wide total.
+// Times one call into the process-wide halo total (every exchanger: state,
+// solid model, multigrid levels).
 class HaloTiming {
 public:
-    explicit HaloTiming(Timer& timer) : m_timer(timer), m_start(MPI_Wtime()) {}
+    HaloTiming() : m_start(MPI_Wtime()) {}
     HaloTiming(const HaloTiming&) = delete;
     HaloTiming& operator=(const HaloTiming&) = delete;
-    ~HaloTiming() {
-        const double seconds = MPI_Wtime() - m_start;
-        m_timer.add(seconds);
-        commCounters().haloSeconds += seconds;
-    }
+    ~HaloTiming() { commCounters().haloSeconds += MPI_Wtime() - m_start; }
 
 private:
-    Timer& m_timer;
     double m_start;
 };
 
@@ -195,7 +191,7 @@ void HaloExchanger::pack(const std::vector<Field*>& fields, const Item& item, co
 }
 
 void HaloExchanger::start(const std::vector<Field*>& fields) {
-    const HaloTiming timed(m_timer);
+    const HaloTiming timed;
     ++commCounters().haloCalls;
     if (!m_inFlight.empty()) {
         throw InternalError("HaloExchanger::start: previous exchange not finished");
@@ -240,7 +236,7 @@ void HaloExchanger::start(const std::vector<Field*>& fields) {
                 const int ny = g.hi[1] - g.lo[1];
                 const int nz = g.hi[2] - g.lo[2];
                 Real* to = f->view(lc.recv, c).origin + lc.start;
-                const Real* from = to - f->view(lc.recv, c).origin + f->view(lc.src, c).origin + lc.shift;
+                const Real* from = f->view(lc.src, c).origin + lc.start + lc.shift;
                 for (int k = 0; k < nz; ++k) {
                     for (int j = 0; j < ny; ++j) {
                         Real* t = to + j * sy + k * sz;
@@ -256,7 +252,7 @@ void HaloExchanger::start(const std::vector<Field*>& fields) {
 }
 
 void HaloExchanger::finish() {
-    const HaloTiming timed(m_timer);
+    const HaloTiming timed;
     MPI_Waitall(static_cast<int>(m_requests.size()), m_requests.data(), MPI_STATUSES_IGNORE);
     for (Peer& p : m_peers) {
         const Real* in = p.recvBuffer.data();
@@ -281,7 +277,7 @@ void HaloExchanger::exchange(const std::vector<Field*>& fields) {
 }
 
 void HaloExchanger::accumulate(const std::vector<Field*>& fields) {
-    const HaloTiming timed(m_timer);
+    const HaloTiming timed;
     if (!m_inFlight.empty()) {
         throw InternalError("HaloExchanger::accumulate: an exchange is in flight");
     }

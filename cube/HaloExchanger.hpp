@@ -12,7 +12,6 @@
 // exchanger's layout.
 #pragma once
 
-#include "core/base/Timer.hpp"
 
 #include "core/base/Comm.hpp"
 #include "cube/CubeGrid.hpp"
@@ -51,11 +50,10 @@ public:
     const CubeLayout& layout() const { return m_layout; }
     // Number of distinct ranks this rank exchanges with.
     int numPeers() const { return static_cast<int>(m_peers.size()); }
-    // Wall seconds this rank spent in exchange/start/finish/accumulate.
-    double seconds() const { return m_timer.seconds(); }
+    // (Wall time in exchange/start/finish/accumulate goes to
+    // commCounters().haloSeconds, summed over every exchanger.)
 
 private:
-    Timer m_timer;
     struct Box {
         int lo[3];
         int hi[3];

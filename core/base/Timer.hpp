@@ -12,7 +12,6 @@ public:
     void stop() { m_total += MPI_Wtime() - m_started; }
     double seconds() const { return m_total; }
     void reset() { m_total = 0.0; }
-    void add(double seconds) { m_total += seconds; }
 
 private:
     double m_started = 0.0;
