@@ -43,12 +43,15 @@ struct Options {
     std::string solverName = "multigrid";
     double tolerance = 1e-8;
     int repeat = 3;
+    int sweeps = PoissonConfig{}.multigridSweeps;
+    double omega = PoissonConfig{}.multigridOmega;
 };
 
 [[noreturn]] void usage(const std::string& message) {
     throw InputError(message +
                      "\nusage: cubefsi-poisson-bench [--dim 2|3] [--cells N] [--cube n] "
-                     "[--ratio R] [--solver multigrid|mgcg|rbsor] [--tolerance t] [--repeat k]");
+                     "[--ratio R] [--solver multigrid|mgcg|rbsor] [--tolerance t] [--repeat k] "
+                     "[--sweeps s] [--omega w]");
 }
 
 Options parse(int argc, char** argv) {
@@ -87,14 +90,19 @@ Options parse(int argc, char** argv) {
             o.tolerance = number;
         } else if (key == "--repeat") {
             o.repeat = static_cast<int>(number);
+        } else if (key == "--sweeps") {
+            o.sweeps = static_cast<int>(number);
+        } else if (key == "--omega") {
+            o.omega = number;
         } else {
             usage("unknown option " + key);
         }
     }
     if ((o.dim != 2 && o.dim != 3) || o.cube < 1 || o.cells < o.cube || o.cells % o.cube != 0 ||
-        o.ratio < 1.0 || o.tolerance <= 0.0 || o.tolerance >= 1.0 || o.repeat < 1) {
+        o.ratio < 1.0 || o.tolerance <= 0.0 || o.tolerance >= 1.0 || o.repeat < 1 ||
+        o.sweeps < 1 || o.omega <= 0.0 || o.omega >= 2.0) {
         usage("need dim 2 or 3, cells a multiple of cube, ratio >= 1, 0 < tolerance < 1, repeat >= "
-              "1");
+              "1, sweeps >= 1, 0 < omega < 2");
     }
     return o;
 }
@@ -155,6 +163,8 @@ int run(const Options& o, const Comm& comm) {
     PoissonConfig config;
     config.solver = o.solver;
     config.tolerance = o.tolerance;
+    config.multigridSweeps = o.sweeps;
+    config.multigridOmega = o.omega;
     config.maxIterations = o.solver == PoissonSolverKind::RbSor ? 1000000 : 200;
     const auto solver = PoissonSolver::create(config, grid, part, comm, halo, fill);
     std::vector<double> setTimes;
@@ -178,12 +188,13 @@ int run(const Options& o, const Comm& comm) {
     const double cells = std::pow(static_cast<double>(o.cells), o.dim);
     if (comm.isRoot()) {
         std::printf("{\"dim\": %d, \"cells\": %d, \"cells_per_cube\": %d, \"ranks\": %d, "
-                    "\"solver\": \"%s\", "
+                    "\"solver\": \"%s\", \"sweeps\": %d, \"omega\": %g, "
                     "\"density_ratio\": %g, \"tolerance\": %g, \"iterations\": %d, "
                     "\"relative_residual\": %.3e, "
                     "\"converged\": %s, \"solve_seconds\": %.6f, \"set_density_seconds\": %.6f, "
                     "\"seconds_per_iteration\": %.6f, \"us_per_cell_iteration\": %.6f}\n",
-                    o.dim, o.cells, o.cube, comm.size(), o.solverName.c_str(), o.ratio, o.tolerance,
+                    o.dim, o.cells, o.cube, comm.size(), o.solverName.c_str(), o.sweeps, o.omega, o.ratio,
+                    o.tolerance,
                     stats.iterations, stats.relativeResidual, stats.converged ? "true" : "false",
                     solveSeconds, setSeconds, solveSeconds / std::max(stats.iterations, 1),
                     1e6 * solveSeconds / std::max(stats.iterations, 1) / cells);

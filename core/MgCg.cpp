@@ -51,10 +51,9 @@ MultigridOptions symmetric(MultigridOptions options) {
 } // namespace
 
 MgCg::MgCg(const PoissonConfig& config, const CubeGrid& grid, const Partition& partition,
-           const Comm& comm, HaloExchanger& halo, const BoundaryFill& fill,
-           const MultigridOptions& options)
+           const Comm& comm, HaloExchanger& halo, const BoundaryFill& fill)
     : PoissonSolverBase(config, grid, partition, comm, halo, fill),
-      m_mg(m_fine, comm, fill, m_singular, symmetric(options)),
+      m_mg(m_fine, comm, fill, m_singular, symmetric(MultigridOptions::fromConfig(config))),
       m_r("mgcg_r", m_fine.layout(), partition.numMyCubes()),
       m_z("mgcg_z", m_fine.layout(), partition.numMyCubes()),
       m_d("mgcg_d", m_fine.layout(), partition.numMyCubes()),

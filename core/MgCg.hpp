@@ -23,10 +23,8 @@ namespace cubefsi {
 
 class MgCg final : public PoissonSolverBase {
 public:
-    // options.restriction is overridden with Transposed (see above).
     MgCg(const PoissonConfig& config, const CubeGrid& grid, const Partition& partition,
-         const Comm& comm, HaloExchanger& halo, const BoundaryFill& fill,
-         const MultigridOptions& options = {});
+         const Comm& comm, HaloExchanger& halo, const BoundaryFill& fill);
 
     void setDensity(const Field& density) override;
     const char* name() const override { return "mgcg"; }

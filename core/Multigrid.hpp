@@ -20,6 +20,7 @@
 // must outlive the Multigrid.
 #pragma once
 
+#include "core/CaseParameters.hpp"
 #include "core/PoissonLatticeSolver.hpp"
 #include "core/PoissonLevel.hpp"
 #include "core/base/Types.hpp"
@@ -40,13 +41,19 @@ struct MultigridOptions {
     // with Average, CG loses conjugacy and needs 2-4 times the iterations).
     enum class Restriction { Average, Transposed };
 
-    int preSmoothing = 2;  // nu1: red-black sweeps before the coarse correction
-    int postSmoothing = 2; // nu2: sweeps after it
-    // Relaxation factor of the red-black smoother. Over-relaxation (Yavneh's
-    // 1.15, also 1.3) was measured: the same V-cycle counts to 1e-8 within one
-    // (2D 256^2, 3D 64^3, constant rho and ratio 1000), so plain Gauss-Seidel.
-    Real omega = 1.0;
+    // Defaults: the case keys poisson.multigrid_sweeps and multigrid_omega
+    // (CaseParameters.hpp says why these values).
+    int preSmoothing = PoissonConfig{}.multigridSweeps;  // nu1: red-black sweeps before the coarse correction
+    int postSmoothing = PoissonConfig{}.multigridSweeps; // nu2: sweeps after it
+    Real omega = PoissonConfig{}.multigridOmega;         // relaxation factor of the smoother
     Restriction restriction = Restriction::Average;
+
+    static MultigridOptions fromConfig(const PoissonConfig& config) {
+        MultigridOptions o;
+        o.preSmoothing = o.postSmoothing = config.multigridSweeps;
+        o.omega = config.multigridOmega;
+        return o;
+    }
 };
 
 class Multigrid {

@@ -4,10 +4,9 @@ namespace cubefsi {
 
 PoissonMultigrid::PoissonMultigrid(const PoissonConfig& config, const CubeGrid& grid,
                                    const Partition& partition, const Comm& comm,
-                                   HaloExchanger& halo, const BoundaryFill& fill,
-                                   const MultigridOptions& options)
+                                   HaloExchanger& halo, const BoundaryFill& fill)
     : PoissonSolverBase(config, grid, partition, comm, halo, fill),
-      m_mg(m_fine, comm, fill, m_singular, options) {}
+      m_mg(m_fine, comm, fill, m_singular, MultigridOptions::fromConfig(config)) {}
 
 void PoissonMultigrid::setDensity(const Field& density) {
     m_mg.setDensity(density);

@@ -13,8 +13,7 @@ namespace cubefsi {
 class PoissonMultigrid final : public PoissonSolverBase {
 public:
     PoissonMultigrid(const PoissonConfig& config, const CubeGrid& grid, const Partition& partition,
-                     const Comm& comm, HaloExchanger& halo, const BoundaryFill& fill,
-                     const MultigridOptions& options = {});
+                     const Comm& comm, HaloExchanger& halo, const BoundaryFill& fill);
 
     void setDensity(const Field& density) override;
     const char* name() const override { return "multigrid"; }

@@ -388,6 +388,8 @@ void readPoisson(NodeReader& r, PoissonConfig& p) {
     r.get("max_iterations", p.maxIterations, Range::greaterThan(0));
     // 0 selects the optimal omega automatically; SOR diverges for omega >= 2.
     r.get("sor_omega", p.sorOmega, Range{0.0, 2.0, false, true});
+    r.get("multigrid_sweeps", p.multigridSweeps, Range::atLeast(1));
+    r.get("multigrid_omega", p.multigridOmega, Range::open(0.0, 2.0));
     r.finish();
 }
 
@@ -871,6 +873,9 @@ std::string toYaml(const CaseConfig& c) {
     e << YAML::Key << "max_iterations" << YAML::Value << c.poisson.maxIterations;
     e << YAML::Key << "sor_omega" << YAML::Value;
     emitNumber(e, c.poisson.sorOmega);
+    e << YAML::Key << "multigrid_sweeps" << YAML::Value << c.poisson.multigridSweeps;
+    e << YAML::Key << "multigrid_omega" << YAML::Value;
+    emitNumber(e, c.poisson.multigridOmega);
     e << YAML::EndMap;
 
     e << YAML::Key << "output" << YAML::Value << YAML::BeginMap;

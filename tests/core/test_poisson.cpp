@@ -400,10 +400,9 @@ int iterationsTo1e8(int dim, int cells, int n, PoissonSolverKind kind, DensityKi
         return solveOn(pr, kind, 1e-8, kind == PoissonSolverKind::RbSor ? 100000 : 50)
             .stats.iterations;
     }
-    MultigridOptions options;
-    options.omega = smootherOmega;
-    PoissonMultigrid solver(config(kind, 1e-8, 50), pr.grid, pr.part, comm, pr.halo, pr.fill,
-                            options);
+    PoissonConfig c = config(kind, 1e-8, 50);
+    c.multigridOmega = smootherOmega;
+    PoissonMultigrid solver(c, pr.grid, pr.part, comm, pr.halo, pr.fill);
     solver.setDensity(pr.rho);
     pr.p.fill(0.0);
     return solver.solve(pr.p, pr.rhs).iterations;
@@ -453,8 +452,8 @@ TEST_CASE("Poisson: multigrid V-cycles to 1e-8 stay bounded under refinement in 
         }
         INFO((d == DensityKind::Constant ? "constant rho" : "rho ratio 1000")
              << ": " << list(counts));
-        CHECK(spread(counts) <= 3);
-        CHECK(*std::max_element(counts.begin(), counts.end()) <= 15);
+        CHECK(spread(counts) <= 2);
+        CHECK(*std::max_element(counts.begin(), counts.end()) <= 10); // #6's B4 target
     }
 }
 
@@ -467,8 +466,8 @@ TEST_CASE("Poisson: multigrid V-cycles to 1e-8 stay bounded under refinement in 
         }
         INFO((d == DensityKind::Constant ? "constant rho" : "rho ratio 1000")
              << ": " << list(counts));
-        CHECK(spread(counts) <= 3);
-        CHECK(*std::max_element(counts.begin(), counts.end()) <= 15);
+        CHECK(spread(counts) <= 2);
+        CHECK(*std::max_element(counts.begin(), counts.end()) <= 10); // #6's B4 target
     }
 }
 
@@ -479,7 +478,7 @@ TEST_CASE("Poisson: mgcg is robust for density ratio 1000", "[poisson][multigrid
     }
     counts.push_back(iterationsTo1e8(3, 32, 16, PoissonSolverKind::MgCg, DensityKind::Blob));
     INFO("mgcg, rho ratio 1000: " << list(counts));
-    CHECK(*std::max_element(counts.begin(), counts.end()) <= 12);
+    CHECK(*std::max_element(counts.begin(), counts.end()) <= 8);
 }
 
 // ===========================================================================

@@ -182,6 +182,10 @@ std::vector<BadCase> badCases() {
          {"t.yaml:15:11: poisson.solver: unknown value 'sor'; allowed: rbsor, multigrid, mgcg"}},
         {"tolerance range", b + "poisson:\n  tolerance: 1\n", {}, {"poisson.tolerance: 1 is out of range; must be in (0, 1)"}},
         {"sor omega range", b + "poisson:\n  sor_omega: 2\n", {}, {"poisson.sor_omega: 2 is out of range; must be in [0, 2)"}},
+        {"multigrid sweeps range", b + "poisson:\n  multigrid_sweeps: 0\n", {},
+         {"poisson.multigrid_sweeps: 0 is out of range; must be >= 1"}},
+        {"multigrid omega range", b + "poisson:\n  multigrid_omega: 2\n", {},
+         {"poisson.multigrid_omega: 2 is out of range; must be in (0, 2)"}},
         {"unknown output field", b + "output:\n  fields: [velocity, presure]\n", {},
          {"t.yaml:15:22: output.fields.1: unknown field 'presure' (did you mean 'pressure'?)"}},
         {"bool given as yes", b + "output:\n  overwrite: yes\n", {}, {"t.yaml:15:14: output.overwrite: got 'yes'; expected true or false"}},
@@ -381,7 +385,7 @@ solids:
     particles_per_cell: [1, 2, 3]
     velocity: [0.1, 0.2, 0.3]
 time: {end: 5, cfl: 0.9, max_dt: 0.01, max_steps: 1000000000000, walltime_limit: 3600}
-poisson: {solver: mgcg, tolerance: 1e-10, max_iterations: 50, sor_omega: 1.7}
+poisson: {solver: mgcg, tolerance: 1e-10, max_iterations: 50, sor_omega: 1.7, multigrid_sweeps: 4, multigrid_omega: 1.2}
 output: {directory: "out dir: 1", every_steps: 10, every_time: 0.25, fields: [], overwrite: true}
 checkpoint: {every_steps: 100, every_time: 1.5, every_minutes: 30, keep: 3}
 monitors: {every_steps: 5, progress_every: 20}
