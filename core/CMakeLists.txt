@@ -9,7 +9,7 @@ target_sources(cubefsi_core PRIVATE
   PoissonSolverBase.cpp
   PoissonLevel.cpp
   PoissonTransfer.cpp
-  PoissonLatticeSolver.cpp
+  PoissonCoarseSolver.cpp
   Multigrid.cpp
   PoissonMultigrid.cpp
   RedBlackSor.cpp

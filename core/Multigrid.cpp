@@ -12,7 +12,9 @@ namespace cubefsi {
 
 namespace {
 
-int checkedLevels(int n) {
+// Number of coarse levels below the finest: down to the first with at most
+// maxDirectCells cells in all, or one cell per cube.
+int coarseLevels(int n, int dim, int numCubes, int maxDirectCells) {
     if (n < 1 || (n & (n - 1)) != 0) {
         throw InputError("poisson: multigrid needs cells_per_cube to be a power of two (got " +
                          std::to_string(n) + ")");
@@ -20,8 +22,13 @@ int checkedLevels(int n) {
     int levels = 0;
     while ((n >> levels) > 1) {
         ++levels;
+        const long long side = n >> levels;
+        const long long cells = numCubes * side * side * (dim == 3 ? side : 1);
+        if (cells <= maxDirectCells) {
+            break;
+        }
     }
-    return levels; // number of coarse levels below the finest
+    return levels;
 }
 
 } // namespace
@@ -29,8 +36,8 @@ int checkedLevels(int n) {
 Multigrid::Multigrid(PoissonLevel& fine, const Comm& comm, const BoundaryFill& fill, bool singular,
                      const MultigridOptions& options)
     : m_fine(fine), m_options(options),
-      m_lattice(fine.grid(), fine.partition(), comm, fill, singular) {
-    const int coarse = checkedLevels(fine.n());
+      m_coarsest(fine.grid(), fine.partition(), comm, fill, singular) {
+    const int coarse = coarseLevels(fine.n(), fine.dim(), fine.grid().numCubes(), options.maxDirectCells);
     const int dim = fine.dim();
     const int cubes = fine.numCubes();
     m_r.emplace_back("mg_r0", fine.layout(), cubes);
@@ -59,7 +66,7 @@ void Multigrid::setDensity(const Field& density) {
     for (int l = 0; l < numLevels(); ++l) {
         level(l).finalise();
     }
-    m_lattice.factorise(level(numLevels() - 1));
+    m_coarsest.factorise(level(numLevels() - 1));
 }
 
 void Multigrid::smooth(PoissonLevel& lev, Field& x, const Field& b, int sweeps, int firstColour) {
@@ -74,7 +81,7 @@ void Multigrid::smooth(PoissonLevel& lev, Field& x, const Field& b, int sweeps, 
 void Multigrid::cycle(int l, Field& x, const Field& b) {
     const int coarsest = numLevels() - 1;
     if (l == coarsest) {
-        m_lattice.solve(b, x);
+        m_coarsest.solve(b, x);
         return;
     }
     PoissonLevel& lev = level(l);
@@ -93,7 +100,7 @@ void Multigrid::cycle(int l, Field& x, const Field& b) {
     xc.fill(0.0);
     cycle(l + 1, xc, bc);
     // The coarse correction's ghosts are valid on return (exchanged or, on
-    // the lattice level, written from the global solution; then filled).
+    // the coarsest level, written from the global solution; then filled).
     prolongAdd(xc, x);
     lev.exchange(x);
     smooth(lev, x, b, m_options.postSmoothing, 1);

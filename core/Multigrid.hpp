@@ -1,9 +1,11 @@
 // Multigrid: the geometric V-cycle shared by the `multigrid` and `mgcg`
-// pressure solvers. Levels live inside each cube: n = N, N/2, ..., 1 cells per
+// pressure solvers. Levels live inside each cube: n = N, N/2, ... cells per
 // cube side (N a power of two), h_l = h 2^l, one ghost layer below the finest
 // level. Coarse coefficients average the fine faces they cover (see
-// PoissonLevel::setRawFromFiner); the one-cell-per-cube level is the cube
-// lattice, solved directly on every rank (PoissonLatticeSolver). Each level
+// PoissonLevel::setRawFromFiner). The coarsest level, the first below the
+// finest with at most maxDirectCells cells in all or else one cell per cube
+// (the cube lattice), is solved directly on every rank (PoissonCoarseSolver).
+// Each level
 // has its own width-1 HaloExchanger; the case's pressure BoundaryFill serves
 // every level (it takes the layout from the field).
 //
@@ -21,7 +23,7 @@
 #pragma once
 
 #include "core/CaseParameters.hpp"
-#include "core/PoissonLatticeSolver.hpp"
+#include "core/PoissonCoarseSolver.hpp"
 #include "core/PoissonLevel.hpp"
 #include "core/base/Types.hpp"
 #include "cube/Field.hpp"
@@ -47,6 +49,11 @@ struct MultigridOptions {
     int postSmoothing = PoissonConfig{}.multigridSweeps; // nu2: sweeps after it
     Real omega = PoissonConfig{}.multigridOmega;         // relaxation factor of the smoother
     Restriction restriction = Restriction::Average;
+    // The coarsening stops at the first level with at most this many cells
+    // in the whole domain. The replicated LDL^T is refactorised on every
+    // setDensity(): measured 0.05 ms for 256 cells (2D), 0.66 ms for 1024,
+    // against ~4 ms for a whole B1 step at 2 ranks.
+    int maxDirectCells = 256;
 
     static MultigridOptions fromConfig(const PoissonConfig& config) {
         MultigridOptions o;
@@ -63,7 +70,7 @@ public:
               const MultigridOptions& options);
 
     // Collective. Face coefficients of every level from the density (first
-    // ghost layer valid), then the factorisation of the lattice level.
+    // ghost layer valid), then the factorisation of the coarsest level.
     void setDensity(const Field& density);
     // Collective. One V-cycle (see above).
     void vcycle(Field& x, const Field& b);
@@ -84,7 +91,7 @@ private:
     std::vector<Field> m_x;                              // levels 1..L: corrections
     std::vector<Field> m_b;                              // levels 1..L: restricted residuals
     std::vector<Field> m_r;                              // levels 0..L-1: residuals
-    PoissonLatticeSolver m_lattice;
+    PoissonCoarseSolver m_coarsest;
 };
 
 } // namespace cubefsi

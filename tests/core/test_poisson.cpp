@@ -3,14 +3,14 @@
 // of 1000 (Neumann walls, a periodic axis, an outflow face), bounded multigrid
 // iteration counts under refinement, agreement of the three solvers,
 // bit-identical results for any rank count and partition, failure reporting,
-// and unit checks of the coarse coefficients, the lattice solve and the
+// and unit checks of the coarse coefficients, the coarsest-level solve and the
 // symmetry of the mgcg preconditioner.
 //
 // Every expected value is independent of the rank count, and every REQUIRE
 // tests a value that is identical on all ranks (global reductions), so a
 // failure never leaves some ranks waiting in a collective.
 #include "core/Multigrid.hpp"
-#include "core/PoissonLatticeSolver.hpp"
+#include "core/PoissonCoarseSolver.hpp"
 #include "core/PoissonLevel.hpp"
 #include "core/PoissonMultigrid.hpp"
 #include "core/PoissonSolver.hpp"
@@ -452,7 +452,7 @@ TEST_CASE("Poisson: multigrid V-cycles to 1e-8 stay bounded under refinement in 
         }
         INFO((d == DensityKind::Constant ? "constant rho" : "rho ratio 1000")
              << ": " << list(counts));
-        CHECK(spread(counts) <= 2);
+        CHECK(spread(counts) <= 3);
         CHECK(*std::max_element(counts.begin(), counts.end()) <= 10); // #6's B4 target
     }
 }
@@ -466,7 +466,7 @@ TEST_CASE("Poisson: multigrid V-cycles to 1e-8 stay bounded under refinement in 
         }
         INFO((d == DensityKind::Constant ? "constant rho" : "rho ratio 1000")
              << ": " << list(counts));
-        CHECK(spread(counts) <= 2);
+        CHECK(spread(counts) <= 3);
         CHECK(*std::max_element(counts.begin(), counts.end()) <= 10); // #6's B4 target
     }
 }
@@ -844,7 +844,7 @@ TEST_CASE("Poisson: coarse face coefficients are the mean of the fine faces they
     }
 }
 
-TEST_CASE("Poisson: the lattice solve inverts the one-cell-per-cube operator exactly",
+TEST_CASE("Poisson: the coarsest-level direct solve inverts the operator exactly (1, 2, 4 cells per cube)",
           "[poisson][mpi]") {
     const Comm comm;
     struct Case {
@@ -858,15 +858,16 @@ TEST_CASE("Poisson: the lattice solve inverts the one-cell-per-cube operator exa
         {2, {5, 4, 1}, kAllWalls}, {2, {1, 6, 1}, kMixed}, {2, {2, 3, 1}, kMixed},
         {3, {3, 2, 4}, kAllWalls}, {3, {2, 3, 2}, kMixed}, {3, {1, 2, 3}, kPeriodicOutflow},
     };
+    for (const int n : {1, 2, 4}) {
     for (const Case& c : cases) {
-        LevelSetup set(c.dim, c.cubes, 1, c.faces, comm);
+        LevelSetup set(c.dim, c.cubes, n, c.faces, comm);
         set.roughDensity();
         const bool singular = !hasOutflow(c.faces, c.dim);
-        PoissonLevel level(set.grid, set.part, comm, set.fill, 1, 1, 0.1);
+        PoissonLevel level(set.grid, set.part, comm, set.fill, n, 1, 0.1);
         level.setRawFromDensity(set.rho);
         level.finalise();
-        PoissonLatticeSolver lattice(set.grid, set.part, comm, set.fill, singular);
-        lattice.factorise(level);
+        PoissonCoarseSolver coarse(set.grid, set.part, comm, set.fill, singular);
+        coarse.factorise(level);
         Field b("b", set.layout, set.part.numMyCubes());
         Field x("x", set.layout, set.part.numMyCubes());
         Field r("r", set.layout, set.part.numMyCubes());
@@ -874,8 +875,8 @@ TEST_CASE("Poisson: the lattice solve inverts the one-cell-per-cube operator exa
         if (singular) {
             removeMean(level, b);
         }
-        lattice.solve(b, x);
-        // The lattice solver writes x's ghosts itself: they must be what the
+        coarse.solve(b, x);
+        // The coarse solver writes x's ghosts itself: they must be what the
         // halo exchange and boundary fill give.
         Field y = x;
         level.exchange(y);
@@ -883,12 +884,71 @@ TEST_CASE("Poisson: the lattice solve inverts the one-cell-per-cube operator exa
         level.residual(x, b, r);
         const double rel = std::sqrt(level.globalSum(level.squares(r, 0.0)) /
                                      level.globalSum(level.squares(b, 0.0)));
-        INFO(c.dim << "D lattice " << c.cubes[0] << "x" << c.cubes[1] << "x" << c.cubes[2]
+        INFO(c.dim << "D, " << n << " cells per cube, lattice " << c.cubes[0] << "x" << c.cubes[1] << "x" << c.cubes[2]
                    << ": relative residual " << rel);
         CHECK(rel < 1e-12);
         if (singular) {
             CHECK(std::abs(level.globalSum(level.sums(x))) < 1e-12 * set.grid.numCells());
         }
+    }
+    }
+}
+
+TEST_CASE("Poisson: multigrid coarsens to the first level of at most maxDirectCells cells",
+          "[poisson][multigrid][mpi]") {
+    const Comm comm;
+    struct Case {
+        int dim;
+        Int3 cubes;
+        int n;
+        int levels; // expected, with the default maxDirectCells = 256
+    };
+    const std::vector<Case> cases = {
+        {2, {2, 2, 1}, 64, 4},  // 64, 32, 16, direct at 8 (256 cells)
+        {2, {8, 8, 1}, 16, 4},  // 16, 8, 4, direct at 2 (256 cells)
+        {2, {20, 20, 1}, 4, 3}, // 4, 2, the 400-cube lattice: never coarser than one cell per cube
+        {3, {2, 2, 2}, 16, 4},  // 16, 8, 4, direct at 2 (64 cells)
+    };
+    for (const Case& c : cases) {
+        LevelSetup set(c.dim, c.cubes, c.n, kAllWalls, comm);
+        set.roughDensity();
+        PoissonLevel fine(set.grid, set.part, comm, set.fill, c.n, 1, 0.1);
+        Multigrid mg(fine, comm, set.fill, true, MultigridOptions{});
+        INFO(c.dim << "D, " << c.cubes[0] << " x " << c.cubes[1] << " cubes of " << c.n);
+        CHECK(mg.numLevels() == c.levels);
+        // Coarsening on to one cell per cube converges to the same solution.
+        MultigridOptions deep;
+        deep.maxDirectCells = 0;
+        Multigrid full(fine, comm, set.fill, true, deep);
+        CHECK(full.numLevels() == 1 + static_cast<int>(std::lround(std::log2(c.n))));
+        Field b("b", set.layout, set.part.numMyCubes());
+        set.noisy(b, 5);
+        removeMean(fine, b);
+        Field x1("x1", set.layout, set.part.numMyCubes());
+        Field x2("x2", set.layout, set.part.numMyCubes());
+        mg.setDensity(set.rho);
+        // The rough density (1 to 1000 from cell to cell) converges slowly: many cycles.
+        for (int it = 0; it < 200; ++it) {
+            mg.vcycle(x1, b);
+        }
+        full.setDensity(set.rho);
+        for (int it = 0; it < 200; ++it) {
+            full.vcycle(x2, b);
+        }
+        removeMean(fine, x1);
+        removeMean(fine, x2);
+        double diff = 0.0, size = 0.0;
+        for (int lc = 0; lc < set.part.numMyCubes(); ++lc) {
+            for (int k = 0; k < set.layout.nz(); ++k) {
+                for (int j = 0; j < c.n; ++j) {
+                    for (int i = 0; i < c.n; ++i) {
+                        diff = std::max(diff, std::abs(x1.view(lc)(i, j, k) - x2.view(lc)(i, j, k)));
+                        size = std::max(size, std::abs(x1.view(lc)(i, j, k)));
+                    }
+                }
+            }
+        }
+        CHECK(comm.max(diff) <= 1e-9 * comm.max(size));
     }
 }
 

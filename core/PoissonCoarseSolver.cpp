@@ -1,0 +1,243 @@
+#include "core/PoissonCoarseSolver.hpp"
+
+#include "core/base/CommCounters.hpp"
+
+#include "core/PoissonLevel.hpp"
+#include "core/base/Error.hpp"
+#include "cube/BoundaryFill.hpp"
+#include "cube/CubeGrid.hpp"
+#include "cube/Field.hpp"
+#include "cube/Partition.hpp"
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+#include <mpi.h>
+
+#include <string>
+
+namespace cubefsi {
+
+struct PoissonCoarseSolver::Factor {
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+    int analysedUnknowns = -1;
+};
+
+PoissonCoarseSolver::PoissonCoarseSolver(const CubeGrid& grid, const Partition& partition,
+                                           const Comm& comm, const BoundaryFill& fill,
+                                           bool singular)
+    : m_grid(grid), m_partition(partition), m_comm(comm), m_fill(fill), m_singular(singular),
+      m_factor(std::make_unique<Factor>()) {
+    if (partition.numParts() != comm.size()) {
+        throw InternalError("PoissonCoarseSolver: the partition does not match the communicator");
+    }
+    // Allgatherv delivers rank 0's cubes first, each rank's in increasing id.
+    std::vector<std::vector<int>> byRank(static_cast<std::size_t>(comm.size()));
+    for (int c = 0; c < grid.numCubes(); ++c) {
+        byRank[static_cast<std::size_t>(partition.owner(c))].push_back(c);
+    }
+    for (const auto& cubes : byRank) {
+        m_cubesOfRank.push_back(static_cast<int>(cubes.size()));
+        m_cubeOfSlot.insert(m_cubeOfSlot.end(), cubes.begin(), cubes.end());
+    }
+}
+
+PoissonCoarseSolver::~PoissonCoarseSolver() = default;
+
+std::vector<double> PoissonCoarseSolver::gather(const std::vector<double>& mine,
+                                                 int valuesPerCube) const {
+    const std::size_t numRanks = m_cubesOfRank.size();
+    std::vector<int> counts(numRanks);
+    std::vector<int> displs(numRanks);
+    int offset = 0;
+    for (std::size_t r = 0; r < numRanks; ++r) {
+        counts[r] = m_cubesOfRank[r] * valuesPerCube;
+        displs[r] = offset;
+        offset += counts[r];
+    }
+    std::vector<double> slots(static_cast<std::size_t>(offset));
+    countCollective(8.0 * static_cast<double>(slots.size()));
+    MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, slots.data(),
+                   counts.data(), displs.data(), MPI_DOUBLE, m_comm.raw());
+    std::vector<double> global(slots.size());
+    const auto v = static_cast<std::size_t>(valuesPerCube);
+    for (std::size_t s = 0; s < m_cubeOfSlot.size(); ++s) {
+        const auto cube = static_cast<std::size_t>(m_cubeOfSlot[s]);
+        for (std::size_t m = 0; m < v; ++m) {
+            global[cube * v + m] = slots[s * v + m];
+        }
+    }
+    return global;
+}
+
+namespace {
+
+// Local index of cell (i, j, k) of a cube with n cells per side.
+inline int cellIndex(int i, int j, int k, int n) {
+    return i + n * (j + n * k);
+}
+
+} // namespace
+
+void PoissonCoarseSolver::factorise(const PoissonLevel& level) {
+    const int dim = m_grid.dimension();
+    const int n = level.n();
+    const int nz = dim == 3 ? n : 1;
+    m_n = n;
+    m_cells = n * n * nz;
+    m_h2 = level.h() * level.h();
+    // Per cell: the diagonal and the couplings of its dim low faces.
+    const int perCell = 1 + dim;
+    std::vector<double> mine;
+    mine.reserve(static_cast<std::size_t>(m_partition.numMyCubes() * m_cells * perCell));
+    for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
+        for (int k = 0; k < nz; ++k) {
+            for (int j = 0; j < n; ++j) {
+                for (int i = 0; i < n; ++i) {
+                    mine.push_back(level.diagonal().view(lc)(i, j, k));
+                    for (int a = 0; a < dim; ++a) {
+                        mine.push_back(level.coupling().view(lc, a)(i, j, k));
+                    }
+                }
+            }
+        }
+    }
+    const std::vector<double> all = gather(mine, m_cells * perCell);
+
+    const int numCubes = m_grid.numCubes();
+    const int unknowns = numCubes * m_cells;
+    std::vector<Eigen::Triplet<double>> entries;
+    entries.reserve(static_cast<std::size_t>(unknowns * (1 + 2 * dim)));
+    auto add = [&](int row, int col, double value) {
+        // The pinned unknown keeps only its unit diagonal (symmetric pinning).
+        if (m_singular && (row == 0 || col == 0)) {
+            return;
+        }
+        entries.emplace_back(row, col, value);
+    };
+    for (int c = 0; c < numCubes; ++c) {
+        for (int k = 0; k < nz; ++k) {
+            for (int j = 0; j < n; ++j) {
+                for (int i = 0; i < n; ++i) {
+                    const int local = cellIndex(i, j, k, n);
+                    const int row = c * m_cells + local;
+                    const std::size_t base = static_cast<std::size_t>(row) * perCell;
+                    add(row, row, all[base]);
+                    const int ijk[3] = {i, j, k};
+                    for (int a = 0; a < dim; ++a) {
+                        // The low neighbour: inside the cube, or the last cell
+                        // of the neighbouring cube (none at a domain boundary,
+                        // already folded into the diagonal).
+                        int col = -1;
+                        if (ijk[a] > 0) {
+                            col = row - (a == 0 ? 1 : a == 1 ? n : n * n);
+                        } else {
+                            Offset low{{0, 0, 0}};
+                            low.d[a] = -1;
+                            const int nb = m_grid.neighbour(c, low);
+                            if (nb >= 0) {
+                                int q[3] = {i, j, k};
+                                q[a] = n - 1;
+                                col = nb * m_cells + cellIndex(q[0], q[1], q[2], n);
+                            }
+                        }
+                        if (col >= 0) {
+                            const double beta = all[base + 1 + static_cast<std::size_t>(a)];
+                            add(row, col, -beta);
+                            add(col, row, -beta);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    if (m_singular) {
+        entries.emplace_back(0, 0, 1.0);
+    }
+    Eigen::SparseMatrix<double> K(unknowns, unknowns);
+    K.setFromTriplets(entries.begin(), entries.end());
+    // The sparsity (and so the fill-reducing ordering) depends on the level
+    // and the lattice only: analysed once, refactorised for every density.
+    if (m_factor->analysedUnknowns != unknowns) {
+        m_factor->ldlt.analyzePattern(K);
+        m_factor->analysedUnknowns = unknowns;
+    }
+    m_factor->ldlt.factorize(K);
+    if (m_factor->ldlt.info() != Eigen::Success) {
+        throw NumericalError("Poisson multigrid: the coarsest-level operator (" + std::to_string(unknowns) +
+                             " cells) could not be factorised");
+    }
+}
+
+void PoissonCoarseSolver::solve(const Field& b, Field& x) const {
+    const int dim = m_grid.dimension();
+    const int n = m_n;
+    const int nz = dim == 3 ? n : 1;
+    std::vector<double> mine;
+    mine.reserve(static_cast<std::size_t>(m_partition.numMyCubes() * m_cells));
+    for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
+        const ConstFieldView v = b.view(lc);
+        for (int k = 0; k < nz; ++k) {
+            for (int j = 0; j < n; ++j) {
+                for (int i = 0; i < n; ++i) {
+                    mine.push_back(v(i, j, k));
+                }
+            }
+        }
+    }
+    const std::vector<double> all = gather(mine, m_cells);
+    const int unknowns = static_cast<int>(all.size());
+    Eigen::VectorXd rhs(unknowns);
+    double mean = 0.0;
+    if (m_singular) {
+        for (double v : all) {
+            mean += v;
+        }
+        mean /= unknowns;
+    }
+    // (sum_f b_f x_nb - D x_c) / h^2 = b  <=>  K x = -h^2 b
+    for (int c = 0; c < unknowns; ++c) {
+        rhs[c] = -m_h2 * (all[static_cast<std::size_t>(c)] - mean);
+    }
+    if (m_singular) {
+        rhs[0] = 0.0;
+    }
+    Eigen::VectorXd sol = m_factor->ldlt.solve(rhs);
+    if (m_singular) {
+        // A plain loop, not Eigen's vectorised reduction: same order everywhere.
+        double solMean = 0.0;
+        for (int c = 0; c < unknowns; ++c) {
+            solMean += sol[c];
+        }
+        solMean /= unknowns;
+        for (int c = 0; c < unknowns; ++c) {
+            sol[c] -= solMean;
+        }
+    }
+    // Interior and first ghost layer from the global solution: a ghost cell
+    // outside the cube along the offset o is a cell of the neighbour there.
+    const int glo = -1;
+    const int ghi = n + 1;
+    const int klo = dim == 3 ? glo : 0;
+    const int khi = dim == 3 ? ghi : 1;
+    auto side = [n](int i) { return i < 0 ? -1 : (i >= n ? 1 : 0); };
+    auto wrap = [n](int i) { return i < 0 ? i + n : (i >= n ? i - n : i); };
+    for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
+        const int cube = m_partition.myCubes()[static_cast<std::size_t>(lc)];
+        const FieldView v = x.view(lc);
+        for (int k = klo; k < khi; ++k) {
+            for (int j = glo; j < ghi; ++j) {
+                for (int i = glo; i < ghi; ++i) {
+                    const Offset o{{side(i), side(j), dim == 3 ? side(k) : 0}};
+                    const int nb = o.d[0] == 0 && o.d[1] == 0 && o.d[2] == 0 ? cube : m_grid.neighbour(cube, o);
+                    if (nb >= 0) {
+                        v(i, j, k) = sol[nb * m_cells + cellIndex(wrap(i), wrap(j), dim == 3 ? wrap(k) : 0, n)];
+                    }
+                }
+            }
+        }
+    }
+    m_fill.fillScalar(x, ScalarBoundary::Pressure, 1);
+}
+
+} // namespace cubefsi
