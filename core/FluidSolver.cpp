@@ -7,12 +7,6 @@ namespace cubefsi {
 
 namespace {
 
-// Unit offset along axis a, as the (di, dj, dk) of a FieldView index.
-struct Axis {
-    int di, dj, dk;
-    explicit Axis(int a) : di(a == 0), dj(a == 1), dk(a == 2) {}
-};
-
 // Calls fn(cube, axis, i, j, k, inward) for every face on a domain boundary
 // that prescribes the normal velocity (wall, slip, inflow); (i, j, k) indexes
 // the face (low-face convention), inward is +1 or -1 along the axis.
@@ -59,75 +53,96 @@ FluidSolver::FluidSolver(SimulationState& state, const Comm& comm, HaloExchanger
     m_poisson.setDensity(m_state.density);
 }
 
+namespace {
+
+// The fields one cube's momentum right-hand side reads and writes.
+struct MomentumViews {
+    ConstFieldView u[3], uf[3], sigma[3][3], rho, mu;
+    FieldView r[3];
+};
+
+// The momentum right-hand side of one cube (see momentumRhs), with the
+// dimension a template parameter so that the loops over axes, face sides and
+// components unroll.
+template <int D>
+void momentumRhsCube(const MomentumViews& v, int n, Real invH) {
+    const int nz = D == 3 ? n : 1;
+    for (int k = 0; k < nz; ++k) {
+        for (int j = 0; j < n; ++j) {
+            for (int i = 0; i < n; ++i) {
+                Real acc[3] = {0.0, 0.0, 0.0};
+                Real massDiv = 0.0;
+                for (int a = 0; a < D; ++a) {
+                    const Axis e(a);
+                    // side 0: low face of (i,j,k), between L = c - e and c;
+                    // side 1: low face of c + e, between c and c + e.
+                    for (int side = 0; side < 2; ++side) {
+                        const int ri = i + side * e.di;
+                        const int rj = j + side * e.dj;
+                        const int rk = k + side * e.dk;
+                        const int li = ri - e.di;
+                        const int lj = rj - e.dj;
+                        const int lk = rk - e.dk;
+                        const Real sign = side == 0 ? -1.0 : 1.0;
+                        const Real massFlux = 0.5 * (v.rho(li, lj, lk) + v.rho(ri, rj, rk)) * v.uf[a](ri, rj, rk);
+                        const Real muF = 0.5 * (v.mu(li, lj, lk) + v.mu(ri, rj, rk));
+                        massDiv += sign * massFlux;
+                        for (int m = 0; m < D; ++m) {
+                            const ConstFieldView& um = v.u[m];
+                            const Real uFace = 0.5 * (um(li, lj, lk) + um(ri, rj, rk));
+                            // Normal derivative compact across the face; the
+                            // transposed gradient's tangential part averaged
+                            // from the two cells' central differences.
+                            Real tau = (um(ri, rj, rk) - um(li, lj, lk)) * invH;
+                            if (m == a) {
+                                tau *= 2.0;
+                            } else {
+                                const Axis t(m);
+                                const ConstFieldView& ua = v.u[a];
+                                const Real dRight =
+                                    ua(ri + t.di, rj + t.dj, rk + t.dk) - ua(ri - t.di, rj - t.dj, rk - t.dk);
+                                const Real dLeft =
+                                    ua(li + t.di, lj + t.dj, lk + t.dk) - ua(li - t.di, lj - t.dj, lk - t.dk);
+                                tau += 0.25 * (dRight + dLeft) * invH;
+                            }
+                            // Fluid and solid stresses act through the face.
+                            acc[m] += sign * (muF * tau + v.sigma[a][m](ri, rj, rk) - massFlux * uFace);
+                        }
+                    }
+                }
+                // Subtracting u_c div(rho U) turns the conservative flux
+                // difference into rho u.grad u: the predictor divides by
+                // rho^n, which is only consistent with the advective form.
+                for (int m = 0; m < D; ++m) {
+                    v.r[m](i, j, k) = invH * (acc[m] + v.u[m](i, j, k) * massDiv);
+                }
+            }
+        }
+    }
+}
+
+} // namespace
+
 void FluidSolver::momentumRhs(Field& out) const {
     const CubeLayout& L = m_state.layout();
     const int dim = L.dim;
-    const Real h = m_state.grid().dx();
-    const Real invH = 1.0 / h;
+    const Real invH = 1.0 / m_state.grid().dx();
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        ConstFieldView u[3];
-        ConstFieldView uf[3];
-        ConstFieldView sigma[3][3];
-        FieldView r[3];
+        MomentumViews v;
         for (int a = 0; a < dim; ++a) {
-            u[a] = m_state.velocity.view(cube, a);
-            uf[a] = m_state.faceVelocity.view(cube, a);
-            r[a] = out.view(cube, a);
+            v.u[a] = m_state.velocity.view(cube, a);
+            v.uf[a] = m_state.faceVelocity.view(cube, a);
+            v.r[a] = out.view(cube, a);
             for (int m = 0; m < dim; ++m) {
-                sigma[a][m] = m_state.solidStress.view(cube, a * dim + m);
+                v.sigma[a][m] = m_state.solidStress.view(cube, a * dim + m);
             }
         }
-        const ConstFieldView rho = m_state.density.view(cube);
-        const ConstFieldView mu = m_state.viscosity.view(cube);
-        for (int k = 0; k < L.nz(); ++k) {
-            for (int j = 0; j < L.n; ++j) {
-                for (int i = 0; i < L.n; ++i) {
-                    Real acc[3] = {0.0, 0.0, 0.0};
-                    Real massDiv = 0.0;
-                    for (int a = 0; a < dim; ++a) {
-                        const Axis e(a);
-                        // side 0: low face of (i,j,k), between L = c - e and c;
-                        // side 1: low face of c + e, between c and c + e.
-                        for (int side = 0; side < 2; ++side) {
-                            const int ri = i + side * e.di;
-                            const int rj = j + side * e.dj;
-                            const int rk = k + side * e.dk;
-                            const int li = ri - e.di;
-                            const int lj = rj - e.dj;
-                            const int lk = rk - e.dk;
-                            const Real sign = side == 0 ? -1.0 : 1.0;
-                            const Real massFlux = 0.5 * (rho(li, lj, lk) + rho(ri, rj, rk)) * uf[a](ri, rj, rk);
-                            const Real muF = 0.5 * (mu(li, lj, lk) + mu(ri, rj, rk));
-                            massDiv += sign * massFlux;
-                            for (int m = 0; m < dim; ++m) {
-                                const Real uFace = 0.5 * (u[m](li, lj, lk) + u[m](ri, rj, rk));
-                                // Normal derivative compact across the face; the
-                                // transposed gradient's tangential part averaged
-                                // from the two cells' central differences.
-                                Real tau = (u[m](ri, rj, rk) - u[m](li, lj, lk)) * invH;
-                                if (m == a) {
-                                    tau *= 2.0;
-                                } else {
-                                    const Axis t(m);
-                                    const Real dRight = u[a](ri + t.di, rj + t.dj, rk + t.dk) -
-                                                        u[a](ri - t.di, rj - t.dj, rk - t.dk);
-                                    const Real dLeft = u[a](li + t.di, lj + t.dj, lk + t.dk) -
-                                                       u[a](li - t.di, lj - t.dj, lk - t.dk);
-                                    tau += 0.25 * (dRight + dLeft) * invH;
-                                }
-                                // Fluid and solid stresses act through the face.
-                                acc[m] += sign * (muF * tau + sigma[a][m](ri, rj, rk) - massFlux * uFace);
-                            }
-                        }
-                    }
-                    // Subtracting u_c div(rho U) turns the conservative flux
-                    // difference into rho u.grad u: the predictor divides by
-                    // rho^n, which is only consistent with the advective form.
-                    for (int m = 0; m < dim; ++m) {
-                        r[m](i, j, k) = invH * (acc[m] + u[m](i, j, k) * massDiv);
-                    }
-                }
-            }
+        v.rho = m_state.density.view(cube);
+        v.mu = m_state.viscosity.view(cube);
+        if (dim == 3) {
+            momentumRhsCube<3>(v, L.n, invH);
+        } else {
+            momentumRhsCube<2>(v, L.n, invH);
         }
     }
 }

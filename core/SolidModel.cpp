@@ -54,11 +54,6 @@ int stressComponent(int a, int m) {
     return SigmaZX;
 }
 
-struct Axis {
-    int di, dj, dk;
-    explicit Axis(int a) : di(a == 0), dj(a == 1), dk(a == 2) {}
-};
-
 } // namespace
 
 SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const Comm& comm, HaloExchanger& halo,

@@ -57,6 +57,12 @@ struct BasicFieldView {
 using FieldView = BasicFieldView<Real>;
 using ConstFieldView = BasicFieldView<const Real>;
 
+// Unit offset along axis a (0, 1, 2), as the (di, dj, dk) of a view index.
+struct Axis {
+    int di, dj, dk;
+    constexpr explicit Axis(int a) : di(a == 0), dj(a == 1), dk(a == 2) {}
+};
+
 class Field {
 public:
     Field(std::string name, const CubeLayout& layout, int numCubes, int numComponents = 1);
