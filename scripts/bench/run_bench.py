@@ -2,11 +2,13 @@
 """cubefsi benchmark suite (issue 6): fixed cases, fixed step counts after a
 warm-up, per-stage split from cubefsi's own timing table.
 
-    scripts/bench/run_bench.py [--quick] [--only B1,B3-2D,B4] [--out output/bench]
+    scripts/bench/run_bench.py [--quick] [--only B1,B3-2D,B4] [--out output/bench] [--repeat 3]
 
 Each case runs twice at each rank count, W and W + N steps; the difference of
 the two runs' wall times (stage by stage, max over ranks) is the cost of N
-steps without set-up and warm-up. Reported per case: us per cell-step
+steps without set-up and warm-up. That pair is measured --repeat times, the
+rank counts interleaved, and the fastest kept (this VM's speed drifts by up
+to ~1.5x over minutes; all repeats are in results.json). Reported per case: us per cell-step
 (wall / (cells x steps)), wall seconds per unit of simulated time, the stage
 split, Poisson iterations (last step), peak resident memory per cell (largest
 rank), parallel efficiency 1 -> 2 ranks, and the STREAM-triad bandwidth of
@@ -201,6 +203,7 @@ def main():
     p.add_argument("--quick", action="store_true", help="a tenth of the measured steps (a smoke run)")
     p.add_argument("--only", default="", help="comma-separated case names")
     p.add_argument("--out", default=os.path.join(ROOT, "output", "bench"))
+    p.add_argument("--repeat", type=int, default=3, help="measurements per case and rank count; the fastest is kept")
     args = p.parse_args()
     os.makedirs(args.out, exist_ok=True)
     work = tempfile.mkdtemp(prefix="cubefsi_bench_")
@@ -215,21 +218,31 @@ def main():
         if args.quick:
             steps = max(2, steps // 10)
         entry = {"name": name, "case": case, "overrides": overrides, "cells": cells, "steps": steps, "runs": []}
+        # The VM's speed drifts by up to ~1.5x over minutes: each rank count is
+        # measured `repeat` times, interleaved (1, 2, 1, 2, ...) so that a slow
+        # phase hits both, and the fastest pair is kept; the spread is recorded.
+        pairs = {ranks: [] for ranks in ranks_list}
+        for _ in range(args.repeat):
+            for ranks in ranks_list:
+                a, ta, _, _ = run_case(case, overrides, ranks, warm, os.path.join(work, name))
+                b, tb, rss, _ = run_case(case, overrides, ranks, warm + steps, os.path.join(work, name))
+                diff = {k: max(b[k] - a[k], 0.0) for k in STAGES}
+                pairs[ranks].append((diff["total run loop"], diff, ta, tb, rss))
         for ranks in ranks_list:
-            a, ta, _, _ = run_case(case, overrides, ranks, warm, os.path.join(work, name))
-            b, tb, rss, _ = run_case(case, overrides, ranks, warm + steps, os.path.join(work, name))
-            diff = {k: max(b[k] - a[k], 0.0) for k in STAGES}
-            wall = diff["total run loop"]
+            wall, diff, ta, tb, rss = min(pairs[ranks], key=lambda q: q[0])
+            walls = [q[0] for q in pairs[ranks]]
             entry["runs"].append({
                 "ranks": ranks,
                 "us_per_cell_step": 1e6 * wall / (cells * steps),
+                "us_per_cell_step_all_repeats": [1e6 * w / (cells * steps) for w in walls],
                 "wall_per_unit_time": wall / (tb - ta) if tb > ta else None,
                 "stages_seconds_per_step": {k: v / steps for k, v in diff.items()},
                 "peak_rss_bytes_per_cell_largest_rank": rss / (cells / ranks),
                 "stream_bytes_per_cell_step": bandwidth * 1e9 * wall * ranks / (cells * steps),
             })
-            print("%-6s %d rank(s): %.3f us/cell-step" % (name, ranks, entry["runs"][-1]["us_per_cell_step"]),
-                  flush=True)
+            print("%-6s %d rank(s): %.3f us/cell-step (fastest of %s)" % (
+                name, ranks, entry["runs"][-1]["us_per_cell_step"],
+                ", ".join("%.3f" % v for v in entry["runs"][-1]["us_per_cell_step_all_repeats"])), flush=True)
         entry["poisson_iterations"] = poisson_iterations(case, overrides, os.path.join(work, name))
         one = [r for r in entry["runs"] if r["ranks"] == 1]
         two = [r for r in entry["runs"] if r["ranks"] == 2]
@@ -243,7 +256,7 @@ def main():
         json.dump(results, f, indent=1)
     lines = ["Machine: %s, %s cores, STREAM triad (1 core) %.1f GB/s; %s" % (
         results["machine"]["host"], results["machine"]["cpus"], bandwidth, results["date"]), "",
-             "| case | cells | ranks | us/cell-step | s per unit t | predictor | Poisson | particles | migration "
+             "| case | cells | ranks | us/cell-step (fastest of %d) | s per unit t | predictor | Poisson | particles | migration " % args.repeat +
              "| solid update | halo | Poisson it | RSS B/cell | triad B/cell-step | eff. 1->2 |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for e in results["cases"]:
