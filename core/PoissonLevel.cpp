@@ -341,7 +341,7 @@ std::vector<double> PoissonLevel::dots(const Field& a, const Field& b) const {
 }
 
 double PoissonLevel::globalSum(const std::vector<double>& perCubeSums) const {
-    return m_comm.sumOrdered(perCubeSums, m_partition.myCubes(), m_grid.numCubes());
+    return m_comm.sumReproducible(perCubeSums);
 }
 
 void PoissonLevel::exchange(Field& x) {

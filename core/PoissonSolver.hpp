@@ -15,7 +15,7 @@
 //
 // Contract. Fields use the state layout CubeLayout{dim, N, kGhostWidth} in the
 // Partition's local cube order. setDensity() and solve() are collective; every
-// global sum goes through Comm::sumOrdered with per-cube partials, so results
+// global sum goes through Comm::sumReproducible with per-cube partials, so results
 // and iteration counts are bit-identical for any rank count and partition.
 // The grid, partition, communicator handle, halo exchanger and boundary fill
 // given to create() must outlive the solver.

@@ -145,7 +145,7 @@ double Simulation::kineticEnergy() const {
         }
         perCube[static_cast<std::size_t>(cube)] = e * cell;
     }
-    return m_comm.sumOrdered(perCube, s.partition().myCubes(), s.grid().numCubes());
+    return m_comm.sumReproducible(perCube);
 }
 
 void Simulation::run(std::ostream& progress, bool quiet, const StepObserver& afterStep) {

@@ -1,4 +1,4 @@
-add_library(cubefsi_base Comm.cpp Log.cpp)
+add_library(cubefsi_base Comm.cpp ExactSum.cpp Log.cpp)
 target_include_directories(cubefsi_base PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(cubefsi_base PUBLIC MPI::MPI_C Eigen3::Eigen)
 target_compile_definitions(cubefsi_base PUBLIC CUBEFSI_VERSION="${PROJECT_VERSION}-${CUBEFSI_GIT_DESCRIBE}")

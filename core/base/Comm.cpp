@@ -2,6 +2,7 @@
 
 #include "CommCounters.hpp"
 #include "Error.hpp"
+#include "ExactSum.hpp"
 
 namespace cubefsi {
 
@@ -79,25 +80,17 @@ bool Comm::allTrue(bool local) const {
     return g != 0;
 }
 
-double Comm::sumOrdered(const std::vector<double>& partialsByCube, const std::vector<int>& cubeIds,
-                        int numCubes) const {
-    if (partialsByCube.size() != cubeIds.size()) {
-        throw InternalError("Comm::sumOrdered: one partial per owned cube expected");
+double Comm::sumReproducible(const std::vector<double>& values) const {
+    ExactSum sum;
+    for (double v : values) {
+        sum.add(v);
     }
-    // Scatter the per-cube partials into a global array (zeros elsewhere),
-    // reduce it, then add in cube order: every rank count gives the same bits.
-    std::vector<double> local(static_cast<std::size_t>(numCubes), 0.0);
-    for (std::size_t n = 0; n < cubeIds.size(); ++n) {
-        local[static_cast<std::size_t>(cubeIds[n])] = partialsByCube[n];
-    }
-    std::vector<double> global(local.size(), 0.0);
-    countCollective(8.0 * numCubes);
-    MPI_Allreduce(local.data(), global.data(), numCubes, MPI_DOUBLE, MPI_SUM, m_comm);
-    double total = 0.0;
-    for (double v : global) {
-        total += v;
-    }
-    return total;
+    sum.normalise(); // each limb in [0, 2^32): an allreduce over < 2^31 ranks cannot overflow
+    ExactSum total;
+    countCollective(8.0 * static_cast<double>(sum.limbs().size()));
+    MPI_Allreduce(sum.limbs().data(), total.limbs().data(), static_cast<int>(sum.limbs().size()), MPI_INT64_T,
+                  MPI_SUM, m_comm);
+    return total.toDouble();
 }
 
 void Comm::broadcast(std::string& text, int root) const {

@@ -1,8 +1,8 @@
 // Comm: a thin RAII-free handle on an MPI communicator with the handful of
 // collectives cubefsi uses. MpiSession owns MPI_Init/MPI_Finalize.
-// All reductions are collective over the communicator; sums of doubles are
-// reduced in rank order (gather + ordered sum) by sumOrdered(), so results do
-// not depend on MPI's reduction tree.
+// All reductions are collective over the communicator. sumReproducible()
+// adds exactly (ExactSum), so its result does not depend on the rank count,
+// the order of the values or MPI's reduction tree.
 #pragma once
 
 #include <mpi.h>
@@ -37,10 +37,11 @@ public:
     long long max(long long local) const;
     bool anyTrue(bool local) const;
     bool allTrue(bool local) const;
-    // Sum whose result is bit-identical for any rank count, given that the
-    // caller contributes per-cube partial sums in global cube order.
-    double sumOrdered(const std::vector<double>& partialsByCube,
-                      const std::vector<int>& cubeIds, int numCubes) const;
+    // The sum of every rank's values, bit-identical for any rank count and
+    // any distribution of the values over ranks (exact accumulation, one
+    // allreduce of ExactSum::kLimbs + 1 integers). Callers pass per-cube
+    // partial sums, each computed in the cube's own fixed order.
+    double sumReproducible(const std::vector<double>& values) const;
     void broadcast(std::string& text, int root = 0) const;
     std::vector<long long> allGather(long long local) const;
 

@@ -10,8 +10,9 @@ Measured here (B2's case, the soft sphere in the lid cube, 16^3 cells per cube):
     Poisson V-cycles per step;
   * per step at 2 ranks, from cubefsi's "communication per step" table: halo
     exchanges, halo bytes per halo face cell (with --dry-run's halo face cells
-    of the same partition), collectives and their bytes per cube (the
-    rank-independent sums gather one double per cube);
+    of the same partition), collectives and their bytes per step (the
+    rank-independent sums reduce a fixed ~0.55 KB exact accumulator each,
+    whatever the number of cubes; the lattice gathers are in "lattice");
   * the replicated cube-lattice direct solve (the coarsest multigrid level):
     factorisation and solve times on 16^3 and 32^3 lattices
     (cubefsi-poisson-bench --cube 2), fitted as a N^b.
@@ -21,7 +22,7 @@ per rank cells, halo face cells, neighbour ranks.
 Model per step on rank r (the step takes the slowest rank):
   compute    cells_r * t_cell
   halo       E * (neighbours_r * latency) + beta * haloFaceCells_r / bandwidth
-  collective C * 2 log2(P) latency + 2 * gamma * numCubes / bandwidth
+  collective C * 2 log2(P) latency + 2 * gamma / bandwidth
   lattice    (factorise(numCubes) + V * solve(numCubes)) replicated on every
              rank, plus its all-gather: V * (log2(P) latency + 8 numCubes / bandwidth)
 Weak scaling: 64 cubes of 16^3 per rank; strong scaling: 1024^3 cells
@@ -105,7 +106,7 @@ def main():
     beta = comm["halo bytes to other ranks"] / max(r["halo"] for r in two)
     exchanges = comm["halo exchanges + accumulates"]
     collectives = comm["collectives (allreduce, allgather)"]
-    gamma = comm["collective bytes contributed"] / 64.0  # per cube per step
+    gamma = comm["collective bytes contributed"]  # per step (includes the small lattice's gathers)
     # 3. the lattice solve.
     (factorise, fexp), (solve, sexp), points = lattice_costs()
 
@@ -118,7 +119,7 @@ def main():
             parts = {
                 "compute": r["cells"] * compute,
                 "halo": (exchanges * r["neighbours"] * L + beta * r["halo"] / B) if ranks > 1 else 0.0,
-                "collectives": (collectives * 2 * lg * L + 2 * gamma * ncubes / B) if ranks > 1 else 0.0,
+                "collectives": (collectives * 2 * lg * L + 2 * gamma / B) if ranks > 1 else 0.0,
                 "lattice": factorise(ncubes) + vcycles * solve(ncubes) +
                            (vcycles * (lg * L + 8.0 * ncubes / B) if ranks > 1 else 0.0),
             }
@@ -153,14 +154,14 @@ def main():
 
     inputs = {"compute_seconds_per_cell_step": compute, "vcycles_per_step": vcycles,
               "halo_exchanges_per_step": exchanges, "halo_bytes_per_halo_face_cell": beta,
-              "collectives_per_step": collectives, "collective_bytes_per_cube_step": gamma,
+              "collectives_per_step": collectives, "collective_bytes_per_step": gamma,
               "lattice_points": points, "lattice_factorise_exponent": fexp, "lattice_solve_exponent": sexp,
               "latency": L, "bandwidth": B}
     with open(os.path.join(args.out, "scaling.json"), "w") as f:
         json.dump({"inputs": inputs, "weak": weak, "strong": strong}, f, indent=1)
     lines = ["PROJECTION (model, not measured): latency %.1f us, %.1f GB/s per rank; inputs measured on this "
              "machine: %.3f us/cell-step compute, %d V-cycles/step, %.0f halo exchanges/step, %.1f B per halo "
-             "face cell/step, %.0f collectives/step with %.0f B per cube; lattice factorise ~ N^%.2f, solve ~ "
+             "face cell/step, %.0f collectives/step with %.0f B in all; lattice factorise ~ N^%.2f, solve ~ "
              "N^%.2f." % (L * 1e6, B / 1e9, compute * 1e6, vcycles, exchanges, beta, collectives, gamma, fexp,
                           sexp), "",
              "| scaling | ranks | cubes | cells/rank | compute s | halo s | collectives s | lattice s | step s "

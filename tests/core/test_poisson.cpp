@@ -128,8 +128,8 @@ struct Problem {
         halo.exchange(rho);
         fill.fillScalar(rho, ScalarBoundary::ZeroGradient);
     }
-    double sumOrdered(const std::vector<double>& perCube) const {
-        return comm.sumOrdered(perCube, part.myCubes(), grid.numCubes());
+    double sumReproducible(const std::vector<double>& perCube) const {
+        return comm.sumReproducible(perCube);
     }
     // The interior of f in global cube order, on every rank (exact: every
     // entry has exactly one non-zero contribution).
@@ -339,7 +339,7 @@ ErrorNorms manufacturedError(const ProblemSpec& s, PoissonSolverKind kind) {
         sums[static_cast<std::size_t>(lc)] += m.p(pr.centre(lc, i, j, k));
     });
     const double shift =
-        solver->singular() ? pr.sumOrdered(sums) / static_cast<double>(pr.grid.numCells()) : 0.0;
+        solver->singular() ? pr.sumReproducible(sums) / static_cast<double>(pr.grid.numCells()) : 0.0;
     std::vector<double> sq(sums.size(), 0.0);
     double localMax = 0.0;
     pr.forCells([&](int lc, int i, int j, int k) {
@@ -348,7 +348,7 @@ ErrorNorms manufacturedError(const ProblemSpec& s, PoissonSolverKind kind) {
         localMax = std::max(localMax, std::abs(d));
     });
     ErrorNorms e;
-    e.l2 = std::sqrt(pr.sumOrdered(sq) / static_cast<double>(pr.grid.numCells()));
+    e.l2 = std::sqrt(pr.sumReproducible(sq) / static_cast<double>(pr.grid.numCells()));
     e.max = comm.max(localMax);
     e.iterations = stats.iterations;
     return e;
@@ -632,7 +632,7 @@ TEST_CASE("Poisson: zero rhs, converged guesses and valid ghosts on return", "[p
             sq[static_cast<std::size_t>(lc)] += r.view(lc)(i, j, k) * r.view(lc)(i, j, k);
             bb[static_cast<std::size_t>(lc)] += pr.rhs.view(lc)(i, j, k) * pr.rhs.view(lc)(i, j, k);
         });
-        CHECK(std::sqrt(pr.sumOrdered(sq) / pr.sumOrdered(bb)) ==
+        CHECK(std::sqrt(pr.sumReproducible(sq) / pr.sumReproducible(bb)) ==
               Approx(st.relativeResidual).epsilon(1e-6));
     }
 }
