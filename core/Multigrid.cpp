@@ -46,8 +46,8 @@ Multigrid::Multigrid(PoissonLevel& fine, const Comm& comm, const BoundaryFill& f
         const int n = fine.n() >> l;
         h *= 2.0;
         m_coarse.push_back(
-            std::make_unique<PoissonLevel>(fine.grid(), fine.partition(), comm, fill, n, 2, h));
-        const CubeLayout L{dim, n, 2}; // two ghost layers: see smooth()
+            std::make_unique<PoissonLevel>(fine.grid(), fine.partition(), comm, fill, n, 1, h));
+        const CubeLayout L{dim, n, 1};
         m_x.emplace_back("mg_x" + std::to_string(l), L, cubes);
         m_b.emplace_back("mg_b" + std::to_string(l), L, cubes);
         if (l < coarse) {
@@ -69,51 +69,23 @@ void Multigrid::setDensity(const Field& density) {
     m_coarsest.factorise(level(numLevels() - 1));
 }
 
-void Multigrid::smooth(PoissonLevel& lev, Field& x, Field& b, int sweeps, int firstColour, bool twoLayersValid) {
-    const Real omega = m_options.omega;
-    if (!lev.canRelaxGhostRing()) {
-        for (int s = 0; s < sweeps; ++s) {
-            lev.relax(x, b, firstColour, omega);
-            lev.exchange(x);
-            lev.relax(x, b, 1 - firstColour, omega);
-            lev.exchange(x);
-        }
-        return;
-    }
-    // One exchange per sweep instead of one per colour: with two ghost layers
-    // valid, the first colour is relaxed on the interior and on the ghost
-    // cells next to the cube faces too (as their owners relax them), so the
-    // second colour finds its neighbours up to date. Same values, bit for bit.
+void Multigrid::smooth(PoissonLevel& lev, Field& x, const Field& b, int sweeps, int firstColour) {
     for (int s = 0; s < sweeps; ++s) {
-        if (s > 0 || !twoLayersValid) {
-            lev.exchangeTwoLayers({&x});
-        }
-        lev.relax(x, b, firstColour, omega);
-        lev.relaxGhostRing(x, b, firstColour, omega);
-        lev.relax(x, b, 1 - firstColour, omega);
+        lev.relax(x, b, firstColour, m_options.omega);
+        lev.exchange(x);
+        lev.relax(x, b, 1 - firstColour, m_options.omega);
+        lev.exchange(x);
     }
-    lev.exchange(x);
 }
 
-void Multigrid::cycle(int l, Field& x, Field& b) {
+void Multigrid::cycle(int l, Field& x, const Field& b) {
     const int coarsest = numLevels() - 1;
     if (l == coarsest) {
         m_coarsest.solve(b, x);
         return;
     }
     PoissonLevel& lev = level(l);
-    // b's ghost ring is read by the ghost-ring relaxation; below the finest
-    // level x starts at zero, ghosts included.
-    bool twoLayersValid = false;
-    if (lev.canRelaxGhostRing()) {
-        if (l == 0) {
-            lev.exchangeTwoLayers({&x, &b});
-        } else {
-            lev.exchangeTwoLayers({&b});
-        }
-        twoLayersValid = true;
-    }
-    smooth(lev, x, b, m_options.preSmoothing, 0, twoLayersValid);
+    smooth(lev, x, b, m_options.preSmoothing, 0);
     Field& r = m_r[static_cast<std::size_t>(l)];
     lev.residual(x, b, r);
     Field& xc = m_x[static_cast<std::size_t>(l)];
@@ -130,13 +102,11 @@ void Multigrid::cycle(int l, Field& x, Field& b) {
     // The coarse correction's ghosts are valid on return (exchanged or, on
     // the coarsest level, written from the global solution; then filled).
     prolongAdd(xc, x);
-    if (!lev.canRelaxGhostRing()) {
-        lev.exchange(x);
-    }
-    smooth(lev, x, b, m_options.postSmoothing, 1, false);
+    lev.exchange(x);
+    smooth(lev, x, b, m_options.postSmoothing, 1);
 }
 
-void Multigrid::vcycle(Field& x, Field& b) {
+void Multigrid::vcycle(Field& x, const Field& b) {
     cycle(0, x, b);
 }
 

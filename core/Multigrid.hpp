@@ -13,15 +13,11 @@
 // black), residual, restriction (average of the children, or the transpose of
 // the prolongation), recursion with a zero coarse guess, bilinear/trilinear
 // prolongation of the correction, nu2 sweeps in reversed colour order (black,
-// red), so that pre- and post-smoothing are adjoint. On levels whose fields
-// have two ghost layers (every level below the finest, and the finest when
-// the caller's has) a sweep needs one halo exchange, not two (see smooth()):
-// 8 exchanges per level and V-cycle with 3 + 3 sweeps instead of 13.
+// red), so that pre- and post-smoothing are adjoint.
 //
 // Contract. setDensity() and vcycle() are collective. vcycle() takes x with a
 // valid first ghost layer (exchanged + boundary-filled) and returns it updated
-// with the first ghost layer valid again; b's interior is read (its ghosts are
-// exchanged). Both have the
+// with the first ghost layer valid again; b's interior is read. Both have the
 // finest level's layout. The finest PoissonLevel is owned by the caller and
 // must outlive the Multigrid.
 #pragma once
@@ -76,9 +72,8 @@ public:
     // Collective. Face coefficients of every level from the density (first
     // ghost layer valid), then the factorisation of the coarsest level.
     void setDensity(const Field& density);
-    // Collective. One V-cycle (see above). b's ghost layers are overwritten
-    // (exchanged); its interior is only read.
-    void vcycle(Field& x, Field& b);
+    // Collective. One V-cycle (see above).
+    void vcycle(Field& x, const Field& b);
 
     int numLevels() const { return static_cast<int>(m_coarse.size()) + 1; }
     const MultigridOptions& options() const { return m_options; }
@@ -87,11 +82,8 @@ private:
     PoissonLevel& level(int l) {
         return l == 0 ? m_fine : *m_coarse[static_cast<std::size_t>(l - 1)];
     }
-    void cycle(int l, Field& x, Field& b);
-    // sweeps red-black sweeps, firstColour first; twoLayersValid: x's and b's
-    // two ghost layers are up to date on entry. Returns x's first ghost layer
-    // exchanged and boundary-filled.
-    void smooth(PoissonLevel& lev, Field& x, Field& b, int sweeps, int firstColour, bool twoLayersValid);
+    void cycle(int l, Field& x, const Field& b);
+    void smooth(PoissonLevel& lev, Field& x, const Field& b, int sweeps, int firstColour);
 
     PoissonLevel& m_fine;
     MultigridOptions m_options;

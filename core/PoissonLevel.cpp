@@ -11,13 +11,6 @@ namespace cubefsi {
 
 namespace {
 
-// With two or more ghost layers the coefficients share the fields' layout:
-// the ghost ring's relaxation reads the faces of the first ghost layer, up to
-// index n + 1.
-CubeLayout coefficientLayout(int dim, int n, int fieldGhost) {
-    return CubeLayout{dim, n, fieldGhost >= 2 ? fieldGhost : 1};
-}
-
 // Sum over the 2*D faces of cell (i, j, k) of coupling * neighbour value.
 template <int D, class X>
 inline Real neighbourSum(const X& x, const ConstFieldView& cx, const ConstFieldView& cy,
@@ -68,17 +61,12 @@ PoissonLevel::PoissonLevel(const CubeGrid& grid, const Partition& partition, con
     : m_grid(grid), m_partition(partition), m_comm(comm),
       m_fill(fill), m_layout{grid.dimension(), n, fieldGhost}, m_h(h),
       m_numCubes(partition.numMyCubes()),
-      m_coupling("poisson_coupling", coefficientLayout(grid.dimension(), n, fieldGhost),
-                 partition.numMyCubes(), grid.dimension()),
-      m_diagonal("poisson_diagonal", coefficientLayout(grid.dimension(), n, fieldGhost),
-                 partition.numMyCubes()),
-      m_invDiagonal("poisson_inv_diagonal", coefficientLayout(grid.dimension(), n, fieldGhost),
+      m_coupling("poisson_coupling", CubeLayout{grid.dimension(), n, 1}, partition.numMyCubes(),
+                 grid.dimension()),
+      m_diagonal("poisson_diagonal", CubeLayout{grid.dimension(), n, 1}, partition.numMyCubes()),
+      m_invDiagonal("poisson_inv_diagonal", CubeLayout{grid.dimension(), n, 1},
                     partition.numMyCubes()),
       m_halo(grid, partition, comm, m_layout, 1) {
-    if (canRelaxGhostRing()) {
-        // The coefficients share the fields' layout then, so one exchanger serves both.
-        m_twoLayerHalo = std::make_unique<HaloExchanger>(grid, partition, comm, m_layout, 2);
-    }
     for (int cube : partition.myCubes()) {
         const Int3 c = grid.lattice(cube);
         m_parity.push_back(((c[0] + c[1] + c[2]) * n) & 1);
@@ -213,10 +201,6 @@ void PoissonLevel::finalise() {
                 }
             }
         }
-    }
-    if (m_twoLayerHalo) {
-        // The ghost ring's relaxation reads its cells' faces and diagonals.
-        m_twoLayerHalo->exchange({&m_coupling, &m_invDiagonal});
     }
 }
 
@@ -363,58 +347,6 @@ double PoissonLevel::globalSum(const std::vector<double>& perCubeSums) const {
 void PoissonLevel::exchange(Field& x) {
     m_halo.exchange(x);
     m_fill.fillScalar(x, ScalarBoundary::Pressure, 1);
-}
-
-void PoissonLevel::exchangeTwoLayers(const std::vector<Field*>& fields) {
-    if (!m_twoLayerHalo) {
-        throw InternalError("PoissonLevel::exchangeTwoLayers: the level's fields have one ghost layer");
-    }
-    m_twoLayerHalo->exchange(fields);
-}
-
-void PoissonLevel::relaxGhostRing(Field& x, const Field& b, int colour, Real omega) const {
-    if (!canRelaxGhostRing()) {
-        throw InternalError("PoissonLevel::relaxGhostRing: the level's fields have one ghost layer");
-    }
-    checkLayout(x, "relax x");
-    checkLayout(b, "relax b");
-    const Real h2 = m_h * m_h;
-    const int d = dim();
-    const int n = m_layout.n;
-    const int nz = m_layout.nz();
-    for (int lc = 0; lc < m_numCubes; ++lc) {
-        const int cube = m_partition.myCubes()[static_cast<std::size_t>(lc)];
-        const int first = colour + m_parity[static_cast<std::size_t>(lc)];
-        const FieldView xv = x.view(lc);
-        const ConstFieldView bv = b.view(lc);
-        const ConstFieldView cx = m_coupling.view(lc, 0);
-        const ConstFieldView cy = m_coupling.view(lc, 1);
-        const ConstFieldView cz = m_coupling.view(lc, d == 3 ? 2 : 1);
-        const ConstFieldView inv = m_invDiagonal.view(lc);
-        for (int face = 0; face < 2 * d; ++face) {
-            if (m_grid.isBoundaryFace(cube, face)) {
-                continue; // no cells beyond the domain
-            }
-            const int a = face / 2;
-            int lo[3] = {0, 0, 0};
-            int hi[3] = {n, n, nz};
-            lo[a] = face % 2 == 0 ? -1 : n;
-            hi[a] = lo[a] + 1;
-            for (int k = lo[2]; k < hi[2]; ++k) {
-                for (int j = lo[1]; j < hi[1]; ++j) {
-                    for (int i = lo[0]; i < hi[0]; ++i) {
-                        if (((i + j + k + first) & 1) != 0) {
-                            continue; // the other colour (relaxCube's rule)
-                        }
-                        const Real s = d == 3 ? neighbourSum<3>(xv, cx, cy, cz, i, j, k)
-                                              : neighbourSum<2>(xv, cx, cy, cz, i, j, k);
-                        const Real gs = (s - h2 * bv(i, j, k)) * inv(i, j, k);
-                        xv(i, j, k) += omega * (gs - xv(i, j, k));
-                    }
-                }
-            }
-        }
-    }
 }
 
 } // namespace cubefsi

@@ -4,7 +4,7 @@
 // application and per-cube partial sums.
 //
 // Storage. Face coefficients b_f live in `coupling` (one component per axis,
-// layout {dim, n, g} with g the fields' ghost width, at most 2): component a at cell (i, j, k) is the face between the
+// layout {dim, n, 1}): component a at cell (i, j, k) is the face between the
 // cell and its low neighbour along a, so the high face of cell n-1 is index n.
 // The operator of cell c is
 //     (A x)_c = ( sum_f coupling_f x_nb(f) - diagonal_c x_c ) / h^2.
@@ -29,7 +29,6 @@
 #include "cube/Field.hpp"
 #include "cube/HaloExchanger.hpp"
 
-#include <memory>
 #include <vector>
 
 namespace cubefsi {
@@ -62,22 +61,13 @@ public:
     // Raw coefficient of a coarse face = mean of the 2^(d-1) raw fine faces it
     // covers. `finer` must still hold raw coefficients (not finalised).
     void setRawFromFiner(const PoissonLevel& finer);
-    // Folds the boundary faces into the diagonal (see above). Collective when
-    // canRelaxGhostRing(): the coefficients' ghosts are exchanged.
+    // Folds the boundary faces into the diagonal (see above).
     void finalise();
 
     // One colour (0: global (i+j+k) even, 1: odd) of SOR with factor omega
     // (1 = Gauss-Seidel). Only cells of that colour change; ghosts are stale
     // afterwards.
     void relax(Field& x, const Field& b, int colour, Real omega) const;
-    // The same for the cells of the first ghost layer that share a face with
-    // the cube and belong to a neighbouring cube (not beyond the domain):
-    // computed here exactly as their owner computes them, so that the other
-    // colour can be relaxed next without an exchange. Needs layout().ghost >= 2
-    // and n >= 2 (canRelaxGhostRing()), x and b exchanged two layers deep, and the
-    // coefficients' ghosts, which finalise() exchanges.
-    void relaxGhostRing(Field& x, const Field& b, int colour, Real omega) const;
-    bool canRelaxGhostRing() const { return m_layout.ghost >= 2 && m_layout.n >= 2; }
     // r = b - A x on the interior.
     void residual(const Field& x, const Field& b, Field& r) const;
     // q = A x on the interior.
@@ -96,9 +86,6 @@ public:
     // Collective. Exchanges the first ghost layer of x and boundary-fills it
     // (pressure kind). Fills only one layer, also on the finest level.
     void exchange(Field& x);
-    // Collective. Exchanges two ghost layers of every field (one message per
-    // peer); no boundary fill (relaxation never reads ghosts beyond the domain).
-    void exchangeTwoLayers(const std::vector<Field*>& fields);
 
     const Field& coupling() const { return m_coupling; }
     const Field& diagonal() const { return m_diagonal; }
@@ -115,13 +102,11 @@ private:
     CubeLayout m_layout;
     Real m_h;
     int m_numCubes;
-    Field m_coupling; // dim components, layout {dim, n, coefficientGhost}
-    Field m_diagonal; // layout {dim, n, coefficientGhost}
+    Field m_coupling; // dim components, layout {dim, n, 1}
+    Field m_diagonal; // layout {dim, n, 1}
     Field m_invDiagonal;
     std::vector<int> m_parity;
     HaloExchanger m_halo; // width 1 on layout()
-    // Width 2 on layout(), when its ghost allows (see relaxGhostRing).
-    std::unique_ptr<HaloExchanger> m_twoLayerHalo;
 };
 
 } // namespace cubefsi

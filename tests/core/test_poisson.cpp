@@ -952,63 +952,6 @@ TEST_CASE("Poisson: multigrid coarsens to the first level of at most maxDirectCe
     }
 }
 
-TEST_CASE("Poisson: one exchange per red-black sweep (ghost-ring relaxation) gives the same bits as two",
-          "[poisson][multigrid][mpi]") {
-    const Comm comm;
-    for (int dim : {2, 3}) {
-        for (const auto& faces : {kAllWalls, kMixed}) {
-            const int n = 8;
-            LevelSetup set(dim, Int3{3, 2, 2}, n, faces, comm);
-            set.roughDensity();
-            const bool singular = !hasOutflow(faces, dim);
-            // The finest level with one ghost layer relaxes colour by colour
-            // with an exchange after each; with two it relaxes the ghost ring.
-            PoissonLevel oneLayer(set.grid, set.part, comm, set.fill, n, 1, 0.1);
-            PoissonLevel twoLayers(set.grid, set.part, comm, set.fill, n, 2, 0.1);
-            REQUIRE(!oneLayer.canRelaxGhostRing());
-            REQUIRE(twoLayers.canRelaxGhostRing());
-            Multigrid mg1(oneLayer, comm, set.fill, singular, MultigridOptions{});
-            Multigrid mg2(twoLayers, comm, set.fill, singular, MultigridOptions{});
-            mg1.setDensity(set.rho);
-            mg2.setDensity(set.rho);
-            Field b1("b1", set.layout, set.part.numMyCubes());
-            set.noisy(b1, 3);
-            if (singular) {
-                removeMean(oneLayer, b1);
-            }
-            const CubeLayout wide{dim, n, 2};
-            Field b2("b2", wide, set.part.numMyCubes());
-            Field x1("x1", set.layout, set.part.numMyCubes());
-            Field x2("x2", wide, set.part.numMyCubes());
-            for (int lc = 0; lc < set.part.numMyCubes(); ++lc) {
-                for (int k = 0; k < set.layout.nz(); ++k) {
-                    for (int j = 0; j < n; ++j) {
-                        for (int i = 0; i < n; ++i) {
-                            b2.view(lc)(i, j, k) = b1.view(lc)(i, j, k);
-                        }
-                    }
-                }
-            }
-            for (int it = 0; it < 3; ++it) {
-                mg1.vcycle(x1, b1);
-                mg2.vcycle(x2, b2);
-            }
-            long long differ = 0;
-            for (int lc = 0; lc < set.part.numMyCubes(); ++lc) {
-                for (int k = 0; k < set.layout.nz(); ++k) {
-                    for (int j = 0; j < n; ++j) {
-                        for (int i = 0; i < n; ++i) {
-                            differ += x1.view(lc)(i, j, k) != x2.view(lc)(i, j, k);
-                        }
-                    }
-                }
-            }
-            INFO(dim << "D, singular " << singular);
-            CHECK(comm.sum(differ) == 0);
-        }
-    }
-}
-
 TEST_CASE("Poisson: the mgcg V-cycle is a symmetric negative definite operator",
           "[poisson][multigrid][mpi]") {
     const Comm comm;
