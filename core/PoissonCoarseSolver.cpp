@@ -24,8 +24,7 @@ struct PoissonCoarseSolver::Factor {
 };
 
 PoissonCoarseSolver::PoissonCoarseSolver(const CubeGrid& grid, const Partition& partition,
-                                           const Comm& comm, const BoundaryFill& fill,
-                                           bool singular)
+                                         const Comm& comm, const BoundaryFill& fill, bool singular)
     : m_grid(grid), m_partition(partition), m_comm(comm), m_fill(fill), m_singular(singular),
       m_factor(std::make_unique<Factor>()) {
     if (partition.numParts() != comm.size()) {
@@ -45,7 +44,7 @@ PoissonCoarseSolver::PoissonCoarseSolver(const CubeGrid& grid, const Partition& 
 PoissonCoarseSolver::~PoissonCoarseSolver() = default;
 
 std::vector<double> PoissonCoarseSolver::gather(const std::vector<double>& mine,
-                                                 int valuesPerCube) const {
+                                                int valuesPerCube) const {
     const std::size_t numRanks = m_cubesOfRank.size();
     std::vector<int> counts(numRanks);
     std::vector<int> displs(numRanks);
@@ -164,8 +163,8 @@ void PoissonCoarseSolver::factorise(const PoissonLevel& level) {
     }
     m_factor->ldlt.factorize(K);
     if (m_factor->ldlt.info() != Eigen::Success) {
-        throw NumericalError("Poisson multigrid: the coarsest-level operator (" + std::to_string(unknowns) +
-                             " cells) could not be factorised");
+        throw NumericalError("Poisson multigrid: the coarsest-level operator (" +
+                             std::to_string(unknowns) + " cells) could not be factorised");
     }
 }
 
@@ -229,9 +228,12 @@ void PoissonCoarseSolver::solve(const Field& b, Field& x) const {
             for (int j = glo; j < ghi; ++j) {
                 for (int i = glo; i < ghi; ++i) {
                     const Offset o{{side(i), side(j), dim == 3 ? side(k) : 0}};
-                    const int nb = o.d[0] == 0 && o.d[1] == 0 && o.d[2] == 0 ? cube : m_grid.neighbour(cube, o);
+                    const int nb = o.d[0] == 0 && o.d[1] == 0 && o.d[2] == 0
+                                       ? cube
+                                       : m_grid.neighbour(cube, o);
                     if (nb >= 0) {
-                        v(i, j, k) = sol[nb * m_cells + cellIndex(wrap(i), wrap(j), dim == 3 ? wrap(k) : 0, n)];
+                        v(i, j, k) = sol[nb * m_cells +
+                                         cellIndex(wrap(i), wrap(j), dim == 3 ? wrap(k) : 0, n)];
                     }
                 }
             }

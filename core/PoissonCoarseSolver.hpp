@@ -68,8 +68,8 @@ private:
     Comm m_comm;
     const BoundaryFill& m_fill;
     bool m_singular;
-    int m_n = 0;       // cells per cube side of the factorised level
-    int m_cells = 0;   // cells per cube (n^d)
+    int m_n = 0;     // cells per cube side of the factorised level
+    int m_cells = 0; // cells per cube (n^d)
     Real m_h2 = 1.0;
     std::vector<int> m_cubeOfSlot;  // gathered slot (rank-major) -> cube id
     std::vector<int> m_cubesOfRank; // per rank

@@ -30,7 +30,7 @@ void ExactSum::add(double value) {
     }
     // mantissa * 2^off (off < 32) as three 32-bit digits.
     const int off = pos % kDigitBits;
-    const std::uint64_t low = (mantissa & kDigitMask) << off;           // < 2^63
+    const std::uint64_t low = (mantissa & kDigitMask) << off;                           // < 2^63
     const std::uint64_t high = ((mantissa >> kDigitBits) << off) + (low >> kDigitBits); // < 2^53
     const auto limb = static_cast<std::size_t>(pos / kDigitBits);
     const std::int64_t sign = value < 0.0 ? -1 : 1;
@@ -41,7 +41,8 @@ void ExactSum::add(double value) {
 
 void ExactSum::normalise() {
     for (int i = 0; i + 1 < kLimbs; ++i) {
-        const std::int64_t carry = m_limbs[static_cast<std::size_t>(i)] >> kDigitBits; // floor division
+        const std::int64_t carry =
+            m_limbs[static_cast<std::size_t>(i)] >> kDigitBits; // floor division
         m_limbs[static_cast<std::size_t>(i)] &= kDigitMask;
         m_limbs[static_cast<std::size_t>(i + 1)] += carry;
     }

@@ -53,7 +53,8 @@ PARTICLES["B2-c32"] = PARTICLES["B2"]
 #     the history (d) and u* (d); the Poisson rhs reads u* (d), p, rho and
 #     writes 1; the correction reads u* (d), the increment, rho, p and writes
 #     p, u (d), U_f (d)
-#   Poisson, per cell and V-cycle: 4 red-black sweeps (x read + write, b, d
+#   Poisson, per cell and V-cycle: 2 x 3 red-black sweeps (poisson.multigrid_sweeps
+#     = 3 before and after the coarse correction; each x read + write, b, d
 #     couplings, inverse diagonal), the residual (x, b, d couplings, diagonal,
 #     r), restriction (r + 1/2^d) and prolongation (x read + write + 1/2^d),
 #     times 2^d / (2^d - 1) for the coarse levels
@@ -66,12 +67,15 @@ PARTICLES["B2-c32"] = PARTICLES["B2"]
 #     three times (differencing, two extension passes), face weights and
 #     values (1 + d per family) written and read, phi, rho, mu, d^2 face
 #     stresses written.
+MULTIGRID_SWEEPS = 3  # the default of poisson.multigrid_sweeps
+
+
 def lower_bound_bytes(name, solids):
     d = DIMENSION[name]
     predictor = (d + d + 3 + d + (d * d if solids else 0)) + 2 * d
     rhs = d + 2 + 1
     correction = d + 4 + 1 + 2 * d
-    cycle_fine = 4 * (3 + d + 1) + (3 + d + 1) + (1 + 1.0 / 2 ** d) + (2 + 1.0 / 2 ** d)
+    cycle_fine = 2 * MULTIGRID_SWEEPS * (3 + d + 1) + (3 + d + 1) + (1 + 1.0 / 2 ** d) + (2 + 1.0 / 2 ** d)
     cycle = cycle_fine * 2 ** d / (2 ** d - 1)
     bounds = {"fluid predictor + correction": 8 * (predictor + rhs + correction), "poisson_per_cycle": 8 * cycle}
     if solids:
@@ -204,7 +208,13 @@ def main():
     p.add_argument("--only", default="", help="comma-separated case names")
     p.add_argument("--out", default=os.path.join(ROOT, "output", "bench"))
     p.add_argument("--repeat", type=int, default=3, help="measurements per case and rank count; the fastest is kept")
+    p.add_argument("--tables-only", action="store_true",
+                   help="re-render results.md (and the bounds) from the results.json in --out, no runs")
     args = p.parse_args()
+    if args.tables_only:
+        with open(os.path.join(args.out, "results.json")) as f:
+            write_results(json.load(f), args.out)
+        return
     os.makedirs(args.out, exist_ok=True)
     work = tempfile.mkdtemp(prefix="cubefsi_bench_")
     bandwidth = stream_bandwidth(work)  # before the cases: its process is not one of theirs
@@ -251,12 +261,19 @@ def main():
         results["cases"].append(entry)
     if not only or "B4" in only:
         results["B4"] = poisson_alone([32, 64] if args.quick else [32, 64, 128])
-    add_lower_bounds(results, bandwidth)
-    with open(os.path.join(args.out, "results.json"), "w") as f:
+    results["repeat"] = args.repeat
+    write_results(results, args.out)
+
+
+def write_results(results, out):
+    """results.json and results.md (tables) in out; the bounds are recomputed."""
+    add_lower_bounds(results, results["machine"]["stream_triad_GBps_one_core"])
+    bandwidth = results["machine"]["stream_triad_GBps_one_core"]
+    with open(os.path.join(out, "results.json"), "w") as f:
         json.dump(results, f, indent=1)
     lines = ["Machine: %s, %s cores, STREAM triad (1 core) %.1f GB/s; %s" % (
         results["machine"]["host"], results["machine"]["cpus"], bandwidth, results["date"]), "",
-             "| case | cells | ranks | us/cell-step (fastest of %d) | s per unit t | predictor | Poisson | particles | migration " % args.repeat +
+             "| case | cells | ranks | us/cell-step (fastest of %d) | s per unit t | predictor | Poisson | particles | migration " % results.get("repeat", 1) +
              "| solid update | halo | Poisson it | RSS B/cell | triad B/cell-step | eff. 1->2 |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for e in results["cases"]:
@@ -281,7 +298,7 @@ def main():
                 r["solver"], r["cells"], r["ranks"], r["iterations"], r["solve_seconds"], r["set_density_seconds"],
                 r["us_per_cell_iteration"], r["stream_bytes_per_cell_cycle"], r["bound_bytes_per_cell_cycle"],
                 r["stream_bytes_per_cell_cycle"] / r["bound_bytes_per_cell_cycle"]))
-    with open(os.path.join(args.out, "results.md"), "w") as f:
+    with open(os.path.join(out, "results.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))
 
