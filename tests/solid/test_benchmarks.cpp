@@ -10,6 +10,7 @@
 //   s2_shape_<n>_t<T>.csv       disc outline (outermost particle per reference angle)
 //   s3_centroid_<n>.csv         t, x, y, z (+ volume change, det F percentiles)
 //   s4_energy_<n>.csv           t, kinetic, strain, dissipated, total (+ kinetic from U_f)
+//   s4_steps_<n>.csv            every step: kinetic, strain of the particles and of the cells' F, valid and extended cells
 //   s5_centroid_<n>.csv         t, x, y, vx, vy, volume change, lowest particle y, det F range
 // A run that fails numerically (NaN, CFL > 1) records the time and step of
 // the failure ("NUMERICAL FAILURE at t") with what it measured until then, and
@@ -463,6 +464,10 @@ CaseConfig s5Case(int n, double end) {
 
 struct Energy {
     double kinetic = 0.0, strain = 0.0, dissipationRate = 0.0;
+    // The strain energy of the cells' F (sum over cells with F of
+    // min(phi, 1) V G/2 (tr B - d)) and the counts of cells whose F is
+    // computed (valid) or extended: where the particles' strain jumps.
+    double strainCells = 0.0, validCells = 0.0, extendedCells = 0.0;
     double schemePower = 0.0;  // what the discrete viscous term removes (a cross-check)
     double kineticFaces = 0.0; // the same from the face velocities U_f (a cross-check)
 };
@@ -541,6 +546,29 @@ Energy energy(const Simulation& sim, const Comm& comm) {
             }
         }
     }
+    double strainCells = 0.0, validCells = 0.0, extendedCells = 0.0;
+    const Field& cellF = sim.solid()->deformationGradient();
+    const Field& cellMask = sim.solid()->deformationMask();
+    const double G = sim.config().solids.front().material.shearModulus;
+    for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
+        const ConstFieldView mask = cellMask.view(cube);
+        const ConstFieldView phi = s.volumeFraction.view(cube);
+        for (int k = 0; k < L.nz(); ++k) {
+            for (int j = 0; j < L.n; ++j) {
+                for (int i = 0; i < L.n; ++i) {
+                    if (mask(i, j, k) <= 0.5) {
+                        continue;
+                    }
+                    (mask(i, j, k) > 1.5 ? extendedCells : validCells) += 1.0;
+                    double trB = 0.0;
+                    for (int c = 0; c < d * d; ++c) {
+                        trB += cellF.view(cube, c)(i, j, k) * cellF.view(cube, c)(i, j, k);
+                    }
+                    strainCells += std::min(1.0, phi(i, j, k)) * cell * 0.5 * G * (trB - d);
+                }
+            }
+        }
+    }
     double strain = 0.0;
     const ParticleContainer& particles = s.particles;
     for (int l = 0; l < particles.numSets(); ++l) {
@@ -557,7 +585,9 @@ Energy energy(const Simulation& sim, const Comm& comm) {
             strain += set.volume()[p] * 0.5 * G * (trB - d);
         }
     }
-    return Energy{comm.sum(kinetic), comm.sum(strain), comm.sum(rate), comm.sum(power), comm.sum(kineticFaces)};
+    return Energy{comm.sum(kinetic),     comm.sum(strain),     comm.sum(rate),
+                  comm.sum(strainCells), comm.sum(validCells), comm.sum(extendedCells),
+                  comm.sum(power),       comm.sum(kineticFaces)};
 }
 
 struct EnergyBudget {
@@ -567,6 +597,10 @@ struct EnergyBudget {
     double maxRelativeDriftFaces = 0.0;       // the same with the kinetic energy of U_f
     double maxRelativeDriftScheme = 0.0;      // the same with the scheme's viscous power
     double finalRelativeDrift = 0.0;
+    double maxStepError = 0.0; // max over steps of |change of the total in one step| / total(0)
+    double timeOfMaxStepError = 0.0;
+    // Every step: t, kinetic, strain (particles), strain (cells), valid cells, extended cells.
+    std::vector<std::array<double, 6>> stepRows;
     long long steps = 0;
 };
 
@@ -588,6 +622,7 @@ void runS4(Simulation& sim, const Comm& comm, double end, double sampleEvery, En
     while (sim.state().time < end - 1e-12) {
         ++sample;
         advanceTo(sim, std::min(end, sample * sampleEvery), comm, [&](double dt) {
+            const double totalBefore = e.kinetic + e.strain + dissipated;
             e = energy(sim, comm);
             dissipated += 0.5 * dt * (prevRate + e.dissipationRate);
             prevRate = e.dissipationRate;
@@ -597,6 +632,12 @@ void runS4(Simulation& sim, const Comm& comm, double end, double sampleEvery, En
                 std::max(budget.maxRelativeDriftScheme,
                          std::abs(e.kinetic + e.strain + dissipatedScheme - total0) / total0);
             const double total = e.kinetic + e.strain + dissipated;
+            if (std::abs(total - totalBefore) / total0 > budget.maxStepError) {
+                budget.maxStepError = std::abs(total - totalBefore) / total0;
+                budget.timeOfMaxStepError = sim.state().time;
+            }
+            budget.stepRows.push_back(
+                {sim.state().time, e.kinetic, e.strain, e.strainCells, e.validCells, e.extendedCells});
             if (std::abs(total - total0) / total0 > budget.maxRelativeDrift) {
                 budget.maxRelativeDrift = std::abs(total - total0) / total0;
                 budget.timeOfMaxDrift = sim.state().time;
@@ -935,6 +976,15 @@ TEST_CASE("S4 soft disc in a Taylor-Green vortex at 128^2: energy budget", "[.va
         for (const auto& r : b.rows) {
             csv << r[0] << "," << r[1] << "," << r[2] << "," << r[3] << "," << r[4] << "," << r[5] << "\n";
         }
+        std::ofstream steps(dir + "/s4_steps_" + std::to_string(cells) +
+                            (c.time.cfl != 0.5 ? "_cfl" + formatTime(c.time.cfl) : std::string()) + ".csv");
+        steps << "# cubefsi S4, every step: the strain energy of the particles and of the cells' F, and the "
+                 "cells whose F is computed (valid) or extended\n"
+              << "t,kinetic,strain_particles,strain_cells,valid_cells,extended_cells\n"
+              << std::setprecision(12);
+        for (const auto& r : b.stepRows) {
+            steps << r[0] << "," << r[1] << "," << r[2] << "," << r[3] << "," << r[4] << "," << r[5] << "\n";
+        }
     }
     double maxStrain = 0.0, tMaxStrain = 0.0;
     for (const auto& r : b.rows) {
@@ -956,6 +1006,8 @@ TEST_CASE("S4 soft disc in a Taylor-Green vortex at 128^2: energy budget", "[.va
     record(comm, "s4", run, "total energy at end / initial", last[4] / first[4]);
     record(comm, "s4", run, "max |total - initial| / initial (every step)", b.maxRelativeDrift);
     record(comm, "s4", run, "time of the max energy drift", b.timeOfMaxDrift);
+    record(comm, "s4", run, "max one-step change of the total / initial", b.maxStepError);
+    record(comm, "s4", run, "time of the max one-step change", b.timeOfMaxStepError);
     record(comm, "s4", run, "max |total with KE(faces) - initial| / initial", b.maxRelativeDriftFaces);
     record(comm, "s4", run, "max |total with the scheme's viscous power - initial| / initial",
            b.maxRelativeDriftScheme);
