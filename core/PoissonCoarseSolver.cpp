@@ -90,12 +90,17 @@ void PoissonCoarseSolver::factorise(const PoissonLevel& level) {
     std::vector<double> mine;
     mine.reserve(static_cast<std::size_t>(m_partition.numMyCubes() * m_cells * perCell));
     for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
+        const ConstFieldView diagonal = level.diagonal().view(lc);
+        ConstFieldView coupling[3];
+        for (int a = 0; a < dim; ++a) {
+            coupling[a] = level.coupling().view(lc, a);
+        }
         for (int k = 0; k < nz; ++k) {
             for (int j = 0; j < n; ++j) {
                 for (int i = 0; i < n; ++i) {
-                    mine.push_back(level.diagonal().view(lc)(i, j, k));
+                    mine.push_back(diagonal(i, j, k));
                     for (int a = 0; a < dim; ++a) {
-                        mine.push_back(level.coupling().view(lc, a)(i, j, k));
+                        mine.push_back(coupling[a](i, j, k));
                     }
                 }
             }
@@ -115,6 +120,12 @@ void PoissonCoarseSolver::factorise(const PoissonLevel& level) {
         entries.emplace_back(row, col, value);
     };
     for (int c = 0; c < numCubes; ++c) {
+        int lowNeighbour[3] = {-1, -1, -1}; // along each axis; -1 at a domain boundary
+        for (int a = 0; a < dim; ++a) {
+            Offset low{{0, 0, 0}};
+            low.d[a] = -1;
+            lowNeighbour[a] = m_grid.neighbour(c, low);
+        }
         for (int k = 0; k < nz; ++k) {
             for (int j = 0; j < n; ++j) {
                 for (int i = 0; i < n; ++i) {
@@ -131,9 +142,7 @@ void PoissonCoarseSolver::factorise(const PoissonLevel& level) {
                         if (ijk[a] > 0) {
                             col = row - (a == 0 ? 1 : a == 1 ? n : n * n);
                         } else {
-                            Offset low{{0, 0, 0}};
-                            low.d[a] = -1;
-                            const int nb = m_grid.neighbour(c, low);
+                            const int nb = lowNeighbour[a];
                             if (nb >= 0) {
                                 int q[3] = {i, j, k};
                                 q[a] = n - 1;
@@ -224,13 +233,21 @@ void PoissonCoarseSolver::solve(const Field& b, Field& x) const {
     for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
         const int cube = m_partition.myCubes()[static_cast<std::size_t>(lc)];
         const FieldView v = x.view(lc);
+        // The cube itself and its 3^d - 1 neighbours, indexed by offset + 1 per axis.
+        int around[3][3][3];
+        for (int dk = -1; dk <= 1; ++dk) {
+            for (int dj = -1; dj <= 1; ++dj) {
+                for (int di = -1; di <= 1; ++di) {
+                    const bool self = di == 0 && dj == 0 && dk == 0;
+                    around[dk + 1][dj + 1][di + 1] =
+                        self || (dim == 2 && dk != 0) ? cube : m_grid.neighbour(cube, Offset{{di, dj, dk}});
+                }
+            }
+        }
         for (int k = klo; k < khi; ++k) {
             for (int j = glo; j < ghi; ++j) {
                 for (int i = glo; i < ghi; ++i) {
-                    const Offset o{{side(i), side(j), dim == 3 ? side(k) : 0}};
-                    const int nb = o.d[0] == 0 && o.d[1] == 0 && o.d[2] == 0
-                                       ? cube
-                                       : m_grid.neighbour(cube, o);
+                    const int nb = around[(dim == 3 ? side(k) : 0) + 1][side(j) + 1][side(i) + 1];
                     if (nb >= 0) {
                         v(i, j, k) = sol[nb * m_cells +
                                          cellIndex(wrap(i), wrap(j), dim == 3 ? wrap(k) : 0, n)];

@@ -553,6 +553,10 @@ Energy energy(const Simulation& sim, const Comm& comm) {
     for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
         const ConstFieldView mask = cellMask.view(cube);
         const ConstFieldView phi = s.volumeFraction.view(cube);
+        ConstFieldView F[9];
+        for (int c = 0; c < d * d; ++c) {
+            F[c] = cellF.view(cube, c);
+        }
         for (int k = 0; k < L.nz(); ++k) {
             for (int j = 0; j < L.n; ++j) {
                 for (int i = 0; i < L.n; ++i) {
@@ -562,7 +566,7 @@ Energy energy(const Simulation& sim, const Comm& comm) {
                     (mask(i, j, k) > 1.5 ? extendedCells : validCells) += 1.0;
                     double trB = 0.0;
                     for (int c = 0; c < d * d; ++c) {
-                        trB += cellF.view(cube, c)(i, j, k) * cellF.view(cube, c)(i, j, k);
+                        trB += F[c](i, j, k) * F[c](i, j, k);
                     }
                     strainCells += std::min(1.0, phi(i, j, k)) * cell * 0.5 * G * (trB - d);
                 }
