@@ -240,7 +240,9 @@ void PoissonCoarseSolver::solve(const Field& b, Field& x) const {
                 for (int di = -1; di <= 1; ++di) {
                     const bool self = di == 0 && dj == 0 && dk == 0;
                     around[dk + 1][dj + 1][di + 1] =
-                        self || (dim == 2 && dk != 0) ? cube : m_grid.neighbour(cube, Offset{{di, dj, dk}});
+                        self || (dim == 2 && dk != 0)
+                            ? cube
+                            : m_grid.neighbour(cube, Offset{{di, dj, dk}});
                 }
             }
         }
