@@ -60,19 +60,10 @@ SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const C
                        BoundaryFill& boundary)
     : m_config(config), m_state(state), m_comm(comm), m_halo(halo), m_boundary(boundary),
       m_transfer(state.grid(), state.partition()), m_migration(state.grid(), state.partition(), comm),
-      m_dim(state.dimension()), m_tensorComponents(state.dimension() * state.dimension()),
+      m_dim(state.dimension()),
       m_workLayout{state.dimension(), state.layout().n, 1},
       m_workHalo(state.grid(), state.partition(), comm, m_workLayout, 1),
-      m_weight("solid_weight", m_workLayout, state.partition().numMyCubes(), 1),
-      m_moments("solid_moments", m_workLayout, state.partition().numMyCubes(), 2 * state.dimension()),
-      m_mask("solid_mask", m_workLayout, state.partition().numMyCubes(), 1),
-      m_owner("solid_owner", m_workLayout, config.solids.size() > 1 ? state.partition().numMyCubes() : 0, 1),
-      m_defGrad("deformation_gradient", m_workLayout, state.partition().numMyCubes(),
-                state.dimension() * state.dimension()),
-      m_bodyWeight("body_weight", m_workLayout,
-                   config.solids.size() > 1 ? state.partition().numMyCubes() : 0, 1),
-      m_bodyMoments("body_moments", m_workLayout,
-                    config.solids.size() > 1 ? state.partition().numMyCubes() : 0, 2 * state.dimension()),
+      m_deformation(config, state, m_workLayout, m_workHalo, boundary, m_transfer),
       m_phiWeight("phi_weight", m_workLayout, state.partition().numMyCubes(), 1),
       m_faceWeight("face_weight", m_workLayout, state.partition().numMyCubes(), 1),
       m_faceValues("face_values", m_workLayout, state.partition().numMyCubes(), state.dimension()) {
@@ -163,261 +154,10 @@ void SolidModel::advect(double dt) {
 }
 
 void SolidModel::update() {
-    depositReferenceMap();        // W, mean displacement D_c, mean offset d_c; valid cells
-    computeDeformationGradient(); // F = M_x (M_x - M_D)^-1 at valid cells
-    extendDeformationGradient();  // two cells beyond the valid set
+    m_deformation.rebuild(m_phiWeight); // X to cells, F^-1 = dX/dx, F (extended two cells)
     particleStress();             // F at particles (masked), sigma_p = G (F F^T - I)
     faceStress();                 // sigma_f = (sum w sigma / sum w) min(phi_f, 1)
     volumeFractionAndMixture();   // phi, rho, mu (ghosts valid)
-}
-
-void SolidModel::depositBodyMoments(int body, Field& weight, Field& moments) {
-    ParticleContainer& particles = m_state.particles;
-    const CubeLayout& L = m_state.layout();
-    const Real h = m_state.grid().dx();
-    const int d = m_dim;
-    ParticleColumns columns(particles);
-    for (int c = 0; c < 2 * d; ++c) {
-        columns.addValues(m_frameX, c);
-    }
-    m_transfer.depositToCells(particles, columns, weight, moments, body);
-    // sum w V x_local - x_c sum w V = sum w V (x_p - x_c), in the depositing
-    // cube's frame, for every cell it wrote (interior and ghost layer 1).
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const ConstFieldView w = static_cast<const Field&>(weight).view(cube);
-        for (int a = 0; a < d; ++a) {
-            const FieldView m = moments.view(cube, d + a);
-            for (int k = d == 3 ? -1 : 0; k < L.nz() + (d == 3 ? 1 : 0); ++k) {
-                for (int j = -1; j < L.n + 1; ++j) {
-                    for (int i = -1; i < L.n + 1; ++i) {
-                        const int idx[3] = {i, j, k};
-                        m(i, j, k) -= (idx[a] + 0.5) * h * w(i, j, k);
-                    }
-                }
-            }
-        }
-    }
-    // Deposits beyond walls belong to no particle average: accumulate drops them.
-    m_workHalo.accumulate({&weight, &moments});
-}
-
-void SolidModel::depositReferenceMap() {
-    ParticleContainer& particles = m_state.particles;
-    const CubeLayout& L = m_state.layout();
-    const Real h = m_state.grid().dx();
-    const int d = m_dim;
-    // Per particle: the displacement x - (X + wrapShift), and x in the frame of
-    // its cube (so that offsets from cell centres are frame-free sums).
-    m_frameX.resize(particles, 2 * d);
-    for (int l = 0; l < particles.numSets(); ++l) {
-        const ParticleSet& set = particles.set(l);
-        const Vec3 origin = m_state.grid().cubeLo(particles.cube(l));
-        for (int a = 0; a < d; ++a) {
-            const std::span<const Real> x = set.x(a);
-            const std::span<const Real> X = set.refMap(a);
-            const std::span<const Real> shift = set.wrapShift(a);
-            const std::span<Real> disp = m_frameX.values(l, a);
-            const std::span<Real> local = m_frameX.values(l, d + a);
-            for (std::size_t p = 0; p < x.size(); ++p) {
-                disp[p] = x[p] - (X[p] + shift[p]);
-                local[p] = x[p] - origin[a];
-            }
-        }
-    }
-    const int bodies = static_cast<int>(m_materials.size());
-    if (bodies > 1) {
-        m_owner.fill(0.0);
-    }
-    if (bodies == 1) {
-        depositBodyMoments(kAllBodies, m_weight, m_moments);
-    } else {
-        // Bodies do not mix their reference maps: a cell takes the moments of
-        // the body with the largest weight in it (the lowest index on a tie).
-        m_weight.fill(0.0);
-        m_moments.fill(0.0);
-        for (int b = 0; b < bodies; ++b) {
-            depositBodyMoments(b, m_bodyWeight, m_bodyMoments);
-            for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-                const ConstFieldView wb = static_cast<const Field&>(m_bodyWeight).view(cube);
-                const FieldView w = m_weight.view(cube);
-                const FieldView owner = m_owner.view(cube);
-                ConstFieldView from[6];
-                FieldView to[6];
-                for (int c = 0; c < 2 * d; ++c) {
-                    from[c] = static_cast<const Field&>(m_bodyMoments).view(cube, c);
-                    to[c] = m_moments.view(cube, c);
-                }
-                for (int k = 0; k < L.nz(); ++k) {
-                    for (int j = 0; j < L.n; ++j) {
-                        for (int i = 0; i < L.n; ++i) {
-                            if (wb(i, j, k) <= w(i, j, k)) {
-                                continue;
-                            }
-                            w(i, j, k) = wb(i, j, k);
-                            owner(i, j, k) = b;
-                            for (int c = 0; c < 2 * d; ++c) {
-                                to[c](i, j, k) = from[c](i, j, k);
-                            }
-                        }
-                    }
-                }
-            }
-        }
-    }
-    const Real fullCell = std::pow(h, d);
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const ConstFieldView w = static_cast<const Field&>(m_weight).view(cube);
-        const FieldView mask = m_mask.view(cube);
-        for (int c = 0; c < 2 * d; ++c) {
-            const FieldView m = m_moments.view(cube, c);
-            for (int k = 0; k < L.nz(); ++k) {
-                for (int j = 0; j < L.n; ++j) {
-                    for (int i = 0; i < L.n; ++i) {
-                        m(i, j, k) = w(i, j, k) > 0.0 ? m(i, j, k) / w(i, j, k) : 0.0;
-                        if (c == 0) {
-                            mask(i, j, k) = w(i, j, k) >= 0.5 * fullCell ? 1.0 : 0.0;
-                        }
-                    }
-                }
-            }
-        }
-    }
-    if (bodies > 1) {
-        m_workHalo.exchange({&m_moments, &m_mask, &m_owner});
-    } else {
-        m_workHalo.exchange({&m_moments, &m_mask});
-    }
-    m_boundary.fillScalar(m_mask, ScalarBoundary::Zero);
-}
-
-void SolidModel::computeDeformationGradient() {
-    const CubeLayout& L = m_state.layout();
-    const Real h = m_state.grid().dx();
-    const int d = m_dim;
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const ConstFieldView mask = static_cast<const Field&>(m_mask).view(cube);
-        // One body: every valid cell holds its map (no owner field).
-        const bool severalBodies = m_materials.size() > 1;
-        const ConstFieldView owner = severalBodies ? static_cast<const Field&>(m_owner).view(cube) : ConstFieldView{};
-        const FieldView next = maskScratch().view(cube);
-        ConstFieldView disp[3];
-        ConstFieldView offset[3];
-        FieldView F[9];
-        for (int a = 0; a < d; ++a) {
-            disp[a] = static_cast<const Field&>(m_moments).view(cube, a);
-            offset[a] = static_cast<const Field&>(m_moments).view(cube, d + a);
-        }
-        for (int c = 0; c < m_tensorComponents; ++c) {
-            F[c] = m_defGrad.view(cube, c);
-        }
-        for (int k = 0; k < L.nz(); ++k) {
-            for (int j = 0; j < L.n; ++j) {
-                for (int i = 0; i < L.n; ++i) {
-                    bool ok = mask(i, j, k) > 0.5;
-                    Eigen::Matrix3d Mx = Eigen::Matrix3d::Identity();
-                    Eigen::Matrix3d MD = Eigen::Matrix3d::Zero();
-                    for (int b = 0; b < d && ok; ++b) {
-                        const Axis e(b);
-                        // A neighbour counts when it is valid and holds the same
-                        // body's reference map (bodies are not differenced across).
-                        auto sameBody = [&](int ii, int jj, int kk) {
-                            return !severalBodies || owner(ii, jj, kk) == owner(i, j, k);
-                        };
-                        const bool plus = mask(i + e.di, j + e.dj, k + e.dk) > 0.5 &&
-                                          sameBody(i + e.di, j + e.dj, k + e.dk);
-                        const bool minus = mask(i - e.di, j - e.dj, k - e.dk) > 0.5 &&
-                                           sameBody(i - e.di, j - e.dj, k - e.dk);
-                        if (!plus && !minus) {
-                            ok = false;
-                            break;
-                        }
-                        // Central where both neighbours are valid, else one-sided.
-                        const int ip = plus ? 1 : 0;
-                        const int im = minus ? 1 : 0;
-                        for (int a = 0; a < d; ++a) {
-                            const Real dOffset = offset[a](i + ip * e.di, j + ip * e.dj, k + ip * e.dk) -
-                                                 offset[a](i - im * e.di, j - im * e.dj, k - im * e.dk);
-                            Mx(a, b) = (a == b ? (ip + im) * h : 0.0) + dOffset;
-                            MD(a, b) = disp[a](i + ip * e.di, j + ip * e.dj, k + ip * e.dk) -
-                                       disp[a](i - im * e.di, j - im * e.dj, k - im * e.dk);
-                        }
-                    }
-                    Eigen::Matrix3d cellF = Eigen::Matrix3d::Identity();
-                    if (ok) {
-                        // X = x - D, so the differences of X are M_X = M_x - M_D,
-                        // F^-1 = M_X M_x^-1 and F = M_x M_X^-1.
-                        const Eigen::Matrix3d MX = Mx - MD;
-                        const double det = MX.block(0, 0, d, d).determinant();
-                        ok = std::abs(det) > 1e-12 * std::pow(h, d);
-                        if (ok) {
-                            cellF = Mx * MX.inverse();
-                        }
-                    }
-                    next(i, j, k) = ok ? 1.0 : 0.0;
-                    for (int r = 0; r < d; ++r) {
-                        for (int c = 0; c < d; ++c) {
-                            F[r * d + c](i, j, k) = ok ? cellF(r, c) : 0.0;
-                        }
-                    }
-                }
-            }
-        }
-    }
-    std::swap(m_mask.data(), maskScratch().data());
-}
-
-void SolidModel::extendDeformationGradient() {
-    const CubeLayout& L = m_state.layout();
-    const int d = m_dim;
-    for (int pass = 0; pass < 2; ++pass) {
-        m_workHalo.exchange({&m_defGrad, &m_mask});
-        m_boundary.fillScalar(m_mask, ScalarBoundary::Zero);
-        for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-            const ConstFieldView mask = static_cast<const Field&>(m_mask).view(cube);
-            const FieldView next = maskScratch().view(cube);
-            FieldView F[9];
-            for (int c = 0; c < m_tensorComponents; ++c) {
-                F[c] = m_defGrad.view(cube, c);
-            }
-            const int kr = d == 3 ? 1 : 0;
-            for (int k = 0; k < L.nz(); ++k) {
-                for (int j = 0; j < L.n; ++j) {
-                    for (int i = 0; i < L.n; ++i) {
-                        next(i, j, k) = mask(i, j, k);
-                        if (mask(i, j, k) > 0.5) {
-                            continue;
-                        }
-                        // Mean of the known neighbours (3x3[x3] block). Values
-                        // of this pass's new cells are not read: they are
-                        // written to F only for cells whose mask is still 0.
-                        Real sum[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-                        int count = 0;
-                        for (int dk = -kr; dk <= kr; ++dk) {
-                            for (int dj = -1; dj <= 1; ++dj) {
-                                for (int di = -1; di <= 1; ++di) {
-                                    if (mask(i + di, j + dj, k + dk) > 0.5) {
-                                        ++count;
-                                        for (int c = 0; c < m_tensorComponents; ++c) {
-                                            sum[c] += F[c](i + di, j + dj, k + dk);
-                                        }
-                                    }
-                                }
-                            }
-                        }
-                        if (count > 0) {
-                            next(i, j, k) = 2.0; // extended in this pass
-                            for (int c = 0; c < m_tensorComponents; ++c) {
-                                F[c](i, j, k) = sum[c] / count;
-                            }
-                        }
-                    }
-                }
-            }
-        }
-        std::swap(m_mask.data(), maskScratch().data());
-    }
-    m_workHalo.exchange({&m_defGrad, &m_mask});
-    m_boundary.fillScalar(m_mask, ScalarBoundary::Zero);
 }
 
 void SolidModel::particleStress() {
@@ -425,7 +165,7 @@ void SolidModel::particleStress() {
     const int d = m_dim;
     // F straight into the particles' work arrays (row-major d x d components).
     const long long unsupported =
-        m_transfer.interpolateCellsMasked(m_defGrad, m_mask, particles, [&](int l, int c) {
+        m_transfer.interpolateCellsMasked(m_deformation.values(), m_deformation.support(), particles, [&](int l, int c) {
             return particles.set(l).defGrad(ParticleSet::defGradIndex(c / d, c % d));
         });
     m_unsupported = m_comm.sum(unsupported);
@@ -560,28 +300,7 @@ void SolidModel::volumeFractionAndMixture() {
     m_boundary.fillScalar(m_state.viscosity, ScalarBoundary::ZeroGradient);
 }
 
-void SolidModel::referenceMapAtCells(Field& out) const {
-    const CubeLayout& L = m_state.layout();
-    const Real h = m_state.grid().dx();
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const Vec3 lo = m_state.grid().cubeLo(m_state.partition().myCubes()[static_cast<std::size_t>(cube)]);
-        const ConstFieldView w = m_weight.view(cube);
-        for (int a = 0; a < m_dim; ++a) {
-            const ConstFieldView disp = m_moments.view(cube, a);
-            const ConstFieldView offset = m_moments.view(cube, m_dim + a);
-            const FieldView X = out.view(cube, a);
-            for (int k = 0; k < L.nz(); ++k) {
-                for (int j = 0; j < L.n; ++j) {
-                    for (int i = 0; i < L.n; ++i) {
-                        const int idx[3] = {i, j, k};
-                        const Real centre = lo[a] + (idx[a] + 0.5) * h;
-                        X(i, j, k) = w(i, j, k) > 0.0 ? centre + offset(i, j, k) - disp(i, j, k) : 0.0;
-                    }
-                }
-            }
-        }
-    }
-}
+void SolidModel::referenceMapAtCells(Field& out) const { m_deformation.referenceMapAtCells(out); }
 
 SolidDiagnostics SolidModel::diagnostics() const {
     SolidDiagnostics out;

@@ -11,17 +11,8 @@
 //               two cells) -> F at particles (masked) -> sigma_p = G (B - I)
 //               -> stress on faces (normalised inside the solid) -> phi -> rho, mu
 //
-// F at a cell uses the same weights for the reference map and for the mean
-// particle position: with W = sum w V_p, the offset of the particles' mean
-// from the cell centre d_c = sum w V_p (x_p - x_c) / W and the mean
-// displacement D_c = sum w V_p (x_p - X_p) / W (X + wrapShift, so periodic
-// seams do not show), F^-1 = I - M_D M_x^-1 where the columns of M_x and M_D
-// are the central (one-sided at the edge of the valid set) differences of
-// x_c + d_c and D_c. This is exact for any affine map: a body at rest is
-// stress-free to round-off, however partly its cells are covered. A cell is
-// valid when W >= V_cell / 2. With several bodies a cell holds the moments of
-// the body with the largest W there, and differences are taken only between
-// cells of the same body, so bodies in contact do not mix reference maps.
+// F at cells comes from core/DeformationGradient (two reconstructions,
+// both exact for affine maps, extended two cells beyond the supported ones).
 //
 // The solid stress reaches the fluid through state.solidStress on faces:
 // sigma_f = (sum w sigma_p / sum w) min(phi_f, 1), so particle-density noise
@@ -29,6 +20,7 @@
 #pragma once
 
 #include "core/CaseParameters.hpp"
+#include "core/DeformationGradient.hpp"
 #include "core/SimulationState.hpp"
 #include "core/base/Comm.hpp"
 #include "core/base/Timer.hpp"
@@ -85,26 +77,18 @@ public:
 
     // Output hooks (cell fields of the last update; particles are in
     // state.particles with x, X, sigma and F). F at cells, row-major dim x dim,
-    // zero where unknown; the mask is 1 at valid cells, 2 at extended ones.
-    const Field& deformationGradient() const { return m_defGrad; }
-    const Field& deformationMask() const { return m_mask; }
-    // X at cell centres, X_c = x_c + d_c - D_c, where the cell has particles
-    // (W > 0); 0 elsewhere. out: dim components, state layout. Local.
+    // zero where unknown, and its support in [0, 1] (DeformationGradient).
+    const Field& deformationGradient() const { return m_deformation.values(); }
+    const Field& deformationSupport() const { return m_deformation.support(); }
+    // X at cell centres (DeformationGradient::referenceMapAtCells). Local.
     void referenceMapAtCells(Field& out) const;
     // Particles that found no valid cell for F in the last update (collective sum).
     long long unsupportedParticles() const { return m_unsupported; }
 
 private:
-    void depositReferenceMap();
-    void depositBodyMoments(int body, Field& weight, Field& moments);
-    void computeDeformationGradient();
-    void extendDeformationGradient();
     void particleStress();
     void faceStress();
     void volumeFractionAndMixture();
-    // The mask under construction while F is computed and extended: the
-    // storage of m_phiWeight, which the volume-fraction deposit refills later.
-    Field& maskScratch() { return m_phiWeight; }
 
     struct Material {
         double density, shearModulus, viscosity;
@@ -119,23 +103,16 @@ private:
     MigrationPlan m_migration;
     std::vector<Material> m_materials;
     int m_dim;
-    int m_tensorComponents; // dim * dim
     // The model's own cell fields need one ghost layer (deposits and stencils
     // reach layer 1 only), not the state's two: a third less memory in 3D.
     CubeLayout m_workLayout;
     HaloExchanger m_workHalo;
 
-    Field m_weight;    // sum w V (not folded: the particles' own average)
-    Field m_moments;   // sum w V D_a (a < dim), then sum w V (x - x_c)_a
-    Field m_mask;      // 1 where F is known (valid or extended)
-    Field m_owner;     // the body whose reference map a cell holds (several bodies only)
-    Field m_defGrad;   // F at cells, row-major dim x dim
-    Field m_bodyWeight, m_bodyMoments; // one body's deposits (several bodies only)
-    Field m_phiWeight; // folded sum w V: phi V_cell; before that, the next mask (scratch)
+    DeformationGradient m_deformation;
+    Field m_phiWeight; // folded sum w V: phi V_cell; scratch of m_deformation.rebuild() before
     Field m_faceWeight;
     Field m_faceValues;
     ParticleValues m_velocity;
-    ParticleValues m_frameX; // x - cubeLo, then D per particle
     long long m_unsupported = 0;
     Timer m_migrationTimer;
 };

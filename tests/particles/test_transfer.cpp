@@ -1222,3 +1222,92 @@ TEST_CASE("A stretched particle lattice: the B-spline volume fraction ripples fa
     CHECK(ripple[1] < 0.025);
     CHECK(clipLoss[1] < clipLoss[0] / 3.0);
 }
+
+TEST_CASE("Fit moments equal the direct sums over particles of V w (1, r, r r, q, q r)") {
+    const Comm comm;
+    for (const TransferCase& tc : transferCases()) {
+        INFO(tc.name << " on " << comm.size() << " ranks");
+        const CubeGrid& grid = tc.grid;
+        const int dim = grid.dimension();
+        const Int3 cells = grid.globalCells();
+        const Partition part = Partition::build(grid, comm);
+        ParticleTransfer transfer(grid, part);
+        HaloExchanger halo(grid, part, comm, layoutOf(grid), 2);
+        ParticleContainer particles(part);
+        addProbes(particles, grid);
+        // Two fitted columns, smooth functions of the position.
+        ParticleValues q;
+        q.resize(particles, 2);
+        std::vector<Real> px, pq; // every particle: x (3), V; q (2)
+        for (int l = 0; l < particles.numSets(); ++l) {
+            const ParticleSet& set = particles.set(l);
+            for (std::size_t p = 0; p < set.size(); ++p) {
+                const Real x = set.x(0)[p], y = set.x(1)[p], z = set.x(2)[p];
+                q.values(l, 0)[p] = 0.3 + x * y - 0.2 * z;
+                q.values(l, 1)[p] = std::sin(3.0 * x) + y;
+                px.insert(px.end(), {x, y, z, set.volume()[p]});
+                pq.insert(pq.end(), {q.values(l, 0)[p], q.values(l, 1)[p]});
+            }
+        }
+        ParticleColumns columns(particles);
+        columns.addValues(q, 0);
+        columns.addValues(q, 1);
+        const FitMomentLayout fit{dim, 2};
+        Field moments("fit", layoutOf(grid), part.numMyCubes(), fit.size());
+        transfer.depositFitMoments(particles, columns, moments);
+        halo.accumulate({&moments});
+        const std::vector<Real> got = gatherOwned(moments, grid, part, kCellCentred, comm);
+        const std::vector<Real> allX = test::allGatherv(px, MPI_DOUBLE, comm);
+        const std::vector<Real> allQ = test::allGatherv(pq, MPI_DOUBLE, comm);
+        // The direct sums, cell by cell (periodic axes by the nearest image;
+        // nothing beyond a wall).
+        const Real h = grid.dx();
+        const Vec3 lo = grid.lo();
+        Real err = 0.0;
+        Real scale = 0.0;
+        std::vector<Real> expect(static_cast<std::size_t>(fit.size()));
+        for (int k = 0; k < cells[2]; ++k) {
+            for (int j = 0; j < cells[1]; ++j) {
+                for (int i = 0; i < cells[0]; ++i) {
+                    const int g[3] = {i, j, k};
+                    std::fill(expect.begin(), expect.end(), 0.0);
+                    for (std::size_t p = 0; p < allX.size() / 4; ++p) {
+                        Real r[3] = {0.0, 0.0, 0.0};
+                        Real w = allX[4 * p + 3];
+                        for (int a = 0; a < dim; ++a) {
+                            r[a] = (allX[4 * p + a] - (lo[a] + (g[a] + 0.5) * h)) / h;
+                            if (grid.periodic(a)) {
+                                r[a] -= cells[a] * std::round(r[a] / cells[a]);
+                            }
+                            w *= bspline2(r[a]);
+                        }
+                        expect[static_cast<std::size_t>(fit.weight())] += w;
+                        for (int a = 0; a < dim; ++a) {
+                            expect[static_cast<std::size_t>(fit.offset(a))] += w * r[a];
+                            for (int b = a; b < dim; ++b) {
+                                expect[static_cast<std::size_t>(fit.second(a, b))] += w * r[a] * r[b];
+                            }
+                        }
+                        for (int c = 0; c < 2; ++c) {
+                            const Real wq = w * allQ[2 * p + static_cast<std::size_t>(c)];
+                            expect[static_cast<std::size_t>(fit.column(c))] += wq;
+                            for (int a = 0; a < dim; ++a) {
+                                expect[static_cast<std::size_t>(fit.columnOffset(c, a))] += wq * r[a];
+                            }
+                        }
+                    }
+                    const std::size_t node = globalIndex(cells, Int3{i, j, k});
+                    for (int m = 0; m < fit.size(); ++m) {
+                        const Real value = got[node * static_cast<std::size_t>(fit.size()) + static_cast<std::size_t>(m)];
+                        err = std::max(err, std::abs(value - expect[static_cast<std::size_t>(m)]));
+                        scale = std::max(scale, std::abs(expect[static_cast<std::size_t>(m)]));
+                    }
+                }
+            }
+        }
+        CHECK(scale > 0.0);
+        CHECK(err <= 1e-13 * scale);
+        CHECK(fit.second(1, 0) == fit.second(0, 1));
+        CHECK(fit.size() == (dim == 2 ? 12 : 18));
+    }
+}

@@ -24,6 +24,7 @@
 //   CUBEFSI_S4_CELLS, CUBEFSI_S4_CFL, CUBEFSI_S4_ALPHA (solid_model.artificial_viscosity),
 //   CUBEFSI_S4_PPC (particles per cell and direction),
 //   CUBEFSI_VF_KERNEL=tent (solid_model.volume_fraction_kernel),
+//   CUBEFSI_F_METHOD=fit (solid_model.deformation_gradient),
 //   CUBEFSI_S3_ALPHA, CUBEFSI_S5_CFL, CUBEFSI_S5_ALPHA: studies only (the benchmarks use
 //   cfl 0.5 and alpha 0.1, except S3: 0.2 and S5: 0.5, as their case files)
 // Resolutions may run in separate processes: the path comparisons read the
@@ -349,6 +350,10 @@ CaseConfig withStudyKernel(CaseConfig c) {
     if (kernel != nullptr && std::string(kernel) == "tent") {
         c.volumeFractionKernel = VolumeFractionKernel::Tent;
     }
+    const char* method = std::getenv("CUBEFSI_F_METHOD");
+    if (method != nullptr && std::string(method) == "fit") {
+        c.deformationGradient = DeformationGradientMethod::Fit;
+    }
     return c;
 }
 
@@ -548,7 +553,7 @@ Energy energy(const Simulation& sim, const Comm& comm) {
     }
     double strainCells = 0.0, validCells = 0.0, extendedCells = 0.0;
     const Field& cellF = sim.solid()->deformationGradient();
-    const Field& cellMask = sim.solid()->deformationMask();
+    const Field& cellMask = sim.solid()->deformationSupport();
     const double G = sim.config().solids.front().material.shearModulus;
     for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
         const ConstFieldView mask = cellMask.view(cube);

@@ -1,7 +1,9 @@
-// The solid model's kinematics and statics: F from the reference map is exact
-// for affine maps (rigid rotation -> F = R, det F = 1, sigma = 0; a uniform
-// stretch -> the expected B and sigma), a stress-free disc at rest stays at
-// rest, and a short disc-in-cavity run does not depend on the rank count.
+// The solid model's kinematics and statics, for both reconstructions of F
+// (solid_model.deformation_gradient: difference, fit): F from the reference
+// map is exact for affine maps (rigid rotation -> F = R, det F = 1, sigma = 0;
+// a uniform stretch -> the expected B and sigma; in 2D and 3D), a stress-free
+// disc at rest stays at rest, a short disc-in-cavity run does not depend on
+// the rank count, and bodies in contact do not mix their reference maps.
 #include "tests/support/FluidCases.hpp"
 #include "tests/support/SolidCases.hpp"
 
@@ -15,6 +17,14 @@ using namespace cubefsi;
 namespace {
 
 CaseConfig discCase(double lid, int cubes, int n) { return test::discInCavityCase(lid, cubes, n); }
+
+DeformationGradientMethod eitherMethod() {
+    return GENERATE(DeformationGradientMethod::Difference, DeformationGradientMethod::Fit);
+}
+
+const char* methodName(DeformationGradientMethod m) {
+    return m == DeformationGradientMethod::Fit ? "fit" : "difference";
+}
 
 // Replaces every particle's reference map by X = A^-1 (x - c) + c, so F = A.
 void setAffineReferenceMap(Simulation& sim, const Eigen::Matrix2d& A) {
@@ -59,7 +69,10 @@ std::pair<double, double> affineErrors(const Simulation& sim, const Eigen::Matri
 
 TEST_CASE("F from the reference map is exact for a rigid rotation and a stretch", "[solid][mpi]") {
     const Comm comm;
-    Simulation sim(discCase(0.0, 4, 16), comm);
+    CaseConfig c = discCase(0.0, 4, 16);
+    c.deformationGradient = eitherMethod();
+    INFO(methodName(c.deformationGradient));
+    Simulation sim(c, comm);
     const double angle = 0.7;
     Eigen::Matrix2d R;
     R << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
@@ -83,6 +96,8 @@ TEST_CASE("F from the reference map is exact for a rigid rotation and a stretch"
 TEST_CASE("A stress-free disc at rest stays at rest", "[solid][mpi]") {
     const Comm comm;
     CaseConfig c = discCase(0.0, 4, 8);
+    c.deformationGradient = eitherMethod();
+    INFO(methodName(c.deformationGradient));
     c.time.mode = TimeStepMode::Fixed;
     c.time.dt = 0.002;
     c.time.maxSteps = 100;
@@ -103,6 +118,8 @@ TEST_CASE("A stress-free disc at rest stays at rest", "[solid][mpi]") {
 TEST_CASE("Disc in the lid cavity: 40 steps do not depend on the rank count", "[solid][mpi]") {
     const Comm world;
     CaseConfig c = discCase(1.0, 4, 8);
+    c.deformationGradient = eitherMethod();
+    INFO(methodName(c.deformationGradient));
     c.time.maxSteps = 40;
     Simulation parallel(c, world);
     while (!parallel.finished()) {
@@ -149,6 +166,8 @@ TEST_CASE("Two bodies in contact do not mix their reference maps", "[solid][mpi]
     // average over all particles gives det F far from 1 there.
     const Comm comm;
     CaseConfig c = discCase(0.0, 4, 8);
+    c.deformationGradient = eitherMethod();
+    INFO(methodName(c.deformationGradient));
     c.solids.clear();
     for (int b = 0; b < 2; ++b) {
         SolidConfig block;
@@ -174,4 +193,60 @@ TEST_CASE("Two bodies in contact do not mix their reference maps", "[solid][mpi]
     const auto [errF, errS] = affineErrors(sim, Eigen::Matrix2d::Identity(), 0.1, comm);
     CHECK(errF < 1e-12);
     CHECK(errS < 1e-12);
+}
+
+TEST_CASE("F is exact for an affine map of a sphere in 3D", "[solid][mpi]") {
+    const Comm comm;
+    CaseConfig c;
+    c.domain.dimension = 3;
+    c.domain.lo = {0.0, 0.0, 0.0};
+    c.domain.hi = {1.0, 1.0, 1.0};
+    c.mesh.cubes = {2, 2, 2};
+    c.mesh.cellsPerCube = 8;
+    c.fluid.viscosity = 0.01;
+    SolidConfig sphere;
+    sphere.shape.kind = ShapeKind::Sphere;
+    sphere.shape.center = {0.45, 0.5, 0.55};
+    sphere.shape.radius = 0.3;
+    sphere.material = {1.0, 0.1, 0.01};
+    c.solids.push_back(sphere);
+    c.time.end = 1.0;
+    c.deformationGradient = eitherMethod();
+    INFO(methodName(c.deformationGradient));
+    Simulation sim(c, comm);
+    // A rotation about (1, 2, 2)/3 by 0.6 times a volume-preserving stretch.
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.6, Eigen::Vector3d(1.0, 2.0, 2.0) / 3.0).toRotationMatrix();
+    const Eigen::Matrix3d A = R * Eigen::Vector3d(1.1, 1.0 / 1.1, 1.0).asDiagonal();
+    const Eigen::Matrix3d inv = A.inverse();
+    const Eigen::Vector3d centre(0.45, 0.5, 0.55);
+    ParticleContainer& particles = sim.state().particles;
+    for (int l = 0; l < particles.numSets(); ++l) {
+        ParticleSet& set = particles.set(l);
+        for (std::size_t p = 0; p < set.size(); ++p) {
+            const Eigen::Vector3d x(set.x(0)[p], set.x(1)[p], set.x(2)[p]);
+            const Eigen::Vector3d X = inv * (x - centre) + centre;
+            for (int a = 0; a < 3; ++a) {
+                set.refMap(a)[p] = X[a];
+            }
+        }
+    }
+    sim.solid()->update();
+    const Eigen::Matrix3d sigma = 0.1 * (A * A.transpose() - Eigen::Matrix3d::Identity());
+    const int components[3][3] = {{SigmaXX, SigmaXY, SigmaZX}, {SigmaXY, SigmaYY, SigmaYZ}, {SigmaZX, SigmaYZ, SigmaZZ}};
+    double errF = 0.0;
+    double errS = 0.0;
+    for (int l = 0; l < particles.numSets(); ++l) {
+        const ParticleSet& set = particles.set(l);
+        for (std::size_t p = 0; p < set.size(); ++p) {
+            for (int r = 0; r < 3; ++r) {
+                for (int col = 0; col < 3; ++col) {
+                    errF = std::max(errF, std::abs(set.defGrad(ParticleSet::defGradIndex(r, col))[p] - A(r, col)));
+                    errS = std::max(errS, std::abs(set.sigma(components[r][col])[p] - sigma(r, col)));
+                }
+            }
+        }
+    }
+    CHECK(comm.max(errF) < 1e-12);
+    CHECK(comm.max(errS) < 1e-12);
+    CHECK(sim.solid()->unsupportedParticles() == 0);
 }
