@@ -74,11 +74,6 @@ enum class ParticleVelocity { Face, Cell };
 // the quadratic B-spline (default) or the tent of the other transfers.
 enum class VolumeFractionKernel { Quadratic, Tent };
 
-// Reconstruction of F at cells (key solid_model.deformation_gradient): central
-// differences of the particles' mean maps (default) or a local least-squares
-// fit, continuous in the particle positions (core/DeformationGradient.hpp).
-enum class DeformationGradientMethod { Difference, Fit };
-
 struct SolidConfig {
     std::string name;                             // default "solid<index>"
     ShapeConfig shape;
@@ -162,7 +157,6 @@ struct CaseConfig {
     // each body's viscosity gains alpha rho_s c_s h (c_s = sqrt(G / rho_s)), O(h).
     double artificialViscosity = 0.1;
     VolumeFractionKernel volumeFractionKernel = VolumeFractionKernel::Quadratic;
-    DeformationGradientMethod deformationGradient = DeformationGradientMethod::Difference;
     InitialConfig initial;
     TimeConfig time;
     PoissonConfig poisson;

@@ -1,36 +1,32 @@
 // DeformationGradient: the deformation gradient F at cell centres from the
 // marker particles' reference map (DESIGN.md section 5, steps "X to cells"
-// and "F^-1 = dX/dx"), with the support that says how far each cell's F can
-// be trusted. Two reconstructions (key solid_model.deformation_gradient):
+// and "F^-1 = dX/dx"), with a support in [0, 1] that says how far each
+// cell's F is to be trusted.
 //
-// difference (default): the particles' mean displacement D = x - X and mean
-//   offset from the centre d_c are deposited with tent weights; with
-//   W = sum w V_p the cell is valid when W >= V_cell / 2, and
-//   F^-1 = I - M_D M_x^-1, where the columns of M_x and M_D are the central
-//   (one-sided at the edge of the valid set) differences of x_c + d_c and D_c.
-//   Exact for any affine map however partly a cell is covered; the support is
-//   0 or 1, and it switches (central / one-sided / invalid) as particles move.
+// The particles' mean displacement D = x - X and mean offset from the cell
+// centre d_c are deposited with tent weights (W = sum w V_p), so
+// F^-1 = I - M_D M_x^-1, where column b of M_x and M_D is the difference
+// s+ (q+ - q0) + s- (q0 - q-) of x_c + d_c and of D_c along axis b, with the
+// neighbours' supports s+- as weights: central between fully supported
+// cells, one-sided where one neighbour has none. Exact for any affine map
+// however partly a cell is covered (a body at rest is stress-free to
+// round-off). A cell's own support is 0 below W = V_cell / 2 (fewer particles
+// give ill-conditioned F), 1 from 0.7 V_cell, smooth in between, times
+// min(1, s+ + s-) per axis. Because every weight is continuous in W, F at the
+// particles does not jump when a cell gains or loses particles or a
+// difference changes from central to one-sided (S4: the largest one-step
+// change of the energy sum 1.07 % -> 0.30 %).
 //
-// fit: a local weighted least-squares fit D ~ D_c + grad D (x - x_c) over the
-//   particles within 3/2 cells (quadratic B-spline weights,
-//   ParticleTransfer::depositFitMoments), F^-1 = I - grad D. Also exact for
-//   affine maps, and continuous in the particle positions: the support is a
-//   smooth function of the cell's weight (full from half a cell of particles,
-//   none below a quarter) and of its particles' spread, so F does not jump
-//   as particles cross cells. Measured in S4 (README): one-step jumps of the
-//   energy sum 1.07 % -> 0.05 %, but it needs artificial viscosity >= 0.2 to
-//   stay stable (a grid mode grows at 0.15).
-//
-// Both then extend F two passes beyond the supported cells: a cell with
+// Two extension passes then reach beyond the supported cells: a cell with
 // support s < 1 becomes s F + (1 - s) (support-weighted mean of its 3^d
-// block), its support min(1, s + the neighbours' support). For 0/1 supports
-// this is the mean of the known neighbours. Particles take F from the cells
-// with tent weights times the support (ParticleTransfer::interpolateCellsMasked).
+// block), its support min(1, s + the neighbours' supports). Particles take F
+// from the cells with tent weights times the support
+// (ParticleTransfer::interpolateCellsMasked).
 //
 // X + wrapShift is used throughout, so periodic seams do not show. With
 // several bodies a cell holds the moments of the body with the largest W
-// there, and only that body's map, so bodies in contact are not mixed; the
-// difference scheme also differences only between cells of one body.
+// there, and differences are taken only between cells of one body, so bodies
+// in contact do not mix reference maps.
 #pragma once
 
 #include "core/CaseParameters.hpp"
@@ -59,20 +55,17 @@ public:
     // Support in [0, 1] after the extension (0: unknown); ghosts valid.
     const Field& support() const { return m_support; }
     // X at cell centres where the cell has particles, 0 elsewhere (local):
-    // the fit's x_c - D_c where it has support, else X at the particles' mean
-    // position x_c + d_c - D_c. out: dim components, the state's layout.
+    // X at the particles' mean position, x_c + d_c - D_c. out: dim
+    // components, the state's layout.
     void referenceMapAtCells(Field& out) const;
 
 private:
-    int momentComponents() const;
     void depositDisplacements();
     void depositBody(int body, Field& weight, Field& moments);
     void keepHeaviestBody(int body, const Field& bodyWeight, const Field& bodyMoments);
     void differenceCells(Field& nextSupport);
-    void fitCells();
     void extend(Field& scratch);
 
-    DeformationGradientMethod m_method;
     SimulationState& m_state;
     HaloExchanger& m_halo;
     BoundaryFill& m_boundary;
@@ -80,10 +73,8 @@ private:
     int m_dim;
     int m_bodies;
 
-    // difference: weight sum w V, then D_c (dim) and d_c (dim) per cell.
-    // fit: the moments (FitMomentLayout{dim, dim}) in m_moments, no weight.
-    Field m_weight;
-    Field m_moments;
+    Field m_weight;                    // sum w V
+    Field m_moments;                   // D_c (dim components), then d_c (dim)
     Field m_owner;                     // body whose map a cell holds (several bodies only)
     Field m_bodyWeight, m_bodyMoments; // one body's deposits (several bodies only)
     Field m_support;

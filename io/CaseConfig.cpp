@@ -455,8 +455,6 @@ void readCase(NodeReader& r, CaseConfig& c) {
         s->get("artificial_viscosity", c.artificialViscosity, Range::atLeast(0.0));
         s->getEnum("volume_fraction_kernel", c.volumeFractionKernel,
                    {{"quadratic", VolumeFractionKernel::Quadratic}, {"tent", VolumeFractionKernel::Tent}});
-        s->getEnum("deformation_gradient", c.deformationGradient,
-                   {{"difference", DeformationGradientMethod::Difference}, {"fit", DeformationGradientMethod::Fit}});
         s->finish();
     }
     if (std::optional<NodeReader> s = r.section("initial")) {
@@ -858,8 +856,6 @@ std::string toYaml(const CaseConfig& c) {
     emitNumber(e, c.artificialViscosity);
     e << YAML::Key << "volume_fraction_kernel" << YAML::Value
       << (c.volumeFractionKernel == VolumeFractionKernel::Quadratic ? "quadratic" : "tent");
-    e << YAML::Key << "deformation_gradient" << YAML::Value
-      << (c.deformationGradient == DeformationGradientMethod::Difference ? "difference" : "fit");
     e << YAML::EndMap;
 
     e << YAML::Key << "initial" << YAML::Value << YAML::BeginMap;

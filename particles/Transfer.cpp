@@ -222,68 +222,6 @@ void depositQuadraticSet(const ParticleSet& set, const CubeGeometry& g, int body
     }
 }
 
-// Adds the fit moments (FitMomentLayout order, components blockStride apart)
-// of every particle of the set about the 3^Dim cell centres of its quadratic
-// B-spline stencil.
-template <int Dim>
-void depositFitSet(const ParticleSet& set, const CubeGeometry& g, int body, Real* moments,
-                   std::ptrdiff_t blockStride, std::ptrdiff_t sy, std::ptrdiff_t sz,
-                   std::span<const Real* const> q) {
-    const std::array<const Real*, 3> x = positionArrays(set);
-    const Real* volume = set.volume().data();
-    const int* bodies = set.bodies().data();
-    const int ncol = static_cast<int>(q.size());
-    const FitMomentLayout layout{Dim, ncol};
-    const int size = layout.size();
-    constexpr int kNodes = Dim == 3 ? 27 : 9;
-    const std::size_t count = set.size();
-    std::array<Real, 32> values{}; // one node's entries (at most 22 + slack in 3D)
-    std::vector<Real> qp(static_cast<std::size_t>(ncol));
-    for (std::size_t p = 0; p < count; ++p) {
-        if (body != kAllBodies && bodies[p] != body) {
-            continue;
-        }
-        QuadraticAxisStencil st[3];
-        for (int a = 0; a < Dim; ++a) {
-            st[a] = quadraticCellStencil(x[static_cast<std::size_t>(a)][p], g.lo[a], g.invH, g.n);
-        }
-        for (int c = 0; c < ncol; ++c) {
-            qp[static_cast<std::size_t>(c)] = q[static_cast<std::size_t>(c)][p];
-        }
-        const std::ptrdiff_t base = (Dim == 3 ? st[2].i0 * sz : 0) + st[1].i0 * sy + st[0].i0;
-        for (int node = 0; node < kNodes; ++node) {
-            const int m[3] = {node % 3, (node / 3) % 3, node / 9};
-            Real w = volume[p];
-            Real r[3] = {0.0, 0.0, 0.0};
-            for (int a = 0; a < Dim; ++a) {
-                w *= st[a].w[m[a]];
-                r[a] = st[a].xi + 1.0 - m[a]; // node i0 + m is m - 1 cells above the particle's cell
-            }
-            int e = 0;
-            values[static_cast<std::size_t>(e++)] = w;
-            for (int a = 0; a < Dim; ++a) {
-                values[static_cast<std::size_t>(e++)] = w * r[a];
-            }
-            for (int a = 0; a < Dim; ++a) {
-                for (int b = a; b < Dim; ++b) {
-                    values[static_cast<std::size_t>(e++)] = w * r[a] * r[b];
-                }
-            }
-            for (int c = 0; c < ncol; ++c) {
-                const Real wq = w * qp[static_cast<std::size_t>(c)];
-                values[static_cast<std::size_t>(e++)] = wq;
-                for (int a = 0; a < Dim; ++a) {
-                    values[static_cast<std::size_t>(e++)] = wq * r[a];
-                }
-            }
-            Real* out = moments + base + m[0] + m[1] * sy + (Dim == 3 ? m[2] * sz : 0);
-            for (int comp = 0; comp < size; ++comp) {
-                out[comp * blockStride] += values[static_cast<std::size_t>(comp)];
-            }
-        }
-    }
-}
-
 // Calls fn(i, j, k) for every index of the plane `at` along `axis`, over the
 // full block (ghosts included) or only the interior along the other axes.
 template <class Fn>
@@ -565,46 +503,6 @@ void ParticleTransfer::depositToCells(const ParticleContainer& particles, Field&
             depositQuadraticSet<2>(particles.set(l), g, body, w, layout.sy(), layout.sz());
         } else {
             depositQuadraticSet<3>(particles.set(l), g, body, w, layout.sy(), layout.sz());
-        }
-    }
-}
-
-int FitMomentLayout::second(int a, int b) const {
-    const int lo = std::min(a, b);
-    const int hi = std::max(a, b);
-    // Rows 0..lo-1 of the upper triangle hold dim, dim - 1, ... entries.
-    return 1 + dim + lo * dim - lo * (lo - 1) / 2 + (hi - lo);
-}
-
-void ParticleTransfer::depositFitMoments(const ParticleContainer& particles, const ParticleColumns& columns,
-                                         Field& moments, int body) const {
-    checkField(moments, "depositFitMoments", 1);
-    checkParticles(particles, "depositFitMoments");
-    const int ncol = columns.numComponents();
-    const FitMomentLayout fit{m_grid.dimension(), ncol};
-    if (moments.numComponents() != fit.size() || columns.numSets() != particles.numSets() ||
-        fit.size() > 32) {
-        throw InternalError("ParticleTransfer::depositFitMoments: the moment field and the particle columns disagree");
-    }
-    moments.fill(0.0);
-    const CubeLayout& layout = moments.layout();
-    const auto blockStride = static_cast<std::ptrdiff_t>(layout.blockSize());
-    std::vector<const Real*> q(static_cast<std::size_t>(ncol));
-    for (int l = 0; l < particles.numSets(); ++l) {
-        const ParticleSet& set = particles.set(l);
-        for (int c = 0; c < ncol; ++c) {
-            const std::span<const Real> column = columns(l, c);
-            if (column.size() != set.size()) {
-                throw InternalError("ParticleTransfer::depositFitMoments: a particle column does not match its set");
-            }
-            q[static_cast<std::size_t>(c)] = column.data();
-        }
-        const CubeGeometry g = geometryOf(m_grid, particles.cube(l));
-        Real* origin = moments.view(l, 0).origin;
-        if (m_grid.dimension() == 2) {
-            depositFitSet<2>(set, g, body, origin, blockStride, layout.sy(), layout.sz(), q);
-        } else {
-            depositFitSet<3>(set, g, body, origin, blockStride, layout.sy(), layout.sz(), q);
         }
     }
 }

@@ -154,23 +154,6 @@ struct DepositFields {
     int faceAxis = kCellCentred;
 };
 
-// Component indices of a fit-moment field (ParticleTransfer::depositFitMoments)
-// for `columns` fitted quantities in `dim` dimensions. r = (x_p - x_c) / h is
-// the particle's offset from the cell centre in cells; every entry is a sum
-// over particles of V_p w times: 1 (weight), r_a (offset), r_a r_b for a <= b
-// (second moments, upper triangle row by row), q_c and q_c r_a (column c).
-struct FitMomentLayout {
-    int dim = 2;
-    int columns = 0;
-
-    int weight() const { return 0; }
-    int offset(int a) const { return 1 + a; }
-    int second(int a, int b) const; // any order of a, b
-    int column(int c) const { return 1 + dim + dim * (dim + 1) / 2 + c * (1 + dim); }
-    int columnOffset(int c, int a) const { return column(c) + 1 + a; }
-    int size() const { return column(columns); }
-};
-
 // Kernels for one (grid, partition); both must outlive it. Fields must have
 // the grid's dimension and N, ghost width >= 1, one block per owned cube; the
 // container must match the partition. Violations throw InternalError.
@@ -216,16 +199,6 @@ public:
                         Field& weight, Field& values, int body = kAllBodies) const;
     void depositToCells(const ParticleContainer& particles, Field& weight,
                         int body = kAllBodies, CellKernel kernel = CellKernel::Tent) const;
-    // Moments of a weighted least-squares fit q ~ q_c + g . (x - x_c) about
-    // every cell centre (FitMomentLayout order), with quadratic B-spline
-    // weights (3 cells per axis): continuous in the particle positions, so a
-    // fit changes smoothly as particles cross cells. moments must have
-    // FitMomentLayout{dim, columns.numComponents()}.size() components. The
-    // offsets r are frame-free, so ghost deposits add to the owner's entries
-    // with HaloExchanger::accumulate. Do not fold them at walls (a mirror
-    // would flip r): accumulate drops what lies beyond a wall.
-    void depositFitMoments(const ParticleContainer& particles, const ParticleColumns& columns,
-                           Field& moments, int body = kAllBodies) const;
     // The same at the faces normal to `axis` (< dimension), nodes at the face
     // positions of that family.
     void depositToFaces(int axis, const ParticleContainer& particles,

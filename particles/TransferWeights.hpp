@@ -43,7 +43,6 @@ inline AxisStencil axisStencil(Real x, Real lo, Real invH, Real shift, Real n, i
 struct QuadraticAxisStencil {
     int i0 = 0;
     Real w[3] = {0.0, 0.0, 0.0};
-    Real xi = 0.0; // offset from the centre of cell i0 + 1, in cells
 };
 
 inline QuadraticAxisStencil quadraticCellStencil(Real x, Real lo, Real invH, Real n) {
@@ -56,7 +55,6 @@ inline QuadraticAxisStencil quadraticCellStencil(Real x, Real lo, Real invH, Rea
     const Real xi = s - (static_cast<Real>(c) + 0.5);
     QuadraticAxisStencil st;
     st.i0 = c - 1;
-    st.xi = xi;
     st.w[0] = 0.5 * (0.5 - xi) * (0.5 - xi);
     st.w[1] = 0.75 - xi * xi;
     st.w[2] = 0.5 * (0.5 + xi) * (0.5 + xi);

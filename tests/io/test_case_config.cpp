@@ -184,8 +184,6 @@ std::vector<BadCase> badCases() {
         {"sor omega range", b + "poisson:\n  sor_omega: 2\n", {}, {"poisson.sor_omega: 2 is out of range; must be in [0, 2)"}},
         {"multigrid sweeps range", b + "poisson:\n  multigrid_sweeps: 0\n", {},
          {"poisson.multigrid_sweeps: 0 is out of range; must be >= 1"}},
-        {"deformation gradient method", b + "solid_model:\n  deformation_gradient: least_squares\n", {},
-         {"t.yaml:15:25: solid_model.deformation_gradient: unknown value 'least_squares'; allowed: difference, fit"}},
         {"multigrid omega range", b + "poisson:\n  multigrid_omega: 2\n", {},
          {"poisson.multigrid_omega: 2 is out of range; must be in (0, 2)"}},
         {"unknown output field", b + "output:\n  fields: [velocity, presure]\n", {},
@@ -391,11 +389,12 @@ poisson: {solver: mgcg, tolerance: 1e-10, max_iterations: 50, sor_omega: 1.7, mu
 output: {directory: "out dir: 1", every_steps: 10, every_time: 0.25, fields: [], overwrite: true}
 checkpoint: {every_steps: 100, every_time: 1.5, every_minutes: 30, keep: 3}
 monitors: {every_steps: 5, progress_every: 20}
-solid_model: {deformation_gradient: fit, artificial_viscosity: 0.25}
+solid_model: {particle_velocity: cell, artificial_viscosity: 0.25, volume_fraction_kernel: tent}
 )";
     CaseConfig c = parseCase(text3d, "inline3d");
-    CHECK(c.deformationGradient == DeformationGradientMethod::Fit);
+    CHECK(c.particleVelocity == ParticleVelocity::Cell);
     CHECK(c.artificialViscosity == 0.25);
+    CHECK(c.volumeFractionKernel == VolumeFractionKernel::Tent);
     CHECK(c.name == "null");
     CHECK(c.solids.size() == 2);
     CHECK(c.solids[0].name == "solid0");

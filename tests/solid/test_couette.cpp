@@ -65,10 +65,6 @@ CaseConfig couetteCase(int cellsPerCube, int cubesY) {
     c.solids.push_back(slab);
     c.time.mode = TimeStepMode::Cfl;
     c.time.cfl = 0.9;
-    // Study only: CUBEFSI_F_METHOD=fit (solid_model.deformation_gradient).
-    if (const char* method = std::getenv("CUBEFSI_F_METHOD"); method != nullptr && std::string(method) == "fit") {
-        c.deformationGradient = DeformationGradientMethod::Fit;
-    }
     return c;
 }
 

@@ -1,6 +1,5 @@
-// The solid model's kinematics and statics, for both reconstructions of F
-// (solid_model.deformation_gradient: difference, fit): F from the reference
-// map is exact for affine maps (rigid rotation -> F = R, det F = 1, sigma = 0;
+// The solid model's kinematics and statics: F from the reference map is
+// exact for affine maps (rigid rotation -> F = R, det F = 1, sigma = 0;
 // a uniform stretch -> the expected B and sigma; in 2D and 3D), a stress-free
 // disc at rest stays at rest, a short disc-in-cavity run does not depend on
 // the rank count, and bodies in contact do not mix their reference maps.
@@ -17,14 +16,6 @@ using namespace cubefsi;
 namespace {
 
 CaseConfig discCase(double lid, int cubes, int n) { return test::discInCavityCase(lid, cubes, n); }
-
-DeformationGradientMethod eitherMethod() {
-    return GENERATE(DeformationGradientMethod::Difference, DeformationGradientMethod::Fit);
-}
-
-const char* methodName(DeformationGradientMethod m) {
-    return m == DeformationGradientMethod::Fit ? "fit" : "difference";
-}
 
 // Replaces every particle's reference map by X = A^-1 (x - c) + c, so F = A.
 void setAffineReferenceMap(Simulation& sim, const Eigen::Matrix2d& A) {
@@ -70,8 +61,6 @@ std::pair<double, double> affineErrors(const Simulation& sim, const Eigen::Matri
 TEST_CASE("F from the reference map is exact for a rigid rotation and a stretch", "[solid][mpi]") {
     const Comm comm;
     CaseConfig c = discCase(0.0, 4, 16);
-    c.deformationGradient = eitherMethod();
-    INFO(methodName(c.deformationGradient));
     Simulation sim(c, comm);
     const double angle = 0.7;
     Eigen::Matrix2d R;
@@ -96,8 +85,6 @@ TEST_CASE("F from the reference map is exact for a rigid rotation and a stretch"
 TEST_CASE("A stress-free disc at rest stays at rest", "[solid][mpi]") {
     const Comm comm;
     CaseConfig c = discCase(0.0, 4, 8);
-    c.deformationGradient = eitherMethod();
-    INFO(methodName(c.deformationGradient));
     c.time.mode = TimeStepMode::Fixed;
     c.time.dt = 0.002;
     c.time.maxSteps = 100;
@@ -118,8 +105,6 @@ TEST_CASE("A stress-free disc at rest stays at rest", "[solid][mpi]") {
 TEST_CASE("Disc in the lid cavity: 40 steps do not depend on the rank count", "[solid][mpi]") {
     const Comm world;
     CaseConfig c = discCase(1.0, 4, 8);
-    c.deformationGradient = eitherMethod();
-    INFO(methodName(c.deformationGradient));
     c.time.maxSteps = 40;
     Simulation parallel(c, world);
     while (!parallel.finished()) {
@@ -166,8 +151,6 @@ TEST_CASE("Two bodies in contact do not mix their reference maps", "[solid][mpi]
     // average over all particles gives det F far from 1 there.
     const Comm comm;
     CaseConfig c = discCase(0.0, 4, 8);
-    c.deformationGradient = eitherMethod();
-    INFO(methodName(c.deformationGradient));
     c.solids.clear();
     for (int b = 0; b < 2; ++b) {
         SolidConfig block;
@@ -211,8 +194,6 @@ TEST_CASE("F is exact for an affine map of a sphere in 3D", "[solid][mpi]") {
     sphere.material = {1.0, 0.1, 0.01};
     c.solids.push_back(sphere);
     c.time.end = 1.0;
-    c.deformationGradient = eitherMethod();
-    INFO(methodName(c.deformationGradient));
     Simulation sim(c, comm);
     // A rotation about (1, 2, 2)/3 by 0.6 times a volume-preserving stretch.
     const Eigen::Matrix3d R = Eigen::AngleAxisd(0.6, Eigen::Vector3d(1.0, 2.0, 2.0) / 3.0).toRotationMatrix();
