@@ -9,22 +9,6 @@
 
 namespace cubefsi {
 
-namespace {
-
-// The support of a cell from its particle weight W: none below half a cell
-// (the prototype's threshold: fewer particles give ill-conditioned F), full
-// from kFullSupport, smooth (C^1) in between, so F at the particles changes
-// continuously as cells gain or lose particles.
-constexpr Real kNoSupport = 0.5;
-constexpr Real kFullSupport = 0.7;
-
-Real smoothStep(Real t) {
-    t = t > 0.0 ? (t < 1.0 ? t : 1.0) : 0.0;
-    return t * t * (3.0 - 2.0 * t);
-}
-
-} // namespace
-
 DeformationGradient::DeformationGradient(const CaseConfig& config, SimulationState& state,
                                          const CubeLayout& layout, HaloExchanger& halo,
                                          BoundaryFill& boundary, const ParticleTransfer& transfer)
@@ -36,12 +20,12 @@ DeformationGradient::DeformationGradient(const CaseConfig& config, SimulationSta
       m_bodyWeight("body_weight", layout, m_bodies > 1 ? state.partition().numMyCubes() : 0, 1),
       m_bodyMoments("body_moments", layout, m_bodies > 1 ? state.partition().numMyCubes() : 0,
                     2 * state.dimension()),
-      m_support("solid_support", layout, state.partition().numMyCubes(), 1),
+      m_mask("solid_support", layout, state.partition().numMyCubes(), 1),
       m_defGrad("deformation_gradient", layout, state.partition().numMyCubes(),
                 state.dimension() * state.dimension()) {}
 
 void DeformationGradient::rebuild(Field& scratch) {
-    depositDisplacements(); // mean D_c and d_c per cell (the heaviest body's), support
+    depositDisplacements();   // mean D_c and d_c per cell (the heaviest body's), support
     differenceCells(scratch); // F^-1 = M_X M_x^-1 where supported
     extend(scratch);          // two support-weighted passes
 }
@@ -142,11 +126,11 @@ void DeformationGradient::depositDisplacements() {
             keepHeaviestBody(b, m_bodyWeight, m_bodyMoments);
         }
     }
-    // Means per cell and the support, ghosts included.
+    // Means per cell and the valid cells, ghosts included.
     const Real fullCell = std::pow(h, d);
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
         const ConstFieldView w = static_cast<const Field&>(m_weight).view(cube);
-        const FieldView support = m_support.view(cube);
+        const FieldView support = m_mask.view(cube);
         for (int c = 0; c < 2 * d; ++c) {
             const FieldView m = m_moments.view(cube, c);
             for (int k = 0; k < L.nz(); ++k) {
@@ -154,8 +138,7 @@ void DeformationGradient::depositDisplacements() {
                     for (int i = 0; i < L.n; ++i) {
                         m(i, j, k) = w(i, j, k) > 0.0 ? m(i, j, k) / w(i, j, k) : 0.0;
                         if (c == 0) {
-                            support(i, j, k) = smoothStep((w(i, j, k) / fullCell - kNoSupport) /
-                                                          (kFullSupport - kNoSupport));
+                            support(i, j, k) = w(i, j, k) >= 0.5 * fullCell ? 1.0 : 0.0;
                         }
                     }
                 }
@@ -163,24 +146,24 @@ void DeformationGradient::depositDisplacements() {
         }
     }
     if (m_bodies > 1) {
-        m_halo.exchange({&m_moments, &m_support, &m_owner});
+        m_halo.exchange({&m_moments, &m_mask, &m_owner});
     } else {
-        m_halo.exchange({&m_moments, &m_support});
+        m_halo.exchange({&m_moments, &m_mask});
     }
-    m_boundary.fillScalar(m_support, ScalarBoundary::Zero);
+    m_boundary.fillScalar(m_mask, ScalarBoundary::Zero);
 }
 
-void DeformationGradient::differenceCells(Field& nextSupport) {
+void DeformationGradient::differenceCells(Field& nextMask) {
     const CubeLayout& L = m_state.layout();
     const Real h = m_state.grid().dx();
     const int d = m_dim;
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const ConstFieldView mask = static_cast<const Field&>(m_support).view(cube);
+        const ConstFieldView mask = static_cast<const Field&>(m_mask).view(cube);
         // One body: every valid cell holds its map (no owner field).
         const bool severalBodies = m_bodies > 1;
         const ConstFieldView owner =
             severalBodies ? static_cast<const Field&>(m_owner).view(cube) : ConstFieldView{};
-        const FieldView next = nextSupport.view(cube);
+        const FieldView next = nextMask.view(cube);
         ConstFieldView disp[3];
         ConstFieldView offset[3];
         FieldView F[9];
@@ -194,35 +177,34 @@ void DeformationGradient::differenceCells(Field& nextSupport) {
         for (int k = 0; k < L.nz(); ++k) {
             for (int j = 0; j < L.n; ++j) {
                 for (int i = 0; i < L.n; ++i) {
-                    const Real s0 = mask(i, j, k);
-                    bool ok = s0 > 0.0;
-                    Real support = s0;
+                    bool ok = mask(i, j, k) > 0.5;
                     Eigen::Matrix3d Mx = Eigen::Matrix3d::Identity();
                     Eigen::Matrix3d MD = Eigen::Matrix3d::Zero();
-                    auto sameBody = [&](int ii, int jj, int kk) {
-                        return !severalBodies || owner(ii, jj, kk) == owner(i, j, k);
-                    };
                     for (int b = 0; b < d && ok; ++b) {
                         const Axis e(b);
-                        // A neighbour's weight: its support if it holds the
-                        // same body's reference map (bodies are not differenced across).
-                        Real sp = sameBody(i + e.di, j + e.dj, k + e.dk) ? mask(i + e.di, j + e.dj, k + e.dk) : 0.0;
-                        Real sm = sameBody(i - e.di, j - e.dj, k - e.dk) ? mask(i - e.di, j - e.dj, k - e.dk) : 0.0;
-                        if (!(sp + sm > 0.0)) {
+                        // A neighbour counts when it is valid and holds the same
+                        // body's reference map (bodies are not differenced across).
+                        auto sameBody = [&](int ii, int jj, int kk) {
+                            return !severalBodies || owner(ii, jj, kk) == owner(i, j, k);
+                        };
+                        const bool plus = mask(i + e.di, j + e.dj, k + e.dk) > 0.5 &&
+                                          sameBody(i + e.di, j + e.dj, k + e.dk);
+                        const bool minus = mask(i - e.di, j - e.dj, k - e.dk) > 0.5 &&
+                                           sameBody(i - e.di, j - e.dj, k - e.dk);
+                        if (!plus && !minus) {
                             ok = false;
                             break;
                         }
-                        support *= std::min(Real(1.0), sp + sm);
-                        // The column of the differences: sp (q+ - q0) + sm (q0 - q-),
-                        // central for full neighbours, one-sided for one.
+                        // Central where both neighbours are valid, else one-sided.
+                        const int ip = plus ? 1 : 0;
+                        const int im = minus ? 1 : 0;
                         for (int a = 0; a < d; ++a) {
-                            auto column = [&](const ConstFieldView& q) {
-                                const Real q0 = q(i, j, k);
-                                return sp * (q(i + e.di, j + e.dj, k + e.dk) - q0) +
-                                       sm * (q0 - q(i - e.di, j - e.dj, k - e.dk));
-                            };
-                            Mx(a, b) = (a == b ? (sp + sm) * h : 0.0) + column(offset[a]);
-                            MD(a, b) = column(disp[a]);
+                            const Real dOffset =
+                                offset[a](i + ip * e.di, j + ip * e.dj, k + ip * e.dk) -
+                                offset[a](i - im * e.di, j - im * e.dj, k - im * e.dk);
+                            Mx(a, b) = (a == b ? (ip + im) * h : 0.0) + dOffset;
+                            MD(a, b) = disp[a](i + ip * e.di, j + ip * e.dj, k + ip * e.dk) -
+                                       disp[a](i - im * e.di, j - im * e.dj, k - im * e.dk);
                         }
                     }
                     Eigen::Matrix3d cellF = Eigen::Matrix3d::Identity();
@@ -236,7 +218,7 @@ void DeformationGradient::differenceCells(Field& nextSupport) {
                             cellF = Mx * MX.inverse();
                         }
                     }
-                    next(i, j, k) = ok ? support : 0.0;
+                    next(i, j, k) = ok ? 1.0 : 0.0;
                     for (int r = 0; r < d; ++r) {
                         for (int c = 0; c < d; ++c) {
                             F[r * d + c](i, j, k) = ok ? cellF(r, c) : 0.0;
@@ -246,81 +228,69 @@ void DeformationGradient::differenceCells(Field& nextSupport) {
             }
         }
     }
-    std::swap(m_support.data(), nextSupport.data());
+    std::swap(m_mask.data(), nextMask.data());
 }
 
 void DeformationGradient::extend(Field& scratch) {
     const CubeLayout& L = m_state.layout();
-    const int nt = m_dim * m_dim;
-    const int kr = m_dim == 3 ? 1 : 0;
-    // Values are read from the previous pass only; a pass's new cells wait in
-    // m_extension (the interface band, not a field).
+    const int d = m_dim;
     for (int pass = 0; pass < 2; ++pass) {
-        m_halo.exchange({&m_defGrad, &m_support});
-        m_boundary.fillScalar(m_support, ScalarBoundary::Zero);
+        m_halo.exchange({&m_defGrad, &m_mask});
+        m_boundary.fillScalar(m_mask, ScalarBoundary::Zero);
         for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-            const ConstFieldView support = static_cast<const Field&>(m_support).view(cube);
+            const ConstFieldView mask = static_cast<const Field&>(m_mask).view(cube);
             const FieldView next = scratch.view(cube);
             FieldView F[9];
-            for (int c = 0; c < nt; ++c) {
+            for (int c = 0; c < m_dim * m_dim; ++c) {
                 F[c] = m_defGrad.view(cube, c);
             }
-            m_extension.clear();
+            const int kr = d == 3 ? 1 : 0;
             for (int k = 0; k < L.nz(); ++k) {
                 for (int j = 0; j < L.n; ++j) {
                     for (int i = 0; i < L.n; ++i) {
-                        const Real s = support(i, j, k);
-                        next(i, j, k) = s;
-                        if (s >= 1.0) {
+                        next(i, j, k) = mask(i, j, k);
+                        if (mask(i, j, k) > 0.5) {
                             continue;
                         }
+                        // Mean of the known neighbours (3x3[x3] block). Values
+                        // of this pass's new cells are not read: they are
+                        // written to F only for cells whose mask is still 0.
                         Real sum[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-                        Real total = 0.0;
+                        int count = 0;
                         for (int dk = -kr; dk <= kr; ++dk) {
                             for (int dj = -1; dj <= 1; ++dj) {
                                 for (int di = -1; di <= 1; ++di) {
-                                    const Real sn = support(i + di, j + dj, k + dk);
-                                    if ((di == 0 && dj == 0 && dk == 0) || !(sn > 0.0)) {
-                                        continue;
-                                    }
-                                    total += sn;
-                                    for (int c = 0; c < nt; ++c) {
-                                        sum[c] += sn * F[c](i + di, j + dj, k + dk);
+                                    if (mask(i + di, j + dj, k + dk) > 0.5) {
+                                        ++count;
+                                        for (int c = 0; c < m_dim * m_dim; ++c) {
+                                            sum[c] += F[c](i + di, j + dj, k + dk);
+                                        }
                                     }
                                 }
                             }
                         }
-                        if (!(total > 0.0)) {
-                            continue;
-                        }
-                        next(i, j, k) = std::min(Real(1.0), s + total);
-                        m_extension.push_back(
-                            static_cast<Real>(&support(i, j, k) - support.origin));
-                        for (int c = 0; c < nt; ++c) {
-                            m_extension.push_back(s * F[c](i, j, k) + (1.0 - s) * (sum[c] / total));
+                        if (count > 0) {
+                            next(i, j, k) = 2.0; // extended in this pass
+                            for (int c = 0; c < m_dim * m_dim; ++c) {
+                                F[c](i, j, k) = sum[c] / count;
+                            }
                         }
                     }
                 }
             }
-            const auto record = static_cast<std::size_t>(nt) + 1;
-            for (std::size_t e = 0; e < m_extension.size(); e += record) {
-                const auto offset = static_cast<std::ptrdiff_t>(m_extension[e]);
-                for (int c = 0; c < nt; ++c) {
-                    F[c].origin[offset] = m_extension[e + 1 + static_cast<std::size_t>(c)];
-                }
-            }
         }
-        std::swap(m_support.data(), scratch.data());
+        std::swap(m_mask.data(), scratch.data());
     }
-    m_halo.exchange({&m_defGrad, &m_support});
-    m_boundary.fillScalar(m_support, ScalarBoundary::Zero);
+    m_halo.exchange({&m_defGrad, &m_mask});
+    m_boundary.fillScalar(m_mask, ScalarBoundary::Zero);
 }
 
 void DeformationGradient::referenceMapAtCells(Field& out) const {
     const CubeLayout& L = m_state.layout();
     const Real h = m_state.grid().dx();
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const Vec3 lo = m_state.grid().cubeLo(m_state.partition().myCubes()[static_cast<std::size_t>(cube)]);
+        const Vec3 lo =
+            m_state.grid().cubeLo(m_state.partition().myCubes()[static_cast<std::size_t>(cube)]);
         const ConstFieldView w = m_weight.view(cube);
         for (int a = 0; a < m_dim; ++a) {
             const ConstFieldView disp = m_moments.view(cube, a);
@@ -331,7 +301,8 @@ void DeformationGradient::referenceMapAtCells(Field& out) const {
                     for (int i = 0; i < L.n; ++i) {
                         const int idx[3] = {i, j, k};
                         const Real centre = lo[a] + (idx[a] + 0.5) * h;
-                        X(i, j, k) = w(i, j, k) > 0.0 ? centre + offset(i, j, k) - disp(i, j, k) : 0.0;
+                        X(i, j, k) =
+                            w(i, j, k) > 0.0 ? centre + offset(i, j, k) - disp(i, j, k) : 0.0;
                     }
                 }
             }

@@ -1,27 +1,25 @@
 // DeformationGradient: the deformation gradient F at cell centres from the
 // marker particles' reference map (DESIGN.md section 5, steps "X to cells"
-// and "F^-1 = dX/dx"), with a support in [0, 1] that says how far each
-// cell's F is to be trusted.
+// and "F^-1 = dX/dx"), and a mask of the cells where it is known.
 //
 // The particles' mean displacement D = x - X and mean offset from the cell
-// centre d_c are deposited with tent weights (W = sum w V_p), so
-// F^-1 = I - M_D M_x^-1, where column b of M_x and M_D is the difference
-// s+ (q+ - q0) + s- (q0 - q-) of x_c + d_c and of D_c along axis b, with the
-// neighbours' supports s+- as weights: central between fully supported
-// cells, one-sided where one neighbour has none. Exact for any affine map
-// however partly a cell is covered (a body at rest is stress-free to
-// round-off). A cell's own support is 0 below W = V_cell / 2 (fewer particles
-// give ill-conditioned F), 1 from 0.7 V_cell, smooth in between, times
-// min(1, s+ + s-) per axis. Because every weight is continuous in W, F at the
-// particles does not jump when a cell gains or loses particles or a
-// difference changes from central to one-sided (S4: the largest one-step
-// change of the energy sum 1.07 % -> 0.30 %).
+// centre d_c are deposited with tent weights (W = sum w V_p). A cell is valid
+// when W >= V_cell / 2 (fewer particles give ill-conditioned F), and there
+// F^-1 = I - M_D M_x^-1, where the columns of M_x and M_D are the central
+// (one-sided at the edge of the valid set) differences of x_c + d_c and D_c.
+// Differencing the mean position with the same stencil makes this exact for
+// any affine map however partly a cell is covered: a body at rest is
+// stress-free to round-off. F is extended two cells beyond the valid set
+// (mean of the known neighbours in the 3^d block) and the particles take it
+// from the valid and extended cells only (ParticleTransfer::
+// interpolateCellsMasked). The mask is 1 at valid cells, 2 at extended ones.
 //
-// Two extension passes then reach beyond the supported cells: a cell with
-// support s < 1 becomes s F + (1 - s) (support-weighted mean of its 3^d
-// block), its support min(1, s + the neighbours' supports). Particles take F
-// from the cells with tent weights times the support
-// (ParticleTransfer::interpolateCellsMasked).
+// Measured alternatives that were not kept (S4, README): a 0/1 valid mask
+// replaced by a smooth support cut S4's largest one-step jump of the energy
+// sum from 1.07 % to 0.30 % but not its drift (2.80 %), and S2 at 128^2 then
+// failed at t = 5.5 near the lid; a local least-squares fit of D with
+// quadratic B-spline weights blew up in S4 unless the artificial viscosity was
+// >= 0.2 at 128^2, and at 256^2 even then.
 //
 // X + wrapShift is used throughout, so periodic seams do not show. With
 // several bodies a cell holds the moments of the body with the largest W
@@ -46,14 +44,14 @@ public:
                         HaloExchanger& halo, BoundaryFill& boundary,
                         const ParticleTransfer& transfer);
 
-    // Rebuilds F and its support from the particles (collective). scratch: a
+    // Rebuilds F and its mask from the particles (collective). scratch: a
     // one-component field of the work layout whose contents may be destroyed.
     void rebuild(Field& scratch);
 
     // F at cells, row-major dim x dim, zero where unknown; ghosts valid.
     const Field& values() const { return m_defGrad; }
-    // Support in [0, 1] after the extension (0: unknown); ghosts valid.
-    const Field& support() const { return m_support; }
+    // 1 at valid cells, 2 at extended ones, 0 where F is unknown; ghosts valid.
+    const Field& mask() const { return m_mask; }
     // X at cell centres where the cell has particles, 0 elsewhere (local):
     // X at the particles' mean position, x_c + d_c - D_c. out: dim
     // components, the state's layout.
@@ -63,7 +61,7 @@ private:
     void depositDisplacements();
     void depositBody(int body, Field& weight, Field& moments);
     void keepHeaviestBody(int body, const Field& bodyWeight, const Field& bodyMoments);
-    void differenceCells(Field& nextSupport);
+    void differenceCells(Field& nextMask);
     void extend(Field& scratch);
 
     SimulationState& m_state;
@@ -77,7 +75,7 @@ private:
     Field m_moments;                   // D_c (dim components), then d_c (dim)
     Field m_owner;                     // body whose map a cell holds (several bodies only)
     Field m_bodyWeight, m_bodyMoments; // one body's deposits (several bodies only)
-    Field m_support;
+    Field m_mask;
     Field m_defGrad;
     ParticleValues m_displacement; // per particle: D, then (difference) x - cubeLo
     std::vector<Real> m_extension; // one extension pass's new cells: offset, then F

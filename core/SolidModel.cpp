@@ -165,7 +165,7 @@ void SolidModel::particleStress() {
     const int d = m_dim;
     // F straight into the particles' work arrays (row-major d x d components).
     const long long unsupported =
-        m_transfer.interpolateCellsMasked(m_deformation.values(), m_deformation.support(), particles, [&](int l, int c) {
+        m_transfer.interpolateCellsMasked(m_deformation.values(), m_deformation.mask(), particles, [&](int l, int c) {
             return particles.set(l).defGrad(ParticleSet::defGradIndex(c / d, c % d));
         });
     m_unsupported = m_comm.sum(unsupported);

@@ -11,8 +11,8 @@
 //               two cells) -> F at particles (masked) -> sigma_p = G (B - I)
 //               -> stress on faces (normalised inside the solid) -> phi -> rho, mu
 //
-// F at cells comes from core/DeformationGradient (two reconstructions,
-// both exact for affine maps, extended two cells beyond the supported ones).
+// F at cells comes from core/DeformationGradient (differences of the
+// particles' mean maps, exact for affine maps, extended two cells).
 //
 // The solid stress reaches the fluid through state.solidStress on faces:
 // sigma_f = (sum w sigma_p / sum w) min(phi_f, 1), so particle-density noise
@@ -77,9 +77,9 @@ public:
 
     // Output hooks (cell fields of the last update; particles are in
     // state.particles with x, X, sigma and F). F at cells, row-major dim x dim,
-    // zero where unknown, and its support in [0, 1] (DeformationGradient).
+    // zero where unknown; the mask is 1 at valid cells, 2 at extended ones.
     const Field& deformationGradient() const { return m_deformation.values(); }
-    const Field& deformationSupport() const { return m_deformation.support(); }
+    const Field& deformationMask() const { return m_deformation.mask(); }
     // X at cell centres (DeformationGradient::referenceMapAtCells). Local.
     void referenceMapAtCells(Field& out) const;
     // Particles that found no valid cell for F in the last update (collective sum).

@@ -127,9 +127,7 @@ long long interpolateMaskedSet(const ParticleSet& set, const CubeGeometry& g, co
         int ref = -1;
         for (int c = 0; c < kCorners; ++c) {
             const auto uc = static_cast<std::size_t>(c);
-            const Real m = mask.origin[st.base + off[uc]];
-            w[uc] *= m >= 1.0 ? 1.0 : (m > 0.0 ? m : 0.0); // NaN weighs 0
-            w[uc] = w[uc] > 0.0 ? w[uc] : 0.0;
+            w[uc] = mask.origin[st.base + off[uc]] > 0.5 ? w[uc] : 0.0;
             total += w[uc];
             // The heaviest valid corner is the reference (first one on ties).
             if (w[uc] > 0.0 && (ref < 0 || w[uc] > w[static_cast<std::size_t>(ref)])) {

@@ -173,14 +173,12 @@ public:
     // field.numComponents() components.
     void interpolateCells(const Field& field, const ParticleContainer& particles,
                           ParticleValues& out) const;
-    // As interpolateCells, but every cell's weight is multiplied by its mask
-    // m (1 component) clamped to [0, 1], and the weights are renormalised: a
-    // 0/1 mask selects the valid cells, a fractional one (a smooth support
-    // weight) keeps the result continuous as cells gain or lose support.
-    // Written as v_ref + sum w (v - v_ref) / sum w so constants are
-    // reproduced bitwise. A particle whose weights are all zero gets 0 in
-    // every component; the return value is the number of such particles on
-    // this rank.
+    // As interpolateCells, but only cells whose mask (1 component) is > 1/2
+    // take part, with the weights renormalised over them; written as
+    // v_ref + sum w (v - v_ref) / sum w so constants are reproduced bitwise.
+    // Cells of zero weight do not count as being in the stencil. A particle
+    // with no valid cell of positive weight gets 0 in every component; the
+    // return value is the number of such particles on this rank.
     long long interpolateCellsMasked(const Field& field, const Field& mask,
                                      const ParticleContainer& particles, ParticleValues& out) const;
     // The same into arrays the caller names: component c of set l goes to

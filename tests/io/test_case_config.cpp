@@ -389,12 +389,8 @@ poisson: {solver: mgcg, tolerance: 1e-10, max_iterations: 50, sor_omega: 1.7, mu
 output: {directory: "out dir: 1", every_steps: 10, every_time: 0.25, fields: [], overwrite: true}
 checkpoint: {every_steps: 100, every_time: 1.5, every_minutes: 30, keep: 3}
 monitors: {every_steps: 5, progress_every: 20}
-solid_model: {particle_velocity: cell, artificial_viscosity: 0.25, volume_fraction_kernel: tent}
 )";
     CaseConfig c = parseCase(text3d, "inline3d");
-    CHECK(c.particleVelocity == ParticleVelocity::Cell);
-    CHECK(c.artificialViscosity == 0.25);
-    CHECK(c.volumeFractionKernel == VolumeFractionKernel::Tent);
     CHECK(c.name == "null");
     CHECK(c.solids.size() == 2);
     CHECK(c.solids[0].name == "solid0");

@@ -10,7 +10,7 @@
 //   s2_shape_<n>_t<T>.csv       disc outline (outermost particle per reference angle)
 //   s3_centroid_<n>.csv         t, x, y, z (+ volume change, det F percentiles)
 //   s4_energy_<n>.csv           t, kinetic, strain, dissipated, total (+ kinetic from U_f)
-//   s4_steps_<n>.csv            every step: kinetic, strain of the particles and of the cells' F, cells with full and partial support of F
+//   s4_steps_<n>.csv            every step: kinetic, strain of the particles and of the cells' F, valid and extended cells
 //   s5_centroid_<n>.csv         t, x, y, vx, vy, volume change, lowest particle y, det F range
 // A run that fails numerically (NaN, CFL > 1) records the time and step of
 // the failure ("NUMERICAL FAILURE at t") with what it measured until then, and
@@ -465,9 +465,9 @@ CaseConfig s5Case(int n, double end) {
 struct Energy {
     double kinetic = 0.0, strain = 0.0, dissipationRate = 0.0;
     // The strain energy of the cells' F (sum over cells with F of
-    // min(phi, 1) V G/2 (tr B - d)) and the counts of cells whose F has full
-    // support or partial support (after the extension).
-    double strainCells = 0.0, fullCells = 0.0, partialCells = 0.0;
+    // min(phi, 1) V G/2 (tr B - d)) and the counts of cells whose F is
+    // computed (valid) or extended: where the particles' strain jumps.
+    double strainCells = 0.0, validCells = 0.0, extendedCells = 0.0;
     double schemePower = 0.0;  // what the discrete viscous term removes (a cross-check)
     double kineticFaces = 0.0; // the same from the face velocities U_f (a cross-check)
 };
@@ -546,9 +546,9 @@ Energy energy(const Simulation& sim, const Comm& comm) {
             }
         }
     }
-    double strainCells = 0.0, fullCells = 0.0, partialCells = 0.0;
+    double strainCells = 0.0, validCells = 0.0, extendedCells = 0.0;
     const Field& cellF = sim.solid()->deformationGradient();
-    const Field& cellMask = sim.solid()->deformationSupport();
+    const Field& cellMask = sim.solid()->deformationMask();
     const double G = sim.config().solids.front().material.shearModulus;
     for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
         const ConstFieldView mask = cellMask.view(cube);
@@ -560,10 +560,10 @@ Energy energy(const Simulation& sim, const Comm& comm) {
         for (int k = 0; k < L.nz(); ++k) {
             for (int j = 0; j < L.n; ++j) {
                 for (int i = 0; i < L.n; ++i) {
-                    if (mask(i, j, k) <= 0.0) {
+                    if (mask(i, j, k) <= 0.5) {
                         continue;
                     }
-                    (mask(i, j, k) >= 1.0 ? fullCells : partialCells) += 1.0;
+                    (mask(i, j, k) > 1.5 ? extendedCells : validCells) += 1.0;
                     double trB = 0.0;
                     for (int c = 0; c < d * d; ++c) {
                         trB += F[c](i, j, k) * F[c](i, j, k);
@@ -590,7 +590,7 @@ Energy energy(const Simulation& sim, const Comm& comm) {
         }
     }
     return Energy{comm.sum(kinetic),     comm.sum(strain),     comm.sum(rate),
-                  comm.sum(strainCells), comm.sum(fullCells), comm.sum(partialCells),
+                  comm.sum(strainCells), comm.sum(validCells), comm.sum(extendedCells),
                   comm.sum(power),       comm.sum(kineticFaces)};
 }
 
@@ -603,7 +603,7 @@ struct EnergyBudget {
     double finalRelativeDrift = 0.0;
     double maxStepError = 0.0; // max over steps of |change of the total in one step| / total(0)
     double timeOfMaxStepError = 0.0;
-    // Every step: t, kinetic, strain (particles), strain (cells), cells with full and partial support.
+    // Every step: t, kinetic, strain (particles), strain (cells), valid cells, extended cells.
     std::vector<std::array<double, 6>> stepRows;
     long long steps = 0;
 };
@@ -641,7 +641,7 @@ void runS4(Simulation& sim, const Comm& comm, double end, double sampleEvery, En
                 budget.timeOfMaxStepError = sim.state().time;
             }
             budget.stepRows.push_back(
-                {sim.state().time, e.kinetic, e.strain, e.strainCells, e.fullCells, e.partialCells});
+                {sim.state().time, e.kinetic, e.strain, e.strainCells, e.validCells, e.extendedCells});
             if (std::abs(total - total0) / total0 > budget.maxRelativeDrift) {
                 budget.maxRelativeDrift = std::abs(total - total0) / total0;
                 budget.timeOfMaxDrift = sim.state().time;
@@ -983,8 +983,8 @@ TEST_CASE("S4 soft disc in a Taylor-Green vortex at 128^2: energy budget", "[.va
         std::ofstream steps(dir + "/s4_steps_" + std::to_string(cells) +
                             (c.time.cfl != 0.5 ? "_cfl" + formatTime(c.time.cfl) : std::string()) + ".csv");
         steps << "# cubefsi S4, every step: the strain energy of the particles and of the cells' F, and the "
-                 "cells whose F has full or partial support\n"
-              << "t,kinetic,strain_particles,strain_cells,full_support_cells,partial_support_cells\n"
+                 "cells whose F is computed (valid) or extended\n"
+              << "t,kinetic,strain_particles,strain_cells,valid_cells,extended_cells\n"
               << std::setprecision(12);
         for (const auto& r : b.stepRows) {
             steps << r[0] << "," << r[1] << "," << r[2] << "," << r[3] << "," << r[4] << "," << r[5] << "\n";
