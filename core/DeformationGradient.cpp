@@ -20,14 +20,14 @@ DeformationGradient::DeformationGradient(const CaseConfig& config, SimulationSta
       m_bodyWeight("body_weight", layout, m_bodies > 1 ? state.partition().numMyCubes() : 0, 1),
       m_bodyMoments("body_moments", layout, m_bodies > 1 ? state.partition().numMyCubes() : 0,
                     2 * state.dimension()),
-      m_mask("solid_support", layout, state.partition().numMyCubes(), 1),
+      m_mask("solid_mask", layout, state.partition().numMyCubes(), 1),
       m_defGrad("deformation_gradient", layout, state.partition().numMyCubes(),
                 state.dimension() * state.dimension()) {}
 
 void DeformationGradient::rebuild(Field& scratch) {
-    depositDisplacements();   // mean D_c and d_c per cell (the heaviest body's), support
-    differenceCells(scratch); // F^-1 = M_X M_x^-1 where supported
-    extend(scratch);          // two support-weighted passes
+    depositDisplacements();   // mean D_c and d_c per cell (the heaviest body's), valid cells
+    differenceCells(scratch); // F^-1 = M_X M_x^-1 at valid cells
+    extend(scratch);          // two cells beyond the valid set
 }
 
 void DeformationGradient::depositBody(int body, Field& weight, Field& moments) {
@@ -130,7 +130,7 @@ void DeformationGradient::depositDisplacements() {
     const Real fullCell = std::pow(h, d);
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
         const ConstFieldView w = static_cast<const Field&>(m_weight).view(cube);
-        const FieldView support = m_mask.view(cube);
+        const FieldView valid = m_mask.view(cube);
         for (int c = 0; c < 2 * d; ++c) {
             const FieldView m = m_moments.view(cube, c);
             for (int k = 0; k < L.nz(); ++k) {
@@ -138,7 +138,7 @@ void DeformationGradient::depositDisplacements() {
                     for (int i = 0; i < L.n; ++i) {
                         m(i, j, k) = w(i, j, k) > 0.0 ? m(i, j, k) / w(i, j, k) : 0.0;
                         if (c == 0) {
-                            support(i, j, k) = w(i, j, k) >= 0.5 * fullCell ? 1.0 : 0.0;
+                            valid(i, j, k) = w(i, j, k) >= 0.5 * fullCell ? 1.0 : 0.0;
                         }
                     }
                 }
