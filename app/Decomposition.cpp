@@ -1,9 +1,11 @@
 #include "app/Decomposition.hpp"
 
+#include "core/SolidSeeding.hpp"
 #include "cube/Partition.hpp"
 
 #include <algorithm>
 #include <iomanip>
+#include <numeric>
 
 namespace cubefsi {
 
@@ -32,12 +34,24 @@ void printDecomposition(std::ostream& out, const CaseConfig& config, const CubeG
         }
     }
     out << (any ? "" : " none") << "\n";
+    // The particles the solids seed per rank: the partition's second constraint.
+    std::vector<long long> particles;
+    if (!config.solids.empty()) {
+        std::vector<int> all(static_cast<std::size_t>(grid.numCubes()));
+        std::iota(all.begin(), all.end(), 0);
+        const std::vector<long long> perCube = seededParticlesPerCube(config, grid, all);
+        particles.assign(static_cast<std::size_t>(partition.numParts()), 0);
+        for (int c = 0; c < grid.numCubes(); ++c) {
+            particles[static_cast<std::size_t>(partition.owner(c))] += perCube[static_cast<std::size_t>(c)];
+        }
+    }
     out << "partition over " << partition.numParts() << " rank(s)"
-        << (partition.numParts() == 1 ? " (METIS skipped)" : partition.numParts() <= 8
-                                                               ? " (METIS recursive bisection)"
-                                                               : " (METIS k-way)")
+        << (partition.numParts() == 1 ? " (METIS skipped)"
+            : particles.empty()       ? " (METIS, balancing cells)"
+                                      : " (METIS, balancing cells and, separately, solid particles)")
         << "\n";
-    out << "  rank   cubes        cells  halo face cells  neighbour ranks\n";
+    out << "  rank   cubes        cells  halo face cells  neighbour ranks" << (particles.empty() ? "" : "  particles")
+        << "\n";
     for (int r = 0; r < partition.numParts(); ++r) {
         const auto ur = static_cast<std::size_t>(r);
         out << "  " << std::setw(4) << r << "  " << std::setw(6) << s.cubesPerRank[ur] << "  "
@@ -48,6 +62,9 @@ void printDecomposition(std::ostream& out, const CaseConfig& config, const CubeG
         }
         for (std::size_t n = 0; n < s.neighbourRanks[ur].size(); ++n) {
             out << (n ? "," : "") << s.neighbourRanks[ur][n];
+        }
+        if (!particles.empty()) {
+            out << "  " << particles[ur];
         }
         out << "\n";
     }

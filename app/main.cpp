@@ -116,11 +116,11 @@ int run(const Comm& comm, int argc, char** argv) {
         // A hypothetical rank count is partitioned serially on rank 0.
         if (cl.dryRunRanks > 0) {
             if (comm.isRoot()) {
-                const Partition part(grid, Partition::computeOwners(grid, ranks), ranks, 0);
+                const Partition part(grid, partitionOwners(config, grid, ranks), ranks, 0);
                 printDecomposition(out, config, grid, part);
             }
         } else {
-            const Partition part = Partition::build(grid, comm);
+            const Partition part = buildPartition(config, grid, comm);
             printDecomposition(out, config, grid, part);
         }
         out << "dry run: case is valid\n";
@@ -134,7 +134,7 @@ int run(const Comm& comm, int argc, char** argv) {
         readCheckpointHeader(restartFile, comm);
     }
     if (!cl.quiet) {
-        printDecomposition(out, config, grid, Partition::build(grid, comm));
+        printDecomposition(out, config, grid, buildPartition(config, grid, comm));
     }
     prepareOutputDirectory(config, comm, !restartFile.empty());
     const Simulation::Start start = restartFile.empty() ? Simulation::Start::Fresh : Simulation::Start::FromCheckpoint;

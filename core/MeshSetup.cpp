@@ -1,5 +1,10 @@
 #include "core/MeshSetup.hpp"
 
+#include "core/SolidSeeding.hpp"
+#include "core/base/Comm.hpp"
+
+#include <numeric>
+
 namespace cubefsi {
 
 CubeGrid makeGrid(const CaseConfig& config) {
@@ -20,6 +25,27 @@ std::array<FaceBoundary, kNumFaces> makeFaceBoundaries(const CaseConfig& config)
         faces[f].velocity = Vec3(fc.velocity[0], fc.velocity[1], fc.velocity[2]);
     }
     return faces;
+}
+
+std::vector<int> partitionOwners(const CaseConfig& config, const CubeGrid& grid, int ranks) {
+    std::vector<long long> particles;
+    if (ranks > 1 && !config.solids.empty()) {
+        std::vector<int> all(static_cast<std::size_t>(grid.numCubes()));
+        std::iota(all.begin(), all.end(), 0);
+        particles = seededParticlesPerCube(config, grid, all);
+    }
+    return Partition::computeOwners(grid, ranks, {}, particles);
+}
+
+Partition buildPartition(const CaseConfig& config, const CubeGrid& grid, const Comm& comm) {
+    if (comm.size() == 1 || config.solids.empty()) {
+        return Partition::build(grid, comm);
+    }
+    // Count in parallel over a cells-only partition, then partition both.
+    const Partition cellsOnly = Partition::build(grid, comm);
+    const std::vector<long long> particles =
+        comm.sumEach(seededParticlesPerCube(config, grid, cellsOnly.myCubes()));
+    return Partition::build(grid, comm, {}, particles);
 }
 
 } // namespace cubefsi

@@ -12,7 +12,7 @@ namespace cubefsi {
 Simulation::Simulation(const CaseConfig& config, const Comm& comm, Start start)
     : m_config(config), m_comm(comm) {
     CubeGrid grid = makeGrid(config);
-    Partition partition = Partition::build(grid, comm);
+    Partition partition = buildPartition(config, grid, comm);
     m_state = std::make_unique<SimulationState>(std::move(grid), std::move(partition));
     SimulationState& s = *m_state;
     m_halo = std::make_unique<HaloExchanger>(s.grid(), s.partition(), comm, s.layout(), kGhostWidth);

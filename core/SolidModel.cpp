@@ -1,8 +1,7 @@
 #include "core/SolidModel.hpp"
 
 #include "core/base/Error.hpp"
-#include "particles/Seeding.hpp"
-#include "particles/Shape.hpp"
+#include "core/SolidSeeding.hpp"
 
 #include <Eigen/Dense>
 
@@ -12,31 +11,6 @@
 namespace cubefsi {
 
 namespace {
-
-Shape shapeFromConfig(const ShapeConfig& c) {
-    auto v = [](const std::array<double, 3>& a) { return Vec3(a[0], a[1], a[2]); };
-    std::vector<Shape> parts;
-    for (const ShapeConfig& p : c.parts) {
-        parts.push_back(shapeFromConfig(p));
-    }
-    switch (c.kind) {
-    case ShapeKind::Circle:
-        return Shape::circle(c.center[0], c.center[1], c.radius);
-    case ShapeKind::Sphere:
-        return Shape::sphere(v(c.center), c.radius);
-    case ShapeKind::Rectangle:
-        return Shape::rectangle(c.lo[0], c.lo[1], c.hi[0], c.hi[1]);
-    case ShapeKind::Box:
-        return Shape::box(v(c.lo), v(c.hi));
-    case ShapeKind::Slab:
-        return Shape::slab(c.axis, c.from, c.to);
-    case ShapeKind::Union:
-        return Shape::unite(std::move(parts));
-    case ShapeKind::Difference:
-        return Shape::difference(std::move(parts));
-    }
-    throw InternalError("shapeFromConfig: unknown shape kind");
-}
 
 // The symmetric stress component a face of family a transmits in direction m.
 int stressComponent(int a, int m) {
@@ -85,12 +59,7 @@ SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const C
 }
 
 void SolidModel::initialise() {
-    for (std::size_t b = 0; b < m_config.solids.size(); ++b) {
-        const SolidConfig& s = m_config.solids[b];
-        const Vec3 velocity(s.velocity[0], s.velocity[1], s.velocity[2]);
-        seedBody(m_state.particles, m_state.grid(), m_state.partition(), shapeFromConfig(s.shape),
-                 static_cast<int>(b), s.particlesPerCell, velocity);
-    }
+    seedSolids(m_config, m_state.grid(), m_state.partition(), m_state.particles);
     if (m_state.particles.globalCount(m_comm) == 0) {
         throw InputError("solids: no particle was seeded; every body lies outside the domain or is thinner "
                          "than the particle spacing");

@@ -124,6 +124,25 @@ Quality quality(const CubeGrid& grid, const std::vector<long long>& weight, int 
     return Quality{*std::max_element(load.begin(), load.end()), cut};
 }
 
+// The step-time model of a two-constraint partition: the heaviest part of
+// each constraint relative to its mean, summed (each constraint's stages wait
+// for their slowest rank).
+double twoConstraintCost(const std::vector<long long>& first, const std::vector<long long>& second, int numParts,
+                         const std::vector<int>& owner) {
+    double cost = 0.0;
+    for (const std::vector<long long>* w : {&first, &second}) {
+        std::vector<long long> load(static_cast<std::size_t>(numParts), 0);
+        long long total = 0;
+        for (std::size_t c = 0; c < owner.size(); ++c) {
+            load[static_cast<std::size_t>(owner[c])] += (*w)[c];
+            total += (*w)[c];
+        }
+        const double mean = static_cast<double>(total) / numParts;
+        cost += static_cast<double>(*std::max_element(load.begin(), load.end())) / mean;
+    }
+    return cost;
+}
+
 // Greedy balance repair after METIS: move a cube from the heaviest part to a
 // lighter face-neighbouring part while that lowers the heavier of the two,
 // preferring moves that add the least edge cut. Integer granularity (e.g. 64
@@ -189,7 +208,8 @@ void rebalance(const CubeGrid& grid, const std::vector<long long>& weight, int n
 } // namespace
 
 std::vector<int> Partition::computeOwners(const CubeGrid& grid, int numParts,
-                                          const std::vector<long long>& extraWeight) {
+                                          const std::vector<long long>& extraWeight,
+                                          const std::vector<long long>& secondWeight) {
     const int numCubes = grid.numCubes();
     if (numParts < 1) {
         throw InternalError("Partition: need at least one part");
@@ -204,15 +224,37 @@ std::vector<int> Partition::computeOwners(const CubeGrid& grid, int numParts,
         return std::vector<int>(static_cast<std::size_t>(numCubes), 0);
     }
     CubeGraph g = buildGraph(grid);
-    std::vector<idx_t> vwgt(weight.begin(), weight.end());
+    // A second constraint (the particles' work) is balanced separately from
+    // the cells: the stages that do each are separated by halo exchanges, so
+    // a step costs the slowest rank's cell work plus the slowest rank's
+    // particle work, not the slowest rank's sum.
+    long long secondTotal = 0;
+    if (!secondWeight.empty()) {
+        if (secondWeight.size() != weight.size()) {
+            throw InternalError("Partition: one second-constraint weight per cube expected");
+        }
+        for (long long w : secondWeight) {
+            secondTotal += w;
+        }
+    }
+    const bool twoConstraints = secondTotal > 0;
+    idx_t ncon = twoConstraints ? 2 : 1;
+    std::vector<idx_t> vwgt;
+    for (std::size_t c = 0; c < weight.size(); ++c) {
+        vwgt.push_back(static_cast<idx_t>(weight[c]));
+        if (twoConstraints) {
+            vwgt.push_back(static_cast<idx_t>(secondWeight[c]));
+        }
+    }
     idx_t nvtxs = numCubes;
-    idx_t ncon = 1;
     idx_t nparts = numParts;
     idx_t options[METIS_NOPTIONS];
     METIS_SetDefaultOptions(options);
     options[METIS_OPTION_SEED] = 20261213; // fixed: the same owners every run
     options[METIS_OPTION_NUMBERING] = 0;
     options[METIS_OPTION_UFACTOR] = 10; // 1 % load imbalance allowed
+    // Cells within 1 %, particles (coarse-grained: whole cubes) within 5 %.
+    std::vector<real_t> ubvec = {1.01f, 1.05f};
     // An isolated vertex set (no edges at all) is fine for METIS; the arrays
     // must still be non-null.
     if (g.adjncy.empty()) {
@@ -223,12 +265,13 @@ std::vector<int> Partition::computeOwners(const CubeGrid& grid, int numParts,
         std::vector<idx_t> part(static_cast<std::size_t>(numCubes), 0);
         idx_t objval = 0;
         std::vector<idx_t> w = vwgt; // METIS may not modify, but the API is non-const
+        real_t* ub = twoConstraints ? ubvec.data() : nullptr;
         const int status =
             recursive ? METIS_PartGraphRecursive(&nvtxs, &ncon, g.xadj.data(), g.adjncy.data(), w.data(),
-                                                 nullptr, g.adjwgt.data(), &nparts, nullptr, nullptr,
+                                                 nullptr, g.adjwgt.data(), &nparts, nullptr, ub,
                                                  options, &objval, part.data())
                       : METIS_PartGraphKway(&nvtxs, &ncon, g.xadj.data(), g.adjncy.data(), w.data(),
-                                            nullptr, g.adjwgt.data(), &nparts, nullptr, nullptr,
+                                            nullptr, g.adjwgt.data(), &nparts, nullptr, ub,
                                             options, &objval, part.data());
         if (status != METIS_OK) {
             throw InternalError("METIS failed with status " + std::to_string(status));
@@ -241,13 +284,20 @@ std::vector<int> Partition::computeOwners(const CubeGrid& grid, int numParts,
         if (std::find(count.begin(), count.end(), 0) != count.end()) {
             owner = contiguousOwners(weight, numParts);
         }
-        rebalance(grid, weight, numParts, owner);
+        if (!twoConstraints) {
+            rebalance(grid, weight, numParts, owner); // single-weight repair only
+        }
         return owner;
     };
     // Recursive bisection is usually best for few parts and k-way for many;
     // both are cheap on a cube graph, so take the better of the two.
     const std::vector<int> a = runMetis(true);
     const std::vector<int> b = runMetis(false);
+    if (twoConstraints) {
+        const double qa = twoConstraintCost(weight, secondWeight, numParts, a);
+        const double qb = twoConstraintCost(weight, secondWeight, numParts, b);
+        return qb < qa ? b : a;
+    }
     const Quality qa = quality(grid, weight, numParts, a);
     const Quality qb = quality(grid, weight, numParts, b);
     return qb < qa ? b : a;
@@ -273,13 +323,14 @@ Partition::Partition(const CubeGrid& grid, std::vector<int> owners, int numParts
 }
 
 Partition Partition::build(const CubeGrid& grid, const Comm& comm,
-                           const std::vector<long long>& extraWeight) {
+                           const std::vector<long long>& extraWeight,
+                           const std::vector<long long>& secondWeight) {
     std::vector<int> owners(static_cast<std::size_t>(grid.numCubes()), 0);
     int failed = 0;
     std::string message;
     if (comm.isRoot()) {
         try {
-            owners = computeOwners(grid, comm.size(), extraWeight);
+            owners = computeOwners(grid, comm.size(), extraWeight, secondWeight);
         } catch (const Error& e) {
             failed = static_cast<int>(e.code());
             message = e.what();

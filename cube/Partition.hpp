@@ -1,6 +1,8 @@
 // Partition: which rank owns each cube. METIS on the cube adjacency graph
 // (vertex weight = cells + optional extra per cube, edge weight = cells on the
-// shared face); recursive bisection for up to 8 parts, k-way above, fixed seed.
+// shared face), optionally with a second balance constraint per cube (the
+// marker particles: METIS multi-constraint, cells within 1 %, the second
+// within 5 %); recursive bisection and k-way, the better kept, fixed seed.
 // One part skips METIS. Owners are computed on rank 0 and broadcast, so every
 // rank holds the identical map. Owned cubes are listed in increasing id order;
 // a cube's position in that list is its local index in every Field.
@@ -33,11 +35,15 @@ public:
     Partition(const CubeGrid& grid, std::vector<int> owners, int numParts, int myRank);
 
     // Collective: rank 0 partitions, all ranks receive the same owners.
+    // extraWeight adds to each cube's cells; secondWeight (empty or all zero:
+    // none) is balanced as its own constraint.
     static Partition build(const CubeGrid& grid, const Comm& comm,
-                           const std::vector<long long>& extraWeight = {});
+                           const std::vector<long long>& extraWeight = {},
+                           const std::vector<long long>& secondWeight = {});
     // Serial and deterministic: the owners for numParts parts.
     static std::vector<int> computeOwners(const CubeGrid& grid, int numParts,
-                                          const std::vector<long long>& extraWeight = {});
+                                          const std::vector<long long>& extraWeight = {},
+                                          const std::vector<long long>& secondWeight = {});
 
     int numParts() const { return m_numParts; }
     int myRank() const { return m_myRank; }

@@ -34,6 +34,59 @@ constexpr int bodyOfSeedingId(GlobalId id) {
     return static_cast<int>(id >> kIdBodyShift);
 }
 
+// The seeding sub-lattice of one body: which points of a cube lie in the
+// shape. Throws InputError for ppc < 1 or a sub-lattice too large for the id
+// range. Local; the shape must outlive it.
+class SeedLattice {
+public:
+    SeedLattice(const CubeGrid& grid, const Shape& shape, const std::array<int, 3>& particlesPerCell);
+
+    Real volume() const { return m_volume; } // of one particle
+    // fn(x, sub-lattice index gx + Gx (gy + Gy gz)) for every point of `cube`
+    // inside the shape, in increasing index order.
+    template <class Fn> void forEachPoint(int cube, Fn&& fn) const;
+    // The number of those points (no storage): a cube's particle count, for
+    // partitioning before seeding.
+    long long count(int cube) const;
+
+private:
+    struct Range {
+        std::array<long long, 3> first{}, last{};
+    };
+    Range range(int cube) const;
+
+    const CubeGrid& m_grid;
+    const Shape& m_shape;
+    int m_dim;
+    std::array<long long, 3> m_ppc{1, 1, 1};
+    std::array<long long, 3> m_extent{};
+    std::array<Real, 3> m_spacing{};
+    Real m_volume = 1.0;
+    Vec3 m_boundsLo, m_boundsHi;
+};
+
+template <class Fn> void SeedLattice::forEachPoint(int cube, Fn&& fn) const {
+    const Range r = range(cube);
+    const Vec3& lo = m_grid.lo();
+    // lo + (m + 0.5) (h / ppc) from the global index m: the same bits on
+    // whichever rank seeds the point.
+    auto coordinate = [&](int a, long long m) {
+        return lo[a] + (static_cast<Real>(m) + 0.5) * m_spacing[static_cast<std::size_t>(a)];
+    };
+    for (long long gz = r.first[2]; gz < r.last[2]; ++gz) {
+        const Real z = m_dim == 3 ? coordinate(2, gz) : 0.0;
+        for (long long gy = r.first[1]; gy < r.last[1]; ++gy) {
+            const Real y = coordinate(1, gy);
+            for (long long gx = r.first[0]; gx < r.last[0]; ++gx) {
+                const Vec3 x(coordinate(0, gx), y, z);
+                if (m_shape.contains(x)) {
+                    fn(x, static_cast<GlobalId>(gx + m_extent[0] * (gy + m_extent[1] * gz)));
+                }
+            }
+        }
+    }
+}
+
 // Returns the number of particles seeded on this rank. Throws InputError for
 // ppc < 1, a body index outside [0, kMaxBodies) or a sub-lattice too large for
 // the id range; InternalError when particles does not match partition.

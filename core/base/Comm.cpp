@@ -43,6 +43,13 @@ long long Comm::sum(long long local) const {
     return global;
 }
 
+std::vector<long long> Comm::sumEach(const std::vector<long long>& local) const {
+    std::vector<long long> global(local.size(), 0);
+    countCollective(local.size() * sizeof(long long));
+    MPI_Allreduce(local.data(), global.data(), static_cast<int>(local.size()), MPI_LONG_LONG, MPI_SUM, m_comm);
+    return global;
+}
+
 double Comm::max(double local) const {
     double global = 0.0;
     countCollective(sizeof(local));

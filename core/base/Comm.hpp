@@ -32,6 +32,8 @@ public:
     void barrier() const;
     double sum(double local) const;
     long long sum(long long local) const;
+    // Element-wise sum over ranks (every rank passes the same length).
+    std::vector<long long> sumEach(const std::vector<long long>& local) const;
     double max(double local) const;
     double min(double local) const;
     long long max(long long local) const;

@@ -55,7 +55,8 @@ def dry_run(cubes, ranks):
     out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
     rows = []
     for line in out.splitlines():
-        m = re.match(r"\s+(\d+)\s+(\d+)\s+(\d+)\s+(\d+)\s+(\S+)$", line)
+        # rank, cubes, cells, halo face cells, neighbour ranks[, particles]
+        m = re.match(r"\s+(\d+)\s+(\d+)\s+(\d+)\s+(\d+)\s+(\S+)(?:\s+\d+)?$", line)
         if m:
             nbrs = [] if m.group(5) == "-" else m.group(5).split(",")
             rows.append({"cells": int(m.group(3)), "halo": int(m.group(4)), "neighbours": len(nbrs)})

@@ -96,6 +96,44 @@ TEST_CASE("Partition: extra per-cube weight moves cubes between parts", "[cube]"
     CHECK(std::min(s.cubesPerRank[0], s.cubesPerRank[1]) == 2);
 }
 
+TEST_CASE("Partition: a second constraint (particles) is balanced separately from the cells", "[cube]") {
+    // Particles only in a disc in the right half of a 16 x 16 lattice: a
+    // cells-only partition may give them all to one part; with the second
+    // constraint every part gets its share of both (cells within cube
+    // granularity + 1 %, particles within METIS's 5 % + one cube of them).
+    const CubeGrid grid(2, Int3{16, 16, 1}, 8, Vec3::Zero(), 1.0, {false, false, false});
+    std::vector<long long> particles(static_cast<std::size_t>(grid.numCubes()), 0);
+    long long total = 0;
+    for (int c = 0; c < grid.numCubes(); ++c) {
+        const Int3 l = grid.lattice(c);
+        const double x = (l[0] + 0.5) / 16.0 - 0.7;
+        const double y = (l[1] + 0.5) / 16.0 - 0.5;
+        if (x * x + y * y < 0.2 * 0.2) {
+            particles[static_cast<std::size_t>(c)] = 256;
+            total += 256;
+        }
+    }
+    for (const int parts : {2, 3, 4, 7}) {
+        INFO(parts << " parts");
+        const std::vector<int> owners = Partition::computeOwners(grid, parts, {}, particles);
+        CHECK(owners == Partition::computeOwners(grid, parts, {}, particles)); // deterministic
+        const Partition part(grid, owners, parts, 0);
+        const PartitionStats s = part.stats(grid);
+        CHECK(s.imbalance <= granularity(grid.numCubes(), parts) + 0.01);
+        std::vector<long long> load(static_cast<std::size_t>(parts), 0);
+        for (int c = 0; c < grid.numCubes(); ++c) {
+            load[static_cast<std::size_t>(owners[static_cast<std::size_t>(c)])] += particles[static_cast<std::size_t>(c)];
+        }
+        const double mean = static_cast<double>(total) / parts;
+        for (const long long l : load) {
+            CHECK(std::abs(static_cast<double>(l) - mean) <= 0.05 * mean + 256.0);
+        }
+    }
+    // All-zero second weights are no constraint: the cells-only owners.
+    CHECK(Partition::computeOwners(grid, 3, {}, std::vector<long long>(particles.size(), 0)) ==
+          Partition::computeOwners(grid, 3));
+}
+
 TEST_CASE("Partition: more parts than cubes is an input error", "[cube]") {
     const CubeGrid grid(2, Int3{2, 1, 1}, 8, Vec3::Zero(), 1.0, {false, false, false});
     CHECK_THROWS_AS(Partition::computeOwners(grid, 3), InputError);
