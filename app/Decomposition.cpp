@@ -34,7 +34,7 @@ void printDecomposition(std::ostream& out, const CaseConfig& config, const CubeG
         }
     }
     out << (any ? "" : " none") << "\n";
-    // The particles the solids seed per rank: the partition's second constraint.
+    // The particles the solids seed per rank (the partition's second weight).
     std::vector<long long> particles;
     if (!config.solids.empty()) {
         std::vector<int> all(static_cast<std::size_t>(grid.numCubes()));
@@ -47,8 +47,8 @@ void printDecomposition(std::ostream& out, const CaseConfig& config, const CubeG
     }
     out << "partition over " << partition.numParts() << " rank(s)"
         << (partition.numParts() == 1 ? " (METIS skipped)"
-            : particles.empty()       ? " (METIS, balancing cells)"
-                                      : " (METIS, balancing cells and, separately, solid particles)")
+            : particles.empty()       ? " (METIS by cells)"
+                                      : " (METIS by cells and solid particles)")
         << "\n";
     out << "  rank   cubes        cells  halo face cells  neighbour ranks" << (particles.empty() ? "" : "  particles")
         << "\n";

@@ -124,23 +124,23 @@ Quality quality(const CubeGrid& grid, const std::vector<long long>& weight, int 
     return Quality{*std::max_element(load.begin(), load.end()), cut};
 }
 
-// The step-time model of a two-constraint partition: the heaviest part of
-// each constraint relative to its mean, summed (each constraint's stages wait
-// for their slowest rank).
-double twoConstraintCost(const std::vector<long long>& first, const std::vector<long long>& second, int numParts,
-                         const std::vector<int>& owner) {
-    double cost = 0.0;
-    for (const std::vector<long long>* w : {&first, &second}) {
-        std::vector<long long> load(static_cast<std::size_t>(numParts), 0);
-        long long total = 0;
-        for (std::size_t c = 0; c < owner.size(); ++c) {
-            load[static_cast<std::size_t>(owner[c])] += (*w)[c];
-            total += (*w)[c];
-        }
-        const double mean = static_cast<double>(total) / numParts;
-        cost += static_cast<double>(*std::max_element(load.begin(), load.end())) / mean;
+// The step-time model used to choose between partitions when a second
+// weight (particles) is given: the stages of each kind of work are separated
+// by halo exchanges, so a step costs the heaviest part's first weight plus
+// the heaviest part's second weight. One particle counts as much as one cell
+// (B1 measured 0.20 us per cell-step in the fluid stages and 0.22 us per
+// particle-step in the solid stages).
+long long maxLoad(const std::vector<long long>& weight, int numParts, const std::vector<int>& owner) {
+    std::vector<long long> load(static_cast<std::size_t>(numParts), 0);
+    for (std::size_t c = 0; c < owner.size(); ++c) {
+        load[static_cast<std::size_t>(owner[c])] += weight[c];
     }
-    return cost;
+    return *std::max_element(load.begin(), load.end());
+}
+
+long long stepCost(const std::vector<long long>& first, const std::vector<long long>& second, int numParts,
+                   const std::vector<int>& owner) {
+    return maxLoad(first, numParts, owner) + maxLoad(second, numParts, owner);
 }
 
 // Greedy balance repair after METIS: move a cube from the heaviest part to a
@@ -238,14 +238,6 @@ std::vector<int> Partition::computeOwners(const CubeGrid& grid, int numParts,
         }
     }
     const bool twoConstraints = secondTotal > 0;
-    idx_t ncon = twoConstraints ? 2 : 1;
-    std::vector<idx_t> vwgt;
-    for (std::size_t c = 0; c < weight.size(); ++c) {
-        vwgt.push_back(static_cast<idx_t>(weight[c]));
-        if (twoConstraints) {
-            vwgt.push_back(static_cast<idx_t>(secondWeight[c]));
-        }
-    }
     idx_t nvtxs = numCubes;
     idx_t nparts = numParts;
     idx_t options[METIS_NOPTIONS];
@@ -261,11 +253,18 @@ std::vector<int> Partition::computeOwners(const CubeGrid& grid, int numParts,
         g.adjncy.push_back(0);
         g.adjwgt.push_back(0);
     }
-    auto runMetis = [&](bool recursive) {
+    auto runMetis = [&](bool recursive, bool both) {
         std::vector<idx_t> part(static_cast<std::size_t>(numCubes), 0);
         idx_t objval = 0;
-        std::vector<idx_t> w = vwgt; // METIS may not modify, but the API is non-const
-        real_t* ub = twoConstraints ? ubvec.data() : nullptr;
+        idx_t ncon = both ? 2 : 1;
+        std::vector<idx_t> w; // METIS may not modify, but the API is non-const
+        for (std::size_t c = 0; c < weight.size(); ++c) {
+            w.push_back(static_cast<idx_t>(weight[c]));
+            if (both) {
+                w.push_back(static_cast<idx_t>(secondWeight[c]));
+            }
+        }
+        real_t* ub = both ? ubvec.data() : nullptr;
         const int status =
             recursive ? METIS_PartGraphRecursive(&nvtxs, &ncon, g.xadj.data(), g.adjncy.data(), w.data(),
                                                  nullptr, g.adjwgt.data(), &nparts, nullptr, ub,
@@ -284,23 +283,39 @@ std::vector<int> Partition::computeOwners(const CubeGrid& grid, int numParts,
         if (std::find(count.begin(), count.end(), 0) != count.end()) {
             owner = contiguousOwners(weight, numParts);
         }
-        if (!twoConstraints) {
+        if (!both) {
             rebalance(grid, weight, numParts, owner); // single-weight repair only
         }
         return owner;
     };
     // Recursive bisection is usually best for few parts and k-way for many;
     // both are cheap on a cube graph, so take the better of the two.
-    const std::vector<int> a = runMetis(true);
-    const std::vector<int> b = runMetis(false);
-    if (twoConstraints) {
-        const double qa = twoConstraintCost(weight, secondWeight, numParts, a);
-        const double qb = twoConstraintCost(weight, secondWeight, numParts, b);
-        return qb < qa ? b : a;
-    }
+    const std::vector<int> a = runMetis(true, false);
+    const std::vector<int> b = runMetis(false, false);
     const Quality qa = quality(grid, weight, numParts, a);
     const Quality qb = quality(grid, weight, numParts, b);
-    return qb < qa ? b : a;
+    const std::vector<int>& cellsOnly = qb < qa ? b : a;
+    if (!twoConstraints) {
+        return cellsOnly;
+    }
+    // With particles: the two-constraint partitions compete with the
+    // cells-only one by the step-time model, and only if they keep the cells
+    // within 5 % of the cells-only partition's heaviest part: where the
+    // particles sit in few cubes per part (a small body on thousands of
+    // ranks) METIS trades much cell balance for them, and the fluid work,
+    // which every cell does, must not pay for the solid's.
+    std::vector<int> best = cellsOnly;
+    long long bestCost = stepCost(weight, secondWeight, numParts, cellsOnly);
+    const long long cellsLimit = maxLoad(weight, numParts, cellsOnly) * 105 / 100;
+    for (const bool recursive : {true, false}) {
+        std::vector<int> owner = runMetis(recursive, true);
+        const long long cost = stepCost(weight, secondWeight, numParts, owner);
+        if (cost < bestCost && maxLoad(weight, numParts, owner) <= cellsLimit) {
+            bestCost = cost;
+            best = std::move(owner);
+        }
+    }
+    return best;
 }
 
 Partition::Partition(const CubeGrid& grid, std::vector<int> owners, int numParts, int myRank)

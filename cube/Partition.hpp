@@ -1,8 +1,11 @@
 // Partition: which rank owns each cube. METIS on the cube adjacency graph
 // (vertex weight = cells + optional extra per cube, edge weight = cells on the
-// shared face), optionally with a second balance constraint per cube (the
-// marker particles: METIS multi-constraint, cells within 1 %, the second
-// within 5 %); recursive bisection and k-way, the better kept, fixed seed.
+// shared face); recursive bisection and k-way, the better kept, fixed seed.
+// With a second weight per cube (the marker particles), METIS multi-constraint
+// partitions (cells within 1 %, the second within 5 %) compete with the
+// cells-only one by a step-time model, heaviest part's cells + heaviest
+// part's particles (the two kinds of work are separated by halo exchanges),
+// if they keep the heaviest part's cells within 5 % of the cells-only one.
 // One part skips METIS. Owners are computed on rank 0 and broadcast, so every
 // rank holds the identical map. Owned cubes are listed in increasing id order;
 // a cube's position in that list is its local index in every Field.

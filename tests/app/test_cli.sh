@@ -34,7 +34,7 @@ for np in 1 2 3 4; do
   expect "$np" 0 "partition over $np rank(s)" "$cases/cavity3d_re1000.yaml" --dry-run
   expect "$np" 0 "dry run: case is valid" "$cases/taylor_green2d.yaml" --dry-run
 done
-expect 1 0 "partition over 64 rank(s) (METIS, balancing cells)" "$cases/cavity3d_re1000.yaml" --dry-run=64
+expect 1 0 "partition over 64 rank(s) (METIS by cells)" "$cases/cavity3d_re1000.yaml" --dry-run=64
 expect 1 0 "    63" "$cases/cavity3d_re1000.yaml" --dry-run=64
 
 # Bad input: exit 2, the key named, printed once (rank 0 only).
