@@ -1,16 +1,14 @@
 #include "app/Decomposition.hpp"
 
-#include "core/SolidSeeding.hpp"
 #include "cube/Partition.hpp"
 
 #include <algorithm>
 #include <iomanip>
-#include <numeric>
 
 namespace cubefsi {
 
 void printDecomposition(std::ostream& out, const CaseConfig& config, const CubeGrid& grid,
-                        const Partition& partition) {
+                        const Partition& partition, const std::vector<long long>& particlesPerCube) {
     const PartitionStats s = partition.stats(grid);
     const Int3 cells = grid.globalCells();
     const Int3& cubes = grid.cubes();
@@ -36,13 +34,10 @@ void printDecomposition(std::ostream& out, const CaseConfig& config, const CubeG
     out << (any ? "" : " none") << "\n";
     // The particles the solids seed per rank (the partition's second weight).
     std::vector<long long> particles;
-    if (!config.solids.empty()) {
-        std::vector<int> all(static_cast<std::size_t>(grid.numCubes()));
-        std::iota(all.begin(), all.end(), 0);
-        const std::vector<long long> perCube = seededParticlesPerCube(config, grid, all);
+    if (!particlesPerCube.empty()) {
         particles.assign(static_cast<std::size_t>(partition.numParts()), 0);
         for (int c = 0; c < grid.numCubes(); ++c) {
-            particles[static_cast<std::size_t>(partition.owner(c))] += perCube[static_cast<std::size_t>(c)];
+            particles[static_cast<std::size_t>(partition.owner(c))] += particlesPerCube[static_cast<std::size_t>(c)];
         }
     }
     out << "partition over " << partition.numParts() << " rank(s)"

@@ -116,12 +116,14 @@ int run(const Comm& comm, int argc, char** argv) {
         // A hypothetical rank count is partitioned serially on rank 0.
         if (cl.dryRunRanks > 0) {
             if (comm.isRoot()) {
-                const Partition part(grid, partitionOwners(config, grid, ranks), ranks, 0);
-                printDecomposition(out, config, grid, part);
+                std::vector<long long> particles;
+                const Partition part(grid, partitionOwners(config, grid, ranks, &particles), ranks, 0);
+                printDecomposition(out, config, grid, part, particles);
             }
         } else {
-            const Partition part = buildPartition(config, grid, comm);
-            printDecomposition(out, config, grid, part);
+            std::vector<long long> particles;
+            const Partition part = buildPartition(config, grid, comm, &particles);
+            printDecomposition(out, config, grid, part, particles);
         }
         out << "dry run: case is valid\n";
         return ExitOk;
@@ -134,7 +136,9 @@ int run(const Comm& comm, int argc, char** argv) {
         readCheckpointHeader(restartFile, comm);
     }
     if (!cl.quiet) {
-        printDecomposition(out, config, grid, buildPartition(config, grid, comm));
+        std::vector<long long> particles;
+        const Partition part = buildPartition(config, grid, comm, &particles);
+        printDecomposition(out, config, grid, part, particles);
     }
     prepareOutputDirectory(config, comm, !restartFile.empty());
     const Simulation::Start start = restartFile.empty() ? Simulation::Start::Fresh : Simulation::Start::FromCheckpoint;

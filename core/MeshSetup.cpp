@@ -27,25 +27,37 @@ std::array<FaceBoundary, kNumFaces> makeFaceBoundaries(const CaseConfig& config)
     return faces;
 }
 
-std::vector<int> partitionOwners(const CaseConfig& config, const CubeGrid& grid, int ranks) {
+std::vector<int> partitionOwners(const CaseConfig& config, const CubeGrid& grid, int ranks,
+                                 std::vector<long long>* particlesPerCube) {
     std::vector<long long> particles;
-    if (ranks > 1 && !config.solids.empty()) {
+    if (!config.solids.empty()) {
         std::vector<int> all(static_cast<std::size_t>(grid.numCubes()));
         std::iota(all.begin(), all.end(), 0);
         particles = seededParticlesPerCube(config, grid, all);
     }
-    return Partition::computeOwners(grid, ranks, {}, particles);
+    std::vector<int> owners = Partition::computeOwners(grid, ranks, {}, ranks > 1 ? particles : std::vector<long long>{});
+    if (particlesPerCube != nullptr) {
+        *particlesPerCube = std::move(particles);
+    }
+    return owners;
 }
 
-Partition buildPartition(const CaseConfig& config, const CubeGrid& grid, const Comm& comm) {
-    if (comm.size() == 1 || config.solids.empty()) {
+Partition buildPartition(const CaseConfig& config, const CubeGrid& grid, const Comm& comm,
+                         std::vector<long long>* particlesPerCube) {
+    if (config.solids.empty()) {
+        if (particlesPerCube != nullptr) {
+            particlesPerCube->clear();
+        }
         return Partition::build(grid, comm);
     }
     // Count in parallel over a cells-only partition, then partition both.
     const Partition cellsOnly = Partition::build(grid, comm);
-    const std::vector<long long> particles =
-        comm.sumEach(seededParticlesPerCube(config, grid, cellsOnly.myCubes()));
-    return Partition::build(grid, comm, {}, particles);
+    std::vector<long long> particles = comm.sumEach(seededParticlesPerCube(config, grid, cellsOnly.myCubes()));
+    Partition partition = comm.size() == 1 ? cellsOnly : Partition::build(grid, comm, {}, particles);
+    if (particlesPerCube != nullptr) {
+        *particlesPerCube = std::move(particles);
+    }
+    return partition;
 }
 
 } // namespace cubefsi

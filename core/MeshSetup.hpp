@@ -20,9 +20,12 @@ std::array<FaceBoundary, kNumFaces> makeFaceBoundaries(const CaseConfig& config)
 // as a second constraint, the particles the solids will seed in each cube
 // (counted without seeding). Serial (a dry run's rank 0); the same owners as
 // buildPartition.
-std::vector<int> partitionOwners(const CaseConfig& config, const CubeGrid& grid, int ranks);
+// particlesPerCube (optional) receives the counts (empty without solids).
+std::vector<int> partitionOwners(const CaseConfig& config, const CubeGrid& grid, int ranks,
+                                 std::vector<long long>* particlesPerCube = nullptr);
 // Collective: the partition of this run (the particle counts are computed
-// in parallel over a cells-only partition first).
-Partition buildPartition(const CaseConfig& config, const CubeGrid& grid, const Comm& comm);
+// in parallel over a cells-only partition first; the same on every rank).
+Partition buildPartition(const CaseConfig& config, const CubeGrid& grid, const Comm& comm,
+                         std::vector<long long>* particlesPerCube = nullptr);
 
 } // namespace cubefsi
