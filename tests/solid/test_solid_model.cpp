@@ -33,27 +33,33 @@ void setAffineReferenceMap(Simulation& sim, const Eigen::Matrix2d& A) {
     sim.solid()->update();
 }
 
-// Max over particles of |F_p - A| and |sigma_p - G (A A^T - I)|.
-std::pair<double, double> affineErrors(const Simulation& sim, const Eigen::Matrix2d& A, double G, const Comm& comm) {
-    const Eigen::Matrix2d sigma = G * (A * A.transpose() - Eigen::Matrix2d::Identity());
+// Max over particles of |F_p - A| and |sigma_p - G (A A^T - I)|, all 3 x 3
+// components (in 2D, A(2, 2) = 1: F_zz = 1 and sigma_zz = 0).
+std::pair<double, double> affineErrors(const Simulation& sim, const Eigen::Matrix3d& A, double G, const Comm& comm) {
+    const Eigen::Matrix3d sigma = G * (A * A.transpose() - Eigen::Matrix3d::Identity());
+    const int components[3][3] = {{SigmaXX, SigmaXY, SigmaZX}, {SigmaXY, SigmaYY, SigmaYZ}, {SigmaZX, SigmaYZ, SigmaZZ}};
     double errF = 0.0;
     double errS = 0.0;
     const ParticleContainer& particles = sim.state().particles;
     for (int l = 0; l < particles.numSets(); ++l) {
         const ParticleSet& set = particles.set(l);
         for (std::size_t p = 0; p < set.size(); ++p) {
-            for (int r = 0; r < 2; ++r) {
-                for (int c = 0; c < 2; ++c) {
+            for (int r = 0; r < 3; ++r) {
+                for (int c = 0; c < 3; ++c) {
                     errF = std::max(errF, std::abs(set.defGrad(ParticleSet::defGradIndex(r, c))[p] - A(r, c)));
+                    errS = std::max(errS, std::abs(set.sigma(components[r][c])[p] - sigma(r, c)));
                 }
             }
-            errS = std::max(errS, std::abs(set.sigma(SigmaXX)[p] - sigma(0, 0)));
-            errS = std::max(errS, std::abs(set.sigma(SigmaYY)[p] - sigma(1, 1)));
-            errS = std::max(errS, std::abs(set.sigma(SigmaXY)[p] - sigma(0, 1)));
-            errS = std::max(errS, std::abs(set.sigma(SigmaZZ)[p]));
         }
     }
     return {comm.max(errF), comm.max(errS)};
+}
+
+// A 2D map as the 3 x 3 matrix affineErrors compares with.
+Eigen::Matrix3d in3d(const Eigen::Matrix2d& A) {
+    Eigen::Matrix3d A3 = Eigen::Matrix3d::Identity();
+    A3.block<2, 2>(0, 0) = A;
+    return A3;
 }
 
 } // namespace
@@ -66,7 +72,7 @@ TEST_CASE("F from the reference map is exact for a rigid rotation and a stretch"
     Eigen::Matrix2d R;
     R << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
     setAffineReferenceMap(sim, R);
-    auto [errF, errS] = affineErrors(sim, R, 0.1, comm);
+    auto [errF, errS] = affineErrors(sim, in3d(R), 0.1, comm);
     CHECK(errF < 1e-12);
     CHECK(errS < 1e-12);
     const SolidDiagnostics d = sim.solid()->diagnostics();
@@ -77,7 +83,7 @@ TEST_CASE("F from the reference map is exact for a rigid rotation and a stretch"
     Eigen::Matrix2d stretch;
     stretch << 1.2, 0.0, 0.0, 1.0 / 1.2;
     setAffineReferenceMap(sim, stretch);
-    std::tie(errF, errS) = affineErrors(sim, stretch, 0.1, comm);
+    std::tie(errF, errS) = affineErrors(sim, in3d(stretch), 0.1, comm);
     CHECK(errF < 1e-12);
     CHECK(errS < 1e-12);
 }
@@ -173,7 +179,7 @@ TEST_CASE("Two bodies in contact do not mix their reference maps", "[solid][mpi]
         }
     }
     sim.solid()->update();
-    const auto [errF, errS] = affineErrors(sim, Eigen::Matrix2d::Identity(), 0.1, comm);
+    const auto [errF, errS] = affineErrors(sim, Eigen::Matrix3d::Identity(), 0.1, comm);
     CHECK(errF < 1e-12);
     CHECK(errS < 1e-12);
 }
@@ -212,22 +218,8 @@ TEST_CASE("F is exact for an affine map of a sphere in 3D", "[solid][mpi]") {
         }
     }
     sim.solid()->update();
-    const Eigen::Matrix3d sigma = 0.1 * (A * A.transpose() - Eigen::Matrix3d::Identity());
-    const int components[3][3] = {{SigmaXX, SigmaXY, SigmaZX}, {SigmaXY, SigmaYY, SigmaYZ}, {SigmaZX, SigmaYZ, SigmaZZ}};
-    double errF = 0.0;
-    double errS = 0.0;
-    for (int l = 0; l < particles.numSets(); ++l) {
-        const ParticleSet& set = particles.set(l);
-        for (std::size_t p = 0; p < set.size(); ++p) {
-            for (int r = 0; r < 3; ++r) {
-                for (int col = 0; col < 3; ++col) {
-                    errF = std::max(errF, std::abs(set.defGrad(ParticleSet::defGradIndex(r, col))[p] - A(r, col)));
-                    errS = std::max(errS, std::abs(set.sigma(components[r][col])[p] - sigma(r, col)));
-                }
-            }
-        }
-    }
-    CHECK(comm.max(errF) < 1e-12);
-    CHECK(comm.max(errS) < 1e-12);
+    const auto [errF, errS] = affineErrors(sim, A, 0.1, comm);
+    CHECK(errF < 1e-12);
+    CHECK(errS < 1e-12);
     CHECK(sim.solid()->unsupportedParticles() == 0);
 }
