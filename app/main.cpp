@@ -23,6 +23,7 @@
 #include <sys/resource.h>
 #include <fstream>
 #include <iostream>
+#include <utility>
 #include <sstream>
 
 using namespace cubefsi;
@@ -135,14 +136,14 @@ int run(const Comm& comm, int argc, char** argv) {
         restartFile = cl.restart == "latest" ? latestCheckpoint(config, comm) : cl.restart;
         readCheckpointHeader(restartFile, comm);
     }
+    std::vector<long long> particles;
+    Partition partition = buildPartition(config, grid, comm, &particles);
     if (!cl.quiet) {
-        std::vector<long long> particles;
-        const Partition part = buildPartition(config, grid, comm, &particles);
-        printDecomposition(out, config, grid, part, particles);
+        printDecomposition(out, config, grid, partition, particles);
     }
     prepareOutputDirectory(config, comm, !restartFile.empty());
     const Simulation::Start start = restartFile.empty() ? Simulation::Start::Fresh : Simulation::Start::FromCheckpoint;
-    Simulation simulation(config, comm, start);
+    Simulation simulation(config, comm, std::move(partition), start);
     if (!restartFile.empty()) {
         const CheckpointHeader h = readCheckpoint(restartFile, simulation.state(), config, comm);
         simulation.restored();

@@ -33,7 +33,6 @@
 #include "cube/HaloExchanger.hpp"
 #include "particles/Transfer.hpp"
 
-#include <vector>
 
 namespace cubefsi {
 
@@ -77,8 +76,7 @@ private:
     Field m_bodyWeight, m_bodyMoments; // one body's deposits (several bodies only)
     Field m_mask;
     Field m_defGrad;
-    ParticleValues m_displacement; // per particle: D, then (difference) x - cubeLo
-    std::vector<Real> m_extension; // one extension pass's new cells: offset, then F
+    ParticleValues m_displacement; // per particle: D, then x - cubeLo
 };
 
 } // namespace cubefsi

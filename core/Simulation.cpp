@@ -10,9 +10,11 @@
 namespace cubefsi {
 
 Simulation::Simulation(const CaseConfig& config, const Comm& comm, Start start)
+    : Simulation(config, comm, buildPartition(config, makeGrid(config), comm), start) {}
+
+Simulation::Simulation(const CaseConfig& config, const Comm& comm, Partition partition, Start start)
     : m_config(config), m_comm(comm) {
     CubeGrid grid = makeGrid(config);
-    Partition partition = buildPartition(config, grid, comm);
     m_state = std::make_unique<SimulationState>(std::move(grid), std::move(partition));
     SimulationState& s = *m_state;
     m_halo = std::make_unique<HaloExchanger>(s.grid(), s.partition(), comm, s.layout(), kGhostWidth);

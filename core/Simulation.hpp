@@ -30,7 +30,11 @@ public:
     // leaves particles empty and the fields at rest; the caller fills state()
     // (io/Checkpoint) and then calls restored().
     enum class Start { Fresh, FromCheckpoint };
+    // The partition of buildPartition(config, makeGrid(config), comm) (core/MeshSetup).
     Simulation(const CaseConfig& config, const Comm& comm, Start start = Start::Fresh);
+    // With a partition the caller built (and printed) already, so it is not
+    // computed twice; it must be for this case's grid and comm.
+    Simulation(const CaseConfig& config, const Comm& comm, Partition partition, Start start = Start::Fresh);
 
     // After state() was filled from a checkpoint: rebuilds what follows from
     // it (solid stress, phi, mixture, Poisson coefficients) exactly as the end

@@ -123,6 +123,7 @@ void SolidModel::advect(double dt) {
 }
 
 void SolidModel::update() {
+    // m_phiWeight is scratch here; volumeFractionAndMixture() refills it below.
     m_deformation.rebuild(m_phiWeight); // X to cells, F^-1 = dX/dx, F (extended two cells)
     particleStress();             // F at particles (masked), sigma_p = G (F F^T - I)
     faceStress();                 // sigma_f = (sum w sigma / sum w) min(phi_f, 1)

@@ -106,12 +106,16 @@ struct Quality {
     }
 };
 
-Quality quality(const CubeGrid& grid, const std::vector<long long>& weight, int numParts,
-                const std::vector<int>& owner) {
+long long maxLoad(const std::vector<long long>& weight, int numParts, const std::vector<int>& owner) {
     std::vector<long long> load(static_cast<std::size_t>(numParts), 0);
     for (std::size_t c = 0; c < owner.size(); ++c) {
         load[static_cast<std::size_t>(owner[c])] += weight[c];
     }
+    return *std::max_element(load.begin(), load.end());
+}
+
+Quality quality(const CubeGrid& grid, const std::vector<long long>& weight, int numParts,
+                const std::vector<int>& owner) {
     long long cut = 0;
     const auto adj = faceAdjacency(grid);
     for (std::size_t c = 0; c < adj.size(); ++c) {
@@ -121,7 +125,7 @@ Quality quality(const CubeGrid& grid, const std::vector<long long>& weight, int 
             }
         }
     }
-    return Quality{*std::max_element(load.begin(), load.end()), cut};
+    return Quality{maxLoad(weight, numParts, owner), cut};
 }
 
 // The step-time model used to choose between partitions when a second
@@ -130,14 +134,6 @@ Quality quality(const CubeGrid& grid, const std::vector<long long>& weight, int 
 // the heaviest part's second weight. One particle counts as much as one cell
 // (B1 measured 0.20 us per cell-step in the fluid stages and 0.22 us per
 // particle-step in the solid stages).
-long long maxLoad(const std::vector<long long>& weight, int numParts, const std::vector<int>& owner) {
-    std::vector<long long> load(static_cast<std::size_t>(numParts), 0);
-    for (std::size_t c = 0; c < owner.size(); ++c) {
-        load[static_cast<std::size_t>(owner[c])] += weight[c];
-    }
-    return *std::max_element(load.begin(), load.end());
-}
-
 long long stepCost(const std::vector<long long>& first, const std::vector<long long>& second, int numParts,
                    const std::vector<int>& owner) {
     return maxLoad(first, numParts, owner) + maxLoad(second, numParts, owner);
