@@ -8,8 +8,11 @@ export CUBEFSI_ROOT CUBEFSI_BUILD
 if [ "$(id -u)" -eq 0 ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 fi
-# Oversubscribed ranks must yield the core instead of spinning.
-export OMPI_MCA_mpi_yield_when_idle=${OMPI_MCA_mpi_yield_when_idle:-1}
+# Waiting ranks: Open MPI yields the core by itself when a node is
+# oversubscribed (more ranks than cores, --oversubscribe) and spins otherwise.
+# Forcing the yield for every job (as this file did) puts a sched_yield
+# system call into every poll of every halo exchange: B1 at 2 ranks on
+# 2 cores ran 10-28 % slower (4 interleaved pairs, see the README).
 
 # mpirun flags for N ranks: --oversubscribe only when N exceeds the cores.
 cubefsi_mpirun_flags() {

@@ -93,6 +93,14 @@ STAGES = ["fluid predictor + correction", "pressure Poisson", "particles (veloci
           "total run loop"]
 
 
+# As scripts/env.sh: Open MPI refuses root unless told. The yield of waiting
+# ranks is left to Open MPI (on only when oversubscribed); forcing it on for
+# every job slows 2 ranks on 2 cores (README, Performance).
+if os.geteuid() == 0:
+    os.environ.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+    os.environ.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+
+
 def mpirun(ranks):
     cmd = ["mpirun", "-n", str(ranks)]
     if ranks > (os.cpu_count() or 1):
@@ -219,7 +227,8 @@ def main():
     work = tempfile.mkdtemp(prefix="cubefsi_bench_")
     bandwidth = stream_bandwidth(work)  # before the cases: its process is not one of theirs
     results = {"machine": {"host": platform.node(), "cpus": os.cpu_count(), "processor": platform.processor(),
-                           "stream_triad_GBps_one_core": bandwidth},
+                           "stream_triad_GBps_one_core": bandwidth,
+                           "mpi_yield_when_idle": os.environ.get("OMPI_MCA_mpi_yield_when_idle", "Open MPI default")},
                "date": time.strftime("%Y-%m-%d %H:%M"), "cases": []}
     only = set(filter(None, args.only.split(",")))
     for name, case, overrides, cells, warm, steps, ranks_list in CASES:
@@ -271,8 +280,9 @@ def write_results(results, out):
     bandwidth = results["machine"]["stream_triad_GBps_one_core"]
     with open(os.path.join(out, "results.json"), "w") as f:
         json.dump(results, f, indent=1)
-    lines = ["Machine: %s, %s cores, STREAM triad (1 core) %.1f GB/s; %s" % (
-        results["machine"]["host"], results["machine"]["cpus"], bandwidth, results["date"]), "",
+    lines = ["Machine: %s, %s cores, STREAM triad (1 core) %.1f GB/s; MPI yield when idle: %s; %s" % (
+        results["machine"]["host"], results["machine"]["cpus"], bandwidth,
+        results["machine"].get("mpi_yield_when_idle", "?"), results["date"]), "",
              "| case | cells | ranks | us/cell-step (fastest of %d) | s per unit t | predictor | Poisson | particles | migration " % results.get("repeat", 1) +
              "| solid update | halo | Poisson it | RSS B/cell | triad B/cell-step | eff. 1->2 |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
