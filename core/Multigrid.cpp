@@ -101,8 +101,12 @@ void Multigrid::cycle(int l, Field& x, const Field& b) {
     cycle(l + 1, xc, bc);
     // The coarse correction's ghosts are valid on return (exchanged or, on
     // the coarsest level, written from the global solution; then filled).
+    // x's ghosts were valid before (the last exchange of the pre-smoothing,
+    // or the caller's), and prolongAdd writes the neighbours' corrections
+    // into them: only the ghosts beyond domain faces need filling. That
+    // saves one of the 13 halo exchanges per level of a V-cycle.
     prolongAdd(xc, x);
-    lev.exchange(x);
+    lev.fillBoundary(x);
     smooth(lev, x, b, m_options.postSmoothing, 1);
 }
 

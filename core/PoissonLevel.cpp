@@ -346,7 +346,9 @@ double PoissonLevel::globalSum(const std::vector<double>& perCubeSums) const {
 
 void PoissonLevel::exchange(Field& x) {
     m_halo.exchange(x);
-    m_fill.fillScalar(x, ScalarBoundary::Pressure, 1);
+    fillBoundary(x);
 }
+
+void PoissonLevel::fillBoundary(Field& x) const { m_fill.fillScalar(x, ScalarBoundary::Pressure, 1); }
 
 } // namespace cubefsi

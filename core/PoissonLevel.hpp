@@ -86,6 +86,9 @@ public:
     // Collective. Exchanges the first ghost layer of x and boundary-fills it
     // (pressure kind). Fills only one layer, also on the finest level.
     void exchange(Field& x);
+    // Local. Boundary-fills the first ghost layer of x (pressure kind): the
+    // ghosts beyond domain faces, not those of neighbour cubes.
+    void fillBoundary(Field& x) const;
 
     const Field& coupling() const { return m_coupling; }
     const Field& diagonal() const { return m_diagonal; }

@@ -40,22 +40,30 @@ template <int D> void restrictCube(const ConstFieldView& f, const FieldView& c, 
     }
 }
 
+// Fine index f (first ghost layer included) -> its coarse parent and the
+// side the child leans towards: f = 2I is the low child (-1), 2I + 1 the high
+// one (+1). Valid for f = -1 and 2 nc too (parents -1 and nc, ghosts).
+struct Parent {
+    int index;
+    int side;
+};
+inline Parent parentOf(int f) { return Parent{f >> 1, 2 * (f & 1) - 1}; }
+
+// Every fine cell from -1 to 2 nc per axis: the interior and the first ghost
+// layer, which the neighbour cube's interior computes by the same expression
+// from the same coarse values.
 void prolongCube2(const ConstFieldView& c, const FieldView& f, int nc) {
-    for (int j = 0; j < nc; ++j) {
-        for (int i = 0; i < nc; ++i) {
-            // Coarse centre and compass neighbours (first ghost layer included).
-            const Real cc = c(i, j);
-            const Real cw = c(i - 1, j);
-            const Real ce = c(i + 1, j);
-            const Real cs = c(i, j - 1);
-            const Real cn = c(i, j + 1);
-            const Real centre = 9.0 / 16.0 * cc;
-            // Each child leans towards the coarse neighbours on its side.
-            f(2 * i, 2 * j) += centre + 3.0 / 16.0 * (cw + cs) + 1.0 / 16.0 * c(i - 1, j - 1);
-            f(2 * i + 1, 2 * j) += centre + 3.0 / 16.0 * (ce + cs) + 1.0 / 16.0 * c(i + 1, j - 1);
-            f(2 * i, 2 * j + 1) += centre + 3.0 / 16.0 * (cw + cn) + 1.0 / 16.0 * c(i - 1, j + 1);
-            f(2 * i + 1, 2 * j + 1) +=
-                centre + 3.0 / 16.0 * (ce + cn) + 1.0 / 16.0 * c(i + 1, j + 1);
+    for (int fj = -1; fj <= 2 * nc; ++fj) {
+        const Parent pj = parentOf(fj);
+        const int j = pj.index;
+        const int sy = pj.side;
+        for (int fi = -1; fi <= 2 * nc; ++fi) {
+            const Parent pi = parentOf(fi);
+            const int i = pi.index;
+            const int sx = pi.side;
+            const Real centre = 9.0 / 16.0 * c(i, j);
+            f(fi, fj) += centre + 3.0 / 16.0 * (c(i + sx, j) + c(i, j + sy)) +
+                         1.0 / 16.0 * c(i + sx, j + sy);
         }
     }
 }
@@ -65,25 +73,24 @@ void prolongCube3(const ConstFieldView& c, const FieldView& f, int nc) {
     constexpr Real w1 = 9.0 / 64.0;
     constexpr Real w2 = 3.0 / 64.0;
     constexpr Real w3 = 1.0 / 64.0;
-    for (int k = 0; k < nc; ++k) {
-        for (int j = 0; j < nc; ++j) {
-            for (int i = 0; i < nc; ++i) {
+    for (int fk = -1; fk <= 2 * nc; ++fk) {
+        const Parent pk = parentOf(fk);
+        const int k = pk.index;
+        const int sz = pk.side;
+        for (int fj = -1; fj <= 2 * nc; ++fj) {
+            const Parent pj = parentOf(fj);
+            const int j = pj.index;
+            const int sy = pj.side;
+            for (int fi = -1; fi <= 2 * nc; ++fi) {
+                const Parent pi = parentOf(fi);
+                const int i = pi.index;
+                const int sx = pi.side;
                 const Real centre = w0 * c(i, j, k);
-                for (int cz = 0; cz < 2; ++cz) {
-                    const int sz = 2 * cz - 1;
-                    for (int cy = 0; cy < 2; ++cy) {
-                        const int sy = 2 * cy - 1;
-                        for (int cx = 0; cx < 2; ++cx) {
-                            const int sx = 2 * cx - 1;
-                            const Real faces = c(i + sx, j, k) + c(i, j + sy, k) + c(i, j, k + sz);
-                            const Real edges =
-                                c(i + sx, j + sy, k) + c(i + sx, j, k + sz) + c(i, j + sy, k + sz);
-                            const Real corner = c(i + sx, j + sy, k + sz);
-                            f(2 * i + cx, 2 * j + cy, 2 * k + cz) +=
-                                centre + w1 * faces + w2 * edges + w3 * corner;
-                        }
-                    }
-                }
+                const Real faces = c(i + sx, j, k) + c(i, j + sy, k) + c(i, j, k + sz);
+                const Real edges =
+                    c(i + sx, j + sy, k) + c(i + sx, j, k + sz) + c(i, j + sy, k + sz);
+                const Real corner = c(i + sx, j + sy, k + sz);
+                f(fi, fj, fk) += centre + w1 * faces + w2 * edges + w3 * corner;
             }
         }
     }

@@ -17,7 +17,12 @@
 //                     ghost layer of `coarse` (faces, edges and corners), which
 //                     must be valid: exchanged and boundary-filled, so the
 //                     interpolant is even at Neumann and odd (zero on the
-//                     face) at Dirichlet faces.
+//                     face) at Dirichlet faces. Writes the first ghost layer
+//                     of `fine` too, by the expression the neighbour cube
+//                     uses for its interior: if fine's ghosts held the
+//                     neighbours' values before, they hold them after (the
+//                     caller then only boundary-fills, no exchange; ghosts
+//                     beyond a domain face are garbage until filled).
 //
 // Local. Fields may have any ghost width >= 1; both must hold the same cubes.
 #pragma once

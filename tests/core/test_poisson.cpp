@@ -777,9 +777,10 @@ TEST_CASE("Poisson: transfers reproduce linear functions", "[poisson]") {
         double errP = 0.0;
         double errR = 0.0;
         const ConstFieldView f = static_cast<const Field&>(fine).view(0);
-        for (int k = 0; k < (dim == 3 ? 2 * nc : 1); ++k) {
-            for (int j = 0; j < 2 * nc; ++j) {
-                for (int i = 0; i < 2 * nc; ++i) {
+        // The first ghost layer of fine too (prolongAdd writes it).
+        for (int k = -gz; k < (dim == 3 ? 2 * nc : 1) + gz; ++k) {
+            for (int j = -1; j <= 2 * nc; ++j) {
+                for (int i = -1; i <= 2 * nc; ++i) {
                     errP = std::max(errP, std::abs(f(i, j, k) - linear((i + 0.5) / 2, (j + 0.5) / 2,
                                                                        (k + 0.5) / 2)));
                 }
@@ -794,6 +795,40 @@ TEST_CASE("Poisson: transfers reproduce linear functions", "[poisson]") {
         }
         CHECK(errP < 1e-13);
         CHECK(errR < 1e-13);
+    }
+}
+
+TEST_CASE("Poisson: prolongAdd leaves the fine ghosts equal to the neighbours' new values",
+          "[poisson][mpi]") {
+    // The V-cycle relies on it instead of exchanging after the prolongation.
+    const Comm comm;
+    for (const ProblemSpec& s : {spec(2, 32, 8, AxisKind::Periodic, AxisKind::Outflow),
+                                 spec(3, 16, 4, AxisKind::Outflow, AxisKind::Periodic)}) {
+        Problem pr(s, comm);
+        const CubeLayout fineLayout{s.dim, s.n, 1};
+        const CubeLayout coarseLayout{s.dim, s.n / 2, 1};
+        HaloExchanger fineHalo(pr.grid, pr.part, comm, fineLayout, 1);
+        HaloExchanger coarseHalo(pr.grid, pr.part, comm, coarseLayout, 1);
+        Field fine("fine", fineLayout, pr.part.numMyCubes());
+        Field coarse("coarse", coarseLayout, pr.part.numMyCubes());
+        pr.forCells([&](int lc, int i, int j, int k) {
+            const std::uint64_t g = pr.globalCell(lc, i, j, k);
+            fine.view(lc)(i, j, k) = noise(g);
+            if (i < s.n / 2 && j < s.n / 2 && k < std::max(1, s.n / 2 * (s.dim - 2))) {
+                coarse.view(lc)(i, j, k) = noise(g + 7919);
+            }
+        });
+        for (auto [field, halo] : {std::pair<Field*, HaloExchanger*>{&fine, &fineHalo},
+                                   std::pair<Field*, HaloExchanger*>{&coarse, &coarseHalo}}) {
+            halo->exchange(*field);
+            pr.fill.fillScalar(*field, ScalarBoundary::Pressure, 1);
+        }
+        prolongAdd(coarse, fine);
+        pr.fill.fillScalar(fine, ScalarBoundary::Pressure, 1);
+        Field exchanged = fine;
+        fineHalo.exchange(exchanged);
+        pr.fill.fillScalar(exchanged, ScalarBoundary::Pressure, 1);
+        CHECK(comm.allTrue(exchanged.data() == fine.data()));
     }
 }
 
