@@ -90,8 +90,11 @@ void BoundaryFill::fill(Field& f, int face, int layers, const Real* sign, const 
     const int n = L.n;
     const int g = L.ghost;
     // Tangential ranges cover the ghosts too; the normal index is handled below.
-    int lo[3] = {-g, -g, -L.gz()};
-    int hi[3] = {n + g, n + g, L.nz() + L.gz()};
+    int a0[3] = {-g, -g, -L.gz()};
+    int a1[3] = {n + g, n + g, L.nz() + L.gz()};
+    a0[axis] = 0;
+    a1[axis] = 1;
+    const std::ptrdiff_t stride[3] = {1, L.sy(), L.sz()};
     for (int cube : m_partition.myCubes()) {
         if (!m_grid.isBoundaryFace(cube, face)) {
             continue;
@@ -108,18 +111,15 @@ void BoundaryFill::fill(Field& f, int face, int layers, const Real* sign, const 
                 // ghost index and its mirror image along the normal axis
                 const int ghost = faceSide(face) == 0 ? -1 - m : n + m;
                 const int inner = faceSide(face) == 0 ? m : n - 1 - m;
-                int a0[3] = {lo[0], lo[1], lo[2]};
-                int a1[3] = {hi[0], hi[1], hi[2]};
-                a0[axis] = 0;
-                a1[axis] = 1;
+                // The planes of the ghosts and of their mirror images, walked
+                // with the normal index pinned to 0 (a0/a1 above).
+                const Real* in = v.origin + inner * stride[axis];
+                Real* out = v.origin + ghost * stride[axis];
                 for (int k = a0[2]; k < a1[2]; ++k) {
                     for (int j = a0[1]; j < a1[1]; ++j) {
+                        const std::ptrdiff_t row = j * stride[1] + k * stride[2];
                         for (int i = a0[0]; i < a1[0]; ++i) {
-                            int gi[3] = {i, j, k};
-                            int ii[3] = {i, j, k};
-                            gi[axis] = ghost;
-                            ii[axis] = inner;
-                            v(gi[0], gi[1], gi[2]) = s * v(ii[0], ii[1], ii[2]) + b;
+                            out[row + i] = s * in[row + i] + b;
                         }
                     }
                 }
