@@ -361,12 +361,10 @@ FluidStepStats FluidSolver::step(double dt) {
     predict(dt);                     // u*: AB2 on advection, viscous stress, body force
     faceVelocitiesFrom(m_predicted, dt); // Rhie-Chow: U*_f from u* and p^n
     divergenceRhs(dt);                   // div U*_f / dt
-    stats.maxPredictedDivergence = maxFaceDivergence();
     m_poissonTimer.start();
     stats.poisson = m_poisson.solve(m_state.pressureIncrement, m_poissonRhs);
     m_poissonTimer.stop();
     correct(dt, m_gravity);              // U_f with grad_f dp; p += dp; u with a_c
-    stats.maxDivergence = maxFaceDivergence();
     return stats;
 }
 
@@ -384,7 +382,6 @@ FluidStepStats FluidSolver::projectVelocity() {
     correct(1.0, Vec3::Zero());
     m_state.pressure.fill(0.0);
     m_state.pressureIncrement.fill(0.0);
-    stats.maxDivergence = maxFaceDivergence();
     return stats;
 }
 

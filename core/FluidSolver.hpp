@@ -41,8 +41,8 @@ namespace cubefsi {
 
 struct FluidStepStats {
     PoissonStats poisson;
-    double maxDivergence = 0.0;          // max |div U_f| over cells after projection
-    double maxPredictedDivergence = 0.0; // max |div U*_f| before it
+    // (max |div U_f| is not computed every step: a sweep and a collective
+    // that only monitors need; maxFaceDivergence() on demand.)
 };
 
 class FluidSolver {

@@ -127,6 +127,8 @@ Simulation::StageTimes Simulation::stageTimes() const {
     return t;
 }
 
+double Simulation::maxDivergence() const { return m_fluid->maxFaceDivergence(); }
+
 double Simulation::kineticEnergy() const {
     const SimulationState& s = *m_state;
     const CubeLayout& L = s.layout();
@@ -167,7 +169,7 @@ void Simulation::run(std::ostream& progress, bool quiet, const StepObserver& aft
             progress << "step " << std::setw(7) << s.step << "  t " << std::setprecision(5) << std::setw(9)
                      << s.time << " / " << m_config.time.end << "  dt " << std::setprecision(3) << r.dt
                      << "  poisson " << std::setw(3) << r.fluid.poisson.iterations << " it"
-                     << "  max|div| " << r.fluid.maxDivergence << "  " << std::setprecision(3)
+                     << "  max|div| " << maxDivergence() << "  " << std::setprecision(3)
                      << perStep * 1e3 << " ms/step  ETA " << std::setprecision(4) << eta << " s\n";
             if (m_solid) {
                 const SolidDiagnostics d = m_solid->diagnostics();

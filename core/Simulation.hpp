@@ -73,6 +73,8 @@ public:
 
     // sum over cells of rho |u|^2 / 2 V_cell (collective, rank-independent).
     double kineticEnergy() const;
+    // max over cells of |div U_f| now (collective).
+    double maxDivergence() const;
 
 private:
     CaseConfig m_config;

@@ -80,6 +80,7 @@ MonitorWriter::MonitorWriter(const CaseConfig& config, const Comm& comm, long lo
 void MonitorWriter::write(const Simulation& simulation, const StepReport& report, double wallSeconds) {
     const SimulationState& s = simulation.state();
     const double energy = simulation.kineticEnergy();
+    const double divergence = simulation.maxDivergence();
     SolidDiagnostics d;
     if (simulation.solid() != nullptr) {
         d = simulation.solid()->diagnostics();
@@ -87,7 +88,7 @@ void MonitorWriter::write(const Simulation& simulation, const StepReport& report
     if (!m_comm.isRoot()) {
         return;
     }
-    m_out << s.time << "," << s.step << "," << report.dt << "," << energy << "," << report.fluid.maxDivergence << ","
+    m_out << s.time << "," << s.step << "," << report.dt << "," << energy << "," << divergence << ","
           << report.fluid.poisson.iterations;
     for (const SolidBodyDiagnostics& b : d.bodies) {
         for (int a = 0; a < m_dim; ++a) {

@@ -66,7 +66,8 @@ CavityResult runCavity(int cubes, int n, double re, double end, int ghiaColumn, 
     Simulation sim(c, comm);
     double worstDivergence = 0.0;
     while (!sim.finished()) {
-        worstDivergence = std::max(worstDivergence, sim.step().fluid.maxDivergence);
+        sim.step();
+        worstDivergence = std::max(worstDivergence, sim.maxDivergence());
     }
     // The projection leaves div U_f = dt (rhs - A dp) in every cell: in units
     // of the lid speed over the cavity size (both 1), at most 10 x the

@@ -27,7 +27,8 @@ Errors runTaylorGreen(int n, const Comm& comm) {
     Simulation sim(c, comm);
     double maxDiv = 0.0;
     while (!sim.finished()) {
-        maxDiv = std::max(maxDiv, sim.step().fluid.maxDivergence);
+        sim.step();
+        maxDiv = std::max(maxDiv, sim.maxDivergence());
     }
     const SimulationState& s = sim.state();
     const double t = s.time;
