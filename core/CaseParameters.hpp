@@ -74,6 +74,14 @@ enum class ParticleVelocity { Face, Cell };
 // the quadratic B-spline (default) or the tent of the other transfers.
 enum class VolumeFractionKernel { Quadratic, Tent };
 
+// How the particles' stress reaches the faces (key solid_model.stress_transfer):
+// `cells` deposits it to the cell centres (normalised inside the solid) and
+// takes the mean of the two cells of each face, so the force is the central
+// divergence of the cell stress, the adjoint of the central differences that
+// give F; `faces` deposits it to each face family directly (the scheme of
+// earlier versions, which drives grid-scale velocity: README, S4).
+enum class StressTransfer { Cells, Faces };
+
 struct SolidConfig {
     std::string name;                             // default "solid<index>"
     ShapeConfig shape;
@@ -157,6 +165,7 @@ struct CaseConfig {
     // each body's viscosity gains alpha rho_s c_s h (c_s = sqrt(G / rho_s)), O(h).
     double artificialViscosity = 0.1;
     VolumeFractionKernel volumeFractionKernel = VolumeFractionKernel::Quadratic;
+    StressTransfer stressTransfer = StressTransfer::Cells;
     InitialConfig initial;
     TimeConfig time;
     PoissonConfig poisson;

@@ -39,8 +39,10 @@ SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const C
       m_workHalo(state.grid(), state.partition(), comm, m_workLayout, 1),
       m_deformation(config, state, m_workLayout, m_workHalo, boundary, m_transfer),
       m_phiWeight("phi_weight", m_workLayout, state.partition().numMyCubes(), 1),
-      m_faceWeight("face_weight", m_workLayout, state.partition().numMyCubes(), 1),
-      m_faceValues("face_values", m_workLayout, state.partition().numMyCubes(), state.dimension()) {
+      m_depositWeight("deposit_weight", m_workLayout, state.partition().numMyCubes(), 1),
+      m_faceValues("face_values", m_workLayout, state.partition().numMyCubes(), state.dimension()),
+      m_cellStress("cell_stress", m_workLayout, state.partition().numMyCubes(),
+                   state.dimension() * (state.dimension() + 1) / 2) {
     // The marker particles sample the mesh at offsets that change as the solid
     // moves; the transfers are then not adjoint to each other and a purely
     // elastic solid (mu_s = 0) has grid modes that grow from round-off
@@ -126,7 +128,11 @@ void SolidModel::update() {
     // m_phiWeight is scratch here; volumeFractionAndMixture() refills it below.
     m_deformation.rebuild(m_phiWeight); // X to cells, F^-1 = dX/dx, F (extended two cells)
     particleStress();             // F at particles (masked), sigma_p = G (F F^T - I)
-    faceStress();                 // sigma_f = (sum w sigma / sum w) min(phi_f, 1)
+    if (m_config.stressTransfer == StressTransfer::Cells) {
+        cellStressToFaces();          // sigma_c = (sum w sigma / sum w) min(phi_c, 1); faces: mean of two cells
+    } else {
+        faceStress();                 // sigma_f = (sum w sigma / sum w) min(phi_f, 1)
+    }
     volumeFractionAndMixture();   // phi, rho, mu (ghosts valid)
 }
 
@@ -181,14 +187,14 @@ void SolidModel::faceStress() {
         for (int m = 0; m < d; ++m) {
             columns.addStress(stressComponent(a, m));
         }
-        m_transfer.depositToFaces(a, particles, columns, m_faceWeight, m_faceValues);
-        m_transfer.completeDeposit(m_workHalo, DepositFields{&m_faceWeight, &m_faceValues, a});
+        m_transfer.depositToFaces(a, particles, columns, m_depositWeight, m_faceValues);
+        m_transfer.completeDeposit(m_workHalo, DepositFields{&m_depositWeight, &m_faceValues, a});
         const Axis e(a);
         for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
             const int id = m_state.partition().myCubes()[static_cast<std::size_t>(cube)];
             const bool lowWall = m_state.grid().isBoundaryFace(id, 2 * a);
             const bool highWall = m_state.grid().isBoundaryFace(id, 2 * a + 1);
-            const ConstFieldView w = static_cast<const Field&>(m_faceWeight).view(cube);
+            const ConstFieldView w = static_cast<const Field&>(m_depositWeight).view(cube);
             // Faces 0..n along a (face n: the high wall's, or filled from the
             // neighbour by the exchange below).
             const int ni = L.n + e.di;
@@ -206,6 +212,79 @@ void SolidModel::faceStress() {
                             const Real wi = w(i, j, k);
                             const Real phi = wi / (wallFace ? 0.5 * fullCell : fullCell);
                             out(i, j, k) = wi > 0.0 ? q(i, j, k) / wi * std::min(phi, 1.0) : 0.0;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    m_halo.exchange(m_state.solidStress);
+}
+
+void SolidModel::cellStressToFaces() {
+    ParticleContainer& particles = m_state.particles;
+    const CubeLayout& L = m_state.layout();
+    const int d = m_dim;
+    const int unique = d * (d + 1) / 2;
+    const Real fullCell = std::pow(m_state.grid().dx(), d);
+    // The unique components are deposited once: slot c holds StressComponent
+    // component[c] (xx, yy, xy in 2D; xx, yy, zz, xy, zx, yz in 3D), and
+    // slot[a][m] is where sigma_am is.
+    int component[6];
+    int slot[3][3];
+    {
+        int c = 0;
+        for (int a = 0; a < d; ++a) {
+            component[c] = a;
+            slot[a][a] = c++;
+        }
+        for (int a = 0; a < d; ++a) {
+            for (int m = a + 1; m < d; ++m) {
+                component[c] = stressComponent(a, m);
+                slot[a][m] = slot[m][a] = c++;
+            }
+        }
+    }
+    ParticleColumns columns(particles);
+    for (int c = 0; c < unique; ++c) {
+        columns.addStress(component[c]);
+    }
+    m_transfer.depositToCells(particles, columns, m_depositWeight, m_cellStress);
+    m_transfer.completeDeposit(m_workHalo, DepositFields{&m_depositWeight, &m_cellStress, kCellCentred});
+    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+        const ConstFieldView w = static_cast<const Field&>(m_depositWeight).view(cube);
+        for (int c = 0; c < unique; ++c) {
+            const FieldView q = m_cellStress.view(cube, c);
+            for (int k = 0; k < L.nz(); ++k) {
+                for (int j = 0; j < L.n; ++j) {
+                    for (int i = 0; i < L.n; ++i) {
+                        const Real wi = w(i, j, k);
+                        q(i, j, k) = wi > 0.0 ? q(i, j, k) / wi * std::min(wi / fullCell, 1.0) : 0.0;
+                    }
+                }
+            }
+        }
+    }
+    // Beyond a wall the stress mirrors evenly: a wall face carries the stress
+    // of the cell next to it (the deposits there were folded back already).
+    m_workHalo.exchange(m_cellStress);
+    m_boundary.fillScalar(m_cellStress, ScalarBoundary::ZeroGradient, 1);
+    // Face value = mean of the two cells: the compact divergence of it is the
+    // central divergence of the cell stress, the adjoint of the central
+    // differences that give F.
+    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+        for (int a = 0; a < d; ++a) {
+            const Axis e(a);
+            const int ni = L.n + e.di;
+            const int nj = L.n + e.dj;
+            const int nk = L.nz() + (d == 3 ? e.dk : 0);
+            for (int m = 0; m < d; ++m) {
+                const ConstFieldView q = static_cast<const Field&>(m_cellStress).view(cube, slot[a][m]);
+                const FieldView out = m_state.solidStress.view(cube, a * d + m);
+                for (int k = 0; k < nk; ++k) {
+                    for (int j = 0; j < nj; ++j) {
+                        for (int i = 0; i < ni; ++i) {
+                            out(i, j, k) = 0.5 * (q(i, j, k) + q(i - e.di, j - e.dj, k - e.dk));
                         }
                     }
                 }

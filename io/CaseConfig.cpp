@@ -455,6 +455,8 @@ void readCase(NodeReader& r, CaseConfig& c) {
         s->get("artificial_viscosity", c.artificialViscosity, Range::atLeast(0.0));
         s->getEnum("volume_fraction_kernel", c.volumeFractionKernel,
                    {{"quadratic", VolumeFractionKernel::Quadratic}, {"tent", VolumeFractionKernel::Tent}});
+        s->getEnum("stress_transfer", c.stressTransfer,
+                   {{"cells", StressTransfer::Cells}, {"faces", StressTransfer::Faces}});
         s->finish();
     }
     if (std::optional<NodeReader> s = r.section("initial")) {
@@ -856,6 +858,8 @@ std::string toYaml(const CaseConfig& c) {
     emitNumber(e, c.artificialViscosity);
     e << YAML::Key << "volume_fraction_kernel" << YAML::Value
       << (c.volumeFractionKernel == VolumeFractionKernel::Quadratic ? "quadratic" : "tent");
+    e << YAML::Key << "stress_transfer" << YAML::Value
+      << (c.stressTransfer == StressTransfer::Cells ? "cells" : "faces");
     e << YAML::EndMap;
 
     e << YAML::Key << "initial" << YAML::Value << YAML::BeginMap;

@@ -180,6 +180,8 @@ std::vector<BadCase> badCases() {
         {"solids is a map", b + "solids: {a: 1}\n", {}, {"t.yaml:14:9: solids: got a map; expected a list of solids"}},
         {"bad enum", b + "poisson:\n  solver: sor\n", {},
          {"t.yaml:15:11: poisson.solver: unknown value 'sor'; allowed: rbsor, multigrid, mgcg"}},
+        {"bad stress transfer", b + "solid_model:\n  stress_transfer: nodes\n", {},
+         {"t.yaml:15:20: solid_model.stress_transfer: unknown value 'nodes'; allowed: cells, faces"}},
         {"tolerance range", b + "poisson:\n  tolerance: 1\n", {}, {"poisson.tolerance: 1 is out of range; must be in (0, 1)"}},
         {"sor omega range", b + "poisson:\n  sor_omega: 2\n", {}, {"poisson.sor_omega: 2 is out of range; must be in [0, 2)"}},
         {"multigrid sweeps range", b + "poisson:\n  multigrid_sweeps: 0\n", {},
@@ -389,8 +391,13 @@ poisson: {solver: mgcg, tolerance: 1e-10, max_iterations: 50, sor_omega: 1.7, mu
 output: {directory: "out dir: 1", every_steps: 10, every_time: 0.25, fields: [], overwrite: true}
 checkpoint: {every_steps: 100, every_time: 1.5, every_minutes: 30, keep: 3}
 monitors: {every_steps: 5, progress_every: 20}
+solid_model: {particle_velocity: cell, artificial_viscosity: 0.3, volume_fraction_kernel: tent, stress_transfer: faces}
 )";
     CaseConfig c = parseCase(text3d, "inline3d");
+    CHECK(c.particleVelocity == ParticleVelocity::Cell);
+    CHECK(c.artificialViscosity == 0.3);
+    CHECK(c.volumeFractionKernel == VolumeFractionKernel::Tent);
+    CHECK(c.stressTransfer == StressTransfer::Faces);
     CHECK(c.name == "null");
     CHECK(c.solids.size() == 2);
     CHECK(c.solids[0].name == "solid0");
@@ -444,6 +451,7 @@ time: {end: 1, dt: 1e-3}
     CHECK(d.time.dt == 1e-3);
     CHECK(d.time.cfl == 0.5); // untouched default in fixed mode
     CHECK(d.output == OutputConfig{});
+    CHECK(d.stressTransfer == StressTransfer::Cells);
     CHECK(roundTrip(d) == d);
 
     const std::string yaml2d = toYaml(d);

@@ -20,12 +20,13 @@
 // Environment (all optional):
 //   CUBEFSI_S2_END, CUBEFSI_S2_END_<n>, CUBEFSI_S2_SIZES (default 64,128,256)
 //   CUBEFSI_S3_END, CUBEFSI_S3_END_<n>, CUBEFSI_S3_SIZES (default 32,64)
-//   CUBEFSI_S4_END (default 1), CUBEFSI_S5_END (default 16: the disc reaches the floor at t ~ 9)
+//   CUBEFSI_S4_END (default 1), CUBEFSI_S5_END (default 24: the disc reaches the floor at t ~ 9, rests by ~19)
 //   CUBEFSI_S4_CELLS, CUBEFSI_S4_CFL, CUBEFSI_S4_ALPHA (solid_model.artificial_viscosity),
-//   CUBEFSI_S4_PPC (particles per cell and direction),
-//   CUBEFSI_VF_KERNEL=tent (solid_model.volume_fraction_kernel),
+//   CUBEFSI_S4_PPC (particles per cell and direction), CUBEFSI_S4_G (shear modulus),
+//   CUBEFSI_VF_KERNEL=tent (solid_model.volume_fraction_kernel), CUBEFSI_STRESS_TRANSFER=faces
+//   (solid_model.stress_transfer),
 //   CUBEFSI_S3_ALPHA, CUBEFSI_S5_CFL, CUBEFSI_S5_ALPHA: studies only (the benchmarks use
-//   cfl 0.5 and alpha 0.1, except S3: 0.2 and S5: 0.5, as their case files)
+//   cfl 0.5 and alpha 0.1, except S5: 0.5, as their case files)
 // Resolutions may run in separate processes: the path comparisons read the
 // other resolution's centroid CSV from the report directory.
 //
@@ -342,18 +343,8 @@ void comparePaths(const Comm& comm, const std::string& bench, const std::map<int
 
 // ---------------------------------------------------------------- cases
 
-// CUBEFSI_VF_KERNEL=tent (study): the volume fraction from the tent instead of
-// the quadratic B-spline, to show the difference.
-CaseConfig withStudyKernel(CaseConfig c) {
-    const char* kernel = std::getenv("CUBEFSI_VF_KERNEL");
-    if (kernel != nullptr && std::string(kernel) == "tent") {
-        c.volumeFractionKernel = VolumeFractionKernel::Tent;
-    }
-    return c;
-}
-
 // solid_model.artificial_viscosity of the S3 and S5 case files.
-constexpr double kS3Alpha = 0.2;
+const double kS3Alpha = CaseConfig{}.artificialViscosity; // the default
 constexpr double kS5Alpha = 0.5;
 
 // S2: soft disc in the Re 100 lid cavity (Zhao, Freund & Moser 2008).
@@ -361,7 +352,7 @@ CaseConfig s2Case(int cubes, int n, double end) {
     CaseConfig c = test::discInCavityCase(1.0, cubes, n);
     c.name = "soft_disc_cavity";
     c.time.end = end;
-    return withStudyKernel(c);
+    return test::withStudySwitches(c);
 }
 
 // S3: soft sphere in the lid cube (lid z = 1 moving in +x).
@@ -390,7 +381,7 @@ CaseConfig s3Case(int cubes, int n, double end) {
     // At 32^3 alpha = 0.1 ends in a CFL failure at t = 4.98 (the sphere pressed
     // against the lid); 0.2 and 0.3 run to t = 8 (README, S3).
     c.artificialViscosity = envDouble("CUBEFSI_S3_ALPHA", kS3Alpha);
-    return withStudyKernel(c);
+    return test::withStudySwitches(c);
 }
 
 // S4: soft disc in a Taylor-Green vortex (Jain, Kamrin & Mani 2019), free-slip box.
@@ -416,7 +407,7 @@ CaseConfig s4Case(int cubes, int n, double end) {
     disc.shape.kind = ShapeKind::Circle;
     disc.shape.center = {0.5, 0.5, 0.0};
     disc.shape.radius = 0.2;
-    disc.material = {1.0, kS4G, 0.0};
+    disc.material = {1.0, envDouble("CUBEFSI_S4_G", kS4G), 0.0}; // study only: the benchmark's G is 1
     c.artificialViscosity = envDouble("CUBEFSI_S4_ALPHA", c.artificialViscosity);
     const int ppc = static_cast<int>(envDouble("CUBEFSI_S4_PPC", 2));
     disc.particlesPerCell = {ppc, ppc, 1};
@@ -424,7 +415,7 @@ CaseConfig s4Case(int cubes, int n, double end) {
     c.time.end = end;
     c.time.mode = TimeStepMode::Cfl;
     c.time.cfl = 0.5;
-    return withStudyKernel(c);
+    return test::withStudySwitches(c);
 }
 
 Vec3 s4Velocity(const Vec3& x) {
@@ -457,7 +448,7 @@ CaseConfig s5Case(int n, double end) {
     c.time.cfl = envDouble("CUBEFSI_S5_CFL", 0.5);
     // alpha = 0.1 ends in a CFL failure at t = 8.06, 0.2 at 10.76, 0.3 at 13.98 (README, S5).
     c.artificialViscosity = envDouble("CUBEFSI_S5_ALPHA", kS5Alpha);
-    return withStudyKernel(c);
+    return test::withStudySwitches(c);
 }
 
 // ---------------------------------------------------------------- S4 energy
@@ -595,7 +586,8 @@ Energy energy(const Simulation& sim, const Comm& comm) {
 }
 
 struct EnergyBudget {
-    std::vector<std::array<double, 6>> rows; // t, kinetic, strain, dissipated, total, kinetic from U_f
+    // t, kinetic, strain, dissipated, total, kinetic from U_f, dissipated and total with the scheme's power
+    std::vector<std::array<double, 8>> rows;
     double maxRelativeDrift = 0.0;            // max |total - total(0)| / total(0)
     double timeOfMaxDrift = 0.0;
     double maxRelativeDriftFaces = 0.0;       // the same with the kinetic energy of U_f
@@ -618,7 +610,8 @@ void runS4(Simulation& sim, const Comm& comm, double end, double sampleEvery, En
     const double total0 = e.kinetic + e.strain;
     auto push = [&]() {
         const double total = e.kinetic + e.strain + dissipated;
-        budget.rows.push_back({sim.state().time, e.kinetic, e.strain, dissipated, total, e.kineticFaces});
+        budget.rows.push_back({sim.state().time, e.kinetic, e.strain, dissipated, total, e.kineticFaces,
+                               dissipatedScheme, e.kinetic + e.strain + dissipatedScheme});
         budget.finalRelativeDrift = (total - total0) / total0;
     };
     push();
@@ -974,11 +967,13 @@ TEST_CASE("S4 soft disc in a Taylor-Green vortex at 128^2: energy budget", "[.va
         std::ofstream csv(dir + "/s4_energy_" + std::to_string(cells) +
                           (c.time.cfl != 0.5 ? "_cfl" + formatTime(c.time.cfl) : std::string()) + ".csv");
         csv << "# cubefsi S4 disc in a Taylor-Green vortex, " << cells
-            << "^2; dissipated = trapezoid integral of sum 2 mu D:D V (central differences of cell u)\n"
-            << "t,kinetic,strain,dissipated,total,kinetic_faces\n"
+            << "^2; dissipated = trapezoid integral of sum 2 mu D:D V (central differences of cell u); "
+               "dissipated_scheme = the same of the scheme's viscous power -sum u . (div tau) V\n"
+            << "t,kinetic,strain,dissipated,total,kinetic_faces,dissipated_scheme,total_scheme\n"
             << std::setprecision(12);
         for (const auto& r : b.rows) {
-            csv << r[0] << "," << r[1] << "," << r[2] << "," << r[3] << "," << r[4] << "," << r[5] << "\n";
+            csv << r[0] << "," << r[1] << "," << r[2] << "," << r[3] << "," << r[4] << "," << r[5] << "," << r[6]
+                << "," << r[7] << "\n";
         }
         std::ofstream steps(dir + "/s4_steps_" + std::to_string(cells) +
                             (c.time.cfl != 0.5 ? "_cfl" + formatTime(c.time.cfl) : std::string()) + ".csv");
@@ -1025,11 +1020,14 @@ TEST_CASE("S4 soft disc in a Taylor-Green vortex at 128^2: energy budget", "[.va
     record(comm, "s4", run, "det F max at end", d.detFMax);
     CHECK(ok);
     CHECK(b.maxRelativeDrift <= 0.02); // target: the sum stays within 2 %
+    // The discrete system's own budget (the scheme's viscous power): 1.5 % with
+    // the cell transfer of the stress, 10.9 % with the face transfer.
+    CHECK(b.maxRelativeDriftScheme <= 0.02);
 }
 
 TEST_CASE("S5 heavy elastic disc settling at 64 x 128", "[.validation][s5]") {
     const Comm comm;
-    const double end = envDouble("CUBEFSI_S5_END", 16.0);
+    const double end = envDouble("CUBEFSI_S5_END", 24.0);
     const int n = 32; // 2 x 4 cubes of 32^2: 64 x 128 cells
     const std::string run = "64x128";
     Simulation sim(s5Case(n, end), comm);

@@ -5,6 +5,7 @@
 #include "core/ExactSolutions.hpp"
 #include "core/TimeStepControl.hpp"
 #include "tests/support/FluidCases.hpp"
+#include "tests/support/SolidCases.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -65,7 +66,7 @@ CaseConfig couetteCase(int cellsPerCube, int cubesY) {
     c.solids.push_back(slab);
     c.time.mode = TimeStepMode::Cfl;
     c.time.cfl = 0.9;
-    return c;
+    return test::withStudySwitches(c);
 }
 
 struct Profile {

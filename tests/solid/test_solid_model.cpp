@@ -62,6 +62,64 @@ Eigen::Matrix3d in3d(const Eigen::Matrix2d& A) {
     return A3;
 }
 
+// The face stresses against a uniform particle stress sigma: the largest
+// error on faces whose two cells are full of solid (phi = 1), the largest
+// value on faces whose two cells hold none, and the number of full faces.
+struct FaceStressCheck {
+    double fullError = 0.0, emptyValue = 0.0;
+    double fullFaces = 0.0;
+};
+FaceStressCheck faceStressAgainst(const Simulation& sim, const Eigen::Matrix2d& sigma, const Comm& comm) {
+    const SimulationState& s = sim.state();
+    const CubeLayout& L = s.layout();
+    FaceStressCheck r;
+    for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
+        const ConstFieldView phi = s.volumeFraction.view(cube);
+        for (int a = 0; a < 2; ++a) {
+            const int di = a == 0, dj = a == 1;
+            for (int m = 0; m < 2; ++m) {
+                const ConstFieldView f = s.solidStress.view(cube, a * 2 + m);
+                for (int j = 0; j < L.n; ++j) {
+                    for (int i = 0; i < L.n; ++i) {
+                        const double lo = phi(i - di, j - dj), hi = phi(i, j);
+                        if (std::min(lo, hi) >= 1.0 - 1e-12) {
+                            r.fullError = std::max(r.fullError, std::abs(f(i, j) - sigma(a, m)));
+                            r.fullFaces += 1.0;
+                        } else if (std::max(lo, hi) == 0.0) {
+                            r.emptyValue = std::max(r.emptyValue, std::abs(f(i, j)));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    return {comm.max(r.fullError), comm.max(r.emptyValue), comm.sum(r.fullFaces)};
+}
+
+// The solid force sum_a (sigma_f(c + e_a) - sigma_f(c)) / h per cell and
+// component m, projected on the odd-even mode (-1)^(i+j): the projection and
+// the sum of the magnitudes it is made of.
+std::pair<double, double> oddEvenForce(const Simulation& sim, int m, const Comm& comm) {
+    const SimulationState& s = sim.state();
+    const CubeLayout& L = s.layout();
+    double projection = 0.0, magnitude = 0.0;
+    for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
+        const Int3 o = s.grid().cellOrigin(s.partition().myCubes()[static_cast<std::size_t>(cube)]);
+        for (int j = 0; j < L.n; ++j) {
+            for (int i = 0; i < L.n; ++i) {
+                double f = 0.0;
+                for (int a = 0; a < 2; ++a) {
+                    const ConstFieldView sf = s.solidStress.view(cube, a * 2 + m);
+                    f += sf(i + (a == 0), j + (a == 1)) - sf(i, j);
+                }
+                projection += ((o[0] + i + o[1] + j) % 2 == 0 ? 1.0 : -1.0) * f;
+                magnitude += std::abs(f);
+            }
+        }
+    }
+    return {comm.sum(projection), comm.sum(magnitude)};
+}
+
 } // namespace
 
 TEST_CASE("F from the reference map is exact for a rigid rotation and a stretch", "[solid][mpi]") {
@@ -86,6 +144,26 @@ TEST_CASE("F from the reference map is exact for a rigid rotation and a stretch"
     std::tie(errF, errS) = affineErrors(sim, in3d(stretch), 0.1, comm);
     CHECK(errF < 1e-12);
     CHECK(errS < 1e-12);
+}
+
+TEST_CASE("A uniform particle stress reaches the faces inside the body, nothing outside", "[solid][mpi]") {
+    // Both transfers (solid_model.stress_transfer): the normalised deposit
+    // reproduces a uniform stress where the cells are full of solid.
+    const Comm comm;
+    for (StressTransfer transfer : {StressTransfer::Cells, StressTransfer::Faces}) {
+        CaseConfig c = discCase(0.0, 4, 16);
+        c.stressTransfer = transfer;
+        Simulation sim(c, comm);
+        Eigen::Matrix2d A;
+        A << 1.1, 0.3, -0.05, 0.95;
+        setAffineReferenceMap(sim, A);
+        const Eigen::Matrix2d sigma = 0.1 * (A * A.transpose() - Eigen::Matrix2d::Identity());
+        const FaceStressCheck r = faceStressAgainst(sim, sigma, comm);
+        INFO("transfer " << (transfer == StressTransfer::Cells ? "cells" : "faces"));
+        CHECK(r.fullFaces > 1000.0); // the disc covers ~800 cells, two face families
+        CHECK(r.fullError < 1e-12);
+        CHECK(r.emptyValue == 0.0);
+    }
 }
 
 TEST_CASE("A stress-free disc at rest stays at rest", "[solid][mpi]") {
@@ -222,4 +300,37 @@ TEST_CASE("F is exact for an affine map of a sphere in 3D", "[solid][mpi]") {
     CHECK(errF < 1e-12);
     CHECK(errS < 1e-12);
     CHECK(sim.solid()->unsupportedParticles() == 0);
+}
+
+TEST_CASE("The cell transfer of the stress does not force the odd-even velocity mode", "[solid][mpi]") {
+    // Its force is the central divergence of the cell stress: projected on
+    // (-1)^(i+j) it vanishes (the sum telescopes), as F's central differences
+    // do not see that mode either. The face transfer forces it.
+    const Comm comm;
+    for (StressTransfer transfer : {StressTransfer::Cells, StressTransfer::Faces}) {
+        CaseConfig c = discCase(0.0, 4, 16);
+        c.stressTransfer = transfer;
+        Simulation sim(c, comm);
+        ParticleContainer& particles = sim.state().particles;
+        for (int l = 0; l < particles.numSets(); ++l) {
+            ParticleSet& set = particles.set(l);
+            for (std::size_t p = 0; p < set.size(); ++p) {
+                const double x = set.x(0)[p], y = set.x(1)[p];
+                set.refMap(0)[p] = x + 0.02 * std::sin(7.0 * x) * std::cos(5.0 * y);
+                set.refMap(1)[p] = y - 0.03 * std::cos(6.0 * x + 1.0) * std::sin(4.0 * y);
+            }
+        }
+        sim.solid()->update();
+        INFO("transfer " << (transfer == StressTransfer::Cells ? "cells" : "faces"));
+        for (int m = 0; m < 2; ++m) {
+            const auto [projection, magnitude] = oddEvenForce(sim, m, comm);
+            INFO("component " << m << ": projection " << projection << " of " << magnitude);
+            CHECK(magnitude > 1e-3);
+            if (transfer == StressTransfer::Cells) {
+                CHECK(std::abs(projection) < 1e-12 * magnitude);
+            } else {
+                CHECK(std::abs(projection) > 1e-3 * magnitude);
+            }
+        }
+    }
 }

@@ -3,6 +3,9 @@
 
 #include "core/CaseParameters.hpp"
 
+#include <cstdlib>
+#include <string>
+
 namespace cubefsi::test {
 
 // The soft disc of BENCHMARKS.md S2 (radius 0.2 at (0.6, 0.5), rho 1,
@@ -28,6 +31,22 @@ inline CaseConfig discInCavityCase(double lid, int cubes, int n) {
     c.time.end = 1.0;
     c.time.mode = TimeStepMode::Cfl;
     c.time.cfl = 0.5;
+    return c;
+}
+
+// Study switches of the solid benchmarks (environment; CI never sets them):
+// CUBEFSI_VF_KERNEL=tent (solid_model.volume_fraction_kernel) and
+// CUBEFSI_STRESS_TRANSFER=faces (solid_model.stress_transfer), to show what
+// the defaults change.
+inline CaseConfig withStudySwitches(CaseConfig c) {
+    const char* kernel = std::getenv("CUBEFSI_VF_KERNEL");
+    if (kernel != nullptr && std::string(kernel) == "tent") {
+        c.volumeFractionKernel = VolumeFractionKernel::Tent;
+    }
+    const char* stress = std::getenv("CUBEFSI_STRESS_TRANSFER");
+    if (stress != nullptr && std::string(stress) == "faces") {
+        c.stressTransfer = StressTransfer::Faces;
+    }
     return c;
 }
 
