@@ -54,13 +54,9 @@ inline Parent parentOf(int f) { return Parent{f >> 1, 2 * (f & 1) - 1}; }
 // from the same coarse values.
 void prolongCube2(const ConstFieldView& c, const FieldView& f, int nc) {
     for (int fj = -1; fj <= 2 * nc; ++fj) {
-        const Parent pj = parentOf(fj);
-        const int j = pj.index;
-        const int sy = pj.side;
+        const auto [j, sy] = parentOf(fj);
         for (int fi = -1; fi <= 2 * nc; ++fi) {
-            const Parent pi = parentOf(fi);
-            const int i = pi.index;
-            const int sx = pi.side;
+            const auto [i, sx] = parentOf(fi);
             const Real centre = 9.0 / 16.0 * c(i, j);
             f(fi, fj) += centre + 3.0 / 16.0 * (c(i + sx, j) + c(i, j + sy)) +
                          1.0 / 16.0 * c(i + sx, j + sy);
@@ -74,17 +70,11 @@ void prolongCube3(const ConstFieldView& c, const FieldView& f, int nc) {
     constexpr Real w2 = 3.0 / 64.0;
     constexpr Real w3 = 1.0 / 64.0;
     for (int fk = -1; fk <= 2 * nc; ++fk) {
-        const Parent pk = parentOf(fk);
-        const int k = pk.index;
-        const int sz = pk.side;
+        const auto [k, sz] = parentOf(fk);
         for (int fj = -1; fj <= 2 * nc; ++fj) {
-            const Parent pj = parentOf(fj);
-            const int j = pj.index;
-            const int sy = pj.side;
+            const auto [j, sy] = parentOf(fj);
             for (int fi = -1; fi <= 2 * nc; ++fi) {
-                const Parent pi = parentOf(fi);
-                const int i = pi.index;
-                const int sx = pi.side;
+                const auto [i, sx] = parentOf(fi);
                 const Real centre = w0 * c(i, j, k);
                 const Real faces = c(i + sx, j, k) + c(i, j + sy, k) + c(i, j, k + sz);
                 const Real edges =

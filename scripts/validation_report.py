@@ -178,7 +178,9 @@ def plot_s4(report):
             ax.plot(c["t"], c["kinetic_faces"], ":", color="C0", label="kinetic (faces, check)")
         ax.plot(c["t"], c["strain"], "-", label="strain")
         ax.plot(c["t"], c["dissipated"], "-", label="dissipated (time integral)")
-        ax.plot(c["t"], c["total"], "k-", lw=2, label="total")
+        ax.plot(c["t"], c["total"], "k-", lw=2, label="total (central-difference dissipation)")
+        if "total_scheme" in c:
+            ax.plot(c["t"], c["total_scheme"], "k--", lw=1.5, label="total (the scheme's viscous power)")
         e0 = c["total"][0]
         ax.axhspan(0.98 * e0, 1.02 * e0, color="0.85", alpha=0.6, label="$\\pm$2 % of initial")
         ax.set_xlabel("t")

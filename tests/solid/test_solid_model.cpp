@@ -17,6 +17,13 @@ namespace {
 
 CaseConfig discCase(double lid, int cubes, int n) { return test::discInCavityCase(lid, cubes, n); }
 
+// The disc at rest on 64^2 cells with the given stress transfer.
+CaseConfig discWithTransfer(StressTransfer transfer) {
+    CaseConfig c = discCase(0.0, 4, 16);
+    c.stressTransfer = transfer;
+    return c;
+}
+
 // Replaces every particle's reference map by X = A^-1 (x - c) + c, so F = A.
 void setAffineReferenceMap(Simulation& sim, const Eigen::Matrix2d& A) {
     const Eigen::Matrix2d inv = A.inverse();
@@ -151,9 +158,7 @@ TEST_CASE("A uniform particle stress reaches the faces inside the body, nothing 
     // reproduces a uniform stress where the cells are full of solid.
     const Comm comm;
     for (StressTransfer transfer : {StressTransfer::Cells, StressTransfer::Faces}) {
-        CaseConfig c = discCase(0.0, 4, 16);
-        c.stressTransfer = transfer;
-        Simulation sim(c, comm);
+        Simulation sim(discWithTransfer(transfer), comm);
         Eigen::Matrix2d A;
         A << 1.1, 0.3, -0.05, 0.95;
         setAffineReferenceMap(sim, A);
@@ -308,9 +313,7 @@ TEST_CASE("The cell transfer of the stress does not force the odd-even velocity 
     // do not see that mode either. The face transfer forces it.
     const Comm comm;
     for (StressTransfer transfer : {StressTransfer::Cells, StressTransfer::Faces}) {
-        CaseConfig c = discCase(0.0, 4, 16);
-        c.stressTransfer = transfer;
-        Simulation sim(c, comm);
+        Simulation sim(discWithTransfer(transfer), comm);
         ParticleContainer& particles = sim.state().particles;
         for (int l = 0; l < particles.numSets(); ++l) {
             ParticleSet& set = particles.set(l);
