@@ -30,11 +30,11 @@ solids:
 
 # Resting on the floor needs more damping than the default 0.1 (README, S5;
 # there is no contact model, the film under the disc is not resolved). With
-# the stress transferred through the cells (the default) and 0.1 the disc
-# comes to rest (t ~ 13.6) but a mode under it grows and the run stops with a
-# CFL error at t = 17.3; with 0.5 it comes to rest at t ~ 19 and runs to
-# t = 30 (brief bursts, det F within [0.72, 2.13]). The previous face
-# transfer with 0.1 failed at t = 8.06, with 0.5 a mode grew from t ~ 18.
+# 0.1 the run ends in a CFL failure at t = 8.06 near the floor, 0.2 at
+# t = 10.76, 0.3 at t = 13.98; with 0.5 the disc comes to rest (|v| < 1e-3
+# from t = 11.4) and a slow mode under it grows again from t ~ 18. With
+# solid_model.stress_transfer: cells and 0.5 it comes to rest at t ~ 19 and
+# runs to t = 30 (brief bursts, det F within [0.72, 2.13]).
 solid_model:
   artificial_viscosity: 0.5
 

@@ -30,9 +30,11 @@ solids:
       viscosity: 0.01
     particles_per_cell: 2
 
-# solid_model.artificial_viscosity is the default 0.1 (the previous face
-# transfer of the stress needed 0.2: with 0.1 it ended in a CFL failure at
-# t = 4.98 at 32^3, the sphere pressed against the lid; README, S3).
+# The default 0.1 ends in a CFL failure at t = 4.98 at 32^3 (sphere pressed
+# against the lid); 0.2 runs to t = 8. With solid_model.stress_transfer:
+# cells, 0.1 runs to t = 8 (README, S3).
+solid_model:
+  artificial_viscosity: 0.2
 
 time:
   end: 8

@@ -391,13 +391,13 @@ poisson: {solver: mgcg, tolerance: 1e-10, max_iterations: 50, sor_omega: 1.7, mu
 output: {directory: "out dir: 1", every_steps: 10, every_time: 0.25, fields: [], overwrite: true}
 checkpoint: {every_steps: 100, every_time: 1.5, every_minutes: 30, keep: 3}
 monitors: {every_steps: 5, progress_every: 20}
-solid_model: {particle_velocity: cell, artificial_viscosity: 0.3, volume_fraction_kernel: tent, stress_transfer: faces}
+solid_model: {particle_velocity: cell, artificial_viscosity: 0.3, volume_fraction_kernel: tent, stress_transfer: cells}
 )";
     CaseConfig c = parseCase(text3d, "inline3d");
     CHECK(c.particleVelocity == ParticleVelocity::Cell);
     CHECK(c.artificialViscosity == 0.3);
     CHECK(c.volumeFractionKernel == VolumeFractionKernel::Tent);
-    CHECK(c.stressTransfer == StressTransfer::Faces);
+    CHECK(c.stressTransfer == StressTransfer::Cells);
     CHECK(c.name == "null");
     CHECK(c.solids.size() == 2);
     CHECK(c.solids[0].name == "solid0");
@@ -451,7 +451,7 @@ time: {end: 1, dt: 1e-3}
     CHECK(d.time.dt == 1e-3);
     CHECK(d.time.cfl == 0.5); // untouched default in fixed mode
     CHECK(d.output == OutputConfig{});
-    CHECK(d.stressTransfer == StressTransfer::Cells);
+    CHECK(d.stressTransfer == StressTransfer::Faces);
     CHECK(roundTrip(d) == d);
 
     const std::string yaml2d = toYaml(d);

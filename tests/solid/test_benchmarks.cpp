@@ -23,10 +23,10 @@
 //   CUBEFSI_S4_END (default 1), CUBEFSI_S5_END (default 24: the disc reaches the floor at t ~ 9, rests by ~19)
 //   CUBEFSI_S4_CELLS, CUBEFSI_S4_CFL, CUBEFSI_S4_ALPHA (solid_model.artificial_viscosity),
 //   CUBEFSI_S4_PPC (particles per cell and direction), CUBEFSI_S4_G (shear modulus),
-//   CUBEFSI_VF_KERNEL=tent (solid_model.volume_fraction_kernel), CUBEFSI_STRESS_TRANSFER=faces
-//   (solid_model.stress_transfer),
+//   CUBEFSI_VF_KERNEL=tent (solid_model.volume_fraction_kernel), CUBEFSI_STRESS_TRANSFER=cells
+//   or faces (solid_model.stress_transfer),
 //   CUBEFSI_S3_ALPHA, CUBEFSI_S5_CFL, CUBEFSI_S5_ALPHA: studies only (the benchmarks use
-//   cfl 0.5 and alpha 0.1, except S5: 0.5, as their case files)
+//   cfl 0.5 and alpha 0.1, except S3: 0.2 and S5: 0.5, as their case files)
 // Resolutions may run in separate processes: the path comparisons read the
 // other resolution's centroid CSV from the report directory.
 //
@@ -344,7 +344,7 @@ void comparePaths(const Comm& comm, const std::string& bench, const std::map<int
 // ---------------------------------------------------------------- cases
 
 // solid_model.artificial_viscosity of the S3 and S5 case files.
-const double kS3Alpha = CaseConfig{}.artificialViscosity; // the default
+constexpr double kS3Alpha = 0.2;
 constexpr double kS5Alpha = 0.5;
 
 // S2: soft disc in the Re 100 lid cavity (Zhao, Freund & Moser 2008).
@@ -1020,8 +1020,8 @@ TEST_CASE("S4 soft disc in a Taylor-Green vortex at 128^2: energy budget", "[.va
     record(comm, "s4", run, "det F max at end", d.detFMax);
     CHECK(ok);
     CHECK(b.maxRelativeDrift <= 0.02); // target: the sum stays within 2 %
-    // The discrete system's own budget (the scheme's viscous power): 1.5 % with
-    // the cell transfer of the stress, 10.9 % with the face transfer.
+    // The discrete system's own budget (the scheme's viscous power): 10.9 % with
+    // the face transfer of the stress (default), 1.5 % with the cell transfer.
     CHECK(b.maxRelativeDriftScheme <= 0.02);
 }
 

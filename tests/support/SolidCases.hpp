@@ -36,8 +36,8 @@ inline CaseConfig discInCavityCase(double lid, int cubes, int n) {
 
 // Study switches of the solid benchmarks (environment; CI never sets them):
 // CUBEFSI_VF_KERNEL=tent (solid_model.volume_fraction_kernel) and
-// CUBEFSI_STRESS_TRANSFER=faces (solid_model.stress_transfer), to show what
-// the defaults change.
+// CUBEFSI_STRESS_TRANSFER=cells or faces (solid_model.stress_transfer), to
+// compare with the defaults.
 inline CaseConfig withStudySwitches(CaseConfig c) {
     const char* kernel = std::getenv("CUBEFSI_VF_KERNEL");
     if (kernel != nullptr && std::string(kernel) == "tent") {
@@ -46,6 +46,8 @@ inline CaseConfig withStudySwitches(CaseConfig c) {
     const char* stress = std::getenv("CUBEFSI_STRESS_TRANSFER");
     if (stress != nullptr && std::string(stress) == "faces") {
         c.stressTransfer = StressTransfer::Faces;
+    } else if (stress != nullptr && std::string(stress) == "cells") {
+        c.stressTransfer = StressTransfer::Cells;
     }
     return c;
 }
