@@ -39,7 +39,7 @@ solid_model:
   artificial_viscosity: 0.5
 
 time:
-  end: 24
+  end: 16
   cfl: 0.5
 
 poisson:
