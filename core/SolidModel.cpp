@@ -41,7 +41,9 @@ SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const C
       m_phiWeight("phi_weight", m_workLayout, state.partition().numMyCubes(), 1),
       m_depositWeight("deposit_weight", m_workLayout, state.partition().numMyCubes(), 1),
       m_faceValues("face_values", m_workLayout, state.partition().numMyCubes(), state.dimension()),
-      m_cellStress("cell_stress", m_workLayout, state.partition().numMyCubes(),
+      // Only the cell transfer needs it (6 components in 3D: ~58 B per cell).
+      m_cellStress("cell_stress", m_workLayout,
+                   config.stressTransfer == StressTransfer::Cells ? state.partition().numMyCubes() : 0,
                    state.dimension() * (state.dimension() + 1) / 2) {
     // The marker particles sample the mesh at offsets that change as the solid
     // moves; the transfers are then not adjoint to each other and a purely
