@@ -25,7 +25,7 @@
 //   CUBEFSI_S4_PPC (particles per cell and direction), CUBEFSI_S4_G (shear modulus),
 //   CUBEFSI_VF_KERNEL=tent (solid_model.volume_fraction_kernel), CUBEFSI_STRESS_TRANSFER=cells
 //   or faces (solid_model.stress_transfer),
-//   CUBEFSI_S3_ALPHA, CUBEFSI_S5_CFL, CUBEFSI_S5_ALPHA: studies only (the benchmarks use
+//   CUBEFSI_S2_ALPHA, CUBEFSI_S3_ALPHA, CUBEFSI_S5_CFL, CUBEFSI_S5_ALPHA: studies only (the benchmarks use
 //   cfl 0.5 and alpha 0.1, except S3: 0.2 and S5: 0.5, as their case files)
 // Resolutions may run in separate processes: the path comparisons read the
 // other resolution's centroid CSV from the report directory.
@@ -352,6 +352,7 @@ CaseConfig s2Case(int cubes, int n, double end) {
     CaseConfig c = test::discInCavityCase(1.0, cubes, n);
     c.name = "soft_disc_cavity";
     c.time.end = end;
+    c.artificialViscosity = envDouble("CUBEFSI_S2_ALPHA", c.artificialViscosity); // study only
     return test::withStudySwitches(c);
 }
 
