@@ -28,6 +28,14 @@ int stressComponent(int a, int m) {
     return SigmaZX;
 }
 
+// The stress deposited as (sum w V sigma_p, sum w V) normalised inside the
+// solid: the weighted mean of the particles' stress, scaled by the covered
+// fraction min(weight / full, 1) where the solid is partial; zero where no
+// particle reaches. Both stress transfers use it.
+inline Real normalisedInSolid(Real sum, Real weight, Real full) {
+    return weight > 0.0 ? sum / weight * std::min(weight / full, 1.0) : 0.0;
+}
+
 } // namespace
 
 SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const Comm& comm, HaloExchanger& halo,
@@ -211,9 +219,8 @@ void SolidModel::faceStress() {
                             const int along = e.di * i + e.dj * j + e.dk * k;
                             // A wall face has half a control volume in the domain.
                             const bool wallFace = (along == 0 && lowWall) || (along == L.n && highWall);
-                            const Real wi = w(i, j, k);
-                            const Real phi = wi / (wallFace ? 0.5 * fullCell : fullCell);
-                            out(i, j, k) = wi > 0.0 ? q(i, j, k) / wi * std::min(phi, 1.0) : 0.0;
+                            out(i, j, k) = normalisedInSolid(q(i, j, k), w(i, j, k),
+                                                             wallFace ? 0.5 * fullCell : fullCell);
                         }
                     }
                 }
@@ -227,29 +234,16 @@ void SolidModel::cellStressToFaces() {
     ParticleContainer& particles = m_state.particles;
     const CubeLayout& L = m_state.layout();
     const int d = m_dim;
-    const int unique = d * (d + 1) / 2;
     const Real fullCell = std::pow(m_state.grid().dx(), d);
-    // The unique components are deposited once: slot c holds StressComponent
-    // component[c] (xx, yy, xy in 2D; xx, yy, zz, xy, zx, yz in 3D), and
-    // slot[a][m] is where sigma_am is.
-    int component[6];
-    int slot[3][3];
-    {
-        int c = 0;
-        for (int a = 0; a < d; ++a) {
-            component[c] = a;
-            slot[a][a] = c++;
-        }
-        for (int a = 0; a < d; ++a) {
-            for (int m = a + 1; m < d; ++m) {
-                component[c] = stressComponent(a, m);
-                slot[a][m] = slot[m][a] = c++;
-            }
-        }
-    }
+    // Each symmetric component is deposited once; slot[a][m] is where sigma_am is.
     ParticleColumns columns(particles);
-    for (int c = 0; c < unique; ++c) {
-        columns.addStress(component[c]);
+    int slot[3][3];
+    int unique = 0;
+    for (int a = 0; a < d; ++a) {
+        for (int m = a; m < d; ++m) {
+            columns.addStress(stressComponent(a, m));
+            slot[a][m] = slot[m][a] = unique++;
+        }
     }
     m_transfer.depositToCells(particles, columns, m_depositWeight, m_cellStress);
     m_transfer.completeDeposit(m_workHalo, DepositFields{&m_depositWeight, &m_cellStress, kCellCentred});
@@ -260,8 +254,7 @@ void SolidModel::cellStressToFaces() {
             for (int k = 0; k < L.nz(); ++k) {
                 for (int j = 0; j < L.n; ++j) {
                     for (int i = 0; i < L.n; ++i) {
-                        const Real wi = w(i, j, k);
-                        q(i, j, k) = wi > 0.0 ? q(i, j, k) / wi * std::min(wi / fullCell, 1.0) : 0.0;
+                        q(i, j, k) = normalisedInSolid(q(i, j, k), w(i, j, k), fullCell);
                     }
                 }
             }

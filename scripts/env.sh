@@ -12,7 +12,8 @@ fi
 # oversubscribed (more ranks than cores, --oversubscribe) and spins otherwise.
 # Forcing the yield for every job (as this file did) puts a sched_yield
 # system call into every poll of every halo exchange: B1 at 2 ranks on
-# 2 cores ran 10-28 % slower (4 interleaved pairs, see the README).
+# 2 cores ran 7 % (16^2 cubes) and 13 % (64^2 cubes) slower, medians of 5
+# interleaved pairs (README, Performance).
 
 # mpirun flags for N ranks: --oversubscribe only when N exceeds the cores.
 cubefsi_mpirun_flags() {

@@ -814,7 +814,7 @@ TEST_CASE("Poisson: prolongAdd leaves the fine ghosts equal to the neighbours' n
         pr.forCells([&](int lc, int i, int j, int k) {
             const std::uint64_t g = pr.globalCell(lc, i, j, k);
             fine.view(lc)(i, j, k) = noise(g);
-            if (i < s.n / 2 && j < s.n / 2 && k < std::max(1, s.n / 2 * (s.dim - 2))) {
+            if (i < s.n / 2 && j < s.n / 2 && (s.dim == 2 || k < s.n / 2)) { // the coarse interior
                 coarse.view(lc)(i, j, k) = noise(g + 7919);
             }
         });

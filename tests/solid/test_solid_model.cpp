@@ -2,7 +2,9 @@
 // exact for affine maps (rigid rotation -> F = R, det F = 1, sigma = 0;
 // a uniform stretch -> the expected B and sigma; in 2D and 3D), a stress-free
 // disc at rest stays at rest, a short disc-in-cavity run does not depend on
-// the rank count, and bodies in contact do not mix their reference maps.
+// the rank count, bodies in contact do not mix their reference maps, and
+// both stress transfers (faces, cells) carry a uniform stress exactly, the
+// cell transfer without forcing the odd-even velocity mode.
 #include "tests/support/FluidCases.hpp"
 #include "tests/support/SolidCases.hpp"
 

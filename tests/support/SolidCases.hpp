@@ -4,6 +4,7 @@
 #include "core/CaseParameters.hpp"
 
 #include <cstdlib>
+#include <stdexcept>
 #include <string>
 
 namespace cubefsi::test {
@@ -37,17 +38,21 @@ inline CaseConfig discInCavityCase(double lid, int cubes, int n) {
 // Study switches of the solid benchmarks (environment; CI never sets them):
 // CUBEFSI_VF_KERNEL=tent (solid_model.volume_fraction_kernel) and
 // CUBEFSI_STRESS_TRANSFER=cells or faces (solid_model.stress_transfer), to
-// compare with the defaults.
+// compare with the defaults. Any other value is an error, so a typo does not
+// silently run the default.
 inline CaseConfig withStudySwitches(CaseConfig c) {
-    const char* kernel = std::getenv("CUBEFSI_VF_KERNEL");
-    if (kernel != nullptr && std::string(kernel) == "tent") {
+    if (const char* kernel = std::getenv("CUBEFSI_VF_KERNEL")) {
+        if (std::string(kernel) != "tent") {
+            throw std::runtime_error("CUBEFSI_VF_KERNEL: '" + std::string(kernel) + "'; allowed: tent");
+        }
         c.volumeFractionKernel = VolumeFractionKernel::Tent;
     }
-    const char* stress = std::getenv("CUBEFSI_STRESS_TRANSFER");
-    if (stress != nullptr && std::string(stress) == "faces") {
-        c.stressTransfer = StressTransfer::Faces;
-    } else if (stress != nullptr && std::string(stress) == "cells") {
-        c.stressTransfer = StressTransfer::Cells;
+    if (const char* stress = std::getenv("CUBEFSI_STRESS_TRANSFER")) {
+        const std::string v(stress);
+        if (v != "cells" && v != "faces") {
+            throw std::runtime_error("CUBEFSI_STRESS_TRANSFER: '" + v + "'; allowed: cells, faces");
+        }
+        c.stressTransfer = v == "cells" ? StressTransfer::Cells : StressTransfer::Faces;
     }
     return c;
 }
