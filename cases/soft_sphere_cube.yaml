@@ -30,11 +30,10 @@ solids:
       viscosity: 0.01
     particles_per_cell: 2
 
-# The default 0.1 ends in a CFL failure at t = 4.98 at 32^3 (sphere pressed
-# against the lid); 0.2 runs to t = 8. With solid_model.stress_transfer:
-# cells, 0.1 runs to t = 8 (README, S3).
-solid_model:
-  artificial_viscosity: 0.2
+# The default damping (solid_model.artificial_viscosity 0.1) runs to t = 8
+# with the default cell transfer of the stress; with stress_transfer: faces
+# it needs 0.2 (0.1: a CFL failure at t = 4.98 at 32^3, the sphere pressed
+# against the lid; README, S3).
 
 time:
   end: 8

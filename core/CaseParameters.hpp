@@ -75,12 +75,12 @@ enum class ParticleVelocity { Face, Cell };
 enum class VolumeFractionKernel { Quadratic, Tent };
 
 // How the particles' stress reaches the faces (key solid_model.stress_transfer):
-// `faces` (default) deposits it to each face family directly; `cells`
-// deposits it to the cell centres (normalised inside the solid) and takes the
-// mean of the two cells of each face, so the force is the central divergence
-// of the cell stress, the adjoint of the central differences that give F.
-// `cells` conserves the discrete energy far better and lets S1/S3 pass with
-// the default damping, but fails S2 at 128^2 (README, "The solid").
+// `cells` (default) deposits it to the cell centres (normalised inside the
+// solid) and takes the mean of the two cells of each face, so the force is
+// the central divergence of the cell stress, the adjoint of the central
+// differences that give F; `faces` deposits it to each face family directly.
+// `cells` conserves the discrete energy far better (S4) and gives S1 its
+// order and S3 a run with the default damping (README, "The solid").
 enum class StressTransfer { Cells, Faces };
 
 struct SolidConfig {
@@ -166,7 +166,7 @@ struct CaseConfig {
     // each body's viscosity gains alpha rho_s c_s h (c_s = sqrt(G / rho_s)), O(h).
     double artificialViscosity = 0.1;
     VolumeFractionKernel volumeFractionKernel = VolumeFractionKernel::Quadratic;
-    StressTransfer stressTransfer = StressTransfer::Faces;
+    StressTransfer stressTransfer = StressTransfer::Cells;
     InitialConfig initial;
     TimeConfig time;
     PoissonConfig poisson;

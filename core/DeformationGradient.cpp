@@ -216,6 +216,10 @@ void DeformationGradient::differenceCells(Field& nextMask) {
                         ok = std::abs(det) > 1e-12 * std::pow(h, d);
                         if (ok) {
                             cellF = Mx * MX.inverse();
+                            // The mixture is incompressible: a volume change
+                            // this large is a failed reconstruction, not a strain.
+                            const double J = cellF.block(0, 0, d, d).determinant();
+                            ok = J > 1.0 / kMaxCellVolumeChange && J < kMaxCellVolumeChange;
                         }
                     }
                     next(i, j, k) = ok ? 1.0 : 0.0;

@@ -14,6 +14,19 @@
 // from the valid and extended cells only (ParticleTransfer::
 // interpolateCellsMasked). The mask is 1 at valid cells, 2 at extended ones.
 //
+// A valid cell whose reconstructed det F lies outside [1/k, k], k =
+// kMaxCellVolumeChange = 1.5, is treated as unknown and refilled by the
+// extension: the mixture is incompressible, so such a volume change is a
+// reconstruction failure, not a strain (S2 at 128^2 keeps det F of the
+// particles within 0.95-1.11, 1st-99th percentile). It happens at the thin
+// edge of a stretched body where a cell holding two particles is differenced
+// one-sidedly with neighbours whose mean reference maps are nearly collinear:
+// in S2 at 128^2 (cell transfer, t = 5.42) one such cell had det F = 4.2
+// (det M_X 0.21 of its nominal value while det M_x was 0.87), the extension
+// copied it along the edge, and the run failed at t = 5.52. Unlike rescaling F
+// by det F^(-1/d) (DESIGN.md pitfalls), no value is altered; the cell's F is
+// discarded.
+//
 // Measured alternatives that were not kept (S4, README): a 0/1 valid mask
 // replaced by a smooth support cut S4's largest one-step jump of the energy
 // sum from 1.07 % to 0.30 % but not its drift (2.80 %), and S2 at 128^2 then
@@ -38,6 +51,9 @@ namespace cubefsi {
 
 class DeformationGradient {
 public:
+    // A cell's F is kept only where 1 / k < det F < k (see above).
+    static constexpr double kMaxCellVolumeChange = 1.5;
+
     // layout: the solid model's one-ghost work layout; halo exchanges it.
     DeformationGradient(const CaseConfig& config, SimulationState& state, const CubeLayout& layout,
                         HaloExchanger& halo, BoundaryFill& boundary,

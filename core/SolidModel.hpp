@@ -15,14 +15,14 @@
 // particles' mean maps, exact for affine maps, extended two cells).
 //
 // The solid stress reaches the fluid through state.solidStress on faces.
-// Default (solid_model.stress_transfer: faces): sigma_f = (sum w sigma_p /
-// sum w) min(phi_f, 1) per face family. Option `cells`: sigma_c = (sum w
-// sigma_p / sum w) min(phi_c, 1) at the cells (tent weights, phi_c = sum w
-// V_p / V) and each face the mean of its two cells, so the force, the
-// compact divergence of the face values, is the central divergence of
-// sigma_c: the adjoint of the central differences that give F, blind like
-// them to the grid-scale (odd-even) velocity, which the face deposit forces
-// (in S4 the discrete system gains 11-12 % energy that way; README). Both
+// Default (solid_model.stress_transfer: cells): sigma_c = (sum w sigma_p /
+// sum w) min(phi_c, 1) at the cells (tent weights, phi_c = sum w V_p / V)
+// and each face the mean of its two cells, so the force, the compact
+// divergence of the face values, is the central divergence of sigma_c: the
+// adjoint of the central differences that give F, blind like them to the
+// grid-scale (odd-even) velocity. Option `faces`: sigma_f = (sum w sigma_p /
+// sum w) min(phi_f, 1) per face family; it forces the odd-even velocity, and
+// in S4 the discrete system gains 11-12 % energy that way (README). Both
 // normalise inside the solid, so particle-density noise does not become
 // force. All calls are collective.
 #pragma once

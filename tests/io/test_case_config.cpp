@@ -451,7 +451,7 @@ time: {end: 1, dt: 1e-3}
     CHECK(d.time.dt == 1e-3);
     CHECK(d.time.cfl == 0.5); // untouched default in fixed mode
     CHECK(d.output == OutputConfig{});
-    CHECK(d.stressTransfer == StressTransfer::Faces);
+    CHECK(d.stressTransfer == StressTransfer::Cells);
     CHECK(roundTrip(d) == d);
 
     const std::string yaml2d = toYaml(d);

@@ -20,7 +20,7 @@
 // Environment (all optional):
 //   CUBEFSI_S2_END, CUBEFSI_S2_END_<n>, CUBEFSI_S2_SIZES (default 64,128,256)
 //   CUBEFSI_S3_END, CUBEFSI_S3_END_<n>, CUBEFSI_S3_SIZES (default 32,64)
-//   CUBEFSI_S4_END (default 1), CUBEFSI_S5_END (default 16: the disc reaches the floor at t ~ 9, rests by ~11.4)
+//   CUBEFSI_S4_END (default 1), CUBEFSI_S5_END (default 24: the run stops once the disc is at rest)
 //   CUBEFSI_S4_CELLS, CUBEFSI_S4_CFL, CUBEFSI_S4_ALPHA (solid_model.artificial_viscosity),
 //   CUBEFSI_S4_PPC (particles per cell and direction), CUBEFSI_S4_G (shear modulus),
 //   CUBEFSI_VF_KERNEL=tent (solid_model.volume_fraction_kernel), CUBEFSI_STRESS_TRANSFER=cells
@@ -343,8 +343,7 @@ void comparePaths(const Comm& comm, const std::string& bench, const std::map<int
 
 // ---------------------------------------------------------------- cases
 
-// solid_model.artificial_viscosity of the S3 and S5 case files.
-constexpr double kS3Alpha = 0.2;
+// solid_model.artificial_viscosity of the S5 case file (the others: the default).
 constexpr double kS5Alpha = 0.5;
 
 // S2: soft disc in the Re 100 lid cavity (Zhao, Freund & Moser 2008).
@@ -379,9 +378,9 @@ CaseConfig s3Case(int cubes, int n, double end) {
     c.time.end = end;
     c.time.mode = TimeStepMode::Cfl;
     c.time.cfl = 0.5;
-    // At 32^3 alpha = 0.1 ends in a CFL failure at t = 4.98 (the sphere pressed
-    // against the lid); 0.2 and 0.3 run to t = 8 (README, S3).
-    c.artificialViscosity = envDouble("CUBEFSI_S3_ALPHA", kS3Alpha);
+    // With the face transfer alpha = 0.1 ends in a CFL failure at t = 4.98 at
+    // 32^3 (the sphere pressed against the lid); 0.2 and 0.3 run (README, S3).
+    c.artificialViscosity = envDouble("CUBEFSI_S3_ALPHA", c.artificialViscosity);
     return test::withStudySwitches(c);
 }
 
@@ -1028,7 +1027,7 @@ TEST_CASE("S4 soft disc in a Taylor-Green vortex at 128^2: energy budget", "[.va
 
 TEST_CASE("S5 heavy elastic disc settling at 64 x 128", "[.validation][s5]") {
     const Comm comm;
-    const double end = envDouble("CUBEFSI_S5_END", 16.0);
+    const double end = envDouble("CUBEFSI_S5_END", 24.0);
     const int n = 32; // 2 x 4 cubes of 32^2: 64 x 128 cells
     const std::string run = "64x128";
     Simulation sim(s5Case(n, end), comm);

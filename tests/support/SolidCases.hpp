@@ -37,7 +37,7 @@ inline CaseConfig discInCavityCase(double lid, int cubes, int n) {
 
 // Study switches of the solid benchmarks (environment; CI never sets them):
 // CUBEFSI_VF_KERNEL=tent (solid_model.volume_fraction_kernel) and
-// CUBEFSI_STRESS_TRANSFER=cells or faces (solid_model.stress_transfer), to
+// CUBEFSI_STRESS_TRANSFER=faces or cells (solid_model.stress_transfer), to
 // compare with the defaults. Any other value is an error, so a typo does not
 // silently run the default.
 inline CaseConfig withStudySwitches(CaseConfig c) {
