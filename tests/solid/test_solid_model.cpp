@@ -1,6 +1,7 @@
 // The solid model's kinematics and statics: F from the reference map is
 // exact for affine maps (rigid rotation -> F = R, det F = 1, sigma = 0;
-// a uniform stretch -> the expected B and sigma; in 2D and 3D), a stress-free
+// a uniform stretch -> the expected B and sigma; in 2D and 3D) and is kept
+// only inside the volume-change band of DeformationGradient, a stress-free
 // disc at rest stays at rest, a short disc-in-cavity run does not depend on
 // the rank count, bodies in contact do not mix their reference maps, and
 // both stress transfers (faces, cells) carry a uniform stress exactly, the
@@ -153,6 +154,53 @@ TEST_CASE("F from the reference map is exact for a rigid rotation and a stretch"
     std::tie(errF, errS) = affineErrors(sim, in3d(stretch), 0.1, comm);
     CHECK(errF < 1e-12);
     CHECK(errS < 1e-12);
+}
+
+TEST_CASE("A cell's F is kept only inside the volume-change band 1/1.5 < det F < 1.5", "[solid][mpi]") {
+    // The mixture is incompressible, so a cell whose reconstructed F changes
+    // the volume by more than the band is a failed reconstruction and is
+    // discarded; an affine map just inside the band is still exact.
+    const Comm comm;
+    Simulation sim(discCase(0.0, 4, 16), comm);
+    const double k = DeformationGradient::kMaxCellVolumeChange;
+    auto countMask = [&](double value) {
+        const Field& mask = sim.solid()->deformationMask();
+        const CubeLayout& L = sim.state().layout();
+        double n = 0.0;
+        for (int cube = 0; cube < sim.state().partition().numMyCubes(); ++cube) {
+            const ConstFieldView m = mask.view(cube);
+            for (int j = 0; j < L.n; ++j) {
+                for (int i = 0; i < L.n; ++i) {
+                    n += m(i, j) == value ? 1.0 : 0.0;
+                }
+            }
+        }
+        return comm.sum(n);
+    };
+    for (const double J : {1.0 / (0.99 * k), 0.99 * k}) {
+        INFO("det F " << J);
+        Eigen::Matrix2d A;
+        A << J, 0.3, 0.0, 1.0;
+        setAffineReferenceMap(sim, A);
+        const auto [errF, errS] = affineErrors(sim, in3d(A), 0.1, comm);
+        CHECK(errF < 1e-12);
+        CHECK(errS < 1e-12);
+        CHECK(countMask(1.0) > 0.0);
+    }
+    for (const double J : {1.0 / (1.01 * k), 1.01 * k}) {
+        INFO("det F " << J);
+        Eigen::Matrix2d A;
+        A << J, 0.3, 0.0, 1.0;
+        setAffineReferenceMap(sim, A);
+        // No cell keeps F, none is extended from one, and every particle is
+        // left unstressed (F = I) rather than given a wrong stress.
+        CHECK(countMask(1.0) == 0.0);
+        CHECK(countMask(2.0) == 0.0);
+        CHECK(sim.solid()->unsupportedParticles() == sim.state().particles.globalCount(comm));
+        const auto [errF, errS] = affineErrors(sim, Eigen::Matrix3d::Identity(), 0.1, comm);
+        CHECK(errF == 0.0);
+        CHECK(errS == 0.0);
+    }
 }
 
 TEST_CASE("A uniform particle stress reaches the faces inside the body, nothing outside", "[solid][mpi]") {
