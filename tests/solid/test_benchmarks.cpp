@@ -1019,10 +1019,14 @@ TEST_CASE("S4 soft disc in a Taylor-Green vortex at 128^2: energy budget", "[.va
     record(comm, "s4", run, "det F min at end", d.detFMin);
     record(comm, "s4", run, "det F max at end", d.detFMax);
     CHECK(ok);
-    CHECK(b.maxRelativeDrift <= 0.02); // target: the sum stays within 2 %
-    // The discrete system's own budget (the scheme's viscous power): 10.9 % with
-    // the face transfer of the stress (default), 1.5 % with the cell transfer.
+    // Target: the sum stays within 2 %, with the dissipation the scheme applies
+    // (its viscous power -sum u.(div tau) V): 1.4 % with the cell transfer of
+    // the stress (default), 10.9 % with the face transfer. The same sum with
+    // the dissipation estimated by central differences, 2 mu D:D, misses what
+    // the thin shear layers at the disc's rim dissipate (4.3 % at 128^2, 1.4 %
+    // at 256^2; face transfer 2.8 %): a looser guard (README, S4).
     CHECK(b.maxRelativeDriftScheme <= 0.02);
+    CHECK(b.maxRelativeDrift <= 0.05);
 }
 
 TEST_CASE("S5 heavy elastic disc settling at 64 x 128", "[.validation][s5]") {
