@@ -1023,7 +1023,7 @@ TEST_CASE("S4 soft disc in a Taylor-Green vortex at 128^2: energy budget", "[.va
     // (its viscous power -sum u.(div tau) V): 1.4 % with the cell transfer of
     // the stress (default), 10.9 % with the face transfer. The same sum with
     // the dissipation estimated by central differences, 2 mu D:D, misses what
-    // the thin shear layers at the disc's rim dissipate (4.3 % at 128^2, 1.4 %
+    // the thin shear layers at the disc's rim dissipate (4.3 % at 128^2, 1.5 %
     // at 256^2; face transfer 2.8 %): a looser guard (README, S4).
     CHECK(b.maxRelativeDriftScheme <= 0.02);
     CHECK(b.maxRelativeDrift <= 0.05);
