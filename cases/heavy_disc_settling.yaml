@@ -30,16 +30,17 @@ solids:
 
 # Resting on the floor needs more damping than the default 0.1 (README, S5;
 # there is no contact model, the film under the disc is not resolved). With
-# 0.1 the run ends in a CFL failure at t = 8.06 near the floor, 0.2 at
-# t = 10.76, 0.3 at t = 13.98; with 0.5 the disc comes to rest (|v| < 1e-3
-# from t = 11.4) and a slow mode under it grows again from t ~ 18. With
-# solid_model.stress_transfer: cells and 0.5 it comes to rest at t ~ 19 and
-# runs to t = 30 (brief bursts, det F within [0.72, 2.13]).
+# 0.5 the disc reaches the floor at t ~ 9 and is at rest (mean speed < 1e-3
+# for 0.5, the S5 test's rule) from t ~ 17.8; run on to t = 30 it stays there
+# (median speed 5e-4, bursts up to 7e-3, volume within 0.23 %). With 0.1 it
+# also runs to t = 30 but keeps jittering (median speed 3-6e-3) and loses up
+# to 0.9 % of its volume. (With stress_transfer: faces, 0.1 ends in a CFL
+# failure at t = 8.06 and 0.5 grows a mode under the disc from t ~ 18.)
 solid_model:
   artificial_viscosity: 0.5
 
 time:
-  end: 16
+  end: 20
   cfl: 0.5
 
 poisson:

@@ -286,7 +286,8 @@ void SolidModel::cellStressToFaces() {
             }
         }
     }
-    m_halo.exchange(m_state.solidStress);
+    // No exchange: every face a cube's momentum balance reads (its own faces
+    // 0..n along each axis) was just computed from valid cell ghosts.
 }
 
 void SolidModel::volumeFractionAndMixture() {
