@@ -89,8 +89,9 @@ FaceStressCheck faceStressAgainst(const Simulation& sim, const Eigen::Matrix2d& 
             const int di = a == 0, dj = a == 1;
             for (int m = 0; m < 2; ++m) {
                 const ConstFieldView f = s.solidStress.view(cube, a * 2 + m);
-                for (int j = 0; j < L.n; ++j) {
-                    for (int i = 0; i < L.n; ++i) {
+                // Faces 0..n along a: the cube's momentum balance reads all of them.
+                for (int j = 0; j < L.n + dj; ++j) {
+                    for (int i = 0; i < L.n + di; ++i) {
                         const double lo = phi(i - di, j - dj), hi = phi(i, j);
                         if (std::min(lo, hi) >= 1.0 - 1e-12) {
                             r.fullError = std::max(r.fullError, std::abs(f(i, j) - sigma(a, m)));
