@@ -46,9 +46,13 @@ SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const C
       m_workLayout{state.dimension(), state.layout().n, 1},
       m_workHalo(state.grid(), state.partition(), comm, m_workLayout, 1),
       m_deformation(config, state, m_workLayout, m_workHalo, boundary, m_transfer),
-      m_phiWeight("phi_weight", m_workLayout, state.partition().numMyCubes(), 1),
-      m_depositWeight("deposit_weight", m_workLayout, state.partition().numMyCubes(), 1),
-      m_faceValues("face_values", m_workLayout, state.partition().numMyCubes(), state.dimension()),
+      m_cellWeight("cell_weight", m_workLayout, state.partition().numMyCubes(), 1),
+      // Only the face transfer needs these (4 components in 3D: ~39 B per cell).
+      m_faceWeight("face_weight", m_workLayout,
+                   config.stressTransfer == StressTransfer::Faces ? state.partition().numMyCubes() : 0, 1),
+      m_faceValues("face_values", m_workLayout,
+                   config.stressTransfer == StressTransfer::Faces ? state.partition().numMyCubes() : 0,
+                   state.dimension()),
       // Only the cell transfer needs it (6 components in 3D: ~58 B per cell).
       m_cellStress("cell_stress", m_workLayout,
                    config.stressTransfer == StressTransfer::Cells ? state.partition().numMyCubes() : 0,
@@ -135,8 +139,9 @@ void SolidModel::advect(double dt) {
 }
 
 void SolidModel::update() {
-    // m_phiWeight is scratch here; volumeFractionAndMixture() refills it below.
-    m_deformation.rebuild(m_phiWeight); // X to cells, F^-1 = dX/dx, F (extended two cells)
+    // m_cellWeight is scratch here and in cellStressToFaces(); the volume
+    // fraction refills it last.
+    m_deformation.rebuild(m_cellWeight); // X to cells, F^-1 = dX/dx, F (extended two cells)
     particleStress();             // F at particles (masked), sigma_p = G (F F^T - I)
     if (m_config.stressTransfer == StressTransfer::Cells) {
         cellStressToFaces();          // sigma_c = (sum w sigma / sum w) min(phi_c, 1); faces: mean of two cells
@@ -197,14 +202,14 @@ void SolidModel::faceStress() {
         for (int m = 0; m < d; ++m) {
             columns.addStress(stressComponent(a, m));
         }
-        m_transfer.depositToFaces(a, particles, columns, m_depositWeight, m_faceValues);
-        m_transfer.completeDeposit(m_workHalo, DepositFields{&m_depositWeight, &m_faceValues, a});
+        m_transfer.depositToFaces(a, particles, columns, m_faceWeight, m_faceValues);
+        m_transfer.completeDeposit(m_workHalo, DepositFields{&m_faceWeight, &m_faceValues, a});
         const Axis e(a);
         for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
             const int id = m_state.partition().myCubes()[static_cast<std::size_t>(cube)];
             const bool lowWall = m_state.grid().isBoundaryFace(id, 2 * a);
             const bool highWall = m_state.grid().isBoundaryFace(id, 2 * a + 1);
-            const ConstFieldView w = static_cast<const Field&>(m_depositWeight).view(cube);
+            const ConstFieldView w = static_cast<const Field&>(m_faceWeight).view(cube);
             // Faces 0..n along a (face n: the high wall's, or filled from the
             // neighbour by the exchange below).
             const int ni = L.n + e.di;
@@ -245,10 +250,10 @@ void SolidModel::cellStressToFaces() {
             slot[a][m] = slot[m][a] = unique++;
         }
     }
-    m_transfer.depositToCells(particles, columns, m_depositWeight, m_cellStress);
-    m_transfer.completeDeposit(m_workHalo, DepositFields{&m_depositWeight, &m_cellStress, kCellCentred});
+    m_transfer.depositToCells(particles, columns, m_cellWeight, m_cellStress);
+    m_transfer.completeDeposit(m_workHalo, DepositFields{&m_cellWeight, &m_cellStress, kCellCentred});
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const ConstFieldView w = static_cast<const Field&>(m_depositWeight).view(cube);
+        const ConstFieldView w = static_cast<const Field&>(m_cellWeight).view(cube);
         for (int c = 0; c < unique; ++c) {
             const FieldView q = m_cellStress.view(cube, c);
             for (int k = 0; k < L.nz(); ++k) {
@@ -303,11 +308,11 @@ void SolidModel::volumeFractionAndMixture() {
     m_state.density.fill(0.0);   // sum_b phi_b rho_b, then the mixture
     m_state.viscosity.fill(0.0); // sum_b phi_b mu_b, then the mixture
     for (std::size_t b = 0; b < m_materials.size(); ++b) {
-        m_transfer.depositToCells(particles, m_phiWeight, static_cast<int>(b), kernel);
-        m_transfer.completeDeposit(m_workHalo, DepositFields{&m_phiWeight, nullptr, kCellCentred});
+        m_transfer.depositToCells(particles, m_cellWeight, static_cast<int>(b), kernel);
+        m_transfer.completeDeposit(m_workHalo, DepositFields{&m_cellWeight, nullptr, kCellCentred});
         const Material& mat = m_materials[b];
         for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-            const ConstFieldView w = static_cast<const Field&>(m_phiWeight).view(cube);
+            const ConstFieldView w = static_cast<const Field&>(m_cellWeight).view(cube);
             const FieldView phi = m_state.volumeFraction.view(cube);
             const FieldView rho = m_state.density.view(cube);
             const FieldView mu = m_state.viscosity.view(cube);

@@ -118,9 +118,11 @@ private:
     HaloExchanger m_workHalo;
 
     DeformationGradient m_deformation;
-    Field m_phiWeight; // folded sum w V: phi V_cell; scratch of m_deformation.rebuild() before
-    Field m_depositWeight;
-    Field m_faceValues;
+    // Folded sums w V at cells: scratch of m_deformation.rebuild() and the
+    // cell stress transfer, then phi V_cell (the volume-fraction deposit, last).
+    Field m_cellWeight;
+    Field m_faceWeight; // face transfer: sum w V per face family
+    Field m_faceValues; // face transfer: sum w V sigma per face family
     Field m_cellStress; // the unique stress components at cells (cellStressToFaces)
     ParticleValues m_velocity;
     long long m_unsupported = 0;
