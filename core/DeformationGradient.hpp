@@ -14,11 +14,11 @@
 // from the valid and extended cells only (ParticleTransfer::
 // interpolateCellsMasked). The mask is 1 at valid cells, 2 at extended ones.
 //
-// A valid cell whose reconstructed det F lies outside [1/k, k], k =
+// A valid cell whose reconstructed det F is not within (1/k, k), k =
 // kMaxCellVolumeChange = 1.5, is treated as unknown and refilled by the
 // extension: the mixture is incompressible, so such a volume change is a
 // reconstruction failure, not a strain (S2 at 128^2 keeps det F of the
-// particles within 0.95-1.11, 1st-99th percentile). It happens at the thin
+// particles within 0.95-1.10, 1st-99th percentile). It happens at the thin
 // edge of a stretched body where a cell holding two particles is differenced
 // one-sidedly with neighbours whose mean reference maps are nearly collinear:
 // in S2 at 128^2 (cell transfer, t = 5.42) one such cell had det F = 4.2
