@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace cubefsi {
 
@@ -238,6 +239,7 @@ void DeformationGradient::differenceCells(Field& nextMask) {
 void DeformationGradient::extend(Field& scratch) {
     const CubeLayout& L = m_state.layout();
     const int d = m_dim;
+    std::vector<unsigned char> rowKnown;
     for (int pass = 0; pass < 2; ++pass) {
         m_halo.exchange({&m_defGrad, &m_mask});
         m_boundary.fillScalar(m_mask, ScalarBoundary::Zero);
@@ -249,11 +251,32 @@ void DeformationGradient::extend(Field& scratch) {
                 F[c] = m_defGrad.view(cube, c);
             }
             const int kr = d == 3 ? 1 : 0;
+            // Rows (fixed j, k, ghosts included) holding a known cell: most
+            // of the mesh is fluid, and a row whose neighbour rows hold none
+            // is copied without looking at 3^d neighbours per cell.
+            const int rows = L.n + 2;
+            rowKnown.assign(static_cast<std::size_t>(rows * (d == 3 ? rows : 1)), 0);
+            for (int k = -kr; k < L.nz() + kr; ++k) {
+                for (int j = -1; j <= L.n; ++j) {
+                    bool any = false;
+                    for (int i = -1; i <= L.n && !any; ++i) {
+                        any = mask(i, j, k) > 0.5;
+                    }
+                    rowKnown[static_cast<std::size_t>((j + 1) + rows * (k + kr))] = any ? 1 : 0;
+                }
+            }
             for (int k = 0; k < L.nz(); ++k) {
                 for (int j = 0; j < L.n; ++j) {
+                    bool nearKnown = false;
+                    for (int dk = -kr; dk <= kr; ++dk) {
+                        for (int dj = -1; dj <= 1; ++dj) {
+                            nearKnown = nearKnown ||
+                                        rowKnown[static_cast<std::size_t>((j + dj + 1) + rows * (k + dk + kr))] != 0;
+                        }
+                    }
                     for (int i = 0; i < L.n; ++i) {
                         next(i, j, k) = mask(i, j, k);
-                        if (mask(i, j, k) > 0.5) {
+                        if (!nearKnown || mask(i, j, k) > 0.5) {
                             continue;
                         }
                         // Mean of the known neighbours (3x3[x3] block). Values
