@@ -10,9 +10,15 @@
 
 #include "core/base/Types.hpp"
 
-#include <cmath>
 
 namespace cubefsi {
+
+// floor(t) as an int for the clamped positions below (|t| <= n + 1): the
+// same value as std::floor, without its library call in the per-particle loops.
+inline int floorToInt(Real t) {
+    const int i = static_cast<int>(t); // truncates towards zero
+    return t < static_cast<Real>(i) ? i - 1 : i;
+}
 
 struct AxisStencil {
     int i0 = 0;   // first node (cell or face index in the cube's block)
@@ -30,7 +36,7 @@ inline AxisStencil axisStencil(Real x, Real lo, Real invH, Real shift, Real n, i
     s = s > 0.0 ? s : 0.0; // written so that NaN maps to 0
     s = s < n ? s : n;
     const Real t = s - shift;
-    int i = static_cast<int>(std::floor(t));
+    int i = floorToInt(t);
     i = i < maxBase ? i : maxBase;
     return AxisStencil{i, t - static_cast<Real>(i)};
 }
@@ -49,7 +55,7 @@ inline QuadraticAxisStencil quadraticCellStencil(Real x, Real lo, Real invH, Rea
     Real s = (x - lo) * invH;
     s = s > 0.0 ? s : 0.0; // NaN maps to 0
     s = s < n ? s : n;
-    int c = static_cast<int>(std::floor(s));
+    int c = floorToInt(s);
     const int last = static_cast<int>(n) - 1;
     c = c < last ? c : last;
     const Real xi = s - (static_cast<Real>(c) + 0.5);
