@@ -10,7 +10,6 @@
 
 #include "core/base/Types.hpp"
 
-
 namespace cubefsi {
 
 // floor(t) as an int for the clamped positions below (|t| <= n + 1): the
