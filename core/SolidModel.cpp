@@ -36,6 +36,12 @@ inline Real normalisedInSolid(Real sum, Real weight, Real full) {
     return weight > 0.0 ? sum / weight * std::min(weight / full, 1.0) : 0.0;
 }
 
+// Cubes to allocate for a field only one stress transfer uses: all of this
+// rank's when the case runs that transfer, none otherwise.
+int cubesFor(StressTransfer user, const CaseConfig& config, const SimulationState& state) {
+    return config.stressTransfer == user ? state.partition().numMyCubes() : 0;
+}
+
 } // namespace
 
 SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const Comm& comm, HaloExchanger& halo,
@@ -48,14 +54,11 @@ SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const C
       m_deformation(config, state, m_workLayout, m_workHalo, boundary, m_transfer),
       m_cellWeight("cell_weight", m_workLayout, state.partition().numMyCubes(), 1),
       // Only the face transfer needs these (4 components in 3D: ~39 B per cell).
-      m_faceWeight("face_weight", m_workLayout,
-                   config.stressTransfer == StressTransfer::Faces ? state.partition().numMyCubes() : 0, 1),
-      m_faceValues("face_values", m_workLayout,
-                   config.stressTransfer == StressTransfer::Faces ? state.partition().numMyCubes() : 0,
+      m_faceWeight("face_weight", m_workLayout, cubesFor(StressTransfer::Faces, config, state), 1),
+      m_faceValues("face_values", m_workLayout, cubesFor(StressTransfer::Faces, config, state),
                    state.dimension()),
       // Only the cell transfer needs it (6 components in 3D: ~58 B per cell).
-      m_cellStress("cell_stress", m_workLayout,
-                   config.stressTransfer == StressTransfer::Cells ? state.partition().numMyCubes() : 0,
+      m_cellStress("cell_stress", m_workLayout, cubesFor(StressTransfer::Cells, config, state),
                    state.dimension() * (state.dimension() + 1) / 2) {
     // The marker particles sample the mesh at offsets that change as the solid
     // moves; the transfers are then not adjoint to each other and a purely

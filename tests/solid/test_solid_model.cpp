@@ -178,11 +178,16 @@ TEST_CASE("A cell's F is kept only inside the volume-change band 1/1.5 < det F <
         }
         return comm.sum(n);
     };
-    for (const double J : {1.0 / (0.99 * k), 0.99 * k}) {
-        INFO("det F " << J);
+    // A sheared stretch with det A = J.
+    auto mapWithVolumeChange = [&](double J) {
         Eigen::Matrix2d A;
         A << J, 0.3, 0.0, 1.0;
         setAffineReferenceMap(sim, A);
+        return A;
+    };
+    for (const double J : {1.0 / (0.99 * k), 0.99 * k}) {
+        INFO("det F " << J);
+        const Eigen::Matrix2d A = mapWithVolumeChange(J);
         const auto [errF, errS] = affineErrors(sim, in3d(A), 0.1, comm);
         CHECK(errF < 1e-12);
         CHECK(errS < 1e-12);
@@ -190,9 +195,7 @@ TEST_CASE("A cell's F is kept only inside the volume-change band 1/1.5 < det F <
     }
     for (const double J : {1.0 / (1.01 * k), 1.01 * k}) {
         INFO("det F " << J);
-        Eigen::Matrix2d A;
-        A << J, 0.3, 0.0, 1.0;
-        setAffineReferenceMap(sim, A);
+        mapWithVolumeChange(J);
         // No cell keeps F, none is extended from one, and every particle is
         // left unstressed (F = I) rather than given a wrong stress.
         CHECK(countMask(1.0) == 0.0);
