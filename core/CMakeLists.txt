@@ -10,6 +10,7 @@ target_sources(cubefsi_core PRIVATE
   PoissonLevel.cpp
   PoissonTransfer.cpp
   PoissonCoarseSolver.cpp
+  ReplicatedCoarseSolver.cpp
   Multigrid.cpp
   PoissonMultigrid.cpp
   RedBlackSor.cpp

@@ -1,30 +1,45 @@
 #include "core/Multigrid.hpp"
 
 #include "core/PoissonTransfer.hpp"
+#include "core/ReplicatedCoarseSolver.hpp"
 #include "core/base/Error.hpp"
 #include "cube/BoundaryFill.hpp"
 #include "cube/CubeGrid.hpp"
 #include "cube/Partition.hpp"
 
+#include <algorithm>
+#include <limits>
 #include <string>
 
 namespace cubefsi {
 
 namespace {
 
-// Number of coarse levels below the finest: down to the first with at most
-// maxDirectCells cells in all, or one cell per cube.
-int coarseLevels(int n, int dim, int numCubes, int maxDirectCells) {
+long long levelCells(int side, int dim, int numCubes) {
+    return static_cast<long long>(numCubes) * side * side * (dim == 3 ? side : 1);
+}
+
+// Number of coarse levels below the finest: down to the first level with at
+// most maxCells cells in all, or one cell per cube. A replicated coarsest
+// level is never the finest (its solve starts from zero, the V-cycle's
+// finest level from the caller's x) unless the finest is one cell per cube.
+int coarseLevels(int n, int dim, int numCubes, const MultigridOptions& options) {
     if (n < 1 || (n & (n - 1)) != 0) {
         throw InputError("poisson: multigrid needs cells_per_cube to be a power of two (got " +
                          std::to_string(n) + ")");
     }
+    const bool direct = options.coarsest == MultigridOptions::Coarsest::Direct;
+    const long long maxCells =
+        direct ? options.maxDirectCells
+               : std::min<long long>(options.replicateBelowCells,
+                                     levelCells(n, dim, numCubes) / options.replicateBelowFraction);
     int levels = 0;
+    if (direct && levelCells(n, dim, numCubes) <= maxCells) {
+        return 0;
+    }
     while ((n >> levels) > 1) {
         ++levels;
-        const long long side = n >> levels;
-        const long long cells = numCubes * side * side * (dim == 3 ? side : 1);
-        if (cells <= maxDirectCells) {
+        if (levelCells(n >> levels, dim, numCubes) <= maxCells) {
             break;
         }
     }
@@ -35,9 +50,8 @@ int coarseLevels(int n, int dim, int numCubes, int maxDirectCells) {
 
 Multigrid::Multigrid(PoissonLevel& fine, const Comm& comm, const BoundaryFill& fill, bool singular,
                      const MultigridOptions& options)
-    : m_fine(fine), m_options(options),
-      m_coarsest(fine.grid(), fine.partition(), comm, fill, singular) {
-    const int coarse = coarseLevels(fine.n(), fine.dim(), fine.grid().numCubes(), options.maxDirectCells);
+    : m_fine(fine), m_options(options) {
+    const int coarse = coarseLevels(fine.n(), fine.dim(), fine.grid().numCubes(), options);
     const int dim = fine.dim();
     const int cubes = fine.numCubes();
     m_r.emplace_back("mg_r0", fine.layout(), cubes);
@@ -54,19 +68,48 @@ Multigrid::Multigrid(PoissonLevel& fine, const Comm& comm, const BoundaryFill& f
             m_r.emplace_back("mg_r" + std::to_string(l), L, cubes);
         }
     }
+    const PoissonLevel& last = level(coarsest());
+    if (options.coarsest == MultigridOptions::Coarsest::Direct) {
+        m_direct = std::make_unique<PoissonCoarseSolver>(fine.grid(), fine.partition(), comm, fill,
+                                                         singular);
+    } else {
+        MultigridOptions copy = options;
+        if (coarse == 0) {
+            // The finest level itself is gathered: its solve must be exact.
+            copy.maxDirectCells = std::numeric_limits<int>::max();
+        }
+        m_replicated = std::make_unique<ReplicatedCoarseSolver>(
+            fine.grid(), fine.partition(), comm, fill, singular, last.layout(), last.h(), copy);
+    }
+}
+
+Multigrid::~Multigrid() = default;
+
+int Multigrid::numLevels() const {
+    return m_replicated ? numDistributedLevels() - 1 + m_replicated->numLevels()
+                        : numDistributedLevels();
 }
 
 void Multigrid::setDensity(const Field& density) {
+    m_fine.setRawFromDensity(density);
+    setOperatorFromRawFinest();
+}
+
+void Multigrid::setOperatorFromRawFinest() {
     // Raw coefficients on every level first: coarse boundary faces average
     // the raw fine ones, before finalise() folds them into the diagonals.
-    m_fine.setRawFromDensity(density);
-    for (int l = 1; l < numLevels(); ++l) {
+    for (int l = 1; l < numDistributedLevels(); ++l) {
         level(l).setRawFromFiner(level(l - 1));
     }
-    for (int l = 0; l < numLevels(); ++l) {
+    if (m_replicated) {
+        m_replicated->setOperator(level(coarsest()));
+    }
+    for (int l = 0; l < numDistributedLevels(); ++l) {
         level(l).finalise();
     }
-    m_coarsest.factorise(level(numLevels() - 1));
+    if (m_direct) {
+        m_direct->factorise(level(coarsest()));
+    }
 }
 
 void Multigrid::smooth(PoissonLevel& lev, Field& x, const Field& b, int sweeps, int firstColour) {
@@ -79,9 +122,12 @@ void Multigrid::smooth(PoissonLevel& lev, Field& x, const Field& b, int sweeps, 
 }
 
 void Multigrid::cycle(int l, Field& x, const Field& b) {
-    const int coarsest = numLevels() - 1;
-    if (l == coarsest) {
-        m_coarsest.solve(b, x);
+    if (l == coarsest()) {
+        if (m_replicated) {
+            m_replicated->solve(b, x);
+        } else {
+            m_direct->solve(b, x);
+        }
         return;
     }
     PoissonLevel& lev = level(l);

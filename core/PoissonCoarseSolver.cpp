@@ -1,7 +1,5 @@
 #include "core/PoissonCoarseSolver.hpp"
 
-#include "core/base/CommCounters.hpp"
-
 #include "core/PoissonLevel.hpp"
 #include "core/base/Error.hpp"
 #include "cube/BoundaryFill.hpp"
@@ -11,8 +9,6 @@
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
-
-#include <mpi.h>
 
 #include <string>
 
@@ -25,49 +21,10 @@ struct PoissonCoarseSolver::Factor {
 
 PoissonCoarseSolver::PoissonCoarseSolver(const CubeGrid& grid, const Partition& partition,
                                          const Comm& comm, const BoundaryFill& fill, bool singular)
-    : m_grid(grid), m_partition(partition), m_comm(comm), m_fill(fill), m_singular(singular),
-      m_factor(std::make_unique<Factor>()) {
-    if (partition.numParts() != comm.size()) {
-        throw InternalError("PoissonCoarseSolver: the partition does not match the communicator");
-    }
-    // Allgatherv delivers rank 0's cubes first, each rank's in increasing id.
-    std::vector<std::vector<int>> byRank(static_cast<std::size_t>(comm.size()));
-    for (int c = 0; c < grid.numCubes(); ++c) {
-        byRank[static_cast<std::size_t>(partition.owner(c))].push_back(c);
-    }
-    for (const auto& cubes : byRank) {
-        m_cubesOfRank.push_back(static_cast<int>(cubes.size()));
-        m_cubeOfSlot.insert(m_cubeOfSlot.end(), cubes.begin(), cubes.end());
-    }
-}
+    : m_grid(grid), m_partition(partition), m_fill(fill), m_singular(singular),
+      m_gather(grid, partition, comm), m_factor(std::make_unique<Factor>()) {}
 
 PoissonCoarseSolver::~PoissonCoarseSolver() = default;
-
-std::vector<double> PoissonCoarseSolver::gather(const std::vector<double>& mine,
-                                                int valuesPerCube) const {
-    const std::size_t numRanks = m_cubesOfRank.size();
-    std::vector<int> counts(numRanks);
-    std::vector<int> displs(numRanks);
-    int offset = 0;
-    for (std::size_t r = 0; r < numRanks; ++r) {
-        counts[r] = m_cubesOfRank[r] * valuesPerCube;
-        displs[r] = offset;
-        offset += counts[r];
-    }
-    std::vector<double> slots(static_cast<std::size_t>(offset));
-    countCollective(8.0 * static_cast<double>(slots.size()));
-    MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, slots.data(),
-                   counts.data(), displs.data(), MPI_DOUBLE, m_comm.raw());
-    std::vector<double> global(slots.size());
-    const auto v = static_cast<std::size_t>(valuesPerCube);
-    for (std::size_t s = 0; s < m_cubeOfSlot.size(); ++s) {
-        const auto cube = static_cast<std::size_t>(m_cubeOfSlot[s]);
-        for (std::size_t m = 0; m < v; ++m) {
-            global[cube * v + m] = slots[s * v + m];
-        }
-    }
-    return global;
-}
 
 namespace {
 
@@ -106,7 +63,8 @@ void PoissonCoarseSolver::factorise(const PoissonLevel& level) {
             }
         }
     }
-    const std::vector<double> all = gather(mine, m_cells * perCell);
+    std::vector<double> all;
+    m_gather.gather(mine, m_cells * perCell, all);
 
     const int numCubes = m_grid.numCubes();
     const int unknowns = numCubes * m_cells;
@@ -193,7 +151,8 @@ void PoissonCoarseSolver::solve(const Field& b, Field& x) const {
             }
         }
     }
-    const std::vector<double> all = gather(mine, m_cells);
+    std::vector<double> all;
+    m_gather.gather(mine, m_cells, all);
     const int unknowns = static_cast<int>(all.size());
     Eigen::VectorXd rhs(unknowns);
     double mean = 0.0;

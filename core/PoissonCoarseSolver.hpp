@@ -1,13 +1,12 @@
 // PoissonCoarseSolver: the direct solve of the coarsest multigrid level, n
-// cells per cube (n = 1: the cube lattice itself). It is too small to be
-// worth distributing and too coupled to be relaxed, so every rank gathers it
-// whole and solves it with the same sparse Cholesky (LDL^T) factorisation:
-// the solution is bit-identical on every rank and for every partition.
+// cells per cube. Every rank gathers the level whole and solves it with the
+// same sparse Cholesky (LDL^T) factorisation: the solution is bit-identical
+// on every rank and for every partition.
 //
-// Multigrid stops coarsening at the first level whose whole problem has at
-// most MultigridOptions::maxDirectCells cells, or at one cell per cube. On a
-// small lattice this removes the levels below it, whose smoothing sweeps are
-// all latency (13 halo exchanges per level and V-cycle with 3 sweeps).
+// The pressure solvers reach it through ReplicatedCoarseSolver: the coarse
+// levels run on a one-rank copy whose own Multigrid (Coarsest::Direct) ends
+// here, at MultigridOptions::maxDirectCells cells or one cell per cube of
+// the copy. (It works on any communicator; tests also use it distributed.)
 //
 // The matrix is assembled from the finalised coefficients of that level
 // (PoissonLevel), so it is exactly the operator the finer levels see: periodic
@@ -17,10 +16,10 @@
 // right-hand side is projected to zero mean and the solution shifted to zero
 // mean.
 //
-// Cost: the factorisation is replicated on every rank and redone on every
-// setDensity(); cheap for the problems it is chosen for (up to a few thousand
-// unknowns), it would dominate for 3D lattices of 10^4-10^5 cubes, where a
-// distributed coarse solve (or further coarsening of the lattice) is needed.
+// Cost: the factorisation is redone on every setDensity(); cheap for the
+// sizes it is chosen for (<= 256 cells: 0.05 ms in 2D), it grows as N^2.5
+// and would dominate beyond a few thousand unknowns, which only a copy that
+// cannot be coarsened (a lattice with few factors of two) reaches.
 //
 // Contract. factorise() and solve() are collective (MPI_Allgatherv in global
 // cube order); factorise() once per setDensity(). On return from solve() the
@@ -30,6 +29,7 @@
 
 #include "core/base/Comm.hpp"
 #include "core/base/Types.hpp"
+#include "cube/CubeGather.hpp"
 
 #include <memory>
 #include <vector>
@@ -58,21 +58,15 @@ public:
     void solve(const Field& b, Field& x) const;
 
 private:
-    // All ranks' per-cube values (valuesPerCube each, local cube order) in
-    // global cube order.
-    std::vector<double> gather(const std::vector<double>& mine, int valuesPerCube) const;
-
     struct Factor;
     const CubeGrid& m_grid;
     const Partition& m_partition;
-    Comm m_comm;
     const BoundaryFill& m_fill;
     bool m_singular;
     int m_n = 0;     // cells per cube side of the factorised level
     int m_cells = 0; // cells per cube (n^d)
     Real m_h2 = 1.0;
-    std::vector<int> m_cubeOfSlot;  // gathered slot (rank-major) -> cube id
-    std::vector<int> m_cubesOfRank; // per rank
+    CubeGather m_gather;
     std::unique_ptr<Factor> m_factor;
 };
 

@@ -91,6 +91,9 @@ public:
     void fillBoundary(Field& x) const;
 
     const Field& coupling() const { return m_coupling; }
+    // The face coefficients for a caller that sets the raw ones itself (a
+    // replicated copy's finest level); finalise() must follow.
+    Field& rawCoupling() { return m_coupling; }
     const Field& diagonal() const { return m_diagonal; }
     // Parity of the global index of cell (0, 0, 0) of a local cube.
     int originParity(int localCube) const { return m_parity[static_cast<std::size_t>(localCube)]; }

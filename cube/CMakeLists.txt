@@ -1,3 +1,3 @@
-add_library(cubefsi_cube CubeGrid.cpp Partition.cpp Field.cpp HaloExchanger.cpp BoundaryFill.cpp)
+add_library(cubefsi_cube CubeGrid.cpp Partition.cpp Field.cpp HaloExchanger.cpp BoundaryFill.cpp CubeGather.cpp)
 target_include_directories(cubefsi_cube PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(cubefsi_cube PUBLIC cubefsi_base PRIVATE cubefsi_metis)

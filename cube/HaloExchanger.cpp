@@ -13,14 +13,25 @@ namespace {
 
 // Times one call into the process-wide halo total (every exchanger: state,
 // solid model, multigrid levels).
+// A private exchanger (on MPI_COMM_SELF: a replicated copy's levels) is
+// local work of its owner, not communication, and is not counted.
 class HaloTiming {
 public:
-    HaloTiming() : m_start(MPI_Wtime()) {}
+    HaloTiming(bool counted, bool isCall) : m_counted(counted), m_start(counted ? MPI_Wtime() : 0.0) {
+        if (counted && isCall) {
+            ++commCounters().haloCalls;
+        }
+    }
     HaloTiming(const HaloTiming&) = delete;
     HaloTiming& operator=(const HaloTiming&) = delete;
-    ~HaloTiming() { commCounters().haloSeconds += MPI_Wtime() - m_start; }
+    ~HaloTiming() {
+        if (m_counted) {
+            commCounters().haloSeconds += MPI_Wtime() - m_start;
+        }
+    }
 
 private:
+    bool m_counted;
     double m_start;
 };
 
@@ -77,7 +88,8 @@ HaloExchanger::~HaloExchanger() {
 
 HaloExchanger::HaloExchanger(const CubeGrid& grid, const Partition& partition, const Comm& comm,
                              const CubeLayout& layout, int width)
-    : m_grid(grid), m_partition(partition), m_comm(duplicate(comm.raw())), m_layout(layout), m_width(width) {
+    : m_grid(grid), m_partition(partition), m_comm(duplicate(comm.raw())),
+      m_counted(comm.raw() != MPI_COMM_SELF), m_layout(layout), m_width(width) {
     if (width < 1 || width > layout.ghost || width > layout.n) {
         throw InternalError("HaloExchanger: width must be in [1, min(ghost, n)]");
     }
@@ -191,8 +203,7 @@ void HaloExchanger::pack(const std::vector<Field*>& fields, const Item& item, co
 }
 
 void HaloExchanger::start(const std::vector<Field*>& fields) {
-    const HaloTiming timed;
-    ++commCounters().haloCalls;
+    const HaloTiming timed(m_counted, true);
     if (!m_inFlight.empty()) {
         throw InternalError("HaloExchanger::start: previous exchange not finished");
     }
@@ -252,7 +263,7 @@ void HaloExchanger::start(const std::vector<Field*>& fields) {
 }
 
 void HaloExchanger::finish() {
-    const HaloTiming timed;
+    const HaloTiming timed(m_counted, false);
     MPI_Waitall(static_cast<int>(m_requests.size()), m_requests.data(), MPI_STATUSES_IGNORE);
     for (Peer& p : m_peers) {
         const Real* in = p.recvBuffer.data();
@@ -277,12 +288,11 @@ void HaloExchanger::exchange(const std::vector<Field*>& fields) {
 }
 
 void HaloExchanger::accumulate(const std::vector<Field*>& fields) {
-    const HaloTiming timed;
+    const HaloTiming timed(m_counted, true);
     if (!m_inFlight.empty()) {
         throw InternalError("HaloExchanger::accumulate: an exchange is in flight");
     }
     checkFields(fields);
-    ++commCounters().haloCalls;
     const std::size_t perCell = valuesPerCell(fields);
     // Reverse traffic: my ghost regions (recv items) go to the source owners.
     std::vector<MPI_Request> requests;

@@ -81,6 +81,7 @@ private:
     const CubeGrid& m_grid;
     const Partition& m_partition;
     Comm m_comm; // a duplicate owned by this plan
+    bool m_counted; // in commCounters(): not for a private (MPI_COMM_SELF) plan
     CubeLayout m_layout;
     int m_width;
     std::vector<Box> m_ghostBox;  // per offset: ghost cells of the receiver
