@@ -154,6 +154,16 @@ void DeformationGradient::depositDisplacements() {
     m_boundary.fillScalar(m_mask, ScalarBoundary::Zero);
 }
 
+namespace {
+
+// Determinant of the leading d x d block in closed form (a dynamic-size
+// block's determinant() runs a heap-allocating LU per cell).
+double leadingDeterminant(const Eigen::Matrix3d& m, int d) {
+    return d == 3 ? m.determinant() : m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
+}
+
+} // namespace
+
 void DeformationGradient::differenceCells(Field& nextMask) {
     const CubeLayout& L = m_state.layout();
     const Real h = m_state.grid().dx();
@@ -213,13 +223,13 @@ void DeformationGradient::differenceCells(Field& nextMask) {
                         // X = x - D, so the differences of X are M_X = M_x - M_D,
                         // F^-1 = M_X M_x^-1 and F = M_x M_X^-1.
                         const Eigen::Matrix3d MX = Mx - MD;
-                        const double det = MX.block(0, 0, d, d).determinant();
+                        const double det = leadingDeterminant(MX, d);
                         ok = std::abs(det) > 1e-12 * std::pow(h, d);
                         if (ok) {
                             cellF = Mx * MX.inverse();
                             // The mixture is incompressible: a volume change
                             // this large is a failed reconstruction, not a strain.
-                            const double J = cellF.block(0, 0, d, d).determinant();
+                            const double J = leadingDeterminant(cellF, d);
                             ok = J > 1.0 / kMaxCellVolumeChange && J < kMaxCellVolumeChange;
                         }
                     }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace cubefsi {
 
@@ -61,53 +62,80 @@ struct MomentumViews {
     FieldView r[3];
 };
 
-// The momentum right-hand side of one cube (see momentumRhs), with the
-// dimension a template parameter so that the loops over axes, face sides and
-// components unroll.
+// What crosses the low face (along axis a) of cell (ri, rj, rk), between
+// L = r - e_a and r: the mass flux and, per momentum component m, the viscous
+// and solid stress minus the advected momentum (the face's flux G_m).
 template <int D>
-void momentumRhsCube(const MomentumViews& v, int n, Real invH) {
+struct FaceFlux {
+    Real mass;
+    Real g[D];
+};
+
+template <int D>
+inline FaceFlux<D> faceFlux(const MomentumViews& v, int a, int ri, int rj, int rk, Real invH) {
+    const Axis e(a);
+    const int li = ri - e.di;
+    const int lj = rj - e.dj;
+    const int lk = rk - e.dk;
+    FaceFlux<D> f;
+    f.mass = 0.5 * (v.rho(li, lj, lk) + v.rho(ri, rj, rk)) * v.uf[a](ri, rj, rk);
+    const Real muF = 0.5 * (v.mu(li, lj, lk) + v.mu(ri, rj, rk));
+    for (int m = 0; m < D; ++m) {
+        const ConstFieldView& um = v.u[m];
+        const Real uFace = 0.5 * (um(li, lj, lk) + um(ri, rj, rk));
+        // Normal derivative compact across the face; the transposed
+        // gradient's tangential part averaged from the two cells' central
+        // differences.
+        Real tau = (um(ri, rj, rk) - um(li, lj, lk)) * invH;
+        if (m == a) {
+            tau *= 2.0;
+        } else {
+            const Axis t(m);
+            const ConstFieldView& ua = v.u[a];
+            const Real dRight = ua(ri + t.di, rj + t.dj, rk + t.dk) - ua(ri - t.di, rj - t.dj, rk - t.dk);
+            const Real dLeft = ua(li + t.di, lj + t.dj, lk + t.dk) - ua(li - t.di, lj - t.dj, lk - t.dk);
+            tau += 0.25 * (dRight + dLeft) * invH;
+        }
+        // Fluid and solid stresses act through the face.
+        f.g[m] = muF * tau + v.sigma[a][m](ri, rj, rk) - f.mass * uFace;
+    }
+    return f;
+}
+
+// The momentum right-hand side of one cube (see momentumRhs), with the
+// dimension a template parameter so that the loops over axes and components
+// unroll. Each face's flux is computed once: in k, j, i order a cell's high
+// face along x is carried to the next cell, along y kept in a row and along
+// z in a plane until the cell above reads it as its low face. The sums run
+// in the same order as face by face per cell (low, high; x, y, z).
+template <int D>
+void momentumRhsCube(const MomentumViews& v, int n, Real invH, std::vector<FaceFlux<D>>& row,
+                     std::vector<FaceFlux<D>>& plane) {
     const int nz = D == 3 ? n : 1;
+    row.resize(static_cast<std::size_t>(n));
+    plane.resize(static_cast<std::size_t>(D == 3 ? n * n : 0));
     for (int k = 0; k < nz; ++k) {
         for (int j = 0; j < n; ++j) {
+            FaceFlux<D> xHigh = faceFlux<D>(v, 0, 0, j, k, invH); // low face of cell 0
             for (int i = 0; i < n; ++i) {
+                FaceFlux<D> faces[2 * D];
+                faces[0] = xHigh;
+                faces[1] = xHigh = faceFlux<D>(v, 0, i + 1, j, k, invH);
+                FaceFlux<D>& yKept = row[static_cast<std::size_t>(i)];
+                faces[2] = j == 0 ? faceFlux<D>(v, 1, i, j, k, invH) : yKept;
+                faces[3] = yKept = faceFlux<D>(v, 1, i, j + 1, k, invH);
+                if constexpr (D == 3) {
+                    FaceFlux<D>& zKept = plane[static_cast<std::size_t>(i + n * j)];
+                    faces[4] = k == 0 ? faceFlux<D>(v, 2, i, j, k, invH) : zKept;
+                    faces[5] = zKept = faceFlux<D>(v, 2, i, j, k + 1, invH);
+                }
                 Real acc[3] = {0.0, 0.0, 0.0};
                 Real massDiv = 0.0;
-                for (int a = 0; a < D; ++a) {
-                    const Axis e(a);
-                    // side 0: low face of (i,j,k), between L = c - e and c;
-                    // side 1: low face of c + e, between c and c + e.
-                    for (int side = 0; side < 2; ++side) {
-                        const int ri = i + side * e.di;
-                        const int rj = j + side * e.dj;
-                        const int rk = k + side * e.dk;
-                        const int li = ri - e.di;
-                        const int lj = rj - e.dj;
-                        const int lk = rk - e.dk;
-                        const Real sign = side == 0 ? -1.0 : 1.0;
-                        const Real massFlux = 0.5 * (v.rho(li, lj, lk) + v.rho(ri, rj, rk)) * v.uf[a](ri, rj, rk);
-                        const Real muF = 0.5 * (v.mu(li, lj, lk) + v.mu(ri, rj, rk));
-                        massDiv += sign * massFlux;
-                        for (int m = 0; m < D; ++m) {
-                            const ConstFieldView& um = v.u[m];
-                            const Real uFace = 0.5 * (um(li, lj, lk) + um(ri, rj, rk));
-                            // Normal derivative compact across the face; the
-                            // transposed gradient's tangential part averaged
-                            // from the two cells' central differences.
-                            Real tau = (um(ri, rj, rk) - um(li, lj, lk)) * invH;
-                            if (m == a) {
-                                tau *= 2.0;
-                            } else {
-                                const Axis t(m);
-                                const ConstFieldView& ua = v.u[a];
-                                const Real dRight =
-                                    ua(ri + t.di, rj + t.dj, rk + t.dk) - ua(ri - t.di, rj - t.dj, rk - t.dk);
-                                const Real dLeft =
-                                    ua(li + t.di, lj + t.dj, lk + t.dk) - ua(li - t.di, lj - t.dj, lk - t.dk);
-                                tau += 0.25 * (dRight + dLeft) * invH;
-                            }
-                            // Fluid and solid stresses act through the face.
-                            acc[m] += sign * (muF * tau + v.sigma[a][m](ri, rj, rk) - massFlux * uFace);
-                        }
+                for (int f = 0; f < 2 * D; ++f) {
+                    const Real sign = f % 2 == 0 ? -1.0 : 1.0;
+                    massDiv += sign * faces[f].mass;
+                    for (int m = 0; m < D; ++m) {
+                        acc[m] += sign * faces[f].g[m];
                     }
                 }
                 // Subtracting u_c div(rho U) turns the conservative flux
@@ -127,6 +155,9 @@ void FluidSolver::momentumRhs(Field& out) const {
     const CubeLayout& L = m_state.layout();
     const int dim = L.dim;
     const Real invH = 1.0 / m_state.grid().dx();
+    // The kept faces (one allocation per call, reused by every cube).
+    std::vector<FaceFlux<2>> row2, plane2;
+    std::vector<FaceFlux<3>> row3, plane3;
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
         MomentumViews v;
         for (int a = 0; a < dim; ++a) {
@@ -140,9 +171,9 @@ void FluidSolver::momentumRhs(Field& out) const {
         v.rho = m_state.density.view(cube);
         v.mu = m_state.viscosity.view(cube);
         if (dim == 3) {
-            momentumRhsCube<3>(v, L.n, invH);
+            momentumRhsCube<3>(v, L.n, invH, row3, plane3);
         } else {
-            momentumRhsCube<2>(v, L.n, invH);
+            momentumRhsCube<2>(v, L.n, invH, row2, plane2);
         }
     }
 }
