@@ -30,10 +30,27 @@ void relaxCube(const FieldView& x, const ConstFieldView& b, const ConstFieldView
     const int nz = D == 3 ? n : 1;
     for (int k = 0; k < nz; ++k) {
         for (int j = 0; j < n; ++j) {
+            // Row pointers: the stride-2 loop then indexes plain arrays
+            // (same arithmetic, in the same order, as neighbourSum).
+            Real* __restrict xr = &x(0, j, k);
+            const Real* __restrict xs = &x(0, j - 1, k);
+            const Real* __restrict xn = &x(0, j + 1, k);
+            const Real* __restrict xb = D == 3 ? &x(0, j, k - 1) : xr;
+            const Real* __restrict xt = D == 3 ? &x(0, j, k + 1) : xr;
+            const Real* __restrict cxr = &cx(0, j, k);
+            const Real* __restrict cyr = &cy(0, j, k);
+            const Real* __restrict cyn = &cy(0, j + 1, k);
+            const Real* __restrict czr = D == 3 ? &cz(0, j, k) : cxr;
+            const Real* __restrict czt = D == 3 ? &cz(0, j, k + 1) : cxr;
+            const Real* __restrict br = &b(0, j, k);
+            const Real* __restrict dr = &invd(0, j, k);
             for (int i = (first + j + k) & 1; i < n; i += 2) {
-                const Real gs =
-                    (neighbourSum<D>(x, cx, cy, cz, i, j, k) - h2 * b(i, j, k)) * invd(i, j, k);
-                x(i, j, k) += omega * (gs - x(i, j, k));
+                Real s = cxr[i] * xr[i - 1] + cxr[i + 1] * xr[i + 1] + cyr[i] * xs[i] + cyn[i] * xn[i];
+                if constexpr (D == 3) {
+                    s += czr[i] * xb[i] + czt[i] * xt[i];
+                }
+                const Real gs = (s - h2 * br[i]) * dr[i];
+                xr[i] += omega * (gs - xr[i]);
             }
         }
     }
