@@ -31,8 +31,10 @@ int coarseLevels(int n, int dim, int numCubes, const MultigridOptions& options) 
     const bool direct = options.coarsest == MultigridOptions::Coarsest::Direct;
     const long long maxCells =
         direct ? options.maxDirectCells
-               : std::min<long long>(options.replicateBelowCells,
-                                     levelCells(n, dim, numCubes) / options.replicateBelowFraction);
+               : std::max<long long>(options.maxDirectCells,
+                                     std::min<long long>(options.replicateBelowCells,
+                                                         levelCells(n, dim, numCubes) /
+                                                             options.replicateBelowFraction));
     int levels = 0;
     if (direct && levelCells(n, dim, numCubes) <= maxCells) {
         return 0;

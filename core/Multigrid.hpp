@@ -59,16 +59,17 @@ struct MultigridOptions {
     enum class Coarsest { Replicated, Direct };
     Coarsest coarsest = Coarsest::Replicated;
     // Replicated: the distributed levels stop at the first level below the
-    // finest with at most replicateBelowCells cells in the whole domain and
-    // at most 1/replicateBelowFraction of the finest level's cells (or at
-    // one cell per cube). Both from global sizes, so the hierarchy does not
-    // depend on the number of ranks. Measured (README, "Performance"): with
-    // 2 copy cycles the V-cycles to 1e-8 fall 8 -> 7 on a 3D 64^3 and
-    // 11 -> 8 on a 2D 512^2 solve against the direct solve at 256 cells;
-    // the fraction keeps a small mesh (B1, 128^2) from replicating a
-    // quarter of its cells, which cost more than the exchanges it saved.
+    // finest with at most max(maxDirectCells, min(replicateBelowCells,
+    // finest / replicateBelowFraction)) cells in the whole domain (or at one
+    // cell per cube). Both from global sizes, so the hierarchy does not
+    // depend on the number of ranks. Measured (README, "Poisson solvers"):
+    // with 2 copy cycles the V-cycles to 1e-8 fall 8 -> 7 on a 3D 64^3 and
+    // 11 -> 8 on a 2D 512^2 solve; on B1 (128^2) a copy of 1/16 of the
+    // cells with 2 cycles cost 5 % more Poisson time at 2 ranks than the
+    // direct solve at 256 cells, with the same 5 V-cycles per step, hence
+    // the fraction (B1's copy is its 256-cell direct level).
     int replicateBelowCells = 4096;
-    int replicateBelowFraction = 16;
+    int replicateBelowFraction = 64;
     // Replicated: V-cycles of the copy per coarse solve while the copy has
     // at most replicateBelowCells cells; one beyond (the cube lattice of a
     // large mesh, where the copy's work grows with the mesh).

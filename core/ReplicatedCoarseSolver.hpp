@@ -7,8 +7,8 @@
 // for the direct solve the coarsest level used to get (its replicated LDL^T
 // factorisation, redone on every density change, grew as N^2.5 in the cubes).
 // So Multigrid stops distributing at the first level below the finest with at
-// most MultigridOptions::replicateBelowCells cells in all (or one cell per
-// cube), and this class takes over from there:
+// most max(256, min(4096, finest / 64)) cells in all (MultigridOptions; or at
+// one cell per cube), and this class takes over from there:
 //   - it gathers that level on every rank (CubeGather, global cube order)
 //     into a copy on MPI_COMM_SELF whose cubes are as large as the level
 //     allows: m cells per side, m the largest power of two dividing the

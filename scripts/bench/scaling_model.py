@@ -15,8 +15,8 @@ Measured here (B2's case, the soft sphere in the lid cube, 16^3 cells per cube):
     whatever the number of cubes; B2's copy gathers are in them too and are
     counted again in "copy": a small double count at small P);
   * the replicated copy of the coarse levels (ReplicatedCoarseSolver: every
-    rank gathers the first level with at most min(4096, finest/16) cells, or
-    the cube lattice, and runs its V-cycles alone): time per V-cycle and per
+    rank gathers the first level with at most max(256, min(4096, finest/64))
+    cells, or the cube lattice, and runs its V-cycles alone): time per V-cycle and per
     density update of a one-rank, one-cube multigrid of 16^3 and 64^3 cells
     (cubefsi-poisson-bench --cells c --cube c), fitted as a N^b.
 Partitions at the projected sizes come from `cubefsi --dry-run=P` (METIS):
@@ -29,9 +29,9 @@ Model per step on rank r (the step takes the slowest rank):
   copy       on every rank: setup(Nc) + V * k * vcycle(Nc), plus the gathers:
              V * (log2(P) latency + 8 Nc / bandwidth) for the right-hand side,
              log2(P) latency + 48 Nc / bandwidth for the coefficients; Nc the
-             copy's cells (the first level with at most min(4096, cells/16)
-             cells, never below the lattice: Nc >= numCubes), k = 2 copy
-             cycles while Nc <= 4096, else 1
+             copy's cells (the first level with at most
+             max(256, min(4096, cells/64)) cells, never below the lattice:
+             Nc >= numCubes), k = 2 copy cycles while Nc <= 4096, else 1
 Weak scaling: 64 cubes of 16^3 per rank; strong scaling: 1024^3 cells
 (64^3 cubes). Writes scaling.json and scaling.md.
 """
@@ -94,7 +94,7 @@ def copy_cells(cubes):
     """Cells of the replicated copy for cubes^3 cubes of N^3 cells (Multigrid's rule)."""
     ncubes = cubes ** 3
     cells = ncubes * N ** 3
-    limit = min(4096, cells // 16)
+    limit = max(256, min(4096, cells // 64))
     side = N
     while side > 1:
         side //= 2

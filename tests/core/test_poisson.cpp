@@ -963,14 +963,16 @@ TEST_CASE("Poisson: multigrid replicates its coarse levels on a copy with the la
         int levels;      // of the whole hierarchy
         int cycles;      // copy V-cycles per coarse solve
     };
-    // Defaults: replicate below min(4096, finest / 16) cells; the copy
-    // coarsens to 256 cells; 2 copy cycles unless the copy is larger than 4096.
+    // Defaults: replicate below min(4096, finest / 64) cells; the copy
+    // coarsens to 256 cells; 2 copy cycles unless the copy is solved
+    // directly or is larger than 4096 cells.
     const std::vector<Case> cases = {
-        {2, {2, 2, 1}, 64, 3, 32, 4, 2},  // 64, 32, 16 (1024 cells) | copy 32^2 -> 16^2
-        {2, {8, 8, 1}, 16, 3, 32, 4, 2},  // 16, 8, 4 | copy 32^2 (one cube) -> 16^2
-        {2, {20, 20, 1}, 4, 3, 4, 4, 2},  // 4, 2, 1 (400 <= 6400 / 16) | 5 x 5 cubes of 4 -> 2
-        {3, {2, 2, 2}, 16, 3, 8, 4, 2},   // 16, 8, 4 (512) | copy 8^3 -> 4^3
-        {2, {100, 100, 1}, 2, 2, 4, 4, 1}, // 2, the lattice (10^4 cells) | 25^2 cubes of 4 -> 2 -> 1
+        {2, {2, 2, 1}, 64, 4, 16, 4, 1},   // 64, 32, 16, 8 (256 cells) | copy 16^2, direct
+        {2, {4, 4, 1}, 64, 4, 32, 5, 2},   // 64, 32, 16, 8 (1024) | copy 32^2 (one cube) -> 16^2
+        {2, {8, 8, 1}, 16, 4, 16, 4, 1},   // 16, 8, 4, 2 (256) | copy 16^2, direct
+        {2, {20, 20, 1}, 4, 3, 4, 4, 2},   // 4, 2, the lattice (400) | 5 x 5 cubes of 4 -> 2
+        {3, {2, 2, 2}, 16, 3, 8, 4, 2},    // 16, 8, 4 (512) | copy 8^3 -> 4^3
+        {2, {100, 100, 1}, 2, 2, 4, 4, 1}, // 2, the lattice (10^4) | 25^2 cubes of 4 -> 2 -> 1
     };
     for (const Case& c : cases) {
         LevelSetup set(c.dim, c.cubes, c.n, kAllWalls, comm);
@@ -1040,6 +1042,7 @@ TEST_CASE("Poisson: the replicated copy runs the V-cycle the distributed levels 
             PoissonLevel fine(set.grid, set.part, comm, set.fill, c.n, 1, 0.1);
             MultigridOptions replicated;
             replicated.coarseCycles = 1;
+            replicated.replicateBelowFraction = 16; // copies with levels of their own
             replicated.restriction = restriction;
             MultigridOptions distributed = replicated;
             distributed.coarsest = MultigridOptions::Coarsest::Direct;
