@@ -152,6 +152,9 @@ void writeRows(hid_t group, const char* name, hsize_t totalRows, hsize_t width, 
     if (!set.valid()) {
         throw IoError(std::string("checkpoint: cannot create data set ") + name);
     }
+    if (totalRows == 0) {
+        return; // an empty data set (no particles at all): H5Dwrite rejects empty extents
+    }
     const hsize_t mine = blocks.rows() * width;
     H5Id memSpace(H5Screate_simple(1, &mine, nullptr), H5Sclose);
     selectRows(fileSpace.get(), blocks, width);
@@ -181,6 +184,9 @@ bool readRows(hid_t group, const char* name, hsize_t expectRows, hsize_t width, 
     }
     const hsize_t mine = blocks.rows() * width;
     local.assign(static_cast<std::size_t>(mine), T{});
+    if (expectRows == 0) {
+        return true; // an empty data set has nothing to read
+    }
     H5Id memSpace(H5Screate_simple(1, &mine, nullptr), H5Sclose);
     selectRows(fileSpace.get(), blocks, width);
     if (mine == 0) {
