@@ -387,33 +387,13 @@ double FluidSolver::maxFaceDivergence() const {
     return m_comm.max(worst);
 }
 
-void FluidSolver::startFromExtrapolatedIncrement() {
-    // The linear extrapolation 2 dp^n - dp^{n-1} of the last two increments
-    // (dp^n alone until two are held): measured 5.5 -> 4.5 V-cycles per step
-    // on the disc cavity (B1). Any start reaches the same tolerance; this one
-    // only starts closer.
-    std::vector<Real>& current = m_state.pressureIncrement.data();
-    std::vector<Real>& previous = m_state.pressureIncrementPrev.data();
-    if (m_state.pressureIncrementsHeld < 2) {
-        previous = current;
-        return;
-    }
-    for (std::size_t q = 0; q < current.size(); ++q) {
-        const Real last = current[q];
-        current[q] = 2.0 * last - previous[q];
-        previous[q] = last;
-    }
-}
-
 FluidStepStats FluidSolver::step(double dt) {
     FluidStepStats stats;
     predict(dt);                     // u*: AB2 on advection, viscous stress, body force
     faceVelocitiesFrom(m_predicted, dt); // Rhie-Chow: U*_f from u* and p^n
     divergenceRhs(dt);                   // div U*_f / dt
     m_poissonTimer.start();
-    startFromExtrapolatedIncrement();
     stats.poisson = m_poisson.solve(m_state.pressureIncrement, m_poissonRhs);
-    m_state.pressureIncrementsHeld = std::min(m_state.pressureIncrementsHeld + 1, 2);
     m_poissonTimer.stop();
     correct(dt, m_gravity);              // U_f with grad_f dp; p += dp; u with a_c
     return stats;
@@ -433,8 +413,6 @@ FluidStepStats FluidSolver::projectVelocity() {
     correct(1.0, Vec3::Zero());
     m_state.pressure.fill(0.0);
     m_state.pressureIncrement.fill(0.0);
-    m_state.pressureIncrementPrev.fill(0.0);
-    m_state.pressureIncrementsHeld = 0;
     return stats;
 }
 

@@ -80,8 +80,6 @@ private:
     void faceVelocitiesFrom(const Field& cellVelocity, double dt);
     void divergenceRhs(double dt);
     void correct(double dt, const Vec3& gravity);
-    // The Poisson solve's initial guess in state.pressureIncrement.
-    void startFromExtrapolatedIncrement();
     // a_f of pressure p on faces -1..n+1 along each axis (boundary rule applied).
     void faceAccelerations(const Field& p, const Vec3& gravity, Field& out) const;
 

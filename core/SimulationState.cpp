@@ -17,7 +17,6 @@ SimulationState::SimulationState(CubeGrid grid, Partition partition)
       faceVelocity("face_velocity", layoutFor(grid), partition.numMyCubes(), grid.dimension()),
       momentumRhsPrev("momentum_rhs_prev", layoutFor(grid), partition.numMyCubes(), grid.dimension()),
       pressureIncrement("pressure_increment", layoutFor(grid), partition.numMyCubes(), 1),
-      pressureIncrementPrev("pressure_increment_prev", layoutFor(grid), partition.numMyCubes(), 1),
       solidStress("solid_stress", layoutFor(grid), partition.numMyCubes(), grid.dimension() * grid.dimension()),
       particles(partition),
       m_grid(std::move(grid)), m_partition(std::move(partition)), m_layout(layoutFor(m_grid)) {}
@@ -25,7 +24,7 @@ SimulationState::SimulationState(CubeGrid grid, Partition partition)
 std::size_t SimulationState::bytes() const {
     std::size_t total = 0;
     for (const Field* f : {&velocity, &pressure, &density, &viscosity, &volumeFraction, &faceVelocity,
-                             &momentumRhsPrev, &pressureIncrement, &pressureIncrementPrev, &solidStress}) {
+                             &momentumRhsPrev, &solidStress}) {
         total += f->data().size() * sizeof(Real);
     }
     return total;

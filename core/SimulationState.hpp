@@ -35,8 +35,7 @@ public:
     Field volumeFraction; // solid phi
     Field faceVelocity;   // face-normal U_f (dimension components, low faces)
     Field momentumRhsPrev; // AB2 history: R^{n-1} of the predictor (dimension components)
-    Field pressureIncrement;     // the last step's dp
-    Field pressureIncrementPrev; // the dp before it: the next solve starts from 2 dp - dp_prev
+    Field pressureIncrement; // the last step's dp: the next Poisson solve's initial guess
     // Solid stress on faces: component a * dim + m at the low face of family a
     // is sigma_{a m} (the traction components a face of family a transmits).
     Field solidStress;
@@ -47,7 +46,6 @@ public:
     double dtPrev = 0.0;        // the step that produced R^{n-1}; 0 before the first step
     bool hasRhsHistory = false; // false: the next predictor is forward Euler
     double particleDtPrev = 0.0; // the step of the particles' vPrev; 0: next update is Euler
-    int pressureIncrementsHeld = 0; // real increments in pressureIncrement(Prev): 0, 1 or 2
 
     // Bytes of cell data held on this rank.
     std::size_t bytes() const;

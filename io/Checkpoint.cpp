@@ -23,25 +23,17 @@ using namespace hdf5;
 
 namespace {
 
-// The cell fields a checkpoint holds, by data set name, and the format
-// version that introduced each.
-struct CheckpointField {
-    std::string name;
-    const Field* field;
-    int since;
-};
-
-std::vector<CheckpointField> cellFields(const SimulationState& s) {
-    return {{"velocity", &s.velocity, 1},
-            {"pressure", &s.pressure, 1},
-            {"density", &s.density, 1},
-            {"viscosity", &s.viscosity, 1},
-            {"volume_fraction", &s.volumeFraction, 1},
-            {"face_velocity", &s.faceVelocity, 1},
-            {"momentum_rhs_prev", &s.momentumRhsPrev, 1},
-            {"pressure_increment", &s.pressureIncrement, 1},
-            {"pressure_increment_prev", &s.pressureIncrementPrev, 2},
-            {"solid_stress", &s.solidStress, 1}};
+// The cell fields a checkpoint holds, by data set name.
+std::vector<std::pair<std::string, const Field*>> cellFields(const SimulationState& s) {
+    return {{"velocity", &s.velocity},
+            {"pressure", &s.pressure},
+            {"density", &s.density},
+            {"viscosity", &s.viscosity},
+            {"volume_fraction", &s.volumeFraction},
+            {"face_velocity", &s.faceVelocity},
+            {"momentum_rhs_prev", &s.momentumRhsPrev},
+            {"pressure_increment", &s.pressureIncrement},
+            {"solid_stress", &s.solidStress}};
 }
 
 std::string describeMesh(int dim, int n, const std::array<int, 3>& cubes, const std::array<double, 3>& lo,
@@ -65,7 +57,6 @@ struct FileHeader {
     std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0};
     double dtPrev = 0.0, particleDtPrev = 0.0;
     int hasRhsHistory = 0;
-    int incrementsHeld = 0;
 };
 
 // Reads the header of an open file; returns an error text ("" when fine).
@@ -87,9 +78,7 @@ std::string readHeader(hid_t file, const std::string& path, FileHeader& h) {
               readAttribute(file, "lo", h.lo.data(), 3) && readAttribute(file, "hi", h.hi.data(), 3) &&
               readAttribute(file, "num_bodies", &h.bodies, 1) && readAttribute(file, "dt_prev", &h.dtPrev, 1) &&
               readAttribute(file, "particle_dt_prev", &h.particleDtPrev, 1) &&
-              readAttribute(file, "has_rhs_history", &h.hasRhsHistory, 1) &&
-              (h.header.formatVersion < 2 ||
-               readAttribute(file, "pressure_increments_held", &h.incrementsHeld, 1));
+              readAttribute(file, "has_rhs_history", &h.hasRhsHistory, 1);
     if (!ok) {
         return "'" + path + "' lacks a header attribute (a damaged or incomplete checkpoint)";
     }
@@ -178,7 +167,6 @@ void writeCheckpoint(const std::string& path, const SimulationState& state, cons
         writeAttribute(root, "dt_prev", state.dtPrev);
         writeAttribute(root, "particle_dt_prev", state.particleDtPrev);
         writeAttribute(root, "has_rhs_history", state.hasRhsHistory ? 1 : 0);
-        writeAttribute(root, "pressure_increments_held", state.pressureIncrementsHeld);
         writeAttribute(root, "ranks", comm.size());
         writeAttribute(root, "dimension", config.domain.dimension);
         writeAttribute(root, "cells_per_cube", config.mesh.cellsPerCube);
@@ -197,7 +185,7 @@ void writeCheckpoint(const std::string& path, const SimulationState& state, cons
         const hsize_t numCubes = static_cast<hsize_t>(state.grid().numCubes());
         const RowBlocks cubeRows = myCubeRows(state);
         H5Id fields(H5Gcreate2(root, "fields", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-        for (const auto& [name, field, since] : cellFields(state)) {
+        for (const auto& [name, field] : cellFields(state)) {
             const hsize_t width = static_cast<hsize_t>(field->numComponents()) * field->layout().blockSize();
             writeRows(fields.get(), name.c_str(), numCubes, width, cubeRows, field->data(), dxpl.get());
         }
@@ -322,12 +310,8 @@ CheckpointHeader readCheckpoint(const std::string& path, SimulationState& state,
     verdict(hasFields, "/fields");
     if (hasFields) {
         H5Id fields(H5Gopen2(file.get(), "fields", H5P_DEFAULT), H5Gclose);
-        for (auto& [name, constField, since] : cellFields(state)) {
+        for (auto& [name, constField] : cellFields(state)) {
             Field* field = const_cast<Field*>(constField); // the state is ours to fill
-            if (h.header.formatVersion < since) {
-                field->fill(0.0);
-                continue;
-            }
             const hsize_t width = static_cast<hsize_t>(field->numComponents()) * field->layout().blockSize();
             std::vector<double> values;
             const bool ok = readRows(fields.get(), name.c_str(), numCubes, width, cubeRows, values);
@@ -393,7 +377,6 @@ CheckpointHeader readCheckpoint(const std::string& path, SimulationState& state,
     state.dtPrev = h.dtPrev;
     state.particleDtPrev = h.particleDtPrev;
     state.hasRhsHistory = h.hasRhsHistory != 0;
-    state.pressureIncrementsHeld = h.incrementsHeld;
     return h.header;
 }
 

@@ -15,9 +15,7 @@
 
 namespace cubefsi {
 
-// 2: the pressure increment before the last (pressure_increment_prev,
-// pressure_increments_held); a version-1 file restarts with none held.
-constexpr int kCheckpointFormatVersion = 2;
+constexpr int kCheckpointFormatVersion = 1;
 
 struct CheckpointHeader {
     int formatVersion = 0;

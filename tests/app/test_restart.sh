@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
 # Checkpoint / restart of the cubefsi executable (issue: checkpoints).
 #   (a) 2N steps vs N + restart + N at the same rank count: bit-for-bit
-#       (also a fluid-only case, whose particle data sets are empty; a
-#       format-1 checkpoint restarts and agrees to the solver tolerance);
+#       (also a fluid-only case, whose particle data sets are empty);
 #   (b) written at 4 ranks, restarted at 1, 2, 3: identical to <= 1e-12;
 #   (c) truncated, other case, newer format, missing data set: exit 4, a
 #       clear message, nothing in the output folder changed;
@@ -100,18 +99,6 @@ for np in 1 2; do
     fail "(a') np=$np: restart: $out"
   r=$(compare "$(ck "$full" 40)" "$(ck "$part" 40)" 0) || fail "(a') np=$np: $r"
 done
-
-# ---- (a'') a format-1 checkpoint (before pressure_increment_prev) still
-# restarts: the next solve starts from the last increment alone.
-old1=$work/v1
-mkdir -p "$old1/checkpoints"
-cp "$(ck "$work/a2-full" 20)" "$old1/checkpoints/"
-"$py" -c "
-import h5py; f = h5py.File('$(ck "$old1" 20)', 'r+'); f.attrs['format_version'] = 1
-del f.attrs['pressure_increments_held']; del f['fields/pressure_increment_prev']"
-out=$(run 2 "$old1" --set time.max_steps=40 --set checkpoint.every_steps=20 --restart latest) ||
-  fail "(a'') format-1 restart: $out"
-r=$(compare "$(ck "$work/a2-full" 40)" "$(ck "$old1" 40)" 1e-6) || fail "(a'') format-1 restart: $r"
 
 # ---- (b) written at 4 ranks, read at 1, 2, 3
 for np in 1 2 3; do
