@@ -6,9 +6,10 @@
 // HaloExchanger; the case's pressure BoundaryFill serves every level (it
 // takes the layout from the field).
 //
-// The coarsest level, the first below the finest with at most
-// replicateBelowCells cells in all or else one cell per cube (the cube
-// lattice), is solved on a copy every rank holds (ReplicatedCoarseSolver),
+// The coarsest level, the first below the finest small enough to replicate
+// (MultigridOptions: max(256, min(4096, finest / 64)) cells in all) or else
+// one cell per cube (the cube lattice), is solved on a copy every rank holds
+// (ReplicatedCoarseSolver),
 // which continues the same V-cycle on larger cubes down to maxDirectCells
 // cells and an LDL^T solve (PoissonCoarseSolver). That copy is itself a
 // Multigrid whose coarsest level is solved directly (Coarsest::Direct).

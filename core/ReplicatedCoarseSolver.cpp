@@ -48,13 +48,18 @@ MultigridOptions directCopy(MultigridOptions options) {
     return options;
 }
 
-// Offset of cell (i, j, k) of local cube lc (component comp) in a field's data.
-std::size_t flatIndex(const Field& f, int lc, int comp, int i, int j, int k) {
-    const CubeLayout& L = f.layout();
-    const auto base = static_cast<std::size_t>(f.block(lc, comp) - f.data().data());
+// Offset of cell (i, j, k) (ghosts included) in a field's data, from the
+// start of its block.
+std::size_t cellOffset(const CubeLayout& L, std::size_t blockStart, int i, int j, int k) {
     const long long local = static_cast<long long>(L.originOffset()) + i +
                             static_cast<long long>(L.sy()) * j + static_cast<long long>(L.sz()) * k;
-    return base + static_cast<std::size_t>(local);
+    return blockStart + static_cast<std::size_t>(local);
+}
+
+// Offset of cell (i, j, k) of local cube lc (component comp) in a field's data.
+std::size_t flatIndex(const Field& f, int lc, int comp, int i, int j, int k) {
+    return cellOffset(f.layout(), static_cast<std::size_t>(f.block(lc, comp) - f.data().data()), i,
+                      j, k);
 }
 
 } // namespace
@@ -183,12 +188,9 @@ void ReplicatedCoarseSolver::buildIndexMaps() {
                     if (!inside) {
                         continue;
                     }
-                    const CubeLayout& X = m_layout;
-                    const long long local = static_cast<long long>(X.originOffset()) + i +
-                                            static_cast<long long>(X.sy()) * j +
-                                            static_cast<long long>(X.sz()) * k;
-                    m_scatterDst.push_back(static_cast<std::size_t>(lc) * X.blockSize() +
-                                           static_cast<std::size_t>(local));
+                    // x (one component, m_layout) is checked against the layout in solve().
+                    m_scatterDst.push_back(cellOffset(
+                        m_layout, static_cast<std::size_t>(lc) * m_layout.blockSize(), i, j, k));
                     m_scatterSrc.push_back(copyIndex(m_copyX, g, 0));
                 }
             }
@@ -228,7 +230,7 @@ void ReplicatedCoarseSolver::setOperator(const PoissonLevel& level) {
 
 void ReplicatedCoarseSolver::solve(const Field& b, Field& x) {
     if (!(x.layout() == m_layout) || !(b.layout() == m_layout) ||
-        x.numCubes() != m_partition.numMyCubes()) {
+        x.numCubes() != m_partition.numMyCubes() || x.numComponents() != 1) {
         throw InternalError("ReplicatedCoarseSolver::solve: fields do not have the level's layout");
     }
     const int n = m_layout.n;

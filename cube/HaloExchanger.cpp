@@ -12,9 +12,9 @@ namespace cubefsi {
 namespace {
 
 // Times one call into the process-wide halo total (every exchanger: state,
-// solid model, multigrid levels).
-// A private exchanger (on MPI_COMM_SELF: a replicated copy's levels) is
-// local work of its owner, not communication, and is not counted.
+// solid model, multigrid levels) and counts the calls. A private exchanger
+// (on MPI_COMM_SELF: a replicated copy's levels) is local work of its owner,
+// not communication, and is not counted.
 class HaloTiming {
 public:
     HaloTiming(bool counted, bool isCall) : m_counted(counted), m_start(counted ? MPI_Wtime() : 0.0) {
