@@ -58,7 +58,8 @@ void printTimingSummary(std::ostream& out, const Comm& comm, const Simulation& s
     const CommCounters sent = commCounters(); // before this summary's own reductions
     const Simulation::StageTimes t = simulation.stageTimes();
     const std::pair<const char*, double> rows[] = {
-        {"fluid predictor + correction", t.fluid - t.poisson}, {"pressure Poisson", t.poisson},
+        {"fluid predictor + correction", t.fluid - t.poisson - t.viscous}, {"pressure Poisson", t.poisson},
+        {"implicit viscous solve", t.viscous},
         {"particles (velocity, AB2)", t.particles - t.migration}, {"particle migration", t.migration},
         {"solid update (X, F, sigma, phi)", t.solidUpdate},     {"I/O (monitors, snapshots, checkpoints)", io},
         {"  of these: halo exchange", sent.haloSeconds},                   {"total run loop", total}};

@@ -17,4 +17,4 @@ target_sources(cubefsi_core PRIVATE
   MgCg.cpp)
 
 # Fluid step and time loop.
-target_sources(cubefsi_core PRIVATE FluidSolver.cpp TimeStepControl.cpp Simulation.cpp SolidModel.cpp DeformationGradient.cpp SolidSeeding.cpp)
+target_sources(cubefsi_core PRIVATE FluidSolver.cpp ViscousSolver.cpp TimeStepControl.cpp Simulation.cpp SolidModel.cpp DeformationGradient.cpp SolidSeeding.cpp)

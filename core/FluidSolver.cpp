@@ -44,13 +44,16 @@ void forEachPrescribedBoundaryFace(const SimulationState& state, const BoundaryF
 } // namespace
 
 FluidSolver::FluidSolver(SimulationState& state, const Comm& comm, HaloExchanger& halo,
-                         BoundaryFill& boundary, PoissonSolver& poisson, const Vec3& gravity)
-    : m_state(state), m_comm(comm), m_halo(halo), m_boundary(boundary), m_poisson(poisson), m_gravity(gravity),
+                         BoundaryFill& boundary, PoissonSolver& poisson, const Vec3& gravity,
+                         ViscousSolver* viscous)
+    : m_state(state), m_comm(comm), m_halo(halo), m_boundary(boundary), m_poisson(poisson), m_viscous(viscous),
+      m_gravity(gravity),
       m_rhs("momentum_rhs", state.layout(), state.partition().numMyCubes(), state.dimension()),
       m_predicted("predicted_velocity", state.layout(), state.partition().numMyCubes(), state.dimension()),
       m_poissonRhs("poisson_rhs", state.layout(), state.partition().numMyCubes(), 1),
       m_faceAccel("face_acceleration", state.layout(), state.partition().numMyCubes(), state.dimension()),
-      m_faceAccelNew("face_acceleration_new", state.layout(), state.partition().numMyCubes(), state.dimension()) {
+      m_faceAccelNew("face_acceleration_new", state.layout(), state.partition().numMyCubes(), state.dimension()),
+      m_viscousWork("viscous_rhs", state.layout(), viscous ? state.partition().numMyCubes() : 0, state.dimension()) {
     m_poisson.setDensity(m_state.density);
 }
 
@@ -60,6 +63,7 @@ namespace {
 struct MomentumViews {
     ConstFieldView u[3], uf[3], sigma[3][3], rho, mu;
     FieldView r[3];
+    FieldView compact[3]; // split form only
 };
 
 // What crosses the low face (along axis a) of cell (ri, rj, rk), between
@@ -69,9 +73,13 @@ template <int D>
 struct FaceFlux {
     Real mass;
     Real g[D];
+    Real compact[D]; // Split only: the compact viscous flux mu_f c (u_R - u_L) / h, not in g
 };
 
-template <int D>
+// Split: the compact part of the viscous flux (the normal derivative across
+// the face, twice for the normal component) goes to `compact` instead of g,
+// for the implicit step; otherwise g holds the whole flux.
+template <int D, bool Split>
 inline FaceFlux<D> faceFlux(const MomentumViews& v, int a, int ri, int rj, int rk, Real invH) {
     const Axis e(a);
     const int li = ri - e.di;
@@ -89,15 +97,25 @@ inline FaceFlux<D> faceFlux(const MomentumViews& v, int a, int ri, int rj, int r
         Real tau = (um(ri, rj, rk) - um(li, lj, lk)) * invH;
         if (m == a) {
             tau *= 2.0;
-        } else {
+        }
+        Real cross = 0.0;
+        if (m != a) {
             const Axis t(m);
             const ConstFieldView& ua = v.u[a];
             const Real dRight = ua(ri + t.di, rj + t.dj, rk + t.dk) - ua(ri - t.di, rj - t.dj, rk - t.dk);
             const Real dLeft = ua(li + t.di, lj + t.dj, lk + t.dk) - ua(li - t.di, lj - t.dj, lk - t.dk);
-            tau += 0.25 * (dRight + dLeft) * invH;
+            cross = 0.25 * (dRight + dLeft) * invH;
         }
         // Fluid and solid stresses act through the face.
-        f.g[m] = muF * tau + v.sigma[a][m](ri, rj, rk) - f.mass * uFace;
+        if constexpr (Split) {
+            f.compact[m] = muF * tau;
+            f.g[m] = muF * cross + v.sigma[a][m](ri, rj, rk) - f.mass * uFace;
+        } else {
+            if (m != a) {
+                tau += cross;
+            }
+            f.g[m] = muF * tau + v.sigma[a][m](ri, rj, rk) - f.mass * uFace;
+        }
     }
     return f;
 }
@@ -108,7 +126,7 @@ inline FaceFlux<D> faceFlux(const MomentumViews& v, int a, int ri, int rj, int r
 // face along x is carried to the next cell, along y kept in a row and along
 // z in a plane until the cell above reads it as its low face. The sums run
 // in the same order as face by face per cell (low, high; x, y, z).
-template <int D>
+template <int D, bool Split>
 void momentumRhsCube(const MomentumViews& v, int n, Real invH, std::vector<FaceFlux<D>>& row,
                      std::vector<FaceFlux<D>>& plane) {
     const int nz = D == 3 ? n : 1;
@@ -116,26 +134,30 @@ void momentumRhsCube(const MomentumViews& v, int n, Real invH, std::vector<FaceF
     plane.resize(static_cast<std::size_t>(D == 3 ? n * n : 0));
     for (int k = 0; k < nz; ++k) {
         for (int j = 0; j < n; ++j) {
-            FaceFlux<D> xHigh = faceFlux<D>(v, 0, 0, j, k, invH); // low face of cell 0
+            FaceFlux<D> xHigh = faceFlux<D, Split>(v, 0, 0, j, k, invH); // low face of cell 0
             for (int i = 0; i < n; ++i) {
                 FaceFlux<D> faces[2 * D];
                 faces[0] = xHigh;
-                faces[1] = xHigh = faceFlux<D>(v, 0, i + 1, j, k, invH);
+                faces[1] = xHigh = faceFlux<D, Split>(v, 0, i + 1, j, k, invH);
                 FaceFlux<D>& yKept = row[static_cast<std::size_t>(i)];
-                faces[2] = j == 0 ? faceFlux<D>(v, 1, i, j, k, invH) : yKept;
-                faces[3] = yKept = faceFlux<D>(v, 1, i, j + 1, k, invH);
+                faces[2] = j == 0 ? faceFlux<D, Split>(v, 1, i, j, k, invH) : yKept;
+                faces[3] = yKept = faceFlux<D, Split>(v, 1, i, j + 1, k, invH);
                 if constexpr (D == 3) {
                     FaceFlux<D>& zKept = plane[static_cast<std::size_t>(i + n * j)];
-                    faces[4] = k == 0 ? faceFlux<D>(v, 2, i, j, k, invH) : zKept;
-                    faces[5] = zKept = faceFlux<D>(v, 2, i, j, k + 1, invH);
+                    faces[4] = k == 0 ? faceFlux<D, Split>(v, 2, i, j, k, invH) : zKept;
+                    faces[5] = zKept = faceFlux<D, Split>(v, 2, i, j, k + 1, invH);
                 }
                 Real acc[3] = {0.0, 0.0, 0.0};
+                Real compact[3] = {0.0, 0.0, 0.0};
                 Real massDiv = 0.0;
                 for (int f = 0; f < 2 * D; ++f) {
                     const Real sign = f % 2 == 0 ? -1.0 : 1.0;
                     massDiv += sign * faces[f].mass;
                     for (int m = 0; m < D; ++m) {
                         acc[m] += sign * faces[f].g[m];
+                        if constexpr (Split) {
+                            compact[m] += sign * faces[f].compact[m];
+                        }
                     }
                 }
                 // Subtracting u_c div(rho U) turns the conservative flux
@@ -143,6 +165,9 @@ void momentumRhsCube(const MomentumViews& v, int n, Real invH, std::vector<FaceF
                 // rho^n, which is only consistent with the advective form.
                 for (int m = 0; m < D; ++m) {
                     v.r[m](i, j, k) = invH * (acc[m] + v.u[m](i, j, k) * massDiv);
+                    if constexpr (Split) {
+                        v.compact[m](i, j, k) = invH * compact[m];
+                    }
                 }
             }
         }
@@ -151,7 +176,9 @@ void momentumRhsCube(const MomentumViews& v, int n, Real invH, std::vector<FaceF
 
 } // namespace
 
-void FluidSolver::momentumRhs(Field& out) const {
+void FluidSolver::momentumRhs(Field& out) const { momentumRhs(out, nullptr); }
+
+void FluidSolver::momentumRhs(Field& out, Field* compact) const {
     const CubeLayout& L = m_state.layout();
     const int dim = L.dim;
     const Real invH = 1.0 / m_state.grid().dx();
@@ -164,6 +191,9 @@ void FluidSolver::momentumRhs(Field& out) const {
             v.u[a] = m_state.velocity.view(cube, a);
             v.uf[a] = m_state.faceVelocity.view(cube, a);
             v.r[a] = out.view(cube, a);
+            if (compact) {
+                v.compact[a] = compact->view(cube, a);
+            }
             for (int m = 0; m < dim; ++m) {
                 v.sigma[a][m] = m_state.solidStress.view(cube, a * dim + m);
             }
@@ -171,15 +201,22 @@ void FluidSolver::momentumRhs(Field& out) const {
         v.rho = m_state.density.view(cube);
         v.mu = m_state.viscosity.view(cube);
         if (dim == 3) {
-            momentumRhsCube<3>(v, L.n, invH, row3, plane3);
+            compact ? momentumRhsCube<3, true>(v, L.n, invH, row3, plane3)
+                    : momentumRhsCube<3, false>(v, L.n, invH, row3, plane3);
         } else {
-            momentumRhsCube<2>(v, L.n, invH, row2, plane2);
+            compact ? momentumRhsCube<2, true>(v, L.n, invH, row2, plane2)
+                    : momentumRhsCube<2, false>(v, L.n, invH, row2, plane2);
         }
     }
 }
 
-void FluidSolver::predict(double dt) {
-    momentumRhs(m_rhs);
+void FluidSolver::predict(double dt, FluidStepStats& stats) {
+    const bool implicit = m_viscous != nullptr;
+    if (implicit) {
+        momentumRhs(m_rhs, &m_viscousWork); // m_viscousWork: D u^n, the compact viscous part
+    } else {
+        momentumRhs(m_rhs);
+    }
     Real b0 = 1.0;
     Real b1 = 0.0;
     if (m_state.hasRhsHistory) {
@@ -187,6 +224,7 @@ void FluidSolver::predict(double dt) {
         b0 = 1.0 + 0.5 * ratio;
         b1 = 0.5 * ratio;
     }
+    const Real explicitViscous = implicit ? 1.0 - m_viscous->theta() : 0.0;
     const CubeLayout& L = m_state.layout();
     faceAccelerations(m_state.pressure, m_gravity, m_faceAccel); // a_f(p^n)
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
@@ -198,12 +236,30 @@ void FluidSolver::predict(double dt) {
             const ConstFieldView rPrev = m_state.momentumRhsPrev.view(cube, m);
             const ConstFieldView af = static_cast<const Field&>(m_faceAccel).view(cube, m);
             const FieldView us = m_predicted.view(cube, m);
+            if (!implicit) {
+                for (int k = 0; k < L.nz(); ++k) {
+                    for (int j = 0; j < L.n; ++j) {
+                        for (int i = 0; i < L.n; ++i) {
+                            const Real cellAccel = 0.5 * (af(i, j, k) + af(i + e.di, j + e.dj, k + e.dk));
+                            us(i, j, k) = u(i, j, k) + dt / rho(i, j, k) * (b0 * r(i, j, k) - b1 * rPrev(i, j, k)) +
+                                          dt * cellAccel;
+                        }
+                    }
+                }
+                continue;
+            }
+            // Crank-Nicolson: (rho/dt) u* - theta D u* = (rho/dt) u^n + AB2(R) + (1 - theta) D u^n
+            // + rho a_c(p^n), overwriting D u^n with that right-hand side; the guess
+            // leaves the viscous change to the solve (its stiff modes would make a
+            // forward-Euler guess worse than none).
+            const FieldView rhs = m_viscousWork.view(cube, m);
             for (int k = 0; k < L.nz(); ++k) {
                 for (int j = 0; j < L.n; ++j) {
                     for (int i = 0; i < L.n; ++i) {
                         const Real cellAccel = 0.5 * (af(i, j, k) + af(i + e.di, j + e.dj, k + e.dk));
-                        us(i, j, k) = u(i, j, k) + dt / rho(i, j, k) * (b0 * r(i, j, k) - b1 * rPrev(i, j, k)) +
-                                      dt * cellAccel;
+                        const Real advance = b0 * r(i, j, k) - b1 * rPrev(i, j, k) + rho(i, j, k) * cellAccel;
+                        rhs(i, j, k) = rho(i, j, k) / dt * u(i, j, k) + advance + explicitViscous * rhs(i, j, k);
+                        us(i, j, k) = u(i, j, k) + dt / rho(i, j, k) * advance;
                     }
                 }
             }
@@ -214,6 +270,15 @@ void FluidSolver::predict(double dt) {
     m_state.hasRhsHistory = true;
     m_halo.exchange(m_predicted);
     m_boundary.fillVector(m_predicted);
+    if (implicit) {
+        // The guess's ghosts carry the boundary values of t^{n+1}: the solve
+        // keeps them (Dirichlet walls, inflow, profiles) and corrects the interior.
+        const ScopedTimer timed(m_viscousTimer);
+        m_viscous->setCoefficients(m_state.density, m_state.viscosity, dt);
+        stats.viscous = m_viscous->solve(m_predicted, m_viscousWork);
+        m_halo.exchange(m_predicted);
+        m_boundary.fillVector(m_predicted);
+    }
 }
 
 void FluidSolver::faceAccelerations(const Field& p, const Vec3& gravity, Field& out) const {
@@ -389,7 +454,7 @@ double FluidSolver::maxFaceDivergence() const {
 
 FluidStepStats FluidSolver::step(double dt) {
     FluidStepStats stats;
-    predict(dt);                     // u*: AB2 on advection, viscous stress, body force
+    predict(dt, stats);                  // u*: AB2 on advection, (viscous stress,) body force; CN viscous
     faceVelocitiesFrom(m_predicted, dt); // Rhie-Chow: U*_f from u* and p^n
     divergenceRhs(dt);                   // div U*_f / dt
     m_poissonTimer.start();

@@ -12,6 +12,10 @@
 //               AB2 (Euler first; variable-step weights b0 = 1 + dt/(2 dt'),
 //               b1 = dt/(2 dt')), R = -rho u.grad u (conservative face-flux
 //               discretisation) + div(2 mu D) (stress on faces) + div(sigma_s)
+//   (crank_nicolson) R without the compact viscous part D u (ViscousSolver),
+//               which is taken half at t^n and half at t^{n+1}:
+//               (rho/dt) u* - D u*/2 = (rho/dt) u^n + b0 R^n - b1 R^{n-1}
+//                                      + D u^n / 2 + rho a_c(p^n)
 //   Rhie-Chow   U*_f = avg(u* - dt a_c(p^n)) + dt a_f(p^n)   (u_b . n on walls)
 //               div(1/rho_f grad dp) = div U*_f / dt,   p^{n+1} = p^n + dp
 //   correction  U_f = U*_f - dt/rho_f (grad dp)_f   (compact: discretely solenoidal)
@@ -32,6 +36,7 @@
 
 #include "core/PoissonSolver.hpp"
 #include "core/SimulationState.hpp"
+#include "core/ViscousSolver.hpp"
 #include "core/base/Timer.hpp"
 #include "core/base/Types.hpp"
 #include "cube/BoundaryFill.hpp"
@@ -41,21 +46,28 @@ namespace cubefsi {
 
 struct FluidStepStats {
     PoissonStats poisson;
+    ViscousStats viscous; // crank_nicolson only
     // (max |div U_f| is not computed every step: a sweep and a collective
     // that only monitors need; maxFaceDivergence() on demand.)
 };
 
 class FluidSolver {
 public:
+    // viscous: the implicit viscous solve (crank_nicolson), or null for the
+    // explicit step; it must outlive the FluidSolver.
     FluidSolver(SimulationState& state, const Comm& comm, HaloExchanger& halo, BoundaryFill& boundary,
-                PoissonSolver& poisson, const Vec3& gravity);
+                PoissonSolver& poisson, const Vec3& gravity, ViscousSolver* viscous = nullptr);
 
     // Advance u, p, U_f from t^n to t^n + dt. The boundary must already hold
     // the wall velocities of t^n + dt (time-dependent walls).
     FluidStepStats step(double dt);
 
-    // The momentum right-hand side R of the current state (no history update).
+    // The momentum right-hand side R of the current state (no history update),
+    // the whole viscous stress included.
     void momentumRhs(Field& out) const;
+    // With `compact`: R without the compact viscous part, which goes to
+    // *compact (the split of the crank_nicolson step).
+    void momentumRhs(Field& out, Field* compact) const;
 
     // Projects the current u (e.g. an initial condition) onto divergence-free
     // face velocities: U_f = face average of u minus a pressure gradient, and u
@@ -73,10 +85,13 @@ public:
 
     // Wall seconds this rank spent in the pressure solves.
     double poissonSeconds() const { return m_poissonTimer.seconds(); }
+    // ... and in the implicit viscous solves (crank_nicolson).
+    double viscousSeconds() const { return m_viscousTimer.seconds(); }
 
 private:
     Timer m_poissonTimer;
-    void predict(double dt);
+    Timer m_viscousTimer;
+    void predict(double dt, FluidStepStats& stats);
     void faceVelocitiesFrom(const Field& cellVelocity, double dt);
     void divergenceRhs(double dt);
     void correct(double dt, const Vec3& gravity);
@@ -88,12 +103,14 @@ private:
     HaloExchanger& m_halo;
     BoundaryFill& m_boundary;
     PoissonSolver& m_poisson;
+    ViscousSolver* m_viscous;
     Vec3 m_gravity;
     Field m_rhs;       // R^n
     Field m_predicted; // u*
     Field m_poissonRhs;
     Field m_faceAccel;         // a_f(p^n)
     Field m_faceAccelNew;      // a_f(p^{n+1})
+    Field m_viscousWork;       // crank_nicolson: D u^n, then the Helmholtz rhs (no cubes otherwise)
 };
 
 } // namespace cubefsi

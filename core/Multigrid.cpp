@@ -62,7 +62,7 @@ Multigrid::Multigrid(PoissonLevel& fine, const Comm& comm, const BoundaryFill& f
         const int n = fine.n() >> l;
         h *= 2.0;
         m_coarse.push_back(
-            std::make_unique<PoissonLevel>(fine.grid(), fine.partition(), comm, fill, n, 1, h));
+            std::make_unique<PoissonLevel>(fine.grid(), fine.partition(), comm, fill, n, 1, h, fine.kind()));
         const CubeLayout L{dim, n, 1};
         m_x.emplace_back("mg_x" + std::to_string(l), L, cubes);
         m_b.emplace_back("mg_b" + std::to_string(l), L, cubes);
@@ -73,7 +73,7 @@ Multigrid::Multigrid(PoissonLevel& fine, const Comm& comm, const BoundaryFill& f
     const PoissonLevel& last = level(coarsest());
     if (options.coarsest == MultigridOptions::Coarsest::Direct) {
         m_direct = std::make_unique<PoissonCoarseSolver>(fine.grid(), fine.partition(), comm, fill,
-                                                         singular);
+                                                         fine.kind(), singular);
     } else {
         MultigridOptions copy = options;
         if (coarse == 0) {
@@ -81,7 +81,7 @@ Multigrid::Multigrid(PoissonLevel& fine, const Comm& comm, const BoundaryFill& f
             copy.maxDirectCells = std::numeric_limits<int>::max();
         }
         m_replicated = std::make_unique<ReplicatedCoarseSolver>(
-            fine.grid(), fine.partition(), comm, fill, singular, last.layout(), last.h(), copy);
+            fine.grid(), fine.partition(), comm, fill, fine.kind(), singular, last.layout(), last.h(), copy);
     }
 }
 

@@ -20,8 +20,9 @@ struct PoissonCoarseSolver::Factor {
 };
 
 PoissonCoarseSolver::PoissonCoarseSolver(const CubeGrid& grid, const Partition& partition,
-                                         const Comm& comm, const BoundaryFill& fill, bool singular)
-    : m_grid(grid), m_partition(partition), m_fill(fill), m_singular(singular),
+                                         const Comm& comm, const BoundaryFill& fill, ScalarBoundary kind,
+                                         bool singular)
+    : m_grid(grid), m_partition(partition), m_fill(fill), m_kind(kind), m_singular(singular),
       m_gather(grid, partition, comm), m_factor(std::make_unique<Factor>()) {}
 
 PoissonCoarseSolver::~PoissonCoarseSolver() = default;
@@ -217,7 +218,7 @@ void PoissonCoarseSolver::solve(const Field& b, Field& x) const {
             }
         }
     }
-    m_fill.fillScalar(x, ScalarBoundary::Pressure, 1);
+    m_fill.fillScalar(x, m_kind, 1);
 }
 
 } // namespace cubefsi

@@ -29,6 +29,7 @@
 
 #include "core/base/Comm.hpp"
 #include "core/base/Types.hpp"
+#include "cube/BoundaryFill.hpp"
 #include "cube/CubeGather.hpp"
 
 #include <memory>
@@ -36,7 +37,6 @@
 
 namespace cubefsi {
 
-class BoundaryFill;
 class CubeGrid;
 class Field;
 class Partition;
@@ -44,8 +44,9 @@ class PoissonLevel;
 
 class PoissonCoarseSolver {
 public:
+    // kind: the boundary rule of the unknown (the levels' PoissonLevel::kind()).
     PoissonCoarseSolver(const CubeGrid& grid, const Partition& partition, const Comm& comm,
-                        const BoundaryFill& fill, bool singular);
+                        const BoundaryFill& fill, ScalarBoundary kind, bool singular);
     ~PoissonCoarseSolver();
     PoissonCoarseSolver(const PoissonCoarseSolver&) = delete;
     PoissonCoarseSolver& operator=(const PoissonCoarseSolver&) = delete;
@@ -62,6 +63,7 @@ private:
     const CubeGrid& m_grid;
     const Partition& m_partition;
     const BoundaryFill& m_fill;
+    ScalarBoundary m_kind;
     bool m_singular;
     int m_n = 0;     // cells per cube side of the factorised level
     int m_cells = 0; // cells per cube (n^d)

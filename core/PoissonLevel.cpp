@@ -74,15 +74,17 @@ void applyCube(const ConstFieldView& x, const ConstFieldView& cx, const ConstFie
 } // namespace
 
 PoissonLevel::PoissonLevel(const CubeGrid& grid, const Partition& partition, const Comm& comm,
-                           const BoundaryFill& fill, int n, int fieldGhost, Real h)
+                           const BoundaryFill& fill, int n, int fieldGhost, Real h,
+                           ScalarBoundary kind)
     : m_grid(grid), m_partition(partition), m_comm(comm),
-      m_fill(fill), m_layout{grid.dimension(), n, fieldGhost}, m_h(h),
+      m_fill(fill), m_kind(kind), m_layout{grid.dimension(), n, fieldGhost}, m_h(h),
       m_numCubes(partition.numMyCubes()),
       m_coupling("poisson_coupling", CubeLayout{grid.dimension(), n, 1}, partition.numMyCubes(),
                  grid.dimension()),
       m_diagonal("poisson_diagonal", CubeLayout{grid.dimension(), n, 1}, partition.numMyCubes()),
       m_invDiagonal("poisson_inv_diagonal", CubeLayout{grid.dimension(), n, 1},
                     partition.numMyCubes()),
+      m_cellTerm("poisson_cell_term", CubeLayout{grid.dimension(), n, 1}, 0),
       m_halo(grid, partition, comm, m_layout, 1) {
     for (int cube : partition.myCubes()) {
         const Int3 c = grid.lattice(cube);
@@ -125,12 +127,38 @@ void PoissonLevel::setRawFromDensity(const Field& density) {
     }
 }
 
+Field& PoissonLevel::rawCellTerm() {
+    if (!hasCellTerm()) {
+        m_cellTerm = Field("poisson_cell_term", CubeLayout{dim(), n(), 1}, m_numCubes);
+    }
+    return m_cellTerm;
+}
+
 void PoissonLevel::setRawFromFiner(const PoissonLevel& finer) {
     if (finer.n() != 2 * n() || finer.dim() != dim()) {
         throw InternalError("PoissonLevel::setRawFromFiner: the finer level must have 2n cells");
     }
     const int n = m_layout.n;
     const int d = dim();
+    if (finer.hasCellTerm()) {
+        Field& alpha = rawCellTerm();
+        const Real childWeight = d == 3 ? 0.125 : 0.25;
+        for (int lc = 0; lc < m_numCubes; ++lc) {
+            const FieldView ac = alpha.view(lc);
+            const ConstFieldView af = finer.m_cellTerm.view(lc);
+            for (int k = 0; k < m_layout.nz(); ++k) {
+                for (int j = 0; j < n; ++j) {
+                    for (int i = 0; i < n; ++i) {
+                        Real s = 0.0;
+                        for (int c = 0; c < (1 << d); ++c) {
+                            s += af(2 * i + (c & 1), 2 * j + ((c >> 1) & 1), d == 3 ? 2 * k + (c >> 2) : 0);
+                        }
+                        ac(i, j, k) = s * childWeight;
+                    }
+                }
+            }
+        }
+    }
     const Real weight = d == 3 ? 0.25 : 0.5;
     for (int lc = 0; lc < m_numCubes; ++lc) {
         for (int a = 0; a < d; ++a) {
@@ -178,7 +206,7 @@ void PoissonLevel::finalise() {
                 continue;
             }
             const int a = faceAxis(face);
-            const bool dirichlet = m_fill.face(face).type == FaceType::Outflow;
+            const bool dirichlet = scalarFaceIsDirichlet(m_kind, m_fill.face(face).type, a);
             const FieldView c = m_coupling.view(lc, a);
             int lo[3] = {0, 0, 0};
             int hi[3] = {n, n, nz};
@@ -204,6 +232,9 @@ void PoissonLevel::finalise() {
         const ConstFieldView cy = m_coupling.view(lc, 1);
         const ConstFieldView cz = m_coupling.view(lc, d == 3 ? 2 : 1);
         const FieldView inv = m_invDiagonal.view(lc);
+        const bool helmholtz = hasCellTerm();
+        const ConstFieldView alpha = helmholtz ? static_cast<const Field&>(m_cellTerm).view(lc) : ConstFieldView{};
+        const Real h2 = m_h * m_h;
         for (int k = 0; k < nz; ++k) {
             for (int j = 0; j < n; ++j) {
                 for (int i = 0; i < n; ++i) {
@@ -212,6 +243,9 @@ void PoissonLevel::finalise() {
                         s += cz(i, j, k) + cz(i, j, k + 1);
                     }
                     diag(i, j, k) += s;
+                    if (helmholtz) {
+                        diag(i, j, k) += alpha(i, j, k) * h2;
+                    }
                     // A cell with no coupling at all only occurs on a one-cell
                     // all-Neumann lattice, which is never relaxed.
                     inv(i, j, k) = diag(i, j, k) > 0.0 ? 1.0 / diag(i, j, k) : 0.0;
@@ -366,6 +400,6 @@ void PoissonLevel::exchange(Field& x) {
     fillBoundary(x);
 }
 
-void PoissonLevel::fillBoundary(Field& x) const { m_fill.fillScalar(x, ScalarBoundary::Pressure, 1); }
+void PoissonLevel::fillBoundary(Field& x) const { m_fill.fillScalar(x, m_kind, 1); }
 
 } // namespace cubefsi

@@ -10,10 +10,17 @@
 //     (A x)_c = ( sum_f coupling_f x_nb(f) - diagonal_c x_c ) / h^2.
 // Faces on a non-periodic domain boundary are folded in exactly: their
 // coupling is zero, a Neumann face adds nothing to the diagonal, a Dirichlet
-// (outflow) face adds 2 b_f (the odd mirror x_ghost = -x_c). Hence kernels
+// face adds 2 b_f (the odd mirror x_ghost = -x_c). Which faces are Dirichlet
+// is the level's ScalarBoundary kind (scalarFaceIsDirichlet): for the
+// pressure the outflow faces, for a velocity component its walls. Hence kernels
 // never read ghosts beyond the domain, and relaxation is exact Gauss-Seidel at
 // the boundary too; ghosts there are still boundary-filled (interpolation and
 // the caller's output need them).
+//
+// An optional cell term alpha_c >= 0 makes the operator a Helmholtz one,
+//     (A x)_c = ( sum_f coupling_f x_nb(f) - (diagonal_c + alpha_c h^2) x_c ) / h^2,
+// (the implicit viscous step); a coarse cell's alpha is the mean of its
+// children's, so every level discretises the same alpha x.
 //
 // Setting coefficients takes two passes so coarse levels can average the raw
 // fine boundary coefficients: setRawFromDensity / setRawFromFiner on every
@@ -26,6 +33,7 @@
 #pragma once
 
 #include "core/base/Types.hpp"
+#include "cube/BoundaryFill.hpp"
 #include "cube/Field.hpp"
 #include "cube/HaloExchanger.hpp"
 
@@ -33,7 +41,6 @@
 
 namespace cubefsi {
 
-class BoundaryFill;
 class CubeGrid;
 class Partition;
 
@@ -41,9 +48,11 @@ class PoissonLevel {
 public:
     // n: cells per cube side on this level; fieldGhost: ghost layers of the
     // fields solved on this level (kGhostWidth on the finest, 1 below);
-    // h: the cell size of this level.
+    // h: the cell size of this level; kind: the boundary rule of the
+    // unknown (the pressure's unless told).
     PoissonLevel(const CubeGrid& grid, const Partition& partition, const Comm& comm,
-                 const BoundaryFill& fill, int n, int fieldGhost, Real h);
+                 const BoundaryFill& fill, int n, int fieldGhost, Real h,
+                 ScalarBoundary kind = ScalarBoundary::Pressure);
     PoissonLevel(const PoissonLevel&) = delete;
     PoissonLevel& operator=(const PoissonLevel&) = delete;
 
@@ -54,12 +63,14 @@ public:
     int numCubes() const { return m_numCubes; }
     const CubeGrid& grid() const { return m_grid; }
     const Partition& partition() const { return m_partition; }
+    ScalarBoundary kind() const { return m_kind; }
 
     // Raw face coefficients 2 / (rho_L + rho_R) on every face, boundary faces
     // included (density: any layout with n cells, first ghost layer valid).
     void setRawFromDensity(const Field& density);
     // Raw coefficient of a coarse face = mean of the 2^(d-1) raw fine faces it
-    // covers. `finer` must still hold raw coefficients (not finalised).
+    // covers, and the cell term (if the finer level has one) the mean of the
+    // 2^d children. `finer` must still hold raw coefficients (not finalised).
     void setRawFromFiner(const PoissonLevel& finer);
     // Folds the boundary faces into the diagonal (see above).
     void finalise();
@@ -94,6 +105,13 @@ public:
     // The face coefficients for a caller that sets the raw ones itself (a
     // replicated copy's finest level); finalise() must follow.
     Field& rawCoupling() { return m_coupling; }
+    // The cell term alpha (layout {dim, n, 1}); the first call allocates it
+    // (a level without one is a Poisson operator). finalise() must follow a
+    // change.
+    Field& rawCellTerm();
+    bool hasCellTerm() const { return m_cellTerm.numCubes() > 0; }
+    const Field& cellTerm() const { return m_cellTerm; }
+    // Includes alpha h^2 after finalise().
     const Field& diagonal() const { return m_diagonal; }
     // Parity of the global index of cell (0, 0, 0) of a local cube.
     int originParity(int localCube) const { return m_parity[static_cast<std::size_t>(localCube)]; }
@@ -105,12 +123,14 @@ private:
     const Partition& m_partition;
     Comm m_comm;
     const BoundaryFill& m_fill;
+    ScalarBoundary m_kind;
     CubeLayout m_layout;
     Real m_h;
     int m_numCubes;
     Field m_coupling; // dim components, layout {dim, n, 1}
     Field m_diagonal; // layout {dim, n, 1}
     Field m_invDiagonal;
+    Field m_cellTerm; // no cubes: no cell term
     std::vector<int> m_parity;
     HaloExchanger m_halo; // width 1 on layout()
 };

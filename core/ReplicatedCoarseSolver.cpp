@@ -66,14 +66,15 @@ std::size_t flatIndex(const Field& f, int lc, int comp, int i, int j, int k) {
 
 ReplicatedCoarseSolver::ReplicatedCoarseSolver(const CubeGrid& grid, const Partition& partition,
                                                const Comm& comm, const BoundaryFill& fill,
-                                               bool singular, const CubeLayout& layout, Real h,
+                                               ScalarBoundary kind, bool singular,
+                                               const CubeLayout& layout, Real h,
                                                const MultigridOptions& options)
-    : m_grid(grid), m_partition(partition), m_fill(fill), m_layout(layout),
+    : m_grid(grid), m_partition(partition), m_fill(fill), m_kind(kind), m_layout(layout),
       m_coarseCycles(1), m_gather(grid, partition, comm), m_self(MPI_COMM_SELF),
       m_copyGrid(makeCopyGrid(grid, layout.n, h)),
       m_copyPartition(m_copyGrid, std::vector<int>(static_cast<std::size_t>(m_copyGrid.numCubes()), 0), 1, 0),
       m_copyFill(m_copyGrid, m_copyPartition, facesOf(fill)),
-      m_copyFine(m_copyGrid, m_copyPartition, m_self, m_copyFill, m_copyGrid.cellsPerCube(), 1, h),
+      m_copyFine(m_copyGrid, m_copyPartition, m_self, m_copyFill, m_copyGrid.cellsPerCube(), 1, h, kind),
       m_copy(std::make_unique<Multigrid>(m_copyFine, m_self, m_copyFill, singular, directCopy(options))),
       m_copyB("mg_copy_b", m_copyFine.layout(), m_copyGrid.numCubes()),
       m_copyX("mg_copy_x", m_copyFine.layout(), m_copyGrid.numCubes()) {
@@ -225,18 +226,18 @@ void ReplicatedCoarseSolver::setOperator(const PoissonLevel& level) {
     for (std::size_t s = 0; s < m_faceDst.size(); ++s) {
         coupling[m_faceDst[s]] = m_all[m_faceSrc[s]];
     }
+    if (level.hasCellTerm()) {
+        // A Helmholtz level: its cell term goes the way of a right-hand side.
+        gatherCells(level.cellTerm(), m_copyFine.rawCellTerm());
+    }
     m_copy->setOperatorFromRawFinest();
 }
 
-void ReplicatedCoarseSolver::solve(const Field& b, Field& x) {
-    if (!(x.layout() == m_layout) || !(b.layout() == m_layout) ||
-        x.numCubes() != m_partition.numMyCubes() || x.numComponents() != 1) {
-        throw InternalError("ReplicatedCoarseSolver::solve: fields do not have the level's layout");
-    }
+void ReplicatedCoarseSolver::gatherCells(const Field& f, Field& copy) {
     const int n = m_layout.n;
     m_mine.clear();
     for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
-        const ConstFieldView v = b.view(lc);
+        const ConstFieldView v = f.view(lc);
         for (int k = 0; k < m_layout.nz(); ++k) {
             for (int j = 0; j < n; ++j) {
                 for (int i = 0; i < n; ++i) {
@@ -246,10 +247,18 @@ void ReplicatedCoarseSolver::solve(const Field& b, Field& x) {
         }
     }
     m_gather.gather(m_mine, n * n * m_layout.nz(), m_all);
-    std::vector<Real>& copyB = m_copyB.data();
+    std::vector<Real>& out = copy.data();
     for (std::size_t s = 0; s < m_cellToCopy.size(); ++s) {
-        copyB[m_cellToCopy[s]] = m_all[s];
+        out[m_cellToCopy[s]] = m_all[s];
     }
+}
+
+void ReplicatedCoarseSolver::solve(const Field& b, Field& x) {
+    if (!(x.layout() == m_layout) || !(b.layout() == m_layout) ||
+        x.numCubes() != m_partition.numMyCubes() || x.numComponents() != 1) {
+        throw InternalError("ReplicatedCoarseSolver::solve: fields do not have the level's layout");
+    }
+    gatherCells(b, m_copyB);
     m_copyX.fill(0.0);
     for (int c = 0; c < m_coarseCycles; ++c) {
         m_copy->vcycle(m_copyX, m_copyB);
@@ -259,7 +268,7 @@ void ReplicatedCoarseSolver::solve(const Field& b, Field& x) {
     for (std::size_t s = 0; s < m_scatterDst.size(); ++s) {
         xd[m_scatterDst[s]] = copyX[m_scatterSrc[s]];
     }
-    m_fill.fillScalar(x, ScalarBoundary::Pressure, 1);
+    m_fill.fillScalar(x, m_kind, 1);
 }
 
 } // namespace cubefsi

@@ -56,7 +56,8 @@ class ReplicatedCoarseSolver {
 public:
     // `layout` and `h`: the gathered level's field layout and cell size.
     ReplicatedCoarseSolver(const CubeGrid& grid, const Partition& partition, const Comm& comm,
-                           const BoundaryFill& fill, bool singular, const CubeLayout& layout,
+                           const BoundaryFill& fill, ScalarBoundary kind, bool singular,
+                           const CubeLayout& layout,
                            Real h, const MultigridOptions& options);
     ~ReplicatedCoarseSolver();
     ReplicatedCoarseSolver(const ReplicatedCoarseSolver&) = delete;
@@ -73,10 +74,15 @@ public:
 
 private:
     void buildIndexMaps();
+    // The interior of a level field (one component) into the same cells of a
+    // copy field; m_cellToCopy's indices hold for any copy field of the copy's
+    // finest layout (b, x and the cell term share it).
+    void gatherCells(const Field& f, Field& copy);
 
     const CubeGrid& m_grid;
     const Partition& m_partition;
     const BoundaryFill& m_fill;
+    ScalarBoundary m_kind;
     CubeLayout m_layout; // of the gathered level
     int m_coarseCycles;
     CubeGather m_gather;

@@ -28,7 +28,12 @@ Simulation::Simulation(const CaseConfig& config, const Comm& comm, Partition par
     m_boundary->fillScalar(s.viscosity, ScalarBoundary::ZeroGradient);
     m_poisson = PoissonSolver::create(config.poisson, s.grid(), s.partition(), comm, *m_halo, *m_boundary);
     const auto& g = config.fluid.gravity;
-    m_fluid = std::make_unique<FluidSolver>(s, comm, *m_halo, *m_boundary, *m_poisson, Vec3(g[0], g[1], g[2]));
+    if (config.fluid.viscousIntegration == ViscousIntegration::CrankNicolson) {
+        m_viscous = std::make_unique<ViscousSolver>(s.grid(), s.partition(), comm, *m_boundary, config.poisson,
+                                                    config.fluid.viscousTolerance, 0.5);
+    }
+    m_fluid = std::make_unique<FluidSolver>(s, comm, *m_halo, *m_boundary, *m_poisson, Vec3(g[0], g[1], g[2]),
+                                            m_viscous.get());
     for (int f = 0; f < kNumFaces; ++f) {
         const FaceConfig& face = config.boundary.faces[static_cast<std::size_t>(f)];
         if (face.exactProfile) {
@@ -94,7 +99,7 @@ StepReport Simulation::step(double dt) {
     SimulationState& s = *m_state;
     StepReport report;
     const double waveSpeed = m_solid ? m_solid->maxWaveSpeed() : 0.0;
-    report.dt = dt > 0.0 ? dt : nextTimeStep(s, m_config.time, m_comm, waveSpeed);
+    report.dt = dt > 0.0 ? dt : nextTimeStep(s, m_config, m_comm, waveSpeed);
     m_boundary->setTime(s.time + report.dt); // boundary data of t^{n+1}
     if (m_solid) {
         const ScopedTimer timed(m_particleTimer);
@@ -121,6 +126,7 @@ Simulation::StageTimes Simulation::stageTimes() const {
     StageTimes t;
     t.fluid = m_fluidTimer.seconds();
     t.poisson = m_fluid->poissonSeconds();
+    t.viscous = m_fluid->viscousSeconds();
     t.particles = m_particleTimer.seconds();
     t.migration = m_solid ? m_solid->migrationSeconds() : 0.0;
     t.solidUpdate = m_solidUpdateTimer.seconds();
@@ -168,7 +174,11 @@ void Simulation::run(std::ostream& progress, bool quiet, const StepObserver& aft
             const double eta = fraction > 0.0 ? wall * (1.0 - fraction) / fraction : 0.0;
             progress << "step " << std::setw(7) << s.step << "  t " << std::setprecision(5) << std::setw(9)
                      << s.time << " / " << m_config.time.end << "  dt " << std::setprecision(3) << r.dt
-                     << "  poisson " << std::setw(3) << r.fluid.poisson.iterations << " it"
+                     << "  poisson " << std::setw(3) << r.fluid.poisson.iterations << " it";
+            if (m_viscous) {
+                progress << "  viscous " << std::setw(2) << r.fluid.viscous.iterations << " it";
+            }
+            progress
                      << "  max|div| " << maxDivergence() << "  " << std::setprecision(3)
                      << perStep * 1e3 << " ms/step  ETA " << std::setprecision(4) << eta << " s\n";
             if (m_solid) {

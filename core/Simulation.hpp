@@ -8,6 +8,7 @@
 #include "core/PoissonSolver.hpp"
 #include "core/SolidModel.hpp"
 #include "core/SimulationState.hpp"
+#include "core/ViscousSolver.hpp"
 #include "core/base/Comm.hpp"
 #include "core/base/Timer.hpp"
 #include "cube/BoundaryFill.hpp"
@@ -65,9 +66,10 @@ public:
     void run(std::ostream& progress, bool quiet, const StepObserver& afterStep = {});
 
     // Wall seconds of this rank per stage since construction. fluid includes
-    // poisson, particles includes migration (halo time: commCounters()).
+    // poisson and viscous (the implicit viscous solves), particles includes
+    // migration (halo time: commCounters()).
     struct StageTimes {
-        double fluid = 0.0, poisson = 0.0, particles = 0.0, migration = 0.0, solidUpdate = 0.0;
+        double fluid = 0.0, poisson = 0.0, viscous = 0.0, particles = 0.0, migration = 0.0, solidUpdate = 0.0;
     };
     StageTimes stageTimes() const;
 
@@ -83,6 +85,7 @@ private:
     std::unique_ptr<HaloExchanger> m_halo;
     std::unique_ptr<BoundaryFill> m_boundary;
     std::unique_ptr<PoissonSolver> m_poisson;
+    std::unique_ptr<ViscousSolver> m_viscous; // crank_nicolson only
     std::unique_ptr<FluidSolver> m_fluid;
     std::unique_ptr<SolidModel> m_solid;
     Timer m_fluidTimer, m_particleTimer, m_solidUpdateTimer;

@@ -9,7 +9,8 @@
 
 namespace cubefsi {
 
-TimeStepLimits timeStepLimits(const SimulationState& state, const Comm& comm, double waveSpeed) {
+TimeStepLimits timeStepLimits(const SimulationState& state, const Comm& comm, double waveSpeed,
+                              ViscousIntegration viscous) {
     const CubeLayout& L = state.layout();
     const Real h = state.grid().dx();
     Real maxSpeed = 0.0;   // max sum_a |u_a|
@@ -34,15 +35,17 @@ TimeStepLimits timeStepLimits(const SimulationState& state, const Comm& comm, do
     maxNu = comm.max(maxNu);
     TimeStepLimits limits;
     limits.advective = maxSpeed > 0.0 ? h / maxSpeed : 0.0;
-    limits.viscous = maxNu > 0.0 ? h * h / (4.0 * (L.dim + 1) * maxNu) : 0.0;
+    const double explicitPart = viscous == ViscousIntegration::Explicit ? 4.0 * (L.dim + 1) : L.dim - 1;
+    limits.viscous = maxNu > 0.0 ? h * h / (explicitPart * maxNu) : 0.0;
     limits.elastic = waveSpeed > 0.0 ? h / waveSpeed : 0.0;
     return limits;
 }
 
-double nextTimeStep(const SimulationState& state, const TimeConfig& time, const Comm& comm, double waveSpeed) {
+double nextTimeStep(const SimulationState& state, const CaseConfig& config, const Comm& comm, double waveSpeed) {
+    const TimeConfig& time = config.time;
     double dt = time.dt;
     if (time.mode == TimeStepMode::Cfl) {
-        const TimeStepLimits limits = timeStepLimits(state, comm, waveSpeed);
+        const TimeStepLimits limits = timeStepLimits(state, comm, waveSpeed, config.fluid.viscousIntegration);
         dt = std::numeric_limits<double>::infinity();
         for (double limit : {limits.advective, limits.viscous, limits.elastic}) {
             if (limit > 0.0) {

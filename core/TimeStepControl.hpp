@@ -10,6 +10,15 @@
 //     (the normal-normal term counts twice, the cross terms vanish there).
 //     2D: h^2/(12 nu), which matches the prototype's measurement (unstable at
 //     8 nu dt/h^2 = 0.82, i.e. dt = h^2/(9.8 nu)); 3D: h^2/(16 nu).
+//   viscosity, crank_nicolson: rho h^2 / ((d-1) mu) -- only the transposed
+//     gradient's tangential derivatives are explicit (AB2), and the compact
+//     part is Crank-Nicolson. With constant mu their symbol is the
+//     off-diagonal matrix -mu/(rho h^2) s_m s_a (s_a = sin(k_a h), the
+//     averaged central differences), most negative eigenvalue -(d-1) mu /
+//     (rho h^2) at k h = pi/2 on every axis. The Fourier amplification matrix
+//     of CN(compact) + AB2(cross) over all modes is stable up to exactly
+//     dt mu / (rho h^2) = 1/(d-1) (docs/method.md): 12 times the explicit
+//     bound in 2D, 8 times in 3D.
 //   elasticity  h / sqrt(G / rho_s)  (once solids exist)
 #pragma once
 
@@ -26,10 +35,12 @@ struct TimeStepLimits {
 };
 
 // waveSpeed: the fastest elastic wave sqrt(G / rho_s) of the solids (0: none).
-TimeStepLimits timeStepLimits(const SimulationState& state, const Comm& comm, double waveSpeed = 0.0);
+TimeStepLimits timeStepLimits(const SimulationState& state, const Comm& comm, double waveSpeed = 0.0,
+                              ViscousIntegration viscous = ViscousIntegration::Explicit);
 
-// The step to take from state.time: fixed dt or the CFL rule, never past t_end.
-double nextTimeStep(const SimulationState& state, const TimeConfig& time, const Comm& comm,
+// The step to take from state.time: fixed dt or the CFL rule (with the
+// viscous bound of config.fluid's integration), never past t_end.
+double nextTimeStep(const SimulationState& state, const CaseConfig& config, const Comm& comm,
                     double waveSpeed = 0.0);
 
 // Throws NumericalError naming step, time, cube and cell when u or p holds a

@@ -7,6 +7,33 @@
 
 namespace cubefsi {
 
+ScalarBoundary velocityComponentBoundary(int a) {
+    static constexpr ScalarBoundary kinds[3] = {ScalarBoundary::VelocityX, ScalarBoundary::VelocityY,
+                                                ScalarBoundary::VelocityZ};
+    if (a < 0 || a > 2) {
+        throw InternalError("velocityComponentBoundary: component out of range");
+    }
+    return kinds[a];
+}
+
+bool scalarFaceIsDirichlet(ScalarBoundary kind, FaceType type, int faceAxis) {
+    switch (kind) {
+    case ScalarBoundary::ZeroGradient:
+    case ScalarBoundary::Zero:
+        return false;
+    case ScalarBoundary::Pressure:
+        return type == FaceType::Outflow;
+    case ScalarBoundary::VelocityX:
+    case ScalarBoundary::VelocityY:
+    case ScalarBoundary::VelocityZ: {
+        const int component = static_cast<int>(kind) - static_cast<int>(ScalarBoundary::VelocityX);
+        return type == FaceType::Wall || type == FaceType::Inflow ||
+               (type == FaceType::Slip && component == faceAxis);
+    }
+    }
+    return false;
+}
+
 BoundaryFill::BoundaryFill(const CubeGrid& grid, const Partition& partition,
                            const std::array<FaceBoundary, kNumFaces>& faces)
     : m_grid(grid), m_partition(partition), m_faces(faces) {
@@ -180,7 +207,7 @@ void BoundaryFill::fillScalar(Field& s, ScalarBoundary kind, int layers) const {
         if (type == FaceType::Periodic) {
             continue;
         }
-        const bool dirichlet = kind == ScalarBoundary::Pressure && type == FaceType::Outflow;
+        const bool dirichlet = scalarFaceIsDirichlet(kind, type, faceAxis(face));
         std::fill(sign.begin(), sign.end(), kind == ScalarBoundary::Zero ? 0.0 : dirichlet ? -1.0 : 1.0);
         fill(s, face, layers, sign.data(), value.data());
     }

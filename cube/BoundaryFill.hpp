@@ -9,7 +9,10 @@
 //   slip          normal component odd (u_n = 0 at the face), tangential even
 //   outflow       u_g = u_m           (zero normal gradient)
 //   scalar, zero-gradient kind: even everywhere;
-//   scalar, pressure kind: even at wall/slip/inflow, odd (p = 0) at outflow.
+//   scalar, pressure kind: even at wall/slip/inflow, odd (p = 0) at outflow;
+//   scalar, velocity-component kind a (the homogeneous rule of component a,
+//   for corrections of a velocity solve): odd at wall and inflow faces and at
+//   slip faces normal to a, even at outflow faces and slip faces along a.
 // A wall or inflow face may instead carry a velocity profile u_b(x, t),
 // evaluated at the face centre of every boundary cell (tangential ghosts
 // included) at the time given by setTime().
@@ -32,7 +35,15 @@ struct FaceBoundary {
 };
 
 // Zero sets the ghosts beyond walls to 0 (masks: nothing valid outside).
-enum class ScalarBoundary { ZeroGradient, Pressure, Zero };
+// VelocityX/Y/Z: the homogeneous rule of one velocity component (see above).
+enum class ScalarBoundary { ZeroGradient, Pressure, Zero, VelocityX, VelocityY, VelocityZ };
+
+// The velocity-component kind of component a (0, 1, 2).
+ScalarBoundary velocityComponentBoundary(int a);
+// True when a scalar of this kind is fixed (odd ghost mirror, homogeneous
+// Dirichlet) on a non-periodic face of this type normal to `faceAxis`;
+// false: zero normal gradient (even mirror). Zero is neither (ghosts 0).
+bool scalarFaceIsDirichlet(ScalarBoundary kind, FaceType type, int faceAxis);
 
 using VelocityProfile = std::function<Vec3(const Vec3& x, double t)>;
 

@@ -129,6 +129,9 @@ void readFluid(NodeReader& r, FluidConfig& f, int dim) {
     r.get("density", f.density, Range::greaterThan(0.0));
     r.require("viscosity", f.viscosity, Range::atLeast(0.0));
     r.getVector("gravity", f.gravity, dim, 0.0);
+    r.getEnum("viscous_time_integration", f.viscousIntegration,
+              {{"explicit", ViscousIntegration::Explicit}, {"crank_nicolson", ViscousIntegration::CrankNicolson}});
+    r.get("viscous_tolerance", f.viscousTolerance, Range::open(0.0, 1.0));
     r.finish();
 }
 
@@ -786,6 +789,10 @@ std::string toYaml(const CaseConfig& c) {
     emitNumber(e, c.fluid.viscosity);
     e << YAML::Key << "gravity" << YAML::Value;
     emitVector(e, c.fluid.gravity, dim);
+    e << YAML::Key << "viscous_time_integration" << YAML::Value
+      << (c.fluid.viscousIntegration == ViscousIntegration::Explicit ? "explicit" : "crank_nicolson");
+    e << YAML::Key << "viscous_tolerance" << YAML::Value;
+    emitNumber(e, c.fluid.viscousTolerance);
     e << YAML::EndMap;
 
     e << YAML::Key << "boundary" << YAML::Value << YAML::BeginMap;

@@ -902,7 +902,7 @@ TEST_CASE("Poisson: the coarsest-level direct solve inverts the operator exactly
         PoissonLevel level(set.grid, set.part, comm, set.fill, n, 1, 0.1);
         level.setRawFromDensity(set.rho);
         level.finalise();
-        PoissonCoarseSolver coarse(set.grid, set.part, comm, set.fill, singular);
+        PoissonCoarseSolver coarse(set.grid, set.part, comm, set.fill, ScalarBoundary::Pressure, singular);
         coarse.factorise(level);
         Field b("b", set.layout, set.part.numMyCubes());
         Field x("x", set.layout, set.part.numMyCubes());

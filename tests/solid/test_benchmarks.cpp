@@ -134,7 +134,7 @@ void advanceTo(Simulation& sim, double t, const Comm& comm, const std::function<
     const double wave = sim.solid() != nullptr ? sim.solid()->maxWaveSpeed() : 0.0;
     while (s.time < t - 1e-12 * std::max(1.0, std::abs(t))) {
         const double remaining = t - s.time;
-        double dt = nextTimeStep(s, sim.config().time, comm, wave);
+        double dt = nextTimeStep(s, sim.config(), comm, wave);
         if (remaining <= dt * (1.0 + 1e-12)) {
             dt = remaining;
         } else if (remaining < 2.0 * dt) {

@@ -101,7 +101,7 @@ void runTo(Simulation& sim, double t) {
     CaseConfig c = sim.config();
     while (sim.state().time < t - 1e-12) {
         const double dtMax = t - sim.state().time;
-        const double dt = std::min(nextTimeStep(sim.state(), c.time, Comm(), sim.solid()->maxWaveSpeed()), dtMax);
+        const double dt = std::min(nextTimeStep(sim.state(), c, Comm(), sim.solid()->maxWaveSpeed()), dtMax);
         sim.step(dt);
     }
 }
