@@ -19,11 +19,17 @@ struct Errors {
     double maxDivergence = 0.0;
 };
 
-Errors runTaylorGreen(int n, const Comm& comm) {
+// dt: 0 for CFL 0.25 (|u|+|v| <= 2), ending on t = 0.2.
+Errors runTaylorGreen(int n, const Comm& comm, ViscousIntegration viscous = ViscousIntegration::Explicit,
+                      double dt = 0.0) {
     const double nu = 0.05;
     const double h = 2.0 * M_PI / (4 * n);
-    const double dt = 0.2 / std::ceil(0.2 / (0.125 * h)); // CFL 0.25 with |u|+|v| <= 2, ends on t = 0.2
-    const CaseConfig c = test::taylorGreenCase(4, n, nu, dt, 0.2);
+    if (dt <= 0.0) {
+        dt = 0.2 / std::ceil(0.2 / (0.125 * h));
+    }
+    CaseConfig c = test::taylorGreenCase(4, n, nu, dt, 0.2);
+    c.fluid.viscousIntegration = viscous;
+    c.fluid.viscousTolerance = 1e-10;
     Simulation sim(c, comm);
     double maxDiv = 0.0;
     while (!sim.finished()) {
@@ -80,6 +86,49 @@ Errors runTaylorGreen(int n, const Comm& comm) {
     return e;
 }
 
+// A decaying shear wave u_x = sin(4 y) on the periodic square, 32^2, to t = 1
+// at a fixed dt: no advection and no pressure, so the fixed-mesh differences
+// between step sizes are the viscous time integration's own error.
+std::vector<double> shearWave(double dt, const Comm& comm) {
+    CaseConfig c = test::taylorGreenCase(4, 8, 0.05, dt, 1.0);
+    c.initial.velocity = InitialVelocity::Rest;
+    c.fluid.viscousIntegration = ViscousIntegration::CrankNicolson;
+    c.fluid.viscousTolerance = 1e-12;
+    Simulation sim(c, comm);
+    sim.setVelocity([](const Vec3& x) { return Vec3(std::sin(4.0 * x[1]), 0.0, 0.0); });
+    while (!sim.finished()) {
+        sim.step();
+    }
+    return test::gatherCells(sim, sim.state().velocity, 0, comm);
+}
+
+double maxDistance(const std::vector<double>& a, const std::vector<double>& b) {
+    double worst = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        worst = std::max(worst, std::abs(a[k] - b[k]));
+    }
+    return worst;
+}
+
+// Max over cells of |u_a - u_b| between two runs' velocity fields.
+double velocityDistance(int n, double dtA, double dtB, const Comm& comm, ViscousIntegration viscous) {
+    auto velocities = [&](double dt) {
+        CaseConfig c = test::taylorGreenCase(4, n, 0.05, dt, 0.4);
+        c.fluid.viscousIntegration = viscous;
+        c.fluid.viscousTolerance = 1e-12;
+        c.poisson.tolerance = 1e-12;
+        Simulation sim(c, comm);
+        while (!sim.finished()) {
+            sim.step();
+        }
+        std::vector<double> u = test::gatherCells(sim, sim.state().velocity, 0, comm);
+        const std::vector<double> v = test::gatherCells(sim, sim.state().velocity, 1, comm);
+        u.insert(u.end(), v.begin(), v.end());
+        return u;
+    };
+    return maxDistance(velocities(dtA), velocities(dtB));
+}
+
 } // namespace
 
 TEST_CASE("Taylor-Green vortex converges at second order", "[fluid][mpi]") {
@@ -102,4 +151,46 @@ TEST_CASE("Taylor-Green vortex converges at second order", "[fluid][mpi]") {
     CHECK(orderP >= 1.0);
     CHECK(e128.velocity < 1e-3);
     CHECK(e128.maxDivergence < 1e-7);
+}
+
+TEST_CASE("Taylor-Green vortex with Crank-Nicolson viscosity at CFL 0.5: second order in space and time",
+          "[fluid][mpi][viscous]") {
+    const Comm comm;
+    // The step of CFL 0.5 (|u| + |v| <= 2), rounded down to end on t = 0.2: the
+    // controller's own steps would leave a partial last step whose size
+    // jumps from mesh to mesh, and with it the error at t = 0.2.
+    auto cfl05 = [](int n) {
+        const double h = 2.0 * M_PI / (4 * n);
+        return 0.2 / std::ceil(0.2 / (0.25 * h));
+    };
+    const Errors e32 = runTaylorGreen(8, comm, ViscousIntegration::CrankNicolson, cfl05(8));
+    const Errors e64 = runTaylorGreen(16, comm, ViscousIntegration::CrankNicolson, cfl05(16));
+    const Errors e128 = runTaylorGreen(32, comm, ViscousIntegration::CrankNicolson, cfl05(32));
+    const double orderU1 = std::log2(e32.velocity / e64.velocity);
+    const double orderU2 = std::log2(e64.velocity / e128.velocity);
+    // In time. The shear wave isolates the viscous integration: its fixed-mesh
+    // differences fall by 4 per halving of dt (second order). The
+    // Taylor-Green vortex's fixed-mesh differences are dominated instead by
+    // the collocated Rhie-Chow term, O(dt h^2) (docs/method.md): at the same
+    // dt pair they fall by 4 from 64^2 to 128^2, with the spatial error.
+    const auto w1 = shearWave(0.1, comm);
+    const auto w2 = shearWave(0.05, comm);
+    const auto w3 = shearWave(0.025, comm);
+    const double s1 = maxDistance(w1, w2);
+    const double s2 = maxDistance(w2, w3);
+    const double d64 = velocityDistance(16, 0.02, 0.01, comm, ViscousIntegration::CrankNicolson);
+    const double d128 = velocityDistance(32, 0.02, 0.01, comm, ViscousIntegration::CrankNicolson);
+    if (comm.isRoot()) {
+        std::cout << "Taylor-Green (crank_nicolson, cfl 0.5) L2 velocity error 32/64/128: " << e32.velocity << " "
+                  << e64.velocity << " " << e128.velocity << "  order " << orderU1 << " " << orderU2
+                  << "\nshear wave (crank_nicolson) differences dt 0.1/0.05/0.025: " << s1 << " " << s2
+                  << "  ratio " << s1 / s2 << "\nTaylor-Green dt 0.02 vs 0.01 at 64^2 / 128^2: " << d64 << " "
+                  << d128 << "  ratio " << d64 / d128 << "\n";
+    }
+    CHECK(orderU1 >= 1.9);
+    CHECK(orderU2 >= 1.9);
+    CHECK(e128.velocity < 3e-5); // measured 1.40e-5 (the explicit test's, at half the step: 7.5e-6)
+    CHECK(e128.maxDivergence < 1e-7);
+    CHECK(s1 / s2 >= 3.5);
+    CHECK(d64 / d128 >= 3.5);
 }
