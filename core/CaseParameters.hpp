@@ -34,17 +34,17 @@ struct MeshConfig {
 
 // How the viscous stress is integrated in time (key fluid.viscous_time_integration):
 // `explicit`: all of it AB2, under the viscous time-step bound;
-// `crank_nicolson`: its compact face-normal part implicit (theta = 1/2, a
-// Helmholtz solve per component, core/ViscousSolver), the transposed
-// gradient's tangential derivatives AB2 (core/TimeStepControl gives the
-// bound that part keeps).
+// `crank_nicolson` (default): its compact face-normal part implicit
+// (theta = 1/2, a Helmholtz solve per component, core/ViscousSolver), the
+// transposed gradient's tangential derivatives AB2 (core/TimeStepControl
+// gives the bound that part keeps: none where mu is uniform).
 enum class ViscousIntegration { Explicit, CrankNicolson };
 
 struct FluidConfig {
     double density = 1.0;                         // > 0
     double viscosity = 0.0;                       // dynamic, >= 0, required
     std::array<double, 3> gravity{0.0, 0.0, 0.0}; // body force per unit mass
-    ViscousIntegration viscousIntegration = ViscousIntegration::Explicit;
+    ViscousIntegration viscousIntegration = ViscousIntegration::CrankNicolson;
     // crank_nicolson: the Helmholtz solves stop at ||rhs - H u|| <= tol ||rhs||
     // (key fluid.viscous_tolerance, in (0, 1)).
     double viscousTolerance = 1e-8;

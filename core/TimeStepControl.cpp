@@ -10,11 +10,12 @@
 namespace cubefsi {
 
 TimeStepLimits timeStepLimits(const SimulationState& state, const Comm& comm, double waveSpeed,
-                              ViscousIntegration viscous) {
+                              ViscousIntegration viscous, double boundarySpeed) {
     const CubeLayout& L = state.layout();
     const Real h = state.grid().dx();
-    Real maxSpeed = 0.0;   // max sum_a |u_a|
-    Real maxNu = 0.0;      // max mu / rho
+    const bool implicit = viscous == ViscousIntegration::CrankNicolson;
+    Real maxSpeed = 0.0; // max sum_a |u_a|
+    Real maxNu = 0.0;    // explicit: max mu / rho; crank_nicolson: max |mu_L - mu_R| / min rho over faces
     for (int cube = 0; cube < state.partition().numMyCubes(); ++cube) {
         const ConstFieldView rho = state.density.view(cube);
         const ConstFieldView mu = state.viscosity.view(cube);
@@ -26,26 +27,56 @@ TimeStepLimits timeStepLimits(const SimulationState& state, const Comm& comm, do
                         speed += std::abs(state.velocity.view(cube, a)(i, j, k));
                     }
                     maxSpeed = std::max(maxSpeed, speed);
-                    maxNu = std::max(maxNu, mu(i, j, k) / rho(i, j, k));
+                    if (!implicit) {
+                        maxNu = std::max(maxNu, mu(i, j, k) / rho(i, j, k));
+                        continue;
+                    }
+                    // The low face along each axis (the cube's faces 0..n-1;
+                    // face n is the neighbour's face 0 or a boundary face,
+                    // where the ghost mirror makes the jump zero).
+                    for (int a = 0; a < L.dim; ++a) {
+                        const Axis e(a);
+                        const int li = i - e.di, lj = j - e.dj, lk = k - e.dk;
+                        const Real jump = std::abs(mu(i, j, k) - mu(li, lj, lk)) /
+                                          std::min(rho(i, j, k), rho(li, lj, lk));
+                        maxNu = std::max(maxNu, jump);
+                    }
                 }
             }
         }
     }
-    maxSpeed = comm.max(maxSpeed);
+    maxSpeed = std::max(comm.max(maxSpeed), static_cast<Real>(boundarySpeed));
     maxNu = comm.max(maxNu);
     TimeStepLimits limits;
     limits.advective = maxSpeed > 0.0 ? h / maxSpeed : 0.0;
-    const double explicitPart = viscous == ViscousIntegration::Explicit ? 4.0 * (L.dim + 1) : L.dim - 1;
-    limits.viscous = maxNu > 0.0 ? h * h / (explicitPart * maxNu) : 0.0;
+    const double factor = implicit ? L.dim - 1 : 4.0 * (L.dim + 1);
+    limits.viscous = maxNu > 0.0 ? h * h / (factor * maxNu) : 0.0;
     limits.elastic = waveSpeed > 0.0 ? h / waveSpeed : 0.0;
     return limits;
+}
+
+double boundarySpeed(const CaseConfig& config) {
+    double speed = 0.0;
+    for (int f = 0; f < 2 * config.domain.dimension; ++f) {
+        const FaceConfig& face = config.boundary.faces[static_cast<std::size_t>(f)];
+        if (face.type != FaceType::Wall && face.type != FaceType::Inflow) {
+            continue;
+        }
+        double sum = 0.0;
+        for (int a = 0; a < config.domain.dimension; ++a) {
+            sum += std::abs(face.velocity[static_cast<std::size_t>(a)]);
+        }
+        speed = std::max(speed, sum);
+    }
+    return speed;
 }
 
 double nextTimeStep(const SimulationState& state, const CaseConfig& config, const Comm& comm, double waveSpeed) {
     const TimeConfig& time = config.time;
     double dt = time.dt;
     if (time.mode == TimeStepMode::Cfl) {
-        const TimeStepLimits limits = timeStepLimits(state, comm, waveSpeed, config.fluid.viscousIntegration);
+        const TimeStepLimits limits = timeStepLimits(state, comm, waveSpeed, config.fluid.viscousIntegration,
+                                                     boundarySpeed(config));
         dt = std::numeric_limits<double>::infinity();
         for (double limit : {limits.advective, limits.viscous, limits.elastic}) {
             if (limit > 0.0) {

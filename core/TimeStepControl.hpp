@@ -2,7 +2,9 @@
 // a step. All functions are collective.
 //
 // Limits (h = cell size, d = dimension), each multiplied by time.cfl:
-//   advection   h / max_c sum_a |u_a|
+//   advection   h / max_c sum_a |u_a|, the walls' and inflows' velocities
+//     counted among the u (an impulsively started lid moves the fluid
+//     beside it within a step, before any cell velocity shows it)
 //   viscosity   rho h^2 / (4 (d+1) mu)   -- AB2 is stable for real
 //     eigenvalues in [-1/dt, 0]; the full 2 mu D with compact normal and
 //     averaged tangential differences has its most negative eigenvalue on
@@ -10,15 +12,17 @@
 //     (the normal-normal term counts twice, the cross terms vanish there).
 //     2D: h^2/(12 nu), which matches the prototype's measurement (unstable at
 //     8 nu dt/h^2 = 0.82, i.e. dt = h^2/(9.8 nu)); 3D: h^2/(16 nu).
-//   viscosity, crank_nicolson: rho h^2 / ((d-1) mu) -- only the transposed
-//     gradient's tangential derivatives are explicit (AB2), and the compact
-//     part is Crank-Nicolson. With constant mu their symbol is the
-//     off-diagonal matrix -mu/(rho h^2) s_m s_a (s_a = sin(k_a h), the
-//     averaged central differences), most negative eigenvalue -(d-1) mu /
-//     (rho h^2) at k h = pi/2 on every axis. The Fourier amplification matrix
-//     of CN(compact) + AB2(cross) over all modes is stable up to exactly
-//     dt mu / (rho h^2) = 1/(d-1) (docs/method.md): 12 times the explicit
-//     bound in 2D, 8 times in 3D.
+//   viscosity, crank_nicolson: rho h^2 / ((d-1) max_f |mu_L - mu_R|) --
+//     only the transposed gradient's tangential derivatives E are explicit
+//     (AB2), the compact part is Crank-Nicolson. With constant mu, E is
+//     dissipative only on compressive modes (E = mu grad div - the implicit
+//     part's extra normal term), which the projection removes, and on
+//     solenoidal modes it is anti-dissipative by at most half the implicit
+//     part: unconditionally stable (tests/fluid/test_viscous_limit: noise
+//     decays at 128 times rho h^2 / ((d-1) mu)). What remains explicit is
+//     grad(mu) . d_m u, whose symbol scales with the viscosity jump across
+//     a face over h^2; the bound takes the constant-mu analysis of E with
+//     the largest jump of any face for mu (docs/method.md).
 //   elasticity  h / sqrt(G / rho_s)  (once solids exist)
 #pragma once
 
@@ -35,8 +39,14 @@ struct TimeStepLimits {
 };
 
 // waveSpeed: the fastest elastic wave sqrt(G / rho_s) of the solids (0: none).
+// boundarySpeed: a floor of max sum_a |u_a| (see boundarySpeed()).
 TimeStepLimits timeStepLimits(const SimulationState& state, const Comm& comm, double waveSpeed = 0.0,
-                              ViscousIntegration viscous = ViscousIntegration::Explicit);
+                              ViscousIntegration viscous = ViscousIntegration::Explicit,
+                              double boundarySpeed = 0.0);
+
+// max over wall and inflow faces of sum_a |u_b,a| (the amplitude of an
+// oscillating wall; a face following the exact solution counts as at rest).
+double boundarySpeed(const CaseConfig& config);
 
 // The step to take from state.time: fixed dt or the CFL rule (with the
 // viscous bound of config.fluid's integration), never past t_end.

@@ -1,7 +1,8 @@
 // The explicit viscous limit of AB2 with the full 2 mu D on faces is
 // dt = h^2 / (4 (d+1) nu) (core/TimeStepControl.hpp): the grid checkerboard
 // u_x = eps (-1)^(i+j[+k]) is its least stable mode. Just below the limit it
-// decays, just above it grows -- in 2D and 3D.
+// decays, just above it grows -- in 2D and 3D. With crank_nicolson and a
+// uniform viscosity there is no viscous bound: noise decays far beyond it.
 #include "core/TimeStepControl.hpp"
 #include "tests/support/FluidCases.hpp"
 
@@ -25,6 +26,7 @@ double checkerboardAmplitude(int dim, double factor, int steps, const Comm& comm
     c.mesh.cubes = {cubes, cubes, dim == 3 ? cubes : 1};
     c.mesh.cellsPerCube = n;
     c.fluid.viscosity = nu;
+    c.fluid.viscousIntegration = ViscousIntegration::Explicit;
     for (int f = 0; f < 2 * dim; ++f) {
         c.boundary.faces[static_cast<std::size_t>(f)].type = FaceType::Periodic;
     }
@@ -62,5 +64,80 @@ TEST_CASE("Viscous time-step limit: stable below, unstable above", "[fluid][mpi]
         INFO("dimension " << dim);
         CHECK(checkerboardAmplitude(dim, 0.97, 100, comm) < 1e-6);
         CHECK(checkerboardAmplitude(dim, 1.05, 100, comm) > 1e-5);
+    }
+}
+
+namespace {
+
+// Max |u - mean u| after `steps` steps from noise of 1e-6 in every component,
+// crank_nicolson, at dt = factor * h^2 / ((d-1) nu); also checks that the
+// controller sets no viscous bound there (mu is uniform).
+double noiseAmplitude(int dim, double factor, int steps, const Comm& comm) {
+    const double nu = 0.1;
+    const int cubes = 2;
+    const int n = 8;
+    CaseConfig c;
+    c.domain.dimension = dim;
+    c.domain.hi = {1.0, 1.0, 1.0};
+    c.mesh.cubes = {cubes, cubes, dim == 3 ? cubes : 1};
+    c.mesh.cellsPerCube = n;
+    c.fluid.viscosity = nu;
+    c.fluid.viscousIntegration = ViscousIntegration::CrankNicolson;
+    for (int f = 0; f < 2 * dim; ++f) {
+        c.boundary.faces[static_cast<std::size_t>(f)].type = FaceType::Periodic;
+    }
+    const double h = 1.0 / (cubes * n);
+    const double limit = h * h / ((dim - 1) * nu);
+    c.time.mode = TimeStepMode::Fixed;
+    c.time.dt = factor * limit;
+    c.time.end = 1e9;
+    c.time.maxSteps = steps;
+    Simulation sim(c, comm);
+    CHECK(timeStepLimits(sim.state(), comm, 0.0, ViscousIntegration::CrankNicolson).viscous == 0.0);
+    sim.setVelocity([h](const Vec3& x) {
+        const int i = static_cast<int>(std::floor(x[0] / h)), j = static_cast<int>(std::floor(x[1] / h)),
+                  k = static_cast<int>(std::floor(x[2] / h));
+        auto hash = [](unsigned v) { // an integer hash: reproducible noise in [-1/2, 1/2]
+            v ^= v >> 16;
+            v *= 0x7feb352dU;
+            v ^= v >> 15;
+            v *= 0x846ca68bU;
+            v ^= v >> 16;
+            return (v & 0xffff) / 65535.0 - 0.5;
+        };
+        const unsigned key = static_cast<unsigned>(i + 97 * j + 9973 * k);
+        return Vec3(1e-6 * hash(key), 1e-6 * hash(key + 1234567U), 1e-6 * hash(key + 7654321U));
+    });
+    while (!sim.finished()) {
+        sim.step();
+    }
+    // The mean flow (the noise's mean) is not damped: measure about it.
+    double amplitude = 0.0;
+    for (int a = 0; a < dim; ++a) {
+        const std::vector<double> u = test::gatherCells(sim, sim.state().velocity, a, comm);
+        double mean = 0.0;
+        for (double v : u) {
+            mean += v / static_cast<double>(u.size());
+        }
+        for (double v : u) {
+            amplitude = std::max(amplitude, std::abs(v - mean));
+        }
+    }
+    return amplitude;
+}
+
+} // namespace
+
+TEST_CASE("Crank-Nicolson viscosity: constant mu has no viscous time-step bound", "[fluid][mpi][viscous]") {
+    const Comm comm;
+    for (int dim : {2, 3}) {
+        INFO("dimension " << dim);
+        // Noise of 1e-6 in every component decays at up to 128 times the
+        // explicit cross term's own bound rho h^2 / ((d-1) mu) (slowly there:
+        // Crank-Nicolson's amplification of the stiffest modes tends to -1).
+        for (double factor : {1.0, 8.0, 128.0}) {
+            INFO("factor " << factor);
+            CHECK(noiseAmplitude(dim, factor, 200, comm) < 2e-7);
+        }
     }
 }
