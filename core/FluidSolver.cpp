@@ -353,17 +353,20 @@ void FluidSolver::faceVelocitiesFrom(const Field& cellVelocity, double dt) {
 }
 
 void FluidSolver::divergenceRhs(double dt) {
+    faceDivergence(m_state.faceVelocity, 1.0 / (m_state.grid().dx() * dt), m_poissonRhs);
+}
+
+void FluidSolver::faceDivergence(const Field& faces, Real scale, Field& out) const {
     const CubeLayout& L = m_state.layout();
-    const Real scale = 1.0 / (m_state.grid().dx() * dt);
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const FieldView rhs = m_poissonRhs.view(cube);
+        const FieldView rhs = out.view(cube);
         for (int k = 0; k < L.nz(); ++k) {
             for (int j = 0; j < L.n; ++j) {
                 for (int i = 0; i < L.n; ++i) {
                     Real div = 0.0;
                     for (int a = 0; a < L.dim; ++a) {
                         const Axis e(a);
-                        const ConstFieldView uf = static_cast<const Field&>(m_state.faceVelocity).view(cube, a);
+                        const ConstFieldView uf = faces.view(cube, a);
                         div += uf(i + e.di, j + e.dj, k + e.dk) - uf(i, j, k);
                     }
                     rhs(i, j, k) = div * scale;
@@ -371,6 +374,25 @@ void FluidSolver::divergenceRhs(double dt) {
             }
         }
     }
+}
+
+FluidStepStats FluidSolver::balanceBodyForce() {
+    FluidStepStats stats;
+    if (m_gravity.isZero()) {
+        return stats;
+    }
+    // div(g - grad p / rho_f) = 0 over the faces that carry a flux (a wall's
+    // normal velocity is prescribed): the pressure the first step's
+    // projection would otherwise have to find, inside the predictor's
+    // viscous solve (crank_nicolson) as well as outside it.
+    m_state.pressure.fill(0.0);
+    faceAccelerations(m_state.pressure, m_gravity, m_faceAccel); // g on every face
+    forEachPrescribedBoundaryFace(m_state, m_boundary, [&](int cube, int a, int i, int j, int k, int) {
+        m_faceAccel.view(cube, a)(i, j, k) = 0.0;
+    });
+    faceDivergence(m_faceAccel, 1.0 / m_state.grid().dx(), m_poissonRhs);
+    stats.poisson = m_poisson.solve(m_state.pressure, m_poissonRhs);
+    return stats;
 }
 
 void FluidSolver::correct(double dt, const Vec3& gravity) {

@@ -74,6 +74,14 @@ public:
     // corrected with it. Leaves the AB2 history alone.
     FluidStepStats projectVelocity();
 
+    // Sets p to the pressure that balances the body force (gravity) as far as
+    // the mixture allows: div(g - grad p / rho_f) = 0 on the faces that carry
+    // a flux. A fresh start calls it after projectVelocity(): at rest in
+    // hydrostatic balance the first step then starts balanced, which the
+    // crank_nicolson predictor needs (its viscous solve would act on g dt
+    // otherwise). No-op without gravity.
+    FluidStepStats balanceBodyForce();
+
     // The Poisson coefficients 1/rho_f are rebuilt only when told: call after
     // the mixture density changed.
     void densityChanged() { m_poisson.setDensity(m_state.density); }
@@ -94,6 +102,8 @@ private:
     void predict(double dt, FluidStepStats& stats);
     void faceVelocitiesFrom(const Field& cellVelocity, double dt);
     void divergenceRhs(double dt);
+    // out = scale * (sum over axes of the face field's high minus low face) per cell.
+    void faceDivergence(const Field& faces, Real scale, Field& out) const;
     void correct(double dt, const Vec3& gravity);
     // a_f of pressure p on faces -1..n+1 along each axis (boundary rule applied).
     void faceAccelerations(const Field& p, const Vec3& gravity, Field& out) const;

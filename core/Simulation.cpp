@@ -54,6 +54,9 @@ Simulation::Simulation(const CaseConfig& config, const Comm& comm, Partition par
     if (start == Start::Fresh && config.initial.velocity != InitialVelocity::Rest) {
         setVelocity([this](const Vec3& x) { return exactVelocity(m_config, x, 0.0); });
     }
+    if (start == Start::Fresh && config.initial.velocity == InitialVelocity::Rest) {
+        m_fluid->balanceBodyForce(); // (setVelocity does it after its projection)
+    }
 }
 
 void Simulation::setVelocity(const std::function<Vec3(const Vec3&)>& f) {
@@ -77,6 +80,7 @@ void Simulation::setVelocity(const std::function<Vec3(const Vec3&)>& f) {
     m_halo->exchange(s.velocity);
     m_boundary->fillVector(s.velocity);
     m_fluid->projectVelocity();
+    m_fluid->balanceBodyForce(); // the projection leaves p = 0
 }
 
 void Simulation::restored() {

@@ -30,7 +30,7 @@ CaseConfig discCase(const std::string& dir) {
     c.name = "snapshot_test";
     c.time.end = 0.1;
     c.output.directory = dir;
-    c.output.everySteps = 10;
+    c.output.everySteps = 2; // several snapshots in the few steps to t = 0.1
     c.output.fields = {"velocity", "pressure", "volume_fraction", "reference_map", "deformation", "particles"};
     return c;
 }
