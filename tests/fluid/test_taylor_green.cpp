@@ -172,25 +172,25 @@ TEST_CASE("Taylor-Green vortex with Crank-Nicolson viscosity at CFL 0.5: second 
     // differences fall by 4 per halving of dt (second order). The
     // Taylor-Green vortex's fixed-mesh differences are dominated instead by
     // the collocated Rhie-Chow term, O(dt h^2) (docs/method.md): at the same
-    // dt pair they fall by 4 from 64^2 to 128^2, with the spatial error.
+    // dt pair they fall by 4 from 32^2 to 64^2, with the spatial error.
     const auto w1 = shearWave(0.1, comm);
     const auto w2 = shearWave(0.05, comm);
     const auto w3 = shearWave(0.025, comm);
     const double s1 = maxDistance(w1, w2);
     const double s2 = maxDistance(w2, w3);
-    const double d64 = velocityDistance(16, 0.02, 0.01, comm, ViscousIntegration::CrankNicolson);
-    const double d128 = velocityDistance(32, 0.02, 0.01, comm, ViscousIntegration::CrankNicolson);
+    const double dCoarse = velocityDistance(8, 0.04, 0.02, comm, ViscousIntegration::CrankNicolson);
+    const double dFine = velocityDistance(16, 0.04, 0.02, comm, ViscousIntegration::CrankNicolson);
     if (comm.isRoot()) {
         std::cout << "Taylor-Green (crank_nicolson, cfl 0.5) L2 velocity error 32/64/128: " << e32.velocity << " "
                   << e64.velocity << " " << e128.velocity << "  order " << orderU1 << " " << orderU2
                   << "\nshear wave (crank_nicolson) differences dt 0.1/0.05/0.025: " << s1 << " " << s2
-                  << "  ratio " << s1 / s2 << "\nTaylor-Green dt 0.02 vs 0.01 at 64^2 / 128^2: " << d64 << " "
-                  << d128 << "  ratio " << d64 / d128 << "\n";
+                  << "  ratio " << s1 / s2 << "\nTaylor-Green dt 0.04 vs 0.02 at 32^2 / 64^2: " << dCoarse << " "
+                  << dFine << "  ratio " << dCoarse / dFine << "\n";
     }
     CHECK(orderU1 >= 1.9);
     CHECK(orderU2 >= 1.9);
     CHECK(e128.velocity < 3e-5); // measured 1.40e-5 (the explicit test's, at half the step: 7.5e-6)
     CHECK(e128.maxDivergence < 1e-7);
     CHECK(s1 / s2 >= 3.5);
-    CHECK(d64 / d128 >= 3.5);
+    CHECK(dCoarse / dFine >= 3.5);
 }
