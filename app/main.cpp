@@ -60,7 +60,8 @@ void printTimingSummary(std::ostream& out, const Comm& comm, const Simulation& s
     const std::pair<const char*, double> rows[] = {
         {"fluid predictor + correction", t.fluid - t.poisson}, {"pressure Poisson", t.poisson},
         {"particles (velocity, AB2)", t.particles - t.migration}, {"particle migration", t.migration},
-        {"solid update (X, F, sigma, phi)", t.solidUpdate},     {"I/O (monitors, snapshots, checkpoints)", io},
+        {"solid update (X, F, sigma, phi)", t.solidUpdate},     {"rebalance (check, partition, move)", t.rebalance},
+        {"I/O (monitors, snapshots, checkpoints)", io},
         {"  of these: halo exchange", sent.haloSeconds},                   {"total run loop", total}};
     out << "timing (wall seconds, min / max over " << comm.size() << " ranks):\n";
     for (const auto& [name, seconds] : rows) {
@@ -70,10 +71,12 @@ void printTimingSummary(std::ostream& out, const Comm& comm, const Simulation& s
         std::snprintf(line, sizeof line, "  %-40s %10.3f / %10.3f\n", name, lo, hi);
         out << line;
     }
+    char line[160];
+    std::snprintf(line, sizeof line, "  %-40s %10lld\n", "rebalances (partition.rebalance_every)", t.rebalances);
+    out << line;
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
     const double mib = static_cast<double>(usage.ru_maxrss) / 1024.0; // ru_maxrss is in KiB on Linux
-    char line[160];
     std::snprintf(line, sizeof line, "  %-40s %10.1f / %10.1f\n", "peak resident memory per rank (MiB)",
                   comm.min(mib), comm.max(mib));
     out << line;

@@ -154,6 +154,26 @@ struct MonitorsConfig {
     bool operator==(const MonitorsConfig&) const = default;
 };
 
+// Dynamic rebalancing (keys partition.rebalance_every, rebalance_threshold).
+// Every rebalance_every steps the run measures the imbalance of the current
+// partition with the weights the initial one balanced (cells and the
+// particles now in each cube); above the threshold it partitions again and
+// moves whole cubes if the new partition is cheaper by the partitioner's
+// step-time model. Results do not depend on the partition, so this changes
+// only where the work is done. On by default because a moving body
+// otherwise gathers its particles on one rank for the rest of the run, and
+// a check is cheap (one reduction of a count per cube); every 100 steps
+// because a body crosses a cube in far more steps than that at the CFL
+// limit, so a finer check finds nothing new. The threshold 0.1 is twice the
+// particle tolerance the partitioner itself allows (5 %), so a fresh
+// partition does not trigger the next rebalance. Without solids there is
+// nothing that moves, and no check is made.
+struct PartitionConfig {
+    long long rebalanceEvery = 100;  // steps, >= 0; 0 = off
+    double rebalanceThreshold = 0.1; // max / mean - 1 that triggers it, > 0
+    bool operator==(const PartitionConfig&) const = default;
+};
+
 struct CaseConfig {
     std::string name = "case";
     DomainConfig domain;
@@ -173,6 +193,7 @@ struct CaseConfig {
     OutputConfig output;
     CheckpointConfig checkpoint;
     MonitorsConfig monitors;
+    PartitionConfig partition;
     bool operator==(const CaseConfig&) const = default;
 
     // Cell size, identical in every direction (validated).

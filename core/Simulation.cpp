@@ -4,8 +4,10 @@
 #include "core/MeshSetup.hpp"
 #include "core/TimeStepControl.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <sstream>
 
 namespace cubefsi {
 
@@ -26,11 +28,27 @@ Simulation::Simulation(const CaseConfig& config, const Comm& comm, Partition par
     m_boundary->fillScalar(s.pressure, ScalarBoundary::Pressure);
     m_boundary->fillScalar(s.density, ScalarBoundary::ZeroGradient);
     m_boundary->fillScalar(s.viscosity, ScalarBoundary::ZeroGradient);
-    m_poisson = PoissonSolver::create(config.poisson, s.grid(), s.partition(), comm, *m_halo, *m_boundary);
-    const auto& g = config.fluid.gravity;
-    m_fluid = std::make_unique<FluidSolver>(s, comm, *m_halo, *m_boundary, *m_poisson, Vec3(g[0], g[1], g[2]));
+    buildSolvers();
+    if (m_solid && start == Start::Fresh) {
+        m_solid->initialise(); // particles, phi, rho, mu, stress of the initial state
+        m_fluid->densityChanged();
+    }
+    if (start == Start::Fresh && config.initial.velocity != InitialVelocity::Rest) {
+        setVelocity([this](const Vec3& x) { return exactVelocity(m_config, x, 0.0); });
+    }
+}
+
+void Simulation::buildSolvers() {
+    SimulationState& s = *m_state;
+    if (!m_halo) {
+        m_halo = std::make_unique<HaloExchanger>(s.grid(), s.partition(), m_comm, s.layout(), kGhostWidth);
+        m_boundary = std::make_unique<BoundaryFill>(s.grid(), s.partition(), makeFaceBoundaries(m_config));
+    }
+    m_poisson = PoissonSolver::create(m_config.poisson, s.grid(), s.partition(), m_comm, *m_halo, *m_boundary);
+    const auto& g = m_config.fluid.gravity;
+    m_fluid = std::make_unique<FluidSolver>(s, m_comm, *m_halo, *m_boundary, *m_poisson, Vec3(g[0], g[1], g[2]));
     for (int f = 0; f < kNumFaces; ++f) {
-        const FaceConfig& face = config.boundary.faces[static_cast<std::size_t>(f)];
+        const FaceConfig& face = m_config.boundary.faces[static_cast<std::size_t>(f)];
         if (face.exactProfile) {
             m_boundary->setProfile(f, [this](const Vec3& x, double t) { return exactVelocity(m_config, x, t); });
         } else if (face.oscillation > 0.0) {
@@ -39,15 +57,8 @@ Simulation::Simulation(const CaseConfig& config, const Comm& comm, Partition par
             m_boundary->setProfile(f, [v, omega](const Vec3&, double t) { return Vec3(v * std::sin(omega * t)); });
         }
     }
-    if (!config.solids.empty()) {
-        m_solid = std::make_unique<SolidModel>(config, s, comm, *m_halo, *m_boundary);
-        if (start == Start::Fresh) {
-            m_solid->initialise(); // particles, phi, rho, mu, stress of the initial state
-            m_fluid->densityChanged();
-        }
-    }
-    if (start == Start::Fresh && config.initial.velocity != InitialVelocity::Rest) {
-        setVelocity([this](const Vec3& x) { return exactVelocity(m_config, x, 0.0); });
+    if (!m_config.solids.empty()) {
+        m_solid = std::make_unique<SolidModel>(m_config, s, m_comm, *m_halo, *m_boundary);
     }
 }
 
@@ -120,11 +131,103 @@ StepReport Simulation::step(double dt) {
 Simulation::StageTimes Simulation::stageTimes() const {
     StageTimes t;
     t.fluid = m_fluidTimer.seconds();
-    t.poisson = m_fluid->poissonSeconds();
+    t.poisson = m_poissonSecondsBefore + m_fluid->poissonSeconds();
     t.particles = m_particleTimer.seconds();
-    t.migration = m_solid ? m_solid->migrationSeconds() : 0.0;
+    t.migration = m_migrationSecondsBefore + (m_solid ? m_solid->migrationSeconds() : 0.0);
     t.solidUpdate = m_solidUpdateTimer.seconds();
+    t.rebalance = m_rebalanceTimer.seconds();
+    t.rebalances = m_rebalances;
     return t;
+}
+
+namespace {
+
+// max / mean - 1 of per-rank sums of a per-cube weight (0 when it is all 0).
+double imbalanceOf(const std::vector<long long>& perCube, const std::vector<int>& owners, int ranks) {
+    std::vector<long long> load(static_cast<std::size_t>(ranks), 0);
+    long long total = 0;
+    for (std::size_t c = 0; c < perCube.size(); ++c) {
+        load[static_cast<std::size_t>(owners[c])] += perCube[c];
+        total += perCube[c];
+    }
+    if (total == 0) {
+        return 0.0;
+    }
+    const double mean = static_cast<double>(total) / ranks;
+    return static_cast<double>(*std::max_element(load.begin(), load.end())) / mean - 1.0;
+}
+
+long long maxLoad(const std::vector<long long>& perCube, const std::vector<int>& owners, int ranks) {
+    std::vector<long long> load(static_cast<std::size_t>(ranks), 0);
+    for (std::size_t c = 0; c < perCube.size(); ++c) {
+        load[static_cast<std::size_t>(owners[c])] += perCube[c];
+    }
+    return *std::max_element(load.begin(), load.end());
+}
+
+} // namespace
+
+Simulation::Imbalance Simulation::imbalance(const Partition& partition, const std::vector<long long>& particles) const {
+    const int ranks = partition.numParts();
+    const std::vector<long long> cells(partition.owners().size(), m_state->grid().cellsPerCubeTotal());
+    Imbalance b;
+    b.cells = imbalanceOf(cells, partition.owners(), ranks);
+    b.particles = imbalanceOf(particles, partition.owners(), ranks);
+    // The partitioner's step-time model: the cell and the particle stages are
+    // separated by halo exchanges, so each waits for its heaviest rank.
+    b.stepCost = maxLoad(cells, partition.owners(), ranks) + maxLoad(particles, partition.owners(), ranks);
+    return b;
+}
+
+bool Simulation::maybeRebalance(std::ostream& progress) {
+    if (!m_solid || m_comm.size() == 1) {
+        return false;
+    }
+    const ScopedTimer timed(m_rebalanceTimer);
+    const double start = MPI_Wtime();
+    SimulationState& s = *m_state;
+    const std::vector<long long> particles = s.particles.globalCountPerCube(m_comm, s.grid().numCubes());
+    const Imbalance before = imbalance(s.partition(), particles);
+    if (before.particles <= m_config.partition.rebalanceThreshold) {
+        return false;
+    }
+    // The same weights as the initial partition (core/MeshSetup), with the
+    // particles where they are now; every rank gets the same owners.
+    Partition next = Partition::build(s.grid(), m_comm, {}, particles);
+    const Imbalance after = imbalance(next, particles);
+    if (after.stepCost >= before.stepCost) {
+        return false; // no cheaper partition: moving would only cost
+    }
+    const int moved = rebalance(std::move(next));
+    const double seconds = MPI_Wtime() - start;
+    if (m_comm.isRoot()) {
+        std::ostringstream line; // its own stream: the progress stream's precision stays as it was
+        line << "rebalanced at step " << s.step << ": particle imbalance " << std::setprecision(3)
+             << before.particles << " -> " << after.particles << ", cells " << before.cells << " -> " << after.cells
+             << ", " << moved << " cubes moved, " << seconds << " s\n";
+        progress << line.str() << std::flush;
+    }
+    return true;
+}
+
+int Simulation::rebalance(Partition to) {
+    // Everything below refers to the old partition's cubes; drop it before
+    // the state changes under it, keeping the timers' totals.
+    m_poissonSecondsBefore += m_fluid->poissonSeconds();
+    m_migrationSecondsBefore += m_solid ? m_solid->migrationSeconds() : 0.0;
+    m_solid.reset();
+    m_fluid.reset();
+    m_poisson.reset();
+    m_boundary.reset();
+    m_halo.reset();
+    const int moved = m_state->repartition(std::move(to), m_comm);
+    buildSolvers();
+    // The moved state is what a checkpoint of this step holds (the same
+    // fields, ghost layers, particles and scalars), so continue exactly as a
+    // restart from one does.
+    restored();
+    ++m_rebalances;
+    return moved;
 }
 
 double Simulation::maxDivergence() const { return m_fluid->maxFaceDivergence(); }
@@ -158,8 +261,12 @@ void Simulation::run(std::ostream& progress, bool quiet, const StepObserver& aft
     const long long every = std::max(1LL, m_config.monitors.progressEvery);
     const long long firstStep = s.step;
     const double firstTime = s.time;
+    const long long rebalanceEvery = m_config.partition.rebalanceEvery;
     while (!finished()) {
         const StepReport r = step();
+        if (rebalanceEvery > 0 && s.step % rebalanceEvery == 0 && !finished()) {
+            maybeRebalance(progress);
+        }
         const bool goOn = !afterStep || afterStep(r, MPI_Wtime() - wallStart);
         if (!quiet && (s.step % every == 0 || finished() || !goOn)) {
             const double wall = MPI_Wtime() - wallStart;

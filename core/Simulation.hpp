@@ -16,6 +16,7 @@
 #include <functional>
 #include <memory>
 #include <ostream>
+#include <vector>
 
 namespace cubefsi {
 
@@ -66,10 +67,36 @@ public:
 
     // Wall seconds of this rank per stage since construction. fluid includes
     // poisson, particles includes migration (halo time: commCounters()).
+    // rebalance: the checks, new partitions and moves (rebalances of them).
     struct StageTimes {
         double fluid = 0.0, poisson = 0.0, particles = 0.0, migration = 0.0, solidUpdate = 0.0;
+        double rebalance = 0.0;
+        long long rebalances = 0;
     };
     StageTimes stageTimes() const;
+
+    // Moves every cube to its owner under `to` (a partition of this grid and
+    // comm), rebuilds the halo plans, boundary fill, Poisson solver, fluid
+    // solver and solid model for it, and continues as a restart does
+    // (restored()): the run goes on bit for bit as without the move. Returns
+    // the number of cubes that changed owner. Collective.
+    int rebalance(Partition to);
+    // The rebalancing policy of partition.*, called by run() every
+    // rebalance_every steps: measures the particle imbalance of the current
+    // partition; above the threshold, partitions again with the particles in
+    // each cube now and rebalances if that lowers the step-time model's cost;
+    // prints one line on rank 0 when it does. True if it rebalanced.
+    // Collective; nothing without solids or on one rank.
+    bool maybeRebalance(std::ostream& progress);
+
+    // Of a partition, with the particles per cube: max / mean - 1 of the
+    // cells and of the particles per rank, and the partitioner's step-time
+    // model (heaviest rank's cells + heaviest rank's particles). Local.
+    struct Imbalance {
+        double cells = 0.0, particles = 0.0;
+        long long stepCost = 0;
+    };
+    Imbalance imbalance(const Partition& partition, const std::vector<long long>& particlesPerCube) const;
 
     // sum over cells of rho |u|^2 / 2 V_cell (collective, rank-independent).
     double kineticEnergy() const;
@@ -77,6 +104,10 @@ public:
     double maxDivergence() const;
 
 private:
+    // The halo plan and boundary fill (when absent), Poisson, fluid and
+    // solid objects for the state's current partition; touches no field.
+    void buildSolvers();
+
     CaseConfig m_config;
     Comm m_comm;
     std::unique_ptr<SimulationState> m_state;
@@ -85,7 +116,10 @@ private:
     std::unique_ptr<PoissonSolver> m_poisson;
     std::unique_ptr<FluidSolver> m_fluid;
     std::unique_ptr<SolidModel> m_solid;
-    Timer m_fluidTimer, m_particleTimer, m_solidUpdateTimer;
+    Timer m_fluidTimer, m_particleTimer, m_solidUpdateTimer, m_rebalanceTimer;
+    // Stage seconds of the solvers a rebalance replaced.
+    double m_poissonSecondsBefore = 0.0, m_migrationSecondsBefore = 0.0;
+    long long m_rebalances = 0;
 };
 
 } // namespace cubefsi

@@ -7,6 +7,11 @@
 // so the high face of cell i is the low face of cell i + 1. Faces i = 0..N
 // along a are stored per cube (face N in the first ghost layer), so a cube
 // owns both faces of every interior cell.
+//
+// What defines the state: the Fields of cellFields(), the particles and the
+// scalars below. A checkpoint writes exactly these, and repartition() moves
+// exactly these, so a Field member that is not in cellFields() is lost by
+// both (a new field goes into that list, nowhere else).
 #pragma once
 
 #include "core/base/Comm.hpp"
@@ -14,6 +19,8 @@
 #include "cube/Field.hpp"
 #include "cube/Partition.hpp"
 #include "particles/ParticleContainer.hpp"
+
+#include <vector>
 
 namespace cubefsi {
 
@@ -46,6 +53,18 @@ public:
     double dtPrev = 0.0;        // the step that produced R^{n-1}; 0 before the first step
     bool hasRhsHistory = false; // false: the next predictor is forward Euler
     double particleDtPrev = 0.0; // the step of the particles' vPrev; 0: next update is Euler
+
+    // Every cell field of the state, in checkpoint order; Field::name() is
+    // its checkpoint data set name.
+    std::vector<Field*> cellFields();
+    std::vector<const Field*> cellFields() const;
+
+    // Collective: hands every cube (all cellFields() with their ghost layers,
+    // raw bytes, and its particle set) to its owner under `to`, which must be
+    // of the same grid and comm; the scalars stay as they are. Whatever holds
+    // references into the old partition's layout (halo plans, solvers) must be
+    // rebuilt. Returns the number of cubes that changed owner.
+    int repartition(Partition to, const Comm& comm);
 
     // Bytes of cell data held on this rank.
     std::size_t bytes() const;

@@ -435,6 +435,12 @@ void readMonitors(NodeReader& r, MonitorsConfig& m) {
     r.finish();
 }
 
+void readPartition(NodeReader& r, PartitionConfig& p) {
+    r.get("rebalance_every", p.rebalanceEvery, Range::atLeast(0));
+    r.get("rebalance_threshold", p.rebalanceThreshold, Range::greaterThan(0.0));
+    r.finish();
+}
+
 void readCase(NodeReader& r, CaseConfig& c) {
     r.get("name", c.name);
     // The dimension decides the length of every vector, so domain comes first.
@@ -475,6 +481,9 @@ void readCase(NodeReader& r, CaseConfig& c) {
     }
     if (std::optional<NodeReader> s = r.section("monitors")) {
         readMonitors(*s, c.monitors);
+    }
+    if (std::optional<NodeReader> s = r.section("partition")) {
+        readPartition(*s, c.partition);
     }
     r.finish();
 }
@@ -907,6 +916,12 @@ std::string toYaml(const CaseConfig& c) {
     e << YAML::Key << "monitors" << YAML::Value << YAML::BeginMap;
     e << YAML::Key << "every_steps" << YAML::Value << c.monitors.everySteps;
     e << YAML::Key << "progress_every" << YAML::Value << c.monitors.progressEvery;
+    e << YAML::EndMap;
+
+    e << YAML::Key << "partition" << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << "rebalance_every" << YAML::Value << c.partition.rebalanceEvery;
+    e << YAML::Key << "rebalance_threshold" << YAML::Value;
+    emitNumber(e, c.partition.rebalanceThreshold);
     e << YAML::EndMap;
 
     e << YAML::EndMap;

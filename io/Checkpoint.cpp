@@ -23,19 +23,6 @@ using namespace hdf5;
 
 namespace {
 
-// The cell fields a checkpoint holds, by data set name.
-std::vector<std::pair<std::string, const Field*>> cellFields(const SimulationState& s) {
-    return {{"velocity", &s.velocity},
-            {"pressure", &s.pressure},
-            {"density", &s.density},
-            {"viscosity", &s.viscosity},
-            {"volume_fraction", &s.volumeFraction},
-            {"face_velocity", &s.faceVelocity},
-            {"momentum_rhs_prev", &s.momentumRhsPrev},
-            {"pressure_increment", &s.pressureIncrement},
-            {"solid_stress", &s.solidStress}};
-}
-
 std::string describeMesh(int dim, int n, const std::array<int, 3>& cubes, const std::array<double, 3>& lo,
                          const std::array<double, 3>& hi) {
     std::ostringstream s;
@@ -185,9 +172,9 @@ void writeCheckpoint(const std::string& path, const SimulationState& state, cons
         const hsize_t numCubes = static_cast<hsize_t>(state.grid().numCubes());
         const RowBlocks cubeRows = myCubeRows(state);
         H5Id fields(H5Gcreate2(root, "fields", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-        for (const auto& [name, field] : cellFields(state)) {
+        for (const Field* field : state.cellFields()) {
             const hsize_t width = static_cast<hsize_t>(field->numComponents()) * field->layout().blockSize();
-            writeRows(fields.get(), name.c_str(), numCubes, width, cubeRows, field->data(), dxpl.get());
+            writeRows(fields.get(), field->name().c_str(), numCubes, width, cubeRows, field->data(), dxpl.get());
         }
 
         // Particles: every member in (cube, id) order.
@@ -310,8 +297,8 @@ CheckpointHeader readCheckpoint(const std::string& path, SimulationState& state,
     verdict(hasFields, "/fields");
     if (hasFields) {
         H5Id fields(H5Gopen2(file.get(), "fields", H5P_DEFAULT), H5Gclose);
-        for (auto& [name, constField] : cellFields(state)) {
-            Field* field = const_cast<Field*>(constField); // the state is ours to fill
+        for (Field* field : state.cellFields()) {
+            const std::string& name = field->name();
             const hsize_t width = static_cast<hsize_t>(field->numComponents()) * field->layout().blockSize();
             std::vector<double> values;
             const bool ok = readRows(fields.get(), name.c_str(), numCubes, width, cubeRows, values);

@@ -195,32 +195,12 @@ void placeRecords(ParticleContainer& particles, const Partition& partition, cons
     }
 }
 
-// Sends every particle of `sources` to the owner under `to` of the cube that
-// contains it (after the periodic wrap) and returns the records this rank
-// receives. Sources are emptied. Collective.
-MigrationStats exchangeGlobal(const std::vector<ParticleSet*>& sources,
-                              const std::vector<int>& sourceCubes, const CubeGrid& grid,
-                              const Partition& to, const Comm& comm,
-                              std::vector<std::int64_t>& received) {
-    const DomainWrap wrap(grid);
-    std::vector<int> dest;
-    Offence offence;
-    for (std::size_t s = 0; s < sources.size(); ++s) {
-        ParticleSet& set = *sources[s];
-        wrap.apply(set);
-        for (std::size_t p = 0; p < set.size(); ++p) {
-            const int cube = locate(grid, set.position(p));
-            if (cube < 0) {
-                offence.note(set, p, sourceCubes[s], cube);
-            }
-            dest.push_back(cube);
-        }
-    }
-    const long long offences = comm.sum(offence.count);
-    if (offences > 0) {
-        throwCollectively(comm, offence, offences);
-    }
-
+// Sends every particle of `sources` to the owner under `to` of its cube in
+// `dest` (one entry per particle, sources in order) and returns the records
+// this rank receives, grouped by sending rank, each group in the senders'
+// order. Sources are emptied. Collective.
+MigrationStats exchangeRecords(const std::vector<ParticleSet*>& sources, const std::vector<int>& dest,
+                               const Partition& to, const Comm& comm, std::vector<std::int64_t>& received) {
     const auto numRanks = static_cast<std::size_t>(comm.size());
     std::vector<std::size_t> perRank(numRanks, 0);
     for (int cube : dest) {
@@ -273,6 +253,34 @@ MigrationStats exchangeGlobal(const std::vector<ParticleSet*>& sources,
     stats.sent = static_cast<long long>(totalSend - perRank[me]);
     stats.received = static_cast<long long>(totalRecv) - recvCounts[me];
     return stats;
+}
+
+// Sends every particle of `sources` to the owner under `to` of the cube that
+// contains it (after the periodic wrap) and returns the records this rank
+// receives. Sources are emptied. Collective.
+MigrationStats exchangeGlobal(const std::vector<ParticleSet*>& sources,
+                              const std::vector<int>& sourceCubes, const CubeGrid& grid,
+                              const Partition& to, const Comm& comm,
+                              std::vector<std::int64_t>& received) {
+    const DomainWrap wrap(grid);
+    std::vector<int> dest;
+    Offence offence;
+    for (std::size_t s = 0; s < sources.size(); ++s) {
+        ParticleSet& set = *sources[s];
+        wrap.apply(set);
+        for (std::size_t p = 0; p < set.size(); ++p) {
+            const int cube = locate(grid, set.position(p));
+            if (cube < 0) {
+                offence.note(set, p, sourceCubes[s], cube);
+            }
+            dest.push_back(cube);
+        }
+    }
+    const long long offences = comm.sum(offence.count);
+    if (offences > 0) {
+        throwCollectively(comm, offence, offences);
+    }
+    return exchangeRecords(sources, dest, to, comm, received);
 }
 
 } // namespace
@@ -487,6 +495,33 @@ MigrationStats insertGlobal(ParticleContainer& particles, ParticleSet& loose, co
             particles.set(l).sortById();
         }
     }
+    return stats;
+}
+
+} // namespace cubefsi
+
+namespace cubefsi {
+
+MigrationStats moveSets(ParticleContainer& particles, const Partition& from, const Partition& to,
+                        const Comm& comm) {
+    if (!particles.matches(from)) {
+        throw InternalError("moveSets: the particle container does not match the old partition");
+    }
+    checkPartition(from, comm, "moveSets");
+    checkPartition(to, comm, "moveSets");
+    std::vector<ParticleSet*> sources;
+    std::vector<int> dest;
+    for (int l = 0; l < particles.numSets(); ++l) {
+        sources.push_back(&particles.set(l));
+        dest.insert(dest.end(), particles.set(l).size(), particles.cube(l));
+    }
+    std::vector<std::int64_t> received;
+    const MigrationStats stats = exchangeRecords(sources, dest, to, comm, received);
+    particles.reset(to);
+    // A cube's particles all come from its one old owner, in that set's
+    // order, so appending them rebuilds each set exactly; no sort needed.
+    std::vector<std::uint8_t> touched(static_cast<std::size_t>(particles.numSets()), 0);
+    placeRecords(particles, to, received.data(), received.size() / kRecordWords, touched);
     return stats;
 }
 

@@ -23,8 +23,12 @@
 // of particles, held on any rank, to the owners of their cubes (seeding from
 // a file, reading a checkpoint).
 //
-// All three are collective over the communicator. On return every particle is
-// in the set of the cube containing it, and every touched set is sorted by id,
+// moveSets() hands whole cube sets to new owners, unchanged: no particle is
+// relocated, so each set is on return exactly what it was.
+//
+// All four are collective over the communicator. On return of the other three
+// every particle is in the set of the cube containing it, and every touched
+// set is sorted by id,
 // so the order of a cube's particles depends neither on the partition nor on
 // the history of moves. F and sigma are not sent (recomputed every step).
 #pragma once
@@ -100,6 +104,14 @@ MigrationStats migrate(ParticleContainer& particles, MigrationPlan& plan);
 // matches `to`. Collective.
 MigrationStats migrateGlobal(ParticleContainer& particles, const CubeGrid& grid,
                              const Partition& from, const Partition& to, const Comm& comm);
+
+// Moves every cube's whole set, as it is, to the cube's owner under `to`
+// (whatever the particles' positions; the sets keep their order); on return
+// particles matches `to`. For a change of owners of cubes whose particles
+// are already where they belong (rebalancing): no search, no domain check.
+// Collective.
+MigrationStats moveSets(ParticleContainer& particles, const Partition& from, const Partition& to,
+                        const Comm& comm);
 
 // Sends each particle of `loose` (any particles, on any rank) to the owner of
 // the cube containing it and adds it there; particles must match partition.
