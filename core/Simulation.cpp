@@ -193,7 +193,9 @@ bool Simulation::maybeRebalance(std::ostream& progress) {
     }
     // The same weights as the initial partition (core/MeshSetup), with the
     // particles where they are now; every rank gets the same owners.
-    Partition next = Partition::build(s.grid(), m_comm, {}, particles);
+    const Partition built = Partition::build(s.grid(), m_comm, {}, particles);
+    Partition next(s.grid(), Partition::matchLabels(built.owners(), s.partition().owners(), m_comm.size()),
+                   m_comm.size(), m_comm.rank());
     const Imbalance after = imbalance(next, particles);
     if (after.stepCost >= before.stepCost) {
         return false; // no cheaper partition: moving would only cost

@@ -314,6 +314,48 @@ std::vector<int> Partition::computeOwners(const CubeGrid& grid, int numParts,
     return best;
 }
 
+std::vector<int> Partition::matchLabels(const std::vector<int>& owners, const std::vector<int>& current,
+                                        int numParts) {
+    if (owners.size() != current.size()) {
+        throw InternalError("Partition::matchLabels: one owner per cube expected in both");
+    }
+    // Cubes shared by (new part, current part); only pairs that occur, so
+    // the work follows the cubes, not numParts^2.
+    std::map<std::pair<int, int>, long long> overlap;
+    for (std::size_t c = 0; c < owners.size(); ++c) {
+        ++overlap[{owners[c], current[c]}];
+    }
+    std::vector<std::pair<long long, std::pair<int, int>>> pairs;
+    for (const auto& [parts, count] : overlap) {
+        pairs.push_back({-count, parts}); // largest first, then by labels: deterministic
+    }
+    std::sort(pairs.begin(), pairs.end());
+    std::vector<int> label(static_cast<std::size_t>(numParts), -1);
+    std::vector<char> taken(static_cast<std::size_t>(numParts), 0);
+    for (const auto& [count, parts] : pairs) {
+        const auto [part, old] = parts;
+        if (label[static_cast<std::size_t>(part)] < 0 && taken[static_cast<std::size_t>(old)] == 0) {
+            label[static_cast<std::size_t>(part)] = old;
+            taken[static_cast<std::size_t>(old)] = 1;
+        }
+    }
+    int next = 0;
+    for (int& l : label) {
+        if (l < 0) {
+            while (taken[static_cast<std::size_t>(next)] != 0) {
+                ++next;
+            }
+            l = next;
+            taken[static_cast<std::size_t>(next)] = 1;
+        }
+    }
+    std::vector<int> relabelled(owners.size());
+    for (std::size_t c = 0; c < owners.size(); ++c) {
+        relabelled[c] = label[static_cast<std::size_t>(owners[c])];
+    }
+    return relabelled;
+}
+
 Partition::Partition(const CubeGrid& grid, std::vector<int> owners, int numParts, int myRank)
     : m_numParts(numParts), m_myRank(myRank), m_owner(std::move(owners)) {
     if (static_cast<int>(m_owner.size()) != grid.numCubes()) {

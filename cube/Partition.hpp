@@ -48,6 +48,13 @@ public:
                                           const std::vector<long long>& extraWeight = {},
                                           const std::vector<long long>& secondWeight = {});
 
+    // The same parts as `owners`, renumbered so that as many cells as
+    // possible keep the owner they have in `current` (greedy on the largest
+    // overlaps): a new partition's quality does not depend on its labels, the
+    // cost of moving to it does. Serial and deterministic.
+    static std::vector<int> matchLabels(const std::vector<int>& owners, const std::vector<int>& current,
+                                        int numParts);
+
     int numParts() const { return m_numParts; }
     int myRank() const { return m_myRank; }
     int owner(int cube) const { return m_owner[static_cast<std::size_t>(cube)]; }

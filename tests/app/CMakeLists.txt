@@ -2,3 +2,5 @@ add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_
 set_tests_properties(cli PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app")
 add_test(NAME restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_restart.sh $<TARGET_FILE:cubefsi>)
 set_tests_properties(restart PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS "app;io")
+add_test(NAME rebalance COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_rebalance.sh $<TARGET_FILE:cubefsi>)
+set_tests_properties(rebalance PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app;rebalance")

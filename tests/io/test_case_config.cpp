@@ -193,6 +193,22 @@ std::vector<BadCase> badCases() {
         {"bool given as yes", b + "output:\n  overwrite: yes\n", {}, {"t.yaml:15:14: output.overwrite: got 'yes'; expected true or false"}},
         {"checkpoint keep 0", b + "checkpoint:\n  keep: 0\n", {}, {"t.yaml:15:9: checkpoint.keep: 0 is out of range; must be >= 1"}},
         {"monitors every_steps 0", b + "monitors:\n  every_steps: 0\n", {}, {"monitors.every_steps: 0 is out of range; must be >= 1"}},
+        {"rebalance_every negative", b + "partition:\n  rebalance_every: -1\n", {},
+         {"t.yaml:15:20: partition.rebalance_every: -1 is out of range; must be >= 0"}},
+        {"rebalance_every not an integer", b + "partition:\n  rebalance_every: 2.5\n", {},
+         {"t.yaml:15:20: partition.rebalance_every: got '2.5'; expected an integer >= 0"}},
+        {"rebalance_threshold 0", b + "partition:\n  rebalance_threshold: 0\n", {},
+         {"t.yaml:15:24: partition.rebalance_threshold: 0 is out of range; must be > 0"}},
+        {"rebalance_threshold negative", b + "partition:\n  rebalance_threshold: -0.1\n", {},
+         {"t.yaml:15:24: partition.rebalance_threshold: -0.1 is out of range; must be > 0"}},
+        {"rebalance_threshold of the wrong type", b + "partition:\n  rebalance_threshold: [0.1]\n", {},
+         {"t.yaml:15:24: partition.rebalance_threshold: got a list", "expected a number > 0"}},
+        {"unknown partition key", b + "partition:\n  rebalance: 10\n", {},
+         {"t.yaml:15:3: partition.rebalance: unknown key (did you mean 'rebalance_every'?)"}},
+        {"unknown partition key far from any", b + "partition:\n  cuts: 10\n", {},
+         {"t.yaml:15:3: partition.cuts: unknown key; allowed keys: rebalance_every, rebalance_threshold"}},
+        {"--set rebalance_every of the wrong type", b, {"partition.rebalance_every=often"},
+         {"t.yaml: --set partition.rebalance_every: got 'often'; expected an integer >= 0"}},
         {"duplicate key", replaced(b, "  dt: 0.01", "  dt: 0.01\n  dt: 0.02"), {},
          {"t.yaml:14:3: time.dt: duplicate key (first given at line 13)"}},
         {"bad YAML syntax", replaced(b, "lo: [0, 0]", "lo: [0, 0"), {}, {"t.yaml:5:", "YAML syntax error"}},
@@ -322,6 +338,7 @@ TEST_CASE("example cases hold the documented values", "[io][case]") {
     // Defaults of sections the file leaves out.
     CHECK(cav.checkpoint == CheckpointConfig{});
     CHECK(cav.monitors == MonitorsConfig{});
+    CHECK(cav.partition == PartitionConfig{});
     CHECK(cav.poisson.tolerance == 1e-8);
     CHECK(cav.poisson.maxIterations == 200);
 
@@ -391,10 +408,13 @@ poisson: {solver: mgcg, tolerance: 1e-10, max_iterations: 50, sor_omega: 1.7, mu
 output: {directory: "out dir: 1", every_steps: 10, every_time: 0.25, fields: [], overwrite: true}
 checkpoint: {every_steps: 100, every_time: 1.5, every_minutes: 30, keep: 3}
 monitors: {every_steps: 5, progress_every: 20}
+partition: {rebalance_every: 50, rebalance_threshold: 0.25}
 solid_model: {particle_velocity: cell, artificial_viscosity: 0.3, volume_fraction_kernel: tent, stress_transfer: cells}
 )";
     CaseConfig c = parseCase(text3d, "inline3d");
     CHECK(c.particleVelocity == ParticleVelocity::Cell);
+    CHECK(c.partition.rebalanceEvery == 50);
+    CHECK(c.partition.rebalanceThreshold == 0.25);
     CHECK(c.artificialViscosity == 0.3);
     CHECK(c.volumeFractionKernel == VolumeFractionKernel::Tent);
     CHECK(c.stressTransfer == StressTransfer::Cells);

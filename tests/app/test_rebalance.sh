@@ -1,0 +1,121 @@
+#!/usr/bin/env bash
+# Dynamic rebalancing of the cubefsi executable (partition.rebalance_*).
+#   (a) the soft disc in the cavity at 2, 3, 4 ranks, rebalancing checked
+#       every 5 steps with a tiny threshold, against the same run with it off:
+#       monitors (all columns but wall_seconds) and the checkpoints at steps
+#       150 and 300 bit for bit, and at least one rebalance (at 3 ranks
+#       before step 150);
+#   (b) the step-150 checkpoint of the 3-rank rebalanced run (written after a
+#       rebalance) continues at 2 and 4 ranks to the end state of the run
+#       without rebalancing to <= 1e-12;
+#   (c) a bad key through --set: exit 2, the key named, nothing run.
+#   test_rebalance.sh path/to/cubefsi
+set -uo pipefail
+exe=$(realpath "$1")
+source "$(dirname "${BASH_SOURCE[0]}")/../../scripts/env.sh"
+cases="$CUBEFSI_ROOT/cases"
+py=${CUBEFSI_PYTHON:-python3}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+# 32^2 as 8 x 8 cubes of 4^2: fine enough a cube lattice that a partition
+# cheaper by the model exists as the disc moves, at every rank count.
+disc=(--set mesh.cubes=[8,8] --set mesh.cells_per_cube=4 --set monitors.every_steps=5
+      --set monitors.progress_every=1000000 --set time.max_steps=300 --set checkpoint.every_steps=150)
+often=(--set partition.rebalance_every=5 --set partition.rebalance_threshold=1e-9)
+off=(--set partition.rebalance_every=0)
+run() { # NP DIR EXTRA... -> runs cubefsi, echoes its output, returns its status
+  local np=$1 dir=$2
+  shift 2
+  # shellcheck disable=SC2046
+  mpirun $(cubefsi_mpirun_flags "$np") "$exe" "$cases/soft_disc_cavity.yaml" "${disc[@]}" \
+    --set output.directory="$dir" --quiet "$@" 2>&1
+}
+ck() { printf '%s/checkpoints/checkpoint_%09d.h5' "$1" "$2"; }
+
+# compare A.h5 B.h5 TOL: every data set of fields/ and particles/ and the
+# step, time and time-step history agree to TOL relative to the largest
+# value (0: bit for bit).
+compare() {
+  "$py" - "$1" "$2" "$3" <<'PYEOF'
+import sys, h5py, numpy as np
+a, b, tol = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r"), float(sys.argv[3])
+bad = []
+for g in ("fields", "particles"):
+    if set(a[g]) != set(b[g]):
+        bad.append(f"{g}: data sets differ")
+        continue
+    for k in a[g]:
+        x, y = a[g][k][...], b[g][k][...]
+        if x.shape != y.shape:
+            bad.append(f"{g}/{k}: shape {x.shape} vs {y.shape}")
+        elif tol == 0.0:
+            if x.tobytes() != y.tobytes():
+                bad.append(f"{g}/{k}: not bit-identical")
+        elif x.size:
+            scale = max(np.max(np.abs(x)), 1e-300)
+            d = np.max(np.abs(x.astype(float) - y.astype(float))) / scale
+            if d > tol:
+                bad.append(f"{g}/{k}: relative difference {d:.3e}")
+for k in ("step", "time", "dt_prev", "particle_dt_prev", "has_rhs_history"):
+    if a.attrs[k] != b.attrs[k]:
+        bad.append(f"attribute {k}: {a.attrs[k]} vs {b.attrs[k]}")
+print("\n".join(bad) if bad else "equal")
+sys.exit(1 if bad else 0)
+PYEOF
+}
+# The monitors without their last column (wall_seconds).
+monitors() { awk -F, 'BEGIN { OFS = "," } { NF = NF - 1; print }' "$1/monitors.csv"; }
+
+# ---- (a) rebalanced == never rebalanced, bit for bit
+for np in 2 3 4; do
+  on=$work/on$np no=$work/off$np
+  out=$(run "$np" "$on" "${often[@]}") || fail "(a) np=$np: rebalanced run: $out"
+  run "$np" "$no" "${off[@]}" >/dev/null || fail "(a) np=$np: run without rebalancing"
+  n=$(grep -c "^rebalanced at step" <<<"$out")
+  [ "$n" -ge 1 ] || fail "(a) np=$np: no rebalance happened: $out"
+  grep -qE "^  rebalances \(partition.rebalance_every\) +$n\$" <<<"$out" || fail "(a) np=$np: summary count: $out"
+  grep -q "^  rebalance (check, partition, move)" <<<"$out" || fail "(a) np=$np: no timing row"
+  first=$(grep -m1 "^rebalanced at step" <<<"$out" | sed 's/rebalanced at step \([0-9]*\):.*/\1/')
+  [ "$np" -ne 3 ] || [ "${first:-999}" -lt 150 ] || fail "(a) np=3: first rebalance at step '$first', not before 150"
+  [ "$(head -1 "$on/monitors.csv" | awk -F, '{ print $NF }')" = wall_seconds ] || fail "(a) monitors' last column"
+  cmp -s <(monitors "$on") <(monitors "$no") || fail "(a) np=$np: monitors differ"
+  [ "$(wc -l <"$on/monitors.csv")" -eq 61 ] || fail "(a) np=$np: $(wc -l <"$on/monitors.csv") monitor lines"
+  for step in 150 300; do
+    r=$(compare "$(ck "$on" $step)" "$(ck "$no" $step)" 0) || fail "(a) np=$np step $step: $r"
+  done
+  echo "(a) np=$np: $n rebalances, first at step $first"
+done
+
+# ---- (b) a checkpoint written after a rebalance continues on other rank counts
+for np in 2 4; do
+  part=$work/b$np
+  mkdir -p "$part/checkpoints"
+  cp "$(ck "$work/on3" 150)" "$part/checkpoints/"
+  out=$(run "$np" "$part" "${often[@]}" --restart latest) || fail "(b) np=$np: restart: $out"
+  grep -q "restarted from .*checkpoint_000000150.h5: step 150, .*written by 3 ranks" <<<"$out" ||
+    fail "(b) np=$np: restart line: $out"
+  r=$(compare "$(ck "$work/off3" 300)" "$(ck "$part" 300)" 1e-12) || fail "(b) np=$np: $r"
+done
+
+# ---- (c) bad keys: exit 2 before anything runs
+bad() { # FRAGMENT SET
+  local out rc
+  out=$(run 2 "$work/c" --set "$2")
+  rc=$?
+  [ "$rc" -eq 2 ] || fail "(c) $2: exit $rc, expected 2: $out"
+  grep -qF -- "$1" <<<"$out" || fail "(c) $2: message lacks '$1': $out"
+  [ ! -e "$work/c" ] || fail "(c) $2: the output folder was created"
+}
+bad "partition.rebalance_every: -1 is out of range; must be >= 0" partition.rebalance_every=-1
+bad "partition.rebalance_threshold: 0 is out of range; must be > 0" partition.rebalance_threshold=0
+bad "partition.rebalance_every: got 'x'; expected an integer >= 0" partition.rebalance_every=x
+
+if [ "$failures" -gt 0 ]; then
+  echo "$failures failure(s)"
+  exit 1
+fi
+echo "rebalance tests passed"
