@@ -155,19 +155,22 @@ struct MonitorsConfig {
 };
 
 // Dynamic rebalancing (keys partition.rebalance_every, rebalance_threshold).
-// Every rebalance_every steps the run measures the imbalance of the current
-// partition with the weights the initial one balanced (cells and the
-// particles now in each cube); above the threshold it partitions again and
+// Every rebalance_every steps the run measures the particle imbalance of the
+// current partition (max over ranks / mean - 1 of the particles now on each
+// rank); above the threshold it partitions again with the weights the
+// initial partition used (cells, and the particles where they are now) and
 // moves whole cubes if the new partition is cheaper by the partitioner's
 // step-time model. Results do not depend on the partition, so this changes
-// only where the work is done. On by default because a moving body
-// otherwise gathers its particles on one rank for the rest of the run, and
-// a check is cheap (one reduction of a count per cube); every 100 steps
-// because a body crosses a cube in far more steps than that at the CFL
-// limit, so a finer check finds nothing new. The threshold 0.1 is twice the
-// particle tolerance the partitioner itself allows (5 %), so a fresh
-// partition does not trigger the next rebalance. Without solids there is
-// nothing that moves, and no check is made.
+// only where the work is done, never the answer; hence on by default: a
+// moving body otherwise gathers its particles on few ranks for the rest of
+// the run. Every 100 steps: a check is one reduction of a count per cube,
+// nothing beside 100 steps, while the particles per cube change only as
+// bodies cross cubes, which takes tens of steps per cube even at the CFL
+// limit (a particle moves less than a cell per step). Threshold 0.1: twice
+// the particle tolerance the partitioner itself allows (5 %), so a partition
+// just made does not normally trigger the next check, and a smaller gain
+// would hardly pay for moving the state. Nothing is checked without
+// solids (nothing moves) or on one rank.
 struct PartitionConfig {
     long long rebalanceEvery = 100;  // steps, >= 0; 0 = off
     double rebalanceThreshold = 0.1; // max / mean - 1 that triggers it, > 0
