@@ -1,5 +1,7 @@
 #include "core/SolidModel.hpp"
 
+#include "core/base/ExactSum.hpp"
+
 #include "core/base/Error.hpp"
 #include "core/SolidSeeding.hpp"
 
@@ -359,8 +361,12 @@ SolidDiagnostics SolidModel::diagnostics() const {
     SolidDiagnostics out;
     const ParticleContainer& particles = m_state.particles;
     const std::size_t nb = m_materials.size();
-    // Per body: volume, volume-weighted position and velocity, count.
-    std::vector<double> sums(nb * 8, 0.0);
+    // Per body: volume, volume-weighted position and velocity (exact sums, so
+    // the monitors do not depend on which rank holds which particle: they
+    // stay bit for bit the same when the partition changes), and the count.
+    constexpr std::size_t kSums = 7;
+    std::vector<ExactSum> sums(nb * kSums);
+    std::vector<long long> bodyCounts(nb, 0);
     std::vector<double> detF;
     double maxStress = 0.0;
     for (int l = 0; l < particles.numSets(); ++l) {
@@ -368,12 +374,12 @@ SolidDiagnostics SolidModel::diagnostics() const {
         for (std::size_t p = 0; p < set.size(); ++p) {
             const std::size_t b = static_cast<std::size_t>(set.bodies()[p]);
             const double V = set.volume()[p];
-            sums[b * 8 + 0] += V;
+            sums[b * kSums + 0].add(V);
             for (int a = 0; a < 3; ++a) {
-                sums[b * 8 + 1 + static_cast<std::size_t>(a)] += V * (set.x(a)[p] - set.wrapShift(a)[p]);
-                sums[b * 8 + 4 + static_cast<std::size_t>(a)] += V * set.vPrev(a)[p];
+                sums[b * kSums + 1 + static_cast<std::size_t>(a)].add(V * (set.x(a)[p] - set.wrapShift(a)[p]));
+                sums[b * kSums + 4 + static_cast<std::size_t>(a)].add(V * set.vPrev(a)[p]);
             }
-            sums[b * 8 + 7] += 1.0;
+            ++bodyCounts[b];
             Eigen::Matrix3d F;
             for (int r = 0; r < 3; ++r) {
                 for (int c = 0; c < 3; ++c) {
@@ -389,24 +395,43 @@ SolidDiagnostics SolidModel::diagnostics() const {
             maxStress = std::max(maxStress, std::sqrt(s2));
         }
     }
+    // Normalised limbs add as integers over ranks without overflow (ExactSum).
+    constexpr std::size_t kWords = std::tuple_size_v<ExactSum::Limbs>;
+    std::vector<std::int64_t> limbs(sums.size() * kWords);
+    for (std::size_t q = 0; q < sums.size(); ++q) {
+        sums[q].normalise();
+        std::copy(sums[q].limbs().begin(), sums[q].limbs().end(), limbs.begin() + static_cast<long>(q * kWords));
+    }
+    MPI_Allreduce(MPI_IN_PLACE, limbs.data(), static_cast<int>(limbs.size()), MPI_INT64_T, MPI_SUM, m_comm.raw());
+    MPI_Allreduce(MPI_IN_PLACE, bodyCounts.data(), static_cast<int>(bodyCounts.size()), MPI_LONG_LONG, MPI_SUM,
+                  m_comm.raw());
     std::vector<double> global(sums.size());
-    MPI_Allreduce(sums.data(), global.data(), static_cast<int>(sums.size()), MPI_DOUBLE, MPI_SUM, m_comm.raw());
+    for (std::size_t q = 0; q < sums.size(); ++q) {
+        ExactSum total;
+        std::copy(limbs.begin() + static_cast<long>(q * kWords), limbs.begin() + static_cast<long>((q + 1) * kWords),
+                  total.limbs().begin());
+        global[q] = total.toDouble();
+    }
     for (std::size_t b = 0; b < nb; ++b) {
         SolidBodyDiagnostics d;
-        d.particleVolume = global[b * 8];
-        d.particles = static_cast<long long>(global[b * 8 + 7]);
+        d.particleVolume = global[b * kSums];
+        d.particles = bodyCounts[b];
         if (d.particleVolume > 0.0) {
-            d.centroid = Vec3(global[b * 8 + 1], global[b * 8 + 2], global[b * 8 + 3]) / d.particleVolume;
-            d.meanVelocity = Vec3(global[b * 8 + 4], global[b * 8 + 5], global[b * 8 + 6]) / d.particleVolume;
+            d.centroid = Vec3(global[b * kSums + 1], global[b * kSums + 2], global[b * kSums + 3]) / d.particleVolume;
+            d.meanVelocity = Vec3(global[b * kSums + 4], global[b * kSums + 5], global[b * kSums + 6]) / d.particleVolume;
         }
         out.bodies.push_back(d);
     }
     // Mesh volumes.
     const CubeLayout& L = m_state.layout();
     const Real cell = std::pow(m_state.grid().dx(), m_dim);
-    double mesh = 0.0, clipped = 0.0, solid = 0.0, overfull = 0.0;
+    // Per-cube partial sums added exactly: independent of the partition.
+    const auto numCubes = static_cast<std::size_t>(m_state.partition().numMyCubes());
+    std::vector<double> meshPerCube(numCubes, 0.0), clippedPerCube(numCubes, 0.0);
+    double solid = 0.0, overfull = 0.0; // whole numbers: exact in any order
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
         const ConstFieldView phi = m_state.volumeFraction.view(cube);
+        double mesh = 0.0, clipped = 0.0;
         for (int k = 0; k < L.nz(); ++k) {
             for (int j = 0; j < L.n; ++j) {
                 for (int i = 0; i < L.n; ++i) {
@@ -420,9 +445,11 @@ SolidDiagnostics SolidModel::diagnostics() const {
                 }
             }
         }
+        meshPerCube[static_cast<std::size_t>(cube)] = mesh;
+        clippedPerCube[static_cast<std::size_t>(cube)] = clipped;
     }
-    out.meshVolume = m_comm.sum(mesh);
-    out.clippedMeshVolume = m_comm.sum(clipped);
+    out.meshVolume = m_comm.sumReproducible(meshPerCube);
+    out.clippedMeshVolume = m_comm.sumReproducible(clippedPerCube);
     const double solidCells = m_comm.sum(solid);
     out.overfullFraction = solidCells > 0.0 ? m_comm.sum(overfull) / solidCells : 0.0;
     out.maxStress = m_comm.max(maxStress);
