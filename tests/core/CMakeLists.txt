@@ -4,3 +4,5 @@ cubefsi_add_mpi_test(test_poisson SOURCES test_poisson.cpp LIBS cubefsi_core TIM
 # The implicit viscous (Helmholtz) solve: manufactured solution, boundary
 # rules, rank independence.
 cubefsi_add_mpi_test(test_viscous_solver SOURCES test_viscous_solver.cpp LIBS cubefsi_core TIMEOUT 300 LABELS viscous)
+# Moving the state between partitions (rebalancing).
+cubefsi_add_mpi_test(test_repartition SOURCES test_repartition.cpp LIBS cubefsi_core TIMEOUT 60 LABELS rebalance)
