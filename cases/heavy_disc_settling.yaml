@@ -16,6 +16,11 @@ fluid:
   density: 1
   viscosity: 0.01
   gravity: [0, -1]
+  # A disc resting on the floor without a contact model: under the default
+  # crank_nicolson viscosity (whose stiffest modes are barely damped at the
+  # elastic step) it keeps jittering, mean speed 0.0085 at t = 24 at cfl 0.5
+  # and similar at 0.25; the explicit step brings it to rest (docs/method.md).
+  viscous_time_integration: explicit
 
 boundary: {}           # no-slip walls all round (faces not listed are walls)
 

@@ -435,6 +435,7 @@ CaseConfig s5Case(int n, double end) {
     c.fluid.density = 1.0;
     c.fluid.viscosity = 0.01;
     c.fluid.gravity = {0.0, -1.0, 0.0};
+    c.fluid.viscousIntegration = ViscousIntegration::Explicit; // as cases/heavy_disc_settling.yaml says why
     SolidConfig disc;
     disc.name = "disc";
     disc.shape.kind = ShapeKind::Circle;
