@@ -225,6 +225,15 @@ void FluidSolver::predict(double dt, FluidStepStats& stats) {
         b1 = 0.5 * ratio;
     }
     const Real explicitViscous = implicit ? 1.0 - m_viscous->theta() : 0.0;
+    // The guess takes the viscous change at t^n (forward Euler) unless the
+    // operator is stiff, where forward Euler would amplify the grid modes.
+    Real guessViscous = 0.0;
+    if (implicit) {
+        const ScopedTimer timed(m_viscousTimer);
+        m_viscous->setCoefficients(m_state.density, m_state.viscosity, dt, m_mixtureChanged);
+        m_mixtureChanged = false;
+        guessViscous = m_viscous->stiff() ? 0.0 : 1.0;
+    }
     const CubeLayout& L = m_state.layout();
     faceAccelerations(m_state.pressure, m_gravity, m_faceAccel); // a_f(p^n)
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
@@ -249,17 +258,15 @@ void FluidSolver::predict(double dt, FluidStepStats& stats) {
                 continue;
             }
             // Crank-Nicolson: (rho/dt) u* - theta D u* = (rho/dt) u^n + AB2(R) + (1 - theta) D u^n
-            // + rho a_c(p^n), overwriting D u^n with that right-hand side; the guess
-            // leaves the viscous change to the solve (its stiff modes would make a
-            // forward-Euler guess worse than none).
+            // + rho a_c(p^n), overwriting D u^n with that right-hand side.
             const FieldView rhs = m_viscousWork.view(cube, m);
             for (int k = 0; k < L.nz(); ++k) {
                 for (int j = 0; j < L.n; ++j) {
                     for (int i = 0; i < L.n; ++i) {
                         const Real cellAccel = 0.5 * (af(i, j, k) + af(i + e.di, j + e.dj, k + e.dk));
                         const Real advance = b0 * r(i, j, k) - b1 * rPrev(i, j, k) + rho(i, j, k) * cellAccel;
+                        us(i, j, k) = u(i, j, k) + dt / rho(i, j, k) * (advance + guessViscous * rhs(i, j, k));
                         rhs(i, j, k) = rho(i, j, k) / dt * u(i, j, k) + advance + explicitViscous * rhs(i, j, k);
-                        us(i, j, k) = u(i, j, k) + dt / rho(i, j, k) * advance;
                     }
                 }
             }
@@ -274,7 +281,6 @@ void FluidSolver::predict(double dt, FluidStepStats& stats) {
         // The guess's ghosts carry the boundary values of t^{n+1}: the solve
         // keeps them (Dirichlet walls, inflow, profiles) and corrects the interior.
         const ScopedTimer timed(m_viscousTimer);
-        m_viscous->setCoefficients(m_state.density, m_state.viscosity, dt);
         stats.viscous = m_viscous->solve(m_predicted, m_viscousWork);
         m_halo.exchange(m_predicted);
         m_boundary.fillVector(m_predicted);

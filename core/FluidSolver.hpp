@@ -84,7 +84,11 @@ public:
 
     // The Poisson coefficients 1/rho_f are rebuilt only when told: call after
     // the mixture density changed.
-    void densityChanged() { m_poisson.setDensity(m_state.density); }
+    // (and the viscous solve's, from rho and mu, on its next step).
+    void densityChanged() {
+        m_poisson.setDensity(m_state.density);
+        m_mixtureChanged = true;
+    }
 
     // max over cells of |div U_f| (collective).
     double maxFaceDivergence() const;
@@ -121,6 +125,7 @@ private:
     Field m_faceAccel;         // a_f(p^n)
     Field m_faceAccelNew;      // a_f(p^{n+1})
     Field m_viscousWork;       // crank_nicolson: D u^n, then the Helmholtz rhs (no cubes otherwise)
+    bool m_mixtureChanged = true; // rho or mu changed since the viscous operator was set
 };
 
 } // namespace cubefsi

@@ -37,10 +37,19 @@ ViscousSolver::ViscousSolver(const CubeGrid& grid, const Partition& partition, c
 
 ViscousSolver::~ViscousSolver() = default;
 
-void ViscousSolver::setCoefficients(const Field& density, const Field& viscosity, double dt) {
+bool ViscousSolver::stiff() const {
+    return std::any_of(m_contraction.begin(), m_contraction.end(),
+                       [](double c) { return c > kSmootherOnlyContraction; });
+}
+
+void ViscousSolver::setCoefficients(const Field& density, const Field& viscosity, double dt, bool mixtureChanged) {
+    if (!mixtureChanged && dt == m_dt && m_density == &density && m_viscosity == &viscosity) {
+        return;
+    }
     m_density = &density;
     m_viscosity = &viscosity;
     m_dt = dt;
+    m_contraction.assign(static_cast<std::size_t>(m_grid.dimension()), 0.0);
     const int dim = m_grid.dimension();
     const int n = m_grid.cellsPerCube();
     const int nz = dim == 3 ? n : 1;
@@ -74,6 +83,26 @@ void ViscousSolver::setCoefficients(const Field& density, const Field& viscosity
             }
         }
         m_components[static_cast<std::size_t>(m)]->multigrid.setOperatorFromRawFinest();
+        // The Jacobi contraction of the finalised fine operator.
+        double worst = 0.0;
+        for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
+            const ConstFieldView cx = level.coupling().view(lc, 0);
+            const ConstFieldView cy = level.coupling().view(lc, 1);
+            const ConstFieldView cz = level.coupling().view(lc, dim == 3 ? 2 : 1);
+            const ConstFieldView diag = level.diagonal().view(lc);
+            for (int k = 0; k < nz; ++k) {
+                for (int j = 0; j < n; ++j) {
+                    for (int i = 0; i < n; ++i) {
+                        double off = cx(i, j, k) + cx(i + 1, j, k) + cy(i, j, k) + cy(i, j + 1, k);
+                        if (dim == 3) {
+                            off += cz(i, j, k) + cz(i, j, k + 1);
+                        }
+                        worst = std::max(worst, off / diag(i, j, k));
+                    }
+                }
+            }
+        }
+        m_contraction[static_cast<std::size_t>(m)] = m_comm.max(worst);
     }
 }
 
@@ -132,8 +161,18 @@ ViscousStats ViscousSolver::solve(Field& u, const Field& rhs) {
         m_delta.fill(0.0);
         double residual = std::sqrt(c.level.globalSum(c.level.squares(m_defect, 0.0)));
         int cycles = 0;
+        const bool sweepsOnly = m_contraction[static_cast<std::size_t>(m)] <= kSmootherOnlyContraction;
         while (residual > limit && cycles < m_maxIterations) {
-            c.multigrid.vcycle(m_delta, m_defect);
+            if (sweepsOnly) {
+                // Gauss-Seidel order (no over-relaxation: the contraction is
+                // already small), both colours, ghosts refreshed after each.
+                c.level.relax(m_delta, m_defect, 0, 1.0);
+                c.level.exchange(m_delta);
+                c.level.relax(m_delta, m_defect, 1, 1.0);
+                c.level.exchange(m_delta);
+            } else {
+                c.multigrid.vcycle(m_delta, m_defect);
+            }
             ++cycles;
             residual = std::sqrt(c.level.globalSum(c.level.residualSquares(m_delta, m_defect, 0.0)));
             if (!std::isfinite(residual)) {
@@ -144,7 +183,7 @@ ViscousStats ViscousSolver::solve(Field& u, const Field& rhs) {
             std::ostringstream s;
             s << "viscous solver: velocity component " << "xyz"[m] << " "
               << (std::isfinite(residual) ? "not converged" : "NaN/Inf") << " after " << cycles
-              << " V-cycles (relative residual " << residual / std::max(rhsNorm, 1e-300) << ", tolerance "
+              << (sweepsOnly ? " red-black sweeps" : " V-cycles") << " (relative residual " << residual / std::max(rhsNorm, 1e-300) << ", tolerance "
               << m_tolerance << ")";
             throw NumericalError(s.str());
         }

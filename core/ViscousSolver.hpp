@@ -23,7 +23,11 @@
 // Each component has its own Multigrid (PoissonLevel with a cell term): the
 // same smoother, restriction, and replicated coarse levels as the pressure
 // solve. The operator is diagonally dominant by rho / dt, so a V-cycle
-// reduces the defect by far more than the pressure's.
+// reduces the defect by far more than the pressure's. When it is strongly
+// so -- the Jacobi iteration's contraction max_c sum_f coupling_f / diagonal_c
+// at most kSmootherOnlyContraction, i.e. mu dt / (rho h^2) small, as in a
+// fluid of low viscosity -- red-black sweeps alone converge faster than
+// V-cycles per unit of work, and the solve uses them instead.
 //
 // Stopping: ||rhs - H u||_2 <= tolerance ||rhs||_2 over all cells, with
 // reproducible sums: iteration counts and results do not depend on the
@@ -50,7 +54,7 @@ class CubeGrid;
 class Partition;
 
 struct ViscousStats {
-    int iterations = 0;            // V-cycles, summed over the components
+    int iterations = 0;            // V-cycles (or pairs of red-black sweeps), summed over the components
     double relativeResidual = 0.0; // the largest over the components
 };
 
@@ -68,8 +72,15 @@ public:
     double theta() const { return m_theta; }
 
     // Collective. The operator for the step dt from the mixture density and
-    // viscosity (state layout, first ghost layer valid).
-    void setCoefficients(const Field& density, const Field& viscosity, double dt);
+    // viscosity (state layout, first ghost layer valid). Skipped when dt is
+    // the last call's and mixtureChanged is false (the same operator).
+    void setCoefficients(const Field& density, const Field& viscosity, double dt, bool mixtureChanged = true);
+
+    // True when some component's Jacobi contraction exceeds
+    // kSmootherOnlyContraction (the solve runs V-cycles there).
+    bool stiff() const;
+    // Above this Jacobi contraction the solve runs V-cycles, below it sweeps.
+    static constexpr double kSmootherOnlyContraction = 0.5;
 
     // Collective. u: the guess in (state layout; ghosts valid and carrying the
     // boundary conditions of the new time), the solution out (interior only:
@@ -90,6 +101,7 @@ private:
     int m_maxIterations;
     double m_theta;
     double m_dt = 0.0;
+    std::vector<double> m_contraction; // per component: max_c sum coupling / diagonal
     const Field* m_density = nullptr;
     const Field* m_viscosity = nullptr;
     std::vector<std::unique_ptr<Component>> m_components;

@@ -24,8 +24,9 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kTheta = 0.5;
 // dt mu / h^2 of 1-7: the regime of the semi-implicit step (dt far above the
-// explicit bound), where diffusion, not rho / dt, sets the error.
-constexpr double kDt = 1.0;
+// explicit bound), where diffusion, not rho / dt, sets the error. (A run
+// with a step 1000 times smaller is solved by sweeps alone: see below.)
+double kDt = 1.0;
 
 struct Exact {
     int dim;
@@ -224,7 +225,9 @@ TEST_CASE("Viscous solve: each component's homogeneous rule is the velocity's gh
 TEST_CASE("Viscous solve: the same solution on any rank count", "[viscous][mpi]") {
     const Comm world;
     for (int dim : {2, 3}) {
-        INFO("dimension " << dim);
+      for (double dt : {1.0, 1e-3}) { // V-cycles; red-black sweeps alone
+        kDt = dt;
+        INFO("dimension " << dim << ", dt " << dt);
         Setup parallel(dim, dim == 3 ? 16 : 32, 8, false, world);
         const ViscousStats sp = parallel.solve();
         const std::vector<double> mine = parallel.gathered();
@@ -240,5 +243,13 @@ TEST_CASE("Viscous solve: the same solution on any rank count", "[viscous][mpi]"
         }
         MPI_Bcast(&same, 1, MPI_INT, 0, world.raw());
         CHECK(same == 1);
+        if (dt < 1.0) {
+            // mu dt / (rho h^2) ~ 0.02: the sweeps converge in a few pairs, and
+            // the error is the wall cells' (the ghost mirror), O(mu dt / rho).
+            CHECK(sp.iterations <= 6 * dim);
+            CHECK(parallel.maxError() < 2.5e-4); // measured 7.2e-5 (2D), 1.2e-4 (3D)
+        }
+      }
     }
+    kDt = 1.0;
 }
