@@ -10,6 +10,8 @@ Cases (each a case file of cases/ with overrides):
   S3-64-nu0.01  soft sphere in the lid cube, 64^3 (2^3 cubes of 32^3), to t = 2
   S3-64-nu0.001 the same with fluid viscosity 0.001
   cavity-1000   2D lid cavity at Re 1000, 128^2 (2 x 2 cubes of 64^2), to t = 50
+  S2-128-c16-t20  S2 at 128^2 in 8 x 8 cubes of 16^2 to t = 20 (rebalancing; the
+                solid update's min / max over ranks shows the balance)
 
 A variant is an executable and optional extra overrides, e.g.
   --variant base=/work/wt-base/build/app/cubefsi
@@ -43,6 +45,8 @@ CASES = {
     "S3-64-nu0.001": ("soft_sphere_cube.yaml",
                       ["mesh.cubes=[2,2,2]", "mesh.cells_per_cube=32", "fluid.viscosity=0.001"], 2.0),
     "cavity-1000": ("cavity2d_re1000.yaml", ["mesh.cubes=[2,2]", "mesh.cells_per_cube=64"], 50.0),
+    # Small cubes, so that rebalancing has cubes to move; the whole inward spiral.
+    "S2-128-c16-t20": ("soft_disc_cavity.yaml", ["mesh.cubes=[8,8]", "mesh.cells_per_cube=16"], 20.0),
 }
 STAGE = re.compile(r"^  (\S.*?)\s+(-?[0-9.]+) /\s+(-?[0-9.]+)$")
 FINISHED = re.compile(r"finished: (\d+) steps, t = ([0-9.eE+-]+)")
@@ -77,16 +81,18 @@ def run(exe, case, overrides, end, ranks, workdir):
     wall = time.time() - start
     if out.returncode != 0:
         return {"error": (out.stdout + out.stderr)[-2000:], "command": " ".join(cmd)}
-    stages = {}
+    stages, stage_min = {}, {}
     for line in out.stdout.splitlines():
         m = STAGE.match(line)
         if m:
             stages[m.group(1).strip()] = float(m.group(3))
+            stage_min[m.group(1).strip()] = float(m.group(2))
     m = FINISHED.search(out.stdout)
     steps = int(m.group(1)) if m else 0
     t = float(m.group(2)) if m else end
+    rebalances = re.search(r"rebalances \(partition.rebalance_every\)\s+(\d+)", out.stdout)
     return {"command": " ".join(cmd), "wall": wall, "steps": steps, "t": t, "per_unit_time": wall / t,
-            "stages": stages}
+            "stages": stages, "stages_min": stage_min, "rebalances": int(rebalances.group(1)) if rebalances else 0}
 
 
 def main():
@@ -122,22 +128,24 @@ def main():
     with open(os.path.join(args.out, "results.json"), "w") as f:
         json.dump({"machine": machine, "runs": results}, f, indent=1)
     lines = ["Machine: " + machine, "",
-             "| case | ranks | variant | steps | wall s | s per unit t | Poisson s | viscous s | solid update s |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "| case | ranks | variant | steps | wall s | s per unit t | Poisson s | viscous s "
+             "| solid update s (min / max over ranks) | rebalances |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for name in names:
         for np_ in ranks:
             for vname, _, _ in variants:
                 ok = [r for r in results if r["case"] == name and r["ranks"] == np_ and r["variant"] == vname
                       and "error" not in r]
                 if not ok:
-                    lines.append("| %s | %d | %s | failed | | | | | |" % (name, np_, vname))
+                    lines.append("| %s | %d | %s | failed | | | | | | |" % (name, np_, vname))
                     continue
                 best = min(ok, key=lambda r: r["wall"])
                 st = best["stages"]
-                lines.append("| %s | %d | %s | %d | %.1f | %.2f | %.1f | %.1f | %.1f |" % (
+                solid = "solid update (X, F, sigma, phi)"
+                lines.append("| %s | %d | %s | %d | %.1f | %.2f | %.1f | %.1f | %.1f / %.1f | %d |" % (
                     name, np_, vname, best["steps"], best["wall"], best["per_unit_time"],
                     st.get("pressure Poisson", 0.0), st.get("implicit viscous solve", 0.0),
-                    st.get("solid update (X, F, sigma, phi)", 0.0)))
+                    best["stages_min"].get(solid, 0.0), st.get(solid, 0.0), best["rebalances"]))
     with open(os.path.join(args.out, "results.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))
