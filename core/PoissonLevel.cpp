@@ -5,6 +5,7 @@
 #include "cube/CubeGrid.hpp"
 #include "cube/Partition.hpp"
 
+#include <algorithm>
 #include <string>
 
 namespace cubefsi {
@@ -69,6 +70,16 @@ void applyCube(const ConstFieldView& x, const ConstFieldView& cx, const ConstFie
             }
         }
     }
+}
+
+// Sum of the couplings of cell (i, j, k)'s 2*D faces.
+inline Real couplingSum(int d, const ConstFieldView& cx, const ConstFieldView& cy, const ConstFieldView& cz, int i,
+                        int j, int k) {
+    Real s = cx(i, j, k) + cx(i + 1, j, k) + cy(i, j, k) + cy(i, j + 1, k);
+    if (d == 3) {
+        s += cz(i, j, k) + cz(i, j, k + 1);
+    }
+    return s;
 }
 
 } // namespace
@@ -238,11 +249,7 @@ void PoissonLevel::finalise() {
         for (int k = 0; k < nz; ++k) {
             for (int j = 0; j < n; ++j) {
                 for (int i = 0; i < n; ++i) {
-                    Real s = cx(i, j, k) + cx(i + 1, j, k) + cy(i, j, k) + cy(i, j + 1, k);
-                    if (d == 3) {
-                        s += cz(i, j, k) + cz(i, j, k + 1);
-                    }
-                    diag(i, j, k) += s;
+                    diag(i, j, k) += couplingSum(d, cx, cy, cz, i, j, k);
                     if (helmholtz) {
                         diag(i, j, k) += alpha(i, j, k) * h2;
                     }
@@ -253,6 +260,27 @@ void PoissonLevel::finalise() {
             }
         }
     }
+}
+
+double PoissonLevel::maxJacobiContraction() const {
+    const int d = dim();
+    double worst = 0.0;
+    for (int lc = 0; lc < m_numCubes; ++lc) {
+        const ConstFieldView cx = m_coupling.view(lc, 0);
+        const ConstFieldView cy = m_coupling.view(lc, 1);
+        const ConstFieldView cz = m_coupling.view(lc, d == 3 ? 2 : 1);
+        const ConstFieldView diag = m_diagonal.view(lc);
+        for (int k = 0; k < m_layout.nz(); ++k) {
+            for (int j = 0; j < n(); ++j) {
+                for (int i = 0; i < n(); ++i) {
+                    if (diag(i, j, k) > 0.0) {
+                        worst = std::max(worst, couplingSum(d, cx, cy, cz, i, j, k) / diag(i, j, k));
+                    }
+                }
+            }
+        }
+    }
+    return worst;
 }
 
 void PoissonLevel::relax(Field& x, const Field& b, int colour, Real omega) const {

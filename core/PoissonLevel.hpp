@@ -113,6 +113,9 @@ public:
     const Field& cellTerm() const { return m_cellTerm; }
     // Includes alpha h^2 after finalise().
     const Field& diagonal() const { return m_diagonal; }
+    // Local. max over this rank's cells of sum_f coupling_f / diagonal_c, the
+    // contraction of the Jacobi iteration (finalised coefficients).
+    double maxJacobiContraction() const;
     // Parity of the global index of cell (0, 0, 0) of a local cube.
     int originParity(int localCube) const { return m_parity[static_cast<std::size_t>(localCube)]; }
 

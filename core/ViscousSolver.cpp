@@ -83,26 +83,7 @@ void ViscousSolver::setCoefficients(const Field& density, const Field& viscosity
             }
         }
         m_components[static_cast<std::size_t>(m)]->multigrid.setOperatorFromRawFinest();
-        // The Jacobi contraction of the finalised fine operator.
-        double worst = 0.0;
-        for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
-            const ConstFieldView cx = level.coupling().view(lc, 0);
-            const ConstFieldView cy = level.coupling().view(lc, 1);
-            const ConstFieldView cz = level.coupling().view(lc, dim == 3 ? 2 : 1);
-            const ConstFieldView diag = level.diagonal().view(lc);
-            for (int k = 0; k < nz; ++k) {
-                for (int j = 0; j < n; ++j) {
-                    for (int i = 0; i < n; ++i) {
-                        double off = cx(i, j, k) + cx(i + 1, j, k) + cy(i, j, k) + cy(i, j + 1, k);
-                        if (dim == 3) {
-                            off += cz(i, j, k) + cz(i, j, k + 1);
-                        }
-                        worst = std::max(worst, off / diag(i, j, k));
-                    }
-                }
-            }
-        }
-        m_contraction[static_cast<std::size_t>(m)] = m_comm.max(worst);
+        m_contraction[static_cast<std::size_t>(m)] = m_comm.max(level.maxJacobiContraction());
     }
 }
 

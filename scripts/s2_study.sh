@@ -13,12 +13,13 @@ sizes=("$@")
 out=${CUBEFSI_S2_STUDY_DIR:-$CUBEFSI_ROOT/output/s2_study}
 mkdir -p "$out"
 for n in "${sizes[@]}"; do
-  cubes=$((n / 64))
-  [ "$cubes" -lt 1 ] && cubes=1
+  # Cubes of at most 64^2, at least 2 x 2 of them (enough for 4 ranks).
+  per=$((n / 2 < 64 ? n / 2 : 64))
+  cubes=$((n / per))
   start=$(date +%s)
   # shellcheck disable=SC2046
   mpirun $(cubefsi_mpirun_flags "$np") "$CUBEFSI_BUILD/app/cubefsi" "$CUBEFSI_ROOT/cases/soft_disc_cavity.yaml" \
-    --quiet --set mesh.cubes="[$cubes,$cubes]" --set mesh.cells_per_cube=$((n / cubes)) --set time.end=20 \
+    --quiet --set mesh.cubes="[$cubes,$cubes]" --set mesh.cells_per_cube=$per --set time.end=20 \
     --set output.directory="$out/s2_$n" --set output.overwrite=true --set output.every_time=0 \
     --set monitors.every_steps=5 | tail -1
   echo "s2 $n^2: $(( $(date +%s) - start )) s wall at $np ranks"

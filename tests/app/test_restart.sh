@@ -35,35 +35,7 @@ ck() { printf '%s/checkpoints/checkpoint_%09d.h5' "$1" "$2"; }
 
 # compare A.h5 B.h5 TOL: every data set of fields/ and particles/ agrees to
 # TOL relative to its largest value (0: bit for bit).
-compare() {
-  "$py" - "$1" "$2" "$3" <<'EOF'
-import sys, h5py, numpy as np
-a, b, tol = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r"), float(sys.argv[3])
-bad = []
-for g in ("fields", "particles"):
-    if set(a[g]) != set(b[g]):
-        bad.append(f"{g}: data sets differ")
-        continue
-    for k in a[g]:
-        x, y = a[g][k][...], b[g][k][...]
-        if x.shape != y.shape:
-            bad.append(f"{g}/{k}: shape {x.shape} vs {y.shape}")
-            continue
-        if tol == 0.0:
-            if x.tobytes() != y.tobytes():
-                bad.append(f"{g}/{k}: not bit-identical")
-        else:
-            scale = max(np.max(np.abs(x)), 1e-300) if x.size else 1.0
-            d = np.max(np.abs(x.astype(float) - y.astype(float))) / scale if x.size else 0.0
-            if d > tol:
-                bad.append(f"{g}/{k}: relative difference {d:.3e}")
-for k in ("step", "time"):
-    if a.attrs[k] != b.attrs[k]:
-        bad.append(f"attribute {k}: {a.attrs[k]} vs {b.attrs[k]}")
-print("\n".join(bad) if bad else "equal")
-sys.exit(1 if bad else 0)
-EOF
-}
+compare() { "$py" "$CUBEFSI_ROOT/tests/support/compare_checkpoints.py" "$1" "$2" "$3"; }
 
 # ---- (a) same rank count, bit for bit; monitors without duplicate rows
 for np in 1 2 3 4; do

@@ -14,29 +14,36 @@ using namespace cubefsi;
 
 namespace {
 
-// Max |u_x| after `steps` steps of a periodic checkerboard at dt = factor * limit.
-double checkerboardAmplitude(int dim, double factor, int steps, const Comm& comm) {
-    const double nu = 0.1;
-    const int cubes = 2;
-    const int n = 8;
+constexpr double kNu = 0.1;
+constexpr int kCubes = 2;
+constexpr int kCells = 8; // per cube side
+constexpr double kH = 1.0 / (kCubes * kCells);
+
+// The periodic unit box of these tests, kCubes^d cubes of kCells, viscosity
+// kNu, `steps` fixed steps of dt.
+CaseConfig periodicBox(int dim, ViscousIntegration viscous, double dt, int steps) {
     CaseConfig c;
     c.domain.dimension = dim;
-    c.domain.lo = {0.0, 0.0, 0.0};
     c.domain.hi = {1.0, 1.0, 1.0};
-    c.mesh.cubes = {cubes, cubes, dim == 3 ? cubes : 1};
-    c.mesh.cellsPerCube = n;
-    c.fluid.viscosity = nu;
-    c.fluid.viscousIntegration = ViscousIntegration::Explicit;
+    c.mesh.cubes = {kCubes, kCubes, dim == 3 ? kCubes : 1};
+    c.mesh.cellsPerCube = kCells;
+    c.fluid.viscosity = kNu;
+    c.fluid.viscousIntegration = viscous;
     for (int f = 0; f < 2 * dim; ++f) {
         c.boundary.faces[static_cast<std::size_t>(f)].type = FaceType::Periodic;
     }
-    const double h = 1.0 / (cubes * n);
-    const double limit = h * h / (4.0 * (dim + 1) * nu);
     c.time.mode = TimeStepMode::Fixed;
-    c.time.dt = factor * limit;
+    c.time.dt = dt;
     c.time.end = 1e9;
     c.time.maxSteps = steps;
-    Simulation sim(c, comm);
+    return c;
+}
+
+// Max |u_x| after `steps` steps of a periodic checkerboard at dt = factor * limit.
+double checkerboardAmplitude(int dim, double factor, int steps, const Comm& comm) {
+    const double h = kH;
+    const double limit = h * h / (4.0 * (dim + 1) * kNu);
+    Simulation sim(periodicBox(dim, ViscousIntegration::Explicit, factor * limit, steps), comm);
     // The controller's limit is the one derived here.
     CHECK(timeStepLimits(sim.state(), comm).viscous == Approx(limit).epsilon(1e-14));
     sim.setVelocity([h, dim](const Vec3& x) {
@@ -73,26 +80,9 @@ namespace {
 // crank_nicolson, at dt = factor * h^2 / ((d-1) nu); also checks that the
 // controller sets no viscous bound there (mu is uniform).
 double noiseAmplitude(int dim, double factor, int steps, const Comm& comm) {
-    const double nu = 0.1;
-    const int cubes = 2;
-    const int n = 8;
-    CaseConfig c;
-    c.domain.dimension = dim;
-    c.domain.hi = {1.0, 1.0, 1.0};
-    c.mesh.cubes = {cubes, cubes, dim == 3 ? cubes : 1};
-    c.mesh.cellsPerCube = n;
-    c.fluid.viscosity = nu;
-    c.fluid.viscousIntegration = ViscousIntegration::CrankNicolson;
-    for (int f = 0; f < 2 * dim; ++f) {
-        c.boundary.faces[static_cast<std::size_t>(f)].type = FaceType::Periodic;
-    }
-    const double h = 1.0 / (cubes * n);
-    const double limit = h * h / ((dim - 1) * nu);
-    c.time.mode = TimeStepMode::Fixed;
-    c.time.dt = factor * limit;
-    c.time.end = 1e9;
-    c.time.maxSteps = steps;
-    Simulation sim(c, comm);
+    const double h = kH;
+    const double limit = h * h / ((dim - 1) * kNu);
+    Simulation sim(periodicBox(dim, ViscousIntegration::CrankNicolson, factor * limit, steps), comm);
     CHECK(timeStepLimits(sim.state(), comm, 0.0, ViscousIntegration::CrankNicolson).viscous == 0.0);
     sim.setVelocity([h](const Vec3& x) {
         const int i = static_cast<int>(std::floor(x[0] / h)), j = static_cast<int>(std::floor(x[1] / h)),
