@@ -1,4 +1,4 @@
-# Ethier-Steinman Beltrami flow in [-1, 1]^3 (BENCHMARKS.md F2): the exact
+# Ethier-Steinman Beltrami flow in [-1, 1]^3 (docs/verification.md F2): the exact
 # solution sets the initial field and the Dirichlet velocity on every face.
 name: beltrami3d
 

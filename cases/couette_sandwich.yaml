@@ -1,4 +1,4 @@
-# Oscillating Couette sandwich (BENCHMARKS.md S1; Sugiyama et al. 2011, first
+# Oscillating Couette sandwich (docs/verification.md S1; Sugiyama et al. 2011, first
 # test): an elastic slab |y| < 0.5 between two fluid layers, walls y = +-1
 # moving in x with +-sin(pi t). Periodic in x. h = 1/32.
 name: couette_sandwich

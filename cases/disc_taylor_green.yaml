@@ -1,4 +1,4 @@
-# Soft disc in a Taylor-Green vortex (BENCHMARKS.md S4; Jain, Kamrin & Mani
+# Soft disc in a Taylor-Green vortex (docs/verification.md S4; Jain, Kamrin & Mani
 # 2019, section 4.4): an initially unstrained neo-Hookean disc in the centre of
 # a free-slip unit box, set spinning by the vortex; kinetic energy goes into
 # strain energy and back while viscosity slowly dissipates it.

@@ -1,5 +1,5 @@
 # A heavy elastic disc settling in a closed box under gravity until it rests
-# on the bottom (BENCHMARKS.md S5, a robustness case: stability, volume
+# on the bottom (docs/verification.md S5, a robustness case: stability, volume
 # conservation, no particle below y = 0). Density ratio 2, G = 10.
 name: heavy_disc_settling
 
@@ -33,7 +33,7 @@ solids:
       viscosity: 0.01
     particles_per_cell: 2
 
-# Resting on the floor needs more damping than the default 0.1 (README, S5;
+# Resting on the floor needs more damping than the default 0.1 (docs/verification.md, S5;
 # there is no contact model, the film under the disc is not resolved). With
 # 0.5 the disc reaches the floor at t ~ 9 and is at rest (mean speed < 1e-3
 # for 0.5, the S5 test's rule) from t ~ 17.8; run on to t = 30 it stays there

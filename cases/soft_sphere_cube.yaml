@@ -1,5 +1,5 @@
 # A neo-Hookean soft sphere carried around by the Re = 100 lid-driven cube
-# flow (BENCHMARKS.md S3, the 3D twin of soft_disc_cavity.yaml; Lin, Derr &
+# flow (docs/verification.md S3, the 3D twin of soft_disc_cavity.yaml; Lin, Derr &
 # Rycroft's RMT3D configuration). The lid z = 1 slides in +x at speed 1.
 # The public RMT3D variant uses fluid viscosity 0.001:
 #   --set fluid.viscosity=0.001
@@ -33,7 +33,7 @@ solids:
 # The default damping (solid_model.artificial_viscosity 0.1) runs to t = 8
 # with the default cell transfer of the stress; with stress_transfer: faces
 # it needs 0.2 (0.1: a CFL failure at t = 4.98 at 32^3, the sphere pressed
-# against the lid; README, S3).
+# against the lid; docs/verification.md, S3).
 
 time:
   end: 8

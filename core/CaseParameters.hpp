@@ -79,7 +79,7 @@ struct MaterialConfig {
 
 // How particles get their velocity: `face` interpolates each component from
 // its own (divergence-free) face velocities, `cell` the paper's cell-centred
-// velocity (kept to show the difference, see DESIGN.md section 5).
+// velocity (kept to show the difference, see docs/method.md).
 enum class ParticleVelocity { Face, Cell };
 
 // Kernel of the volume-fraction deposit (key solid_model.volume_fraction_kernel):
@@ -92,7 +92,7 @@ enum class VolumeFractionKernel { Quadratic, Tent };
 // the central divergence of the cell stress, the adjoint of the central
 // differences that give F; `faces` deposits it to each face family directly.
 // `cells` conserves the discrete energy far better (S4) and gives S1 its
-// order and S3 a run with the default damping (README, "The solid").
+// order and S3 a run with the default damping (docs/method.md, "The solid").
 enum class StressTransfer { Cells, Faces };
 
 struct SolidConfig {

@@ -1,5 +1,5 @@
 // DeformationGradient: the deformation gradient F at cell centres from the
-// marker particles' reference map (DESIGN.md section 5, steps "X to cells"
+// marker particles' reference map (docs/method.md, steps "X to cells"
 // and "F^-1 = dX/dx"), and a mask of the cells where it is known.
 //
 // The particles' mean displacement D = x - X and mean offset from the cell
@@ -24,10 +24,10 @@
 // in S2 at 128^2 (cell transfer, t = 5.42) one such cell had det F = 4.2
 // (det M_X 0.21 of its nominal value while det M_x was 0.87), the extension
 // copied it along the edge, and the run failed at t = 5.52. Unlike rescaling F
-// by det F^(-1/d) (DESIGN.md pitfalls), no value is altered; the cell's F is
+// by det F^(-1/d) (docs/method.md), no value is altered; the cell's F is
 // discarded.
 //
-// Measured alternatives that were not kept (S4, README): a 0/1 valid mask
+// Measured alternatives that were not kept (S4, docs/verification.md): a 0/1 valid mask
 // replaced by a smooth support cut S4's largest one-step jump of the energy
 // sum from 1.07 % to 0.30 % but not its drift (2.80 %), and S2 at 128^2 then
 // failed at t = 5.5 near the lid; a local least-squares fit of D with

@@ -1,5 +1,5 @@
 // ExactSolutions: closed-form incompressible flows used as initial data,
-// Dirichlet boundary data and references (BENCHMARKS.md F1, F2). Pure
+// Dirichlet boundary data and references (docs/verification.md F1, F2). Pure
 // functions of (x, t); nu is the kinematic viscosity.
 #pragma once
 

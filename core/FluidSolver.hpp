@@ -1,5 +1,5 @@
 // FluidSolver: one fractional step of the incompressible mixture equations on
-// the collocated cube mesh (DESIGN.md section 4).
+// the collocated cube mesh (docs/method.md).
 //
 // Pressure and body force act through face accelerations
 //   a_f = g - (grad p)_f / rho_f          (compact gradient, rho_f = mean of the two cells)

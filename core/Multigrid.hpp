@@ -63,7 +63,7 @@ struct MultigridOptions {
     // finest with at most max(maxDirectCells, min(replicateBelowCells,
     // finest / replicateBelowFraction)) cells in the whole domain (or at one
     // cell per cube). Both from global sizes, so the hierarchy does not
-    // depend on the number of ranks. Measured (README, "Poisson solvers"):
+    // depend on the number of ranks. Measured (docs/verification.md, Poisson solvers):
     // with 2 copy cycles the V-cycles to 1e-8 fall 8 -> 7 on a 3D 64^3 and
     // 11 -> 8 on a 2D 512^2 solve; on B1 (128^2) a copy of 1/16 of the
     // cells with 2 cycles cost 5 % more Poisson time at 2 ranks than the

@@ -1,4 +1,4 @@
-// SolidModel: the marker-particle solid of DESIGN.md section 5. Each step,
+// SolidModel: the marker-particle solid of docs/method.md. Each step,
 // after the fluid step, it moves the particles with the face velocities and
 // rebuilds the solid's influence on the mesh:
 //
@@ -22,7 +22,7 @@
 // adjoint of the central differences that give F, blind like them to the
 // grid-scale (odd-even) velocity. Option `faces`: sigma_f = (sum w sigma_p /
 // sum w) min(phi_f, 1) per face family; it forces the odd-even velocity, and
-// in S4 the discrete system gains 11-12 % energy that way (README). Both
+// in S4 the discrete system gains 11-12 % energy that way (docs/verification.md). Both
 // normalise inside the solid, so particle-density noise does not become
 // force. All calls are collective.
 #pragma once

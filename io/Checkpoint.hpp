@@ -1,5 +1,5 @@
 // Checkpoint: one parallel-HDF5 file holding everything a run needs to
-// continue bit for bit (DESIGN.md section 6; layout in the README,
+// continue bit for bit (docs/method.md; layout in docs/running.md,
 // "Checkpoints"). Cell fields are stored per cube with their ghost layers, in
 // global cube order ([cube][component][k][j][i] of the padded block), so any
 // rank count can read them; particles are global 1D/2D data sets ordered by

@@ -1,4 +1,4 @@
-// MonitorWriter: the per-step CSV monitor of a run (DESIGN.md section 6),
+// MonitorWriter: the per-step CSV monitor of a run (docs/method.md),
 // written by rank 0 to <output.directory>/monitors.csv. One header line
 // naming every column with its unit, then one row every monitors.every_steps
 // steps. Construction is collective (it checks, on rank 0, that it will not

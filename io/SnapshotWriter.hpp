@@ -1,4 +1,4 @@
-// SnapshotWriter: field output for ParaView (DESIGN.md section 6). Every
+// SnapshotWriter: field output for ParaView (docs/method.md). Every
 // output.every_steps steps / output.every_time of simulated time it writes
 // <output.directory>/snapshots/snapshot_<step, 9 digits>.h5 with the fields of
 // output.fields as global cell arrays (C order [z][y][x] (3D) or [y][x], a

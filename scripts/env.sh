@@ -13,7 +13,7 @@ fi
 # Forcing the yield for every job (as this file did) puts a sched_yield
 # system call into every poll of every halo exchange: B1 at 2 ranks on
 # 2 cores ran 7 % (16^2 cubes) and 13 % (64^2 cubes) slower, medians of 5
-# interleaved pairs (README, Performance).
+# interleaved pairs (docs/benchmarks.md).
 
 # mpirun flags for N ranks: --oversubscribe only when N exceeds the cores.
 cubefsi_mpirun_flags() {

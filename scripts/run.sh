@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds if needed, then runs cubefsi on a case with NP ranks (default 2) and
 # plots its monitors. The default case is the soft disc in the lid-driven
-# cavity (BENCHMARKS.md S2) at 64^2 to t = 8; its plot (centroid path, kinetic
+# cavity (docs/verification.md S2) at 64^2 to t = 8; its plot (centroid path, kinetic
 # energy, det F percentiles) ends up in output/soft_disc_cavity/monitors.png.
 # Extra arguments go to cubefsi. A rerun replaces the previous run's output.
 #   scripts/run.sh

@@ -95,7 +95,7 @@ STAGES = ["fluid predictor + correction", "pressure Poisson", "particles (veloci
 
 # As scripts/env.sh: Open MPI refuses root unless told. The yield of waiting
 # ranks is left to Open MPI (on only when oversubscribed); forcing it on for
-# every job slows 2 ranks on 2 cores (README, Performance).
+# every job slows 2 ranks on 2 cores (docs/benchmarks.md).
 if os.geteuid() == 0:
     os.environ.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
     os.environ.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")

@@ -1,4 +1,4 @@
-// 3D Ethier-Steinman Beltrami flow (BENCHMARKS.md F2) with Dirichlet data
+// 3D Ethier-Steinman Beltrami flow (docs/verification.md F2) with Dirichlet data
 // from the exact solution on every face: velocity errors at 16^3, 32^3, 48^3
 // converge at second order (dt proportional to h).
 #include "core/ExactSolutions.hpp"

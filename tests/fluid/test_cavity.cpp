@@ -1,4 +1,4 @@
-// 2D lid-driven cavity against Ghia, Ghia & Shin (1982), BENCHMARKS.md F3.
+// 2D lid-driven cavity against Ghia, Ghia & Shin (1982), docs/verification.md F3.
 // "[cavity]" runs a short 32^2 Re 100 regression in the suite; the full
 // validations (64^2 Re 100, 128^2 Re 1000, to steady state) carry the hidden
 // tag "[.validation]" and are run by scripts/validate.sh.

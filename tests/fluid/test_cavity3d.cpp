@@ -1,5 +1,5 @@
 // 3D lid-driven cube at Re 1000 against Albensoeder & Kuhlmann (2005),
-// BENCHMARKS.md F4: lid z = 1 moving in +x. The 64^3 steady-state comparison
+// docs/verification.md F4: lid z = 1 moving in +x. The 64^3 steady-state comparison
 // is a validation run ("[.validation]", scripts/validate.sh); the suite runs a
 // short 16^3 smoke test that checks the lid drags the flow the right way.
 #include "tests/support/FluidCases.hpp"

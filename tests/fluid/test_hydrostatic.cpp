@@ -1,4 +1,4 @@
-// Fluid at rest under gravity in a closed box (BENCHMARKS.md S5's box without
+// Fluid at rest under gravity in a closed box (docs/verification.md S5's box without
 // the disc): the pressure is hydrostatic, dp/dy = rho g_y, and nothing moves.
 #include "tests/support/FluidCases.hpp"
 

@@ -1,4 +1,4 @@
-// 2D Taylor-Green vortex (BENCHMARKS.md F1): the L2 errors of velocity and
+// 2D Taylor-Green vortex (docs/verification.md F1): the L2 errors of velocity and
 // pressure against the exact decaying solution at 32^2, 64^2, 128^2 converge
 // at second order in space (dt proportional to h, so AB2's dt^2 error scales
 // alike), and the face velocities stay discretely divergence-free.

@@ -1,4 +1,4 @@
-// FSI benchmarks S2-S5 of ../shared/reference/BENCHMARKS.md.
+// FSI benchmarks S2-S5 of docs/verification.md.
 //
 // Each benchmark has a short smoke test that the suite runs at 1-4 ranks
 // ("[solid]") and a long validation run (hidden tag "[.validation]" plus
@@ -379,7 +379,7 @@ CaseConfig s3Case(int cubes, int n, double end) {
     c.time.mode = TimeStepMode::Cfl;
     c.time.cfl = 0.5;
     // With the face transfer alpha = 0.1 ends in a CFL failure at t = 4.98 at
-    // 32^3 (the sphere pressed against the lid); 0.2 and 0.3 run (README, S3).
+    // 32^3 (the sphere pressed against the lid); 0.2 and 0.3 run (docs/verification.md, S3).
     c.artificialViscosity = envDouble("CUBEFSI_S3_ALPHA", c.artificialViscosity);
     return test::withStudySwitches(c);
 }
@@ -447,7 +447,7 @@ CaseConfig s5Case(int n, double end) {
     c.time.end = end;
     c.time.mode = TimeStepMode::Cfl;
     c.time.cfl = envDouble("CUBEFSI_S5_CFL", 0.5);
-    // alpha = 0.1 ends in a CFL failure at t = 8.06, 0.2 at 10.76, 0.3 at 13.98 (README, S5).
+    // alpha = 0.1 ends in a CFL failure at t = 8.06, 0.2 at 10.76, 0.3 at 13.98 (docs/verification.md, S5).
     c.artificialViscosity = envDouble("CUBEFSI_S5_ALPHA", kS5Alpha);
     return test::withStudySwitches(c);
 }
@@ -1025,7 +1025,7 @@ TEST_CASE("S4 soft disc in a Taylor-Green vortex at 128^2: energy budget", "[.va
     // the stress (default), 10.9 % with the face transfer. The same sum with
     // the dissipation estimated by central differences, 2 mu D:D, misses what
     // the thin shear layers at the disc's rim dissipate (4.3 % at 128^2, 1.5 %
-    // at 256^2; face transfer 2.8 %): a looser guard (README, S4).
+    // at 256^2; face transfer 2.8 %): a looser guard (docs/verification.md, S4).
     CHECK(b.maxRelativeDriftScheme <= 0.02);
     CHECK(b.maxRelativeDrift <= 0.05);
 }

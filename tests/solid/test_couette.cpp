@@ -1,4 +1,4 @@
-// Oscillating Couette sandwich (BENCHMARKS.md S1): the one FSI case with an
+// Oscillating Couette sandwich (docs/verification.md S1): the one FSI case with an
 // exact solution. "[couette]" (validation, scripts/validate.sh) runs h = 1/32
 // and 1/64 to t = 16 and 16.8 and compares u(y) at phases 0 and 0.8 with the
 // exact periodic solution; the suite runs a short start-up check.
@@ -180,7 +180,7 @@ TEST_CASE("Couette sandwich against the exact periodic solution", "[.validation]
 // round-off. Prints, every 0.25, the largest amplitude over the rows of each
 // x-Fourier mode k = 1 .. n/2 of u and v, and per row at the end the x-spread
 // of u and v and the error of the row mean against the exact solution. This is how the instability of the purely elastic slab was
-// measured (README, "Artificial viscosity"). Environment:
+// measured (docs/method.md, "Artificial viscosity"). Environment:
 // CUBEFSI_COUETTE_CELLS (8: h = 1/32; 16: 1/64), CUBEFSI_COUETTE_END (4),
 // CUBEFSI_COUETTE_ALPHA (solid_model.artificial_viscosity),
 // CUBEFSI_COUETTE_CELL_VELOCITY=1 (the paper's cell-velocity particles).

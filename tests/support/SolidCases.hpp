@@ -9,7 +9,7 @@
 
 namespace cubefsi::test {
 
-// The soft disc of BENCHMARKS.md S2 (radius 0.2 at (0.6, 0.5), rho 1,
+// The soft disc of docs/verification.md S2 (radius 0.2 at (0.6, 0.5), rho 1,
 // G 0.1, mu 0.01) in the unit cavity with lid speed `lid`, cubes x cubes of
 // n cells, CFL-controlled steps.
 inline CaseConfig discInCavityCase(double lid, int cubes, int n) {
