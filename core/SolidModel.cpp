@@ -14,22 +14,6 @@ namespace cubefsi {
 
 namespace {
 
-// The symmetric stress component a face of family a transmits in direction m.
-int stressComponent(int a, int m) {
-    if (a == m) {
-        return a; // SigmaXX, SigmaYY, SigmaZZ
-    }
-    const int lo = std::min(a, m);
-    const int hi = std::max(a, m);
-    if (lo == 0 && hi == 1) {
-        return SigmaXY;
-    }
-    if (lo == 1 && hi == 2) {
-        return SigmaYZ;
-    }
-    return SigmaZX;
-}
-
 // The stress deposited as (sum w V sigma_p, sum w V) normalised inside the
 // solid: the weighted mean of the particles' stress, scaled by the covered
 // fraction min(weight / full, 1) where the solid is partial; zero where no
@@ -205,7 +189,7 @@ void SolidModel::faceStress() {
     for (int a = 0; a < d; ++a) {
         ParticleColumns columns(particles);
         for (int m = 0; m < d; ++m) {
-            columns.addStress(stressComponent(a, m));
+            columns.addStress(stressIndex(a, m));
         }
         m_transfer.depositToFaces(a, particles, columns, m_faceWeight, m_faceValues);
         m_transfer.completeDeposit(m_workHalo, DepositFields{&m_faceWeight, &m_faceValues, a});
@@ -251,7 +235,7 @@ void SolidModel::cellStressToFaces() {
     int unique = 0;
     for (int a = 0; a < d; ++a) {
         for (int m = a; m < d; ++m) {
-            columns.addStress(stressComponent(a, m));
+            columns.addStress(stressIndex(a, m));
             slot[a][m] = slot[m][a] = unique++;
         }
     }

@@ -115,7 +115,7 @@ void writeCells(hid_t file, const char* name, const SimulationState& s, int comp
 }
 
 std::string attributeType(int comps) {
-    return comps == 1 ? "Scalar" : comps == 3 ? "Vector" : comps == 6 ? "Tensor6" : "Tensor";
+    return comps == 1 ? "Scalar" : comps == 3 ? "Vector" : "Tensor";
 }
 
 } // namespace
@@ -239,10 +239,13 @@ void SnapshotWriter::write(const Simulation& simulation) {
             const RowBlocks& rows = layout.rows;
             std::vector<long long> ids;
             std::vector<int> bodies;
+            std::vector<int> vertex; // the Polyvertex connectivity: a particle's global row
             std::vector<double> x, X, detF, sigma;
             for (int l = 0; l < particles.numSets(); ++l) {
                 const ParticleSet& set = particles.set(l);
+                const auto first = static_cast<long long>(rows.first[static_cast<std::size_t>(l)]);
                 for (std::size_t p = 0; p < set.size(); ++p) {
+                    vertex.push_back(static_cast<int>(first + static_cast<long long>(p)));
                     ids.push_back(static_cast<long long>(set.ids()[p]));
                     bodies.push_back(set.bodies()[p]);
                     Eigen::Matrix3d F;
@@ -254,8 +257,12 @@ void SnapshotWriter::write(const Simulation& simulation) {
                         }
                     }
                     detF.push_back(F.determinant());
-                    for (int c = 0; c < ParticleSet::kStressComponents; ++c) {
-                        sigma.push_back(set.sigma(c)[p]);
+                    // The full 3 x 3 tensor, row-major: ParaView's XDMF readers
+                    // disagree on the order of a 6-component symmetric tensor.
+                    for (int a = 0; a < 3; ++a) {
+                        for (int b = 0; b < 3; ++b) {
+                            sigma.push_back(set.sigma(stressIndex(a, b))[p]);
+                        }
                     }
                 }
             }
@@ -268,7 +275,8 @@ void SnapshotWriter::write(const Simulation& simulation) {
             writeRows(group.get(), "id", total, 1, rows, ids, dxpl.get());
             writeRows(group.get(), "body", total, 1, rows, bodies, dxpl.get());
             writeRows(group.get(), "det_F", total, 1, rows, detF, dxpl.get());
-            writeRows(group.get(), "sigma", total, 6, rows, sigma, dxpl.get());
+            writeRows(group.get(), "sigma", total, 9, rows, sigma, dxpl.get());
+            writeRows(group.get(), "vertex", total, 1, rows, vertex, dxpl.get());
         }
     }
     m_series.push_back(Entry{s.step, s.time, particleCount});
@@ -288,19 +296,21 @@ void SnapshotWriter::writeXdmf() const {
     const int n = m_config.mesh.cellsPerCube;
     const double h = m_config.dx();
     const auto& lo = m_config.domain.lo;
+    // Always a 3D mesh, extents slowest axis (z) first. A 2D case is one layer
+    // of cells of thickness h below the particles' plane z = 0: ParaView's
+    // readers put a 2DCoRectMesh in the y-z plane, and the legacy reader
+    // cannot read cell data on a mesh one node thick.
+    const Int3 cells{cubes[0] * n, cubes[1] * n, d == 3 ? cubes[2] * n : 1};
+    const double zOrigin = d == 3 ? lo[2] : -h;
     std::ostringstream cellDims, nodeDims, origin, spacing;
-    if (d == 3) {
-        cellDims << cubes[2] * n << " ";
-        nodeDims << cubes[2] * n + 1 << " ";
-        origin << lo[2] << " ";
-        spacing << h << " ";
-    }
-    cellDims << cubes[1] * n << " " << cubes[0] * n;
-    nodeDims << cubes[1] * n + 1 << " " << cubes[0] * n + 1;
-    origin << std::setprecision(17) << lo[1] << " " << lo[0];
-    spacing << std::setprecision(17) << h << " " << h;
-    const std::string mesh = d == 3 ? "3DCoRectMesh" : "2DCoRectMesh";
-    const std::string geometry = d == 3 ? "ORIGIN_DXDYDZ" : "ORIGIN_DXDY";
+    origin << std::setprecision(17);
+    spacing << std::setprecision(17);
+    cellDims << cells[2] << " " << cells[1] << " " << cells[0];
+    nodeDims << cells[2] + 1 << " " << cells[1] + 1 << " " << cells[0] + 1;
+    origin << zOrigin << " " << lo[1] << " " << lo[0];
+    spacing << h << " " << h << " " << h;
+    const std::string mesh = "3DCoRectMesh";
+    const std::string geometry = "ORIGIN_DXDYDZ";
     auto header = [](std::ostream& o, const char* name) {
         o << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"2.0\">\n <Domain>\n"
           << "  <Grid Name=\"" << name << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
@@ -315,8 +325,8 @@ void SnapshotWriter::writeXdmf() const {
             x << "   <Grid Name=\"mesh\" GridType=\"Uniform\">\n    <Time Value=\"" << std::setprecision(17) << e.time
               << "\"/>\n    <Topology TopologyType=\"" << mesh << "\" Dimensions=\"" << nodeDims.str() << "\"/>\n"
               << "    <Geometry GeometryType=\"" << geometry << "\">\n"
-              << "     <DataItem Format=\"XML\" Dimensions=\"" << d << "\">" << origin.str() << "</DataItem>\n"
-              << "     <DataItem Format=\"XML\" Dimensions=\"" << d << "\">" << spacing.str() << "</DataItem>\n"
+              << "     <DataItem Format=\"XML\" Dimensions=\"3\">" << origin.str() << "</DataItem>\n"
+              << "     <DataItem Format=\"XML\" Dimensions=\"3\">" << spacing.str() << "</DataItem>\n"
               << "    </Geometry>\n";
             for (const CellOutput& o : outputs) {
                 x << "    <Attribute Name=\"" << o.name << "\" AttributeType=\"" << attributeType(o.components)
@@ -334,26 +344,30 @@ void SnapshotWriter::writeXdmf() const {
         for (const Entry& e : m_series) {
             const std::string file = snapshotName(e.step);
             const std::string count = std::to_string(e.particles);
-            auto item = [&](const char* name, int comps, const char* type) {
+            // Precision 4 for the int data sets (body, vertex), 8 for the rest.
+            auto item = [&](const char* name, int comps, const char* type, int precision) {
                 std::ostringstream o;
-                o << "<DataItem Format=\"HDF\" NumberType=\"" << type << "\" Precision=\"" << (std::string(type) == "Int" && std::string(name) == "body" ? 4 : 8)
+                o << "<DataItem Format=\"HDF\" NumberType=\"" << type << "\" Precision=\"" << precision
                   << "\" Dimensions=\"" << count << (comps > 1 ? " " + std::to_string(comps) : "") << "\">" << file
                   << ":/particles/" << name << "</DataItem>";
                 return o.str();
             };
             x << "   <Grid Name=\"particles\" GridType=\"Uniform\">\n    <Time Value=\"" << std::setprecision(17)
               << e.time << "\"/>\n    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << count
-              << "\" NodesPerElement=\"1\"/>\n    <Geometry GeometryType=\"XYZ\">\n     " << item("x", 3, "Float")
+              << "\" NodesPerElement=\"1\">\n     " << item("vertex", 1, "Int", 4)
+              << "\n    </Topology>\n    <Geometry GeometryType=\"XYZ\">\n     " << item("x", 3, "Float", 8)
               << "\n    </Geometry>\n";
             const struct {
                 const char* name;
                 int comps;
                 const char* type;
-            } attributes[] = {{"reference_map", 3, "Float"}, {"det_F", 1, "Float"}, {"sigma", 6, "Float"},
-                              {"body", 1, "Int"}, {"id", 1, "Int"}};
+                int precision;
+            } attributes[] = {{"reference_map", 3, "Float", 8}, {"det_F", 1, "Float", 8}, {"sigma", 9, "Float", 8},
+                              {"body", 1, "Int", 4}, {"id", 1, "Int", 8}};
             for (const auto& a : attributes) {
                 x << "    <Attribute Name=\"" << a.name << "\" AttributeType=\"" << attributeType(a.comps)
-                  << "\" Center=\"Node\">\n     " << item(a.name, a.comps, a.type) << "\n    </Attribute>\n";
+                  << "\" Center=\"Node\">\n     " << item(a.name, a.comps, a.type, a.precision)
+                  << "\n    </Attribute>\n";
             }
             x << "   </Grid>\n";
         }

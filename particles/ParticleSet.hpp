@@ -40,6 +40,15 @@ struct Particle {
 // Index of each component in the stress work array (symmetric tensor).
 enum StressComponent : int { SigmaXX = 0, SigmaYY, SigmaZZ, SigmaXY, SigmaYZ, SigmaZX };
 
+// The stored component that holds sigma_ab (= sigma_ba), a, b in 0..2.
+constexpr int stressIndex(int a, int b) {
+    if (a == b) {
+        return a;
+    }
+    const int sum = a + b; // 1: xy, 3: yz, 2: zx
+    return sum == 1 ? SigmaXY : sum == 3 ? SigmaYZ : SigmaZX;
+}
+
 class ParticleSet {
 public:
     // 8-byte words one particle takes in a message: id, body, x[3], X[3],

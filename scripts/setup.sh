@@ -8,6 +8,9 @@ source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 
 packages=(g++ make cmake libopenmpi-dev openmpi-bin libhdf5-openmpi-dev libmetis-dev
           libeigen3-dev libyaml-cpp-dev catch2 python3-numpy python3-h5py python3-matplotlib libxdmf-dev)
+# More for the caller (scripts/test.sh adds ParaView for its test).
+read -r -a extra <<<"${CUBEFSI_EXTRA_PACKAGES:-}"
+packages+=("${extra[@]}")
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

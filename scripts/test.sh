@@ -4,6 +4,7 @@
 # ctest, e.g. scripts/test.sh -R halo
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
-"$CUBEFSI_ROOT/scripts/setup.sh"
+# The ParaView test opens the output in ParaView itself, under Xvfb.
+CUBEFSI_EXTRA_PACKAGES="paraview python3-paraview xvfb" "$CUBEFSI_ROOT/scripts/setup.sh"
 cd "$CUBEFSI_BUILD"
 ctest --output-on-failure -j "$(nproc)" "$@"

@@ -12,3 +12,7 @@ endif()
 cubefsi_add_mpi_test(test_snapshot_xdmf SOURCES test_snapshot_xdmf.cpp LIBS cubefsi_io LABELS io)
 target_include_directories(test_snapshot_xdmf SYSTEM PRIVATE ${XDMF_INCLUDE_DIR} /usr/include/libxml2)
 target_link_libraries(test_snapshot_xdmf PRIVATE ${XDMF_LIBRARY} ${XDMF_CORE_LIBRARY})
+
+# ParaView itself (pvpython under Xvfb) opens a 2D and a 3D run's output.
+add_test(NAME paraview COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_paraview.sh $<TARGET_FILE:cubefsi>)
+set_tests_properties(paraview PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "io;paraview")

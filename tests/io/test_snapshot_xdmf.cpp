@@ -14,6 +14,7 @@
 #include <XdmfReader.hpp>
 #include <XdmfRegularGrid.hpp>
 #include <XdmfTime.hpp>
+#include <XdmfTopology.hpp>
 #include <XdmfUnstructuredGrid.hpp>
 
 #include <catch2/catch.hpp>
@@ -127,12 +128,18 @@ TEST_CASE("Snapshots are read back by the XDMF library with the in-memory values
         const Expected& e = expected[s];
         shared_ptr<XdmfRegularGrid> grid = series->getRegularGrid(s);
         CHECK(grid->getTime()->getValue() == Approx(e.time).epsilon(1e-15));
-        shared_ptr<XdmfArray> dims = grid->getDimensions(); // nodes, slowest axis first
-        REQUIRE(dims->getSize() == 2);
-        CHECK(dims->getValue<unsigned>(0) == static_cast<unsigned>(ny + 1));
-        CHECK(dims->getValue<unsigned>(1) == static_cast<unsigned>(nx + 1));
-        CHECK(grid->getBrickSize()->getValue<double>(0) == Approx(g.dx()));
-        CHECK(grid->getOrigin()->getValue<double>(0) == Approx(0.0));
+        // Nodes, slowest axis first: a 2D case is one layer of cells, z in [-h, 0].
+        shared_ptr<XdmfArray> dims = grid->getDimensions();
+        REQUIRE(dims->getSize() == 3);
+        CHECK(dims->getValue<unsigned>(0) == 2u);
+        CHECK(dims->getValue<unsigned>(1) == static_cast<unsigned>(ny + 1));
+        CHECK(dims->getValue<unsigned>(2) == static_cast<unsigned>(nx + 1));
+        for (unsigned a = 0; a < 3; ++a) {
+            CHECK(grid->getBrickSize()->getValue<double>(a) == g.dx());
+        }
+        CHECK(grid->getOrigin()->getValue<double>(0) == -g.dx());
+        CHECK(grid->getOrigin()->getValue<double>(1) == 0.0);
+        CHECK(grid->getOrigin()->getValue<double>(2) == 0.0);
         for (const char* name : {"velocity", "pressure", "volume_fraction", "reference_map", "deformation"}) {
             INFO("attribute " << name);
             CHECK(grid->getAttribute(name) != nullptr);
@@ -178,6 +185,14 @@ TEST_CASE("Snapshots are read back by the XDMF library with the in-memory values
             INFO("particle attribute " << name);
             CHECK(grid->getAttribute(name) != nullptr);
         }
+        shared_ptr<XdmfAttribute> sigma = grid->getAttribute("sigma");
+        CHECK(sigma->getType() == XdmfAttributeType::Tensor());
+        sigma->read();
+        CHECK(sigma->getSize() == 9 * geometry->getNumberPoints());
+        // One polyvertex cell per particle, else ParaView draws nothing.
+        shared_ptr<XdmfTopology> topology = grid->getTopology();
+        topology->read();
+        CHECK(topology->getNumberElements() == geometry->getNumberPoints());
         double worst = 0.0;
         for (unsigned n = 0; n < geometry->getNumberPoints(); ++n) {
             const auto it = e.particles.find(ids->getValue<long long>(n));
