@@ -4,6 +4,7 @@
 // documented exit status; nothing is written before the input is validated.
 #include "app/CommandLine.hpp"
 #include "app/Decomposition.hpp"
+#include "app/RestartCase.hpp"
 #include "app/RunControl.hpp"
 #include "core/MeshSetup.hpp"
 #include "core/Simulation.hpp"
@@ -19,6 +20,7 @@
 #include "io/SnapshotWriter.hpp"
 
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <sys/resource.h>
 #include <fstream>
@@ -108,10 +110,17 @@ int run(const Comm& comm, int argc, char** argv) {
         out << "cubefsi " << CUBEFSI_VERSION << "\n";
         return ExitOk;
     }
-    const CaseConfig config = parseCase(readCaseText(comm, cl.casePath), cl.casePath, cl.overrides);
+    CaseConfig config = parseCase(readCaseText(comm, cl.casePath), cl.casePath, cl.overrides);
     if (cl.printOutputDirectory) {
         out << config.output.directory << "\n";
         return ExitOk;
+    }
+    // A restart runs the case stored in its checkpoint (read before anything
+    // is written), with this command line's --set on top.
+    std::string restartFile;
+    if (!cl.restart.empty()) {
+        restartFile = cl.restart == "latest" ? latestCheckpoint(config, comm) : cl.restart;
+        config = restartCase(config, readCheckpointHeader(restartFile, comm), restartFile, cl.overrides, out);
     }
     const int ranks = cl.dryRun && cl.dryRunRanks > 0 ? cl.dryRunRanks : comm.size();
     validateForRanks(config, ranks);
@@ -134,12 +143,6 @@ int run(const Comm& comm, int argc, char** argv) {
         return ExitOk;
     }
 
-    // A restart reads its checkpoint's header before anything is written.
-    std::string restartFile;
-    if (!cl.restart.empty()) {
-        restartFile = cl.restart == "latest" ? latestCheckpoint(config, comm) : cl.restart;
-        readCheckpointHeader(restartFile, comm);
-    }
     std::vector<long long> particles;
     Partition partition = buildPartition(config, grid, comm, &particles);
     if (!cl.quiet) {
@@ -195,7 +198,7 @@ int run(const Comm& comm, int argc, char** argv) {
     if (stopped.stop) {
         out << "stopped by " << stopped.reason << " at step " << state.step << ", t = " << state.time
             << "; checkpoint " << lastCheckpoint << "\nresume with: mpirun -n " << comm.size() << " cubefsi "
-            << cl.casePath << " --restart latest\n";
+            << cl.casePath << " --restart " << lastCheckpoint << "\n";
         return ExitOk;
     }
     out << "finished: " << state.step << " steps, t = " << state.time << "; monitors in " << monitors.path();
@@ -212,6 +215,9 @@ int run(const Comm& comm, int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) {
+    // A file-size limit (ulimit -f) then fails the write with EFBIG, which the
+    // writers report, instead of killing the process mid-file.
+    std::signal(SIGXFSZ, SIG_IGN);
     MpiSession mpi(&argc, &argv);
     const Comm comm;
     try {

@@ -935,4 +935,37 @@ std::string toYaml(const CaseConfig& c) {
     return std::string(e.c_str()) + "\n";
 }
 
+namespace {
+
+void collectDifferences(const YAML::Node& a, const YAML::Node& b, const std::string& path,
+                        std::vector<std::string>& out) {
+    const std::string prefix = path.empty() ? "" : path + ".";
+    if (a.IsMap() && b.IsMap()) {
+        for (const auto& entry : a) {
+            const std::string key = entry.first.as<std::string>();
+            collectDifferences(entry.second, b[key], prefix + key, out);
+        }
+        for (const auto& entry : b) {
+            const std::string key = entry.first.as<std::string>();
+            if (!a[key]) {
+                out.push_back(prefix + key);
+            }
+        }
+    } else if (a.IsSequence() && b.IsSequence() && a.size() == b.size()) {
+        for (std::size_t n = 0; n < a.size(); ++n) {
+            collectDifferences(a[n], b[n], prefix + std::to_string(n), out);
+        }
+    } else if (YAML::Dump(a) != YAML::Dump(b)) {
+        out.push_back(path);
+    }
+}
+
+} // namespace
+
+std::vector<std::string> differingKeys(const CaseConfig& a, const CaseConfig& b) {
+    std::vector<std::string> out;
+    collectDifferences(YAML::Load(toYaml(a)), YAML::Load(toYaml(b)), "", out);
+    return out;
+}
+
 } // namespace cubefsi

@@ -44,4 +44,8 @@ void validateForRanks(const CaseConfig& config, int numRanks);
 // Full YAML of the resolved config (every key, defaults included).
 std::string toYaml(const CaseConfig& config);
 
+// The dotted key paths whose values differ between two configs
+// ("fluid.viscosity", "solids.0.material.shear_modulus"), in file order.
+std::vector<std::string> differingKeys(const CaseConfig& a, const CaseConfig& b);
+
 } // namespace cubefsi

@@ -4,6 +4,7 @@
 #include "io/CaseConfig.hpp"
 
 #include "io/Hdf5.hpp"
+#include "io/ParallelFile.hpp"
 #include "io/ParticleRows.hpp"
 
 #include <algorithm>
@@ -115,6 +116,36 @@ void requireAscending(const SimulationState& s) {
     }
 }
 
+// The header: what the case was and where the run stood (attributes).
+void writeHeader(hid_t root, const SimulationState& state, const CaseConfig& config, const Comm& comm) {
+    writeAttribute(root, "format_version", kCheckpointFormatVersion);
+    writeStringAttribute(root, "cubefsi_version", CUBEFSI_VERSION);
+    writeStringAttribute(root, "case_name", config.name);
+    writeStringAttribute(root, "case_yaml", toYaml(config));
+    writeAttribute(root, "step", state.step);
+    writeAttribute(root, "time", state.time);
+    writeAttribute(root, "dt_prev", state.dtPrev);
+    writeAttribute(root, "particle_dt_prev", state.particleDtPrev);
+    writeAttribute(root, "has_rhs_history", state.hasRhsHistory ? 1 : 0);
+    writeAttribute(root, "ranks", comm.size());
+    writeAttribute(root, "dimension", config.domain.dimension);
+    writeAttribute(root, "cells_per_cube", config.mesh.cellsPerCube);
+    writeAttribute(root, "ghost_width", kGhostWidth);
+    std::array<int, 3> cubes = config.mesh.cubes;
+    if (config.domain.dimension == 2) {
+        cubes[2] = 1;
+    }
+    writeAttribute(root, "cubes", cubes.data(), 3);
+    writeAttribute(root, "lo", config.domain.lo.data(), 3);
+    writeAttribute(root, "hi", config.domain.hi.data(), 3);
+    writeAttribute(root, "num_bodies", static_cast<int>(config.solids.size()));
+}
+
+IoError damaged(const std::string& path, const std::string& dataSet) {
+    return IoError("checkpoint '" + path + "': the data set " + dataSet +
+                   " is missing or damaged (absent, of the wrong shape, unreadable or failing its checksum)");
+}
+
 } // namespace
 
 std::string checkpointDirectory(const CaseConfig& config) {
@@ -129,57 +160,32 @@ std::string checkpointPath(const CaseConfig& config, long long step) {
 
 void writeCheckpoint(const std::string& path, const SimulationState& state, const CaseConfig& config,
                      const Comm& comm) {
-    silenceHdf5();
     requireAscending(state);
-    const std::string tmp = path + ".tmp";
-    if (comm.isRoot()) {
-        std::error_code ec;
-        std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
+    const hsize_t numCubes = static_cast<hsize_t>(state.grid().numCubes());
+    const ParticleContainer& particles = state.particles;
+    const ParticleRows layout = particleRows(particles, state.grid().numCubes(), comm);
+    double bytes = static_cast<double>(layout.total()) * 15.0 * sizeof(double) + 8.0 * (numCubes + 1);
+    for (const Field* field : state.cellFields()) {
+        bytes += static_cast<double>(numCubes) * field->numComponents() * field->layout().blockSize() * sizeof(double);
     }
-    comm.barrier();
+    ParallelFile file(path, comm, "checkpoint", bytes, true);
+    const hid_t root = file.get();
+    try {
+        writeHeader(root, state, config, comm);
+    } catch (const IoError& e) {
+        file.fail(e.what());
+    }
+    file.agree();
     {
-        H5Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
-        H5Pset_fapl_mpio(fapl.get(), comm.raw(), MPI_INFO_NULL);
-        H5Id file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
-        if (!file.valid()) {
-            throw IoError("checkpoint: cannot create '" + tmp + "'");
-        }
-        const hid_t root = file.get();
-        writeAttribute(root, "format_version", kCheckpointFormatVersion);
-        writeStringAttribute(root, "cubefsi_version", CUBEFSI_VERSION);
-        writeStringAttribute(root, "case_name", config.name);
-        writeStringAttribute(root, "case_yaml", toYaml(config));
-        writeAttribute(root, "step", state.step);
-        writeAttribute(root, "time", state.time);
-        writeAttribute(root, "dt_prev", state.dtPrev);
-        writeAttribute(root, "particle_dt_prev", state.particleDtPrev);
-        writeAttribute(root, "has_rhs_history", state.hasRhsHistory ? 1 : 0);
-        writeAttribute(root, "ranks", comm.size());
-        writeAttribute(root, "dimension", config.domain.dimension);
-        writeAttribute(root, "cells_per_cube", config.mesh.cellsPerCube);
-        writeAttribute(root, "ghost_width", kGhostWidth);
-        std::array<int, 3> cubes = config.mesh.cubes;
-        if (config.domain.dimension == 2) {
-            cubes[2] = 1;
-        }
-        writeAttribute(root, "cubes", cubes.data(), 3);
-        writeAttribute(root, "lo", config.domain.lo.data(), 3);
-        writeAttribute(root, "hi", config.domain.hi.data(), 3);
-        writeAttribute(root, "num_bodies", static_cast<int>(config.solids.size()));
-
-        H5Id dxpl(H5Pcreate(H5P_DATASET_XFER), H5Pclose);
-        H5Pset_dxpl_mpio(dxpl.get(), H5FD_MPIO_COLLECTIVE);
-        const hsize_t numCubes = static_cast<hsize_t>(state.grid().numCubes());
         const RowBlocks cubeRows = myCubeRows(state);
         H5Id fields(H5Gcreate2(root, "fields", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
         for (const Field* field : state.cellFields()) {
             const hsize_t width = static_cast<hsize_t>(field->numComponents()) * field->layout().blockSize();
-            writeRows(fields.get(), field->name().c_str(), numCubes, width, cubeRows, field->data(), dxpl.get());
+            writeRows(file, fields.get(), field->name().c_str(), numCubes, width, cubeRows, field->data());
         }
-
+    }
+    {
         // Particles: every member in (cube, id) order.
-        const ParticleContainer& particles = state.particles;
-        const ParticleRows layout = particleRows(particles, state.grid().numCubes(), comm);
         const std::vector<long long>& offsets = layout.offsets;
         const hsize_t total = static_cast<hsize_t>(layout.total());
         const RowBlocks& particleRows = layout.rows;
@@ -207,35 +213,20 @@ void writeCheckpoint(const std::string& path, const SimulationState& state, cons
             offsetRows.count.push_back(offsets.size());
         }
         std::vector<long long> rootOffsets = comm.isRoot() ? offsets : std::vector<long long>{};
-        writeRows(group.get(), "cube_offsets", offsets.size(), 1, offsetRows, rootOffsets, dxpl.get());
-        writeRows(group.get(), "id", total, 1, particleRows, ids, dxpl.get());
-        writeRows(group.get(), "body", total, 1, particleRows, bodies, dxpl.get());
-        writeRows(group.get(), "x", total, 3, particleRows, x, dxpl.get());
-        writeRows(group.get(), "reference_map", total, 3, particleRows, X, dxpl.get());
-        writeRows(group.get(), "volume", total, 1, particleRows, volume, dxpl.get());
-        writeRows(group.get(), "v_prev", total, 3, particleRows, vPrev, dxpl.get());
-        writeRows(group.get(), "wrap_shift", total, 3, particleRows, wrap, dxpl.get());
-        if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) {
-            throw IoError("checkpoint: cannot flush '" + tmp + "'");
-        }
-        // Test hook: widen the window in which a kill leaves a partial .tmp.
-        if (const char* delay = std::getenv("CUBEFSI_TEST_CHECKPOINT_DELAY")) {
-            std::this_thread::sleep_for(std::chrono::duration<double>(std::atof(delay)));
-        }
+        writeRows(file, group.get(), "cube_offsets", offsets.size(), 1, offsetRows, rootOffsets);
+        writeRows(file, group.get(), "id", total, 1, particleRows, ids);
+        writeRows(file, group.get(), "body", total, 1, particleRows, bodies);
+        writeRows(file, group.get(), "x", total, 3, particleRows, x);
+        writeRows(file, group.get(), "reference_map", total, 3, particleRows, X);
+        writeRows(file, group.get(), "volume", total, 1, particleRows, volume);
+        writeRows(file, group.get(), "v_prev", total, 3, particleRows, vPrev);
+        writeRows(file, group.get(), "wrap_shift", total, 3, particleRows, wrap);
     }
-    comm.barrier();
-    std::string problem;
-    if (comm.isRoot()) {
-        std::error_code ec;
-        std::filesystem::rename(tmp, path, ec);
-        if (ec) {
-            problem = "checkpoint: cannot rename '" + tmp + "' to '" + path + "': " + ec.message();
-        }
+    // Test hook: widen the window in which a kill leaves a partial .tmp.
+    if (const char* delay = std::getenv("CUBEFSI_TEST_CHECKPOINT_DELAY")) {
+        std::this_thread::sleep_for(std::chrono::duration<double>(std::atof(delay)));
     }
-    comm.broadcast(problem);
-    if (!problem.empty()) {
-        throw IoError(problem);
-    }
+    file.commit();
 }
 
 CheckpointHeader readCheckpointHeader(const std::string& path, const Comm& comm) {
@@ -311,7 +302,7 @@ CheckpointHeader readCheckpoint(const std::string& path, SimulationState& state,
     const bool hasParticles = H5Lexists(file.get(), "particles", H5P_DEFAULT) > 0;
     verdict(hasParticles, "/particles");
     if (!missing.empty()) {
-        throw IoError("checkpoint '" + path + "' lacks the data set " + missing + " or it is damaged");
+        throw damaged(path, missing);
     }
     H5Id group(H5Gopen2(file.get(), "particles", H5P_DEFAULT), H5Gclose);
     std::vector<long long> offsets;
@@ -320,7 +311,7 @@ CheckpointHeader readCheckpoint(const std::string& path, SimulationState& state,
     all.count.push_back(numCubes + 1);
     verdict(readRows(group.get(), "cube_offsets", numCubes + 1, 1, all, offsets), "/particles/cube_offsets");
     if (!missing.empty()) {
-        throw IoError("checkpoint '" + path + "' lacks the data set " + missing + " or it is damaged");
+        throw damaged(path, missing);
     }
     const hsize_t total = static_cast<hsize_t>(offsets.back());
     RowBlocks particleRows;
@@ -341,7 +332,7 @@ CheckpointHeader readCheckpoint(const std::string& path, SimulationState& state,
     verdict(readRows(group.get(), "v_prev", total, 3, particleRows, vPrev), "/particles/v_prev");
     verdict(readRows(group.get(), "wrap_shift", total, 3, particleRows, wrap), "/particles/wrap_shift");
     if (!missing.empty()) {
-        throw IoError("checkpoint '" + path + "' lacks the data set " + missing + " or it is damaged");
+        throw damaged(path, missing);
     }
     std::size_t at = 0;
     for (int l = 0; l < particles.numSets(); ++l) {

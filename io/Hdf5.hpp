@@ -27,6 +27,13 @@ public:
     }
     hid_t get() const { return m_id; }
     bool valid() const { return m_id >= 0; }
+    // Closes now: a file closes only once its groups and data sets are.
+    void close() {
+        if (m_id >= 0) {
+            m_close(m_id);
+        }
+        m_id = -1;
+    }
 
 private:
     hid_t m_id;
@@ -138,31 +145,6 @@ inline void selectRows(hid_t fileSpace, const RowBlocks& blocks, hsize_t width) 
         const hsize_t start[2] = {blocks.first[b], 0};
         const hsize_t count[2] = {blocks.count[b], width};
         H5Sselect_hyperslab(fileSpace, H5S_SELECT_OR, start, nullptr, count, nullptr); // 1D: first entries only
-    }
-}
-
-template <class T>
-void writeRows(hid_t group, const char* name, hsize_t totalRows, hsize_t width, const RowBlocks& blocks,
-               const std::vector<T>& local, hid_t collective) {
-    const int rankOfSpace = width == 1 ? 1 : 2;
-    const hsize_t dims[2] = {totalRows, width};
-    H5Id fileSpace(H5Screate_simple(rankOfSpace, dims, nullptr), H5Sclose);
-    H5Id set(H5Dcreate2(group, name, nativeType<T>(), fileSpace.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-             H5Dclose);
-    if (!set.valid()) {
-        throw IoError(std::string("checkpoint: cannot create data set ") + name);
-    }
-    if (totalRows == 0) {
-        return; // an empty data set (no particles at all): H5Dwrite rejects empty extents
-    }
-    const hsize_t mine = blocks.rows() * width;
-    H5Id memSpace(H5Screate_simple(1, &mine, nullptr), H5Sclose);
-    selectRows(fileSpace.get(), blocks, width);
-    if (mine == 0) {
-        H5Sselect_none(memSpace.get());
-    }
-    if (H5Dwrite(set.get(), nativeType<T>(), memSpace.get(), fileSpace.get(), collective, local.data()) < 0) {
-        throw IoError(std::string("checkpoint: cannot write data set ") + name);
     }
 }
 

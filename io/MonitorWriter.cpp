@@ -5,8 +5,34 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iomanip>
+#include <regex>
 
 namespace cubefsi {
+
+namespace {
+
+// The files a run writes into its output folder (nothing else is touched):
+// a new run that overwrites must not inherit the old run's checkpoints, which
+// `--restart latest` would otherwise pick.
+std::string removePreviousRun(const std::filesystem::path& dir) {
+    const std::regex ours("(monitors\\.csv|snapshots\\.csv|fields\\.xmf|particles\\.xmf)(\\.tmp)?|"
+                          "(snapshot|failure|checkpoint)_[0-9]+\\.h5(\\.tmp)?");
+    std::error_code ec;
+    for (const std::filesystem::path folder : {dir, dir / "snapshots", dir / "checkpoints"}) {
+        for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+            if (entry.is_regular_file() && std::regex_match(entry.path().filename().string(), ours)) {
+                std::error_code removed;
+                if (!std::filesystem::remove(entry.path(), removed) && removed) {
+                    return "output.overwrite: cannot remove '" + entry.path().string() + "' of the previous run: " +
+                           removed.message();
+                }
+            }
+        }
+    }
+    return "";
+}
+
+} // namespace
 
 void prepareOutputDirectory(const CaseConfig& config, const Comm& comm, bool restart) {
     std::string problem;
@@ -17,7 +43,10 @@ void prepareOutputDirectory(const CaseConfig& config, const Comm& comm, bool res
             problem = "output.directory: '" + dir.string() +
                       "' holds the files of a previous run; choose another directory or set "
                       "output.overwrite: true (e.g. --set output.overwrite=true)";
-        } else if (!std::filesystem::create_directories(dir, ec) && ec) {
+        } else if (config.output.overwrite && !restart) {
+            problem = removePreviousRun(dir);
+        }
+        if (problem.empty() && !std::filesystem::create_directories(dir, ec) && ec) {
             problem = "output.directory: cannot create '" + dir.string() + "': " + ec.message();
         }
     }
@@ -30,9 +59,14 @@ void prepareOutputDirectory(const CaseConfig& config, const Comm& comm, bool res
 MonitorWriter::MonitorWriter(const CaseConfig& config, const Comm& comm, long long resumeStep)
     : m_comm(comm), m_path((std::filesystem::path(config.output.directory) / "monitors.csv").string()),
       m_bodies(static_cast<int>(config.solids.size())), m_dim(config.domain.dimension) {
-    if (!comm.isRoot()) {
-        return;
+    std::string problem = comm.isRoot() ? open(config, resumeStep) : "";
+    comm.broadcast(problem);
+    if (!problem.empty()) {
+        throw IoError(problem);
     }
+}
+
+std::string MonitorWriter::open(const CaseConfig& config, long long resumeStep) {
     if (resumeStep >= 0 && std::filesystem::exists(m_path)) {
         // Keep the header and the rows up to the checkpoint's step: the rows a
         // killed run wrote after its last checkpoint are written again.
@@ -50,14 +84,11 @@ MonitorWriter::MonitorWriter(const CaseConfig& config, const Comm& comm, long lo
         in.close();
         m_out.open(m_path, std::ios::trunc);
         m_out << kept << std::setprecision(12);
-        if (!m_out) {
-            throw IoError("cannot write monitor file '" + m_path + "'");
-        }
-        return;
+        return m_out ? "" : "cannot write monitor file '" + m_path + "'";
     }
     m_out.open(m_path, std::ios::trunc);
     if (!m_out) {
-        throw IoError("cannot write monitor file '" + m_path + "'");
+        return "cannot write monitor file '" + m_path + "'";
     }
     m_out << "t,step,dt,kinetic_energy,max_div_uf,poisson_iterations";
     const char* axes = "xyz";
@@ -75,6 +106,7 @@ MonitorWriter::MonitorWriter(const CaseConfig& config, const Comm& comm, long lo
     }
     m_out << ",wall_seconds\n";
     m_out << std::setprecision(12);
+    return m_out ? "" : "cannot write monitor file '" + m_path + "'";
 }
 
 void MonitorWriter::write(const Simulation& simulation, const StepReport& report, double wallSeconds) {
@@ -85,9 +117,20 @@ void MonitorWriter::write(const Simulation& simulation, const StepReport& report
     if (simulation.solid() != nullptr) {
         d = simulation.solid()->diagnostics();
     }
-    if (!m_comm.isRoot()) {
-        return;
+    int ok = 1;
+    if (m_comm.isRoot()) {
+        writeRow(s, report, d, energy, divergence, wallSeconds);
+        ok = m_out.good() ? 1 : 0;
     }
+    // Rank 0 writes; every rank learns whether it could (a full disk).
+    MPI_Bcast(&ok, 1, MPI_INT, 0, m_comm.raw());
+    if (!ok) {
+        throw IoError("cannot write monitor file '" + m_path + "' (is the file system full?)");
+    }
+}
+
+void MonitorWriter::writeRow(const SimulationState& s, const StepReport& report, const SolidDiagnostics& d,
+                             double energy, double divergence, double wallSeconds) {
     m_out << s.time << "," << s.step << "," << report.dt << "," << energy << "," << divergence << ","
           << report.fluid.poisson.iterations;
     for (const SolidBodyDiagnostics& b : d.bodies) {

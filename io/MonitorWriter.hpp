@@ -26,6 +26,11 @@ public:
     void write(const Simulation& simulation, const StepReport& report, double wallSeconds);
 
 private:
+    // Rank 0: opens the file (see the constructor); "" or what went wrong.
+    std::string open(const CaseConfig& config, long long resumeStep);
+    void writeRow(const SimulationState& s, const StepReport& report, const SolidDiagnostics& d, double energy,
+                  double divergence, double wallSeconds);
+
     Comm m_comm;
     std::string m_path;
     std::ofstream m_out;

@@ -2,7 +2,9 @@
 
 #include "core/base/Error.hpp"
 #include "io/Hdf5.hpp"
+#include "io/ParallelFile.hpp"
 #include "io/ParticleRows.hpp"
+#include "io/TextFile.hpp"
 
 #include <Eigen/Dense>
 
@@ -56,7 +58,7 @@ std::vector<CellOutput> cellOutputs(const CaseConfig& c) {
 
 // A global cell array [z][y][x][component] written block by block: each
 // cube's n^d cells (independent writes; the data set is created by all).
-void writeCells(hid_t file, const char* name, const SimulationState& s, int comps,
+void writeCells(ParallelFile& file, hid_t group, const char* name, const SimulationState& s, int comps,
                 const std::function<double(int cube, int i, int j, int k, int c)>& value) {
     const CubeGrid& g = s.grid();
     const int d = g.dimension();
@@ -72,11 +74,12 @@ void writeCells(hid_t file, const char* name, const SimulationState& s, int comp
         dims.push_back(static_cast<hsize_t>(comps));
     }
     H5Id space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
-    H5Id set(H5Dcreate2(file, name, H5T_NATIVE_DOUBLE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+    H5Id set(H5Dcreate2(group, name, H5T_NATIVE_DOUBLE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
              H5Dclose);
     if (!set.valid()) {
-        throw IoError(std::string("snapshot: cannot create data set ") + name);
+        file.fail(std::string("cannot create the data set ") + name);
     }
+    file.agree();
     const int nz = d == 3 ? n : 1;
     std::vector<double> block(static_cast<std::size_t>(n) * n * nz * comps);
     for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
@@ -109,9 +112,11 @@ void writeCells(hid_t file, const char* name, const SimulationState& s, int comp
         const hsize_t size = block.size();
         H5Id memSpace(H5Screate_simple(1, &size, nullptr), H5Sclose);
         if (H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, memSpace.get(), fileSpace.get(), H5P_DEFAULT, block.data()) < 0) {
-            throw IoError(std::string("snapshot: cannot write data set ") + name);
+            file.fail(std::string("cannot write the data set ") + name);
+            break;
         }
     }
+    file.agree(); // independent writes: the ranks agree once all are done
 }
 
 std::string attributeType(int comps) {
@@ -173,21 +178,21 @@ void SnapshotWriter::write(const Simulation& simulation) {
     const std::filesystem::path dir(m_config.output.directory);
     const std::string relative = snapshotName(s.step);
     const std::string path = (dir / relative).string();
-    if (m_comm.isRoot()) {
-        std::error_code ec;
-        std::filesystem::create_directories(dir / "snapshots", ec);
-    }
-    m_comm.barrier();
-    long long particleCount = 0;
+    const long long particleCount = wants(m_config, "particles") ? s.particles.globalCount(m_comm) : 0;
     {
-        H5Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
-        H5Pset_fapl_mpio(fapl.get(), m_comm.raw(), MPI_INFO_NULL);
-        H5Id file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
-        if (!file.valid()) {
-            throw IoError("snapshot: cannot create '" + path + "'");
+        double bytes = 20.0 * sizeof(double) * static_cast<double>(particleCount);
+        for (const CellOutput& o : cellOutputs(m_config)) {
+            bytes += static_cast<double>(s.grid().numCubes()) * std::pow(s.grid().cellsPerCube(), d) *
+                     o.components * sizeof(double);
         }
-        writeAttribute(file.get(), "step", s.step);
-        writeAttribute(file.get(), "time", s.time);
+        ParallelFile file(path, m_comm, "snapshot", bytes, false);
+        try {
+            writeAttribute(file.get(), "step", s.step);
+            writeAttribute(file.get(), "time", s.time);
+        } catch (const IoError& e) {
+            file.fail(e.what());
+        }
+        file.agree();
         H5Id cells(H5Gcreate2(file.get(), "cells", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
         const SolidModel* solid = simulation.solid();
         Field referenceMap("reference_map", L, s.partition().numMyCubes(), d);
@@ -230,12 +235,12 @@ void SnapshotWriter::write(const Simulation& simulation) {
                     return solid->deformationGradient().view(cube, r * d + col)(i, j, k);
                 };
             }
-            writeCells(cells.get(), o.name, s, o.components, value);
+            writeCells(file, cells.get(), o.name, s, o.components, value);
         }
+        cells.close();
         if (wants(m_config, "particles")) {
             const ParticleContainer& particles = s.particles;
             const ParticleRows layout = particleRows(particles, s.grid().numCubes(), m_comm);
-            particleCount = layout.total();
             const RowBlocks& rows = layout.rows;
             std::vector<long long> ids;
             std::vector<int> bodies;
@@ -266,31 +271,38 @@ void SnapshotWriter::write(const Simulation& simulation) {
                     }
                 }
             }
-            H5Id dxpl(H5Pcreate(H5P_DATASET_XFER), H5Pclose);
-            H5Pset_dxpl_mpio(dxpl.get(), H5FD_MPIO_COLLECTIVE);
-            const hsize_t total = static_cast<hsize_t>(particleCount);
+            const hsize_t total = static_cast<hsize_t>(layout.total());
             H5Id group(H5Gcreate2(file.get(), "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-            writeRows(group.get(), "x", total, 3, rows, x, dxpl.get());
-            writeRows(group.get(), "reference_map", total, 3, rows, X, dxpl.get());
-            writeRows(group.get(), "id", total, 1, rows, ids, dxpl.get());
-            writeRows(group.get(), "body", total, 1, rows, bodies, dxpl.get());
-            writeRows(group.get(), "det_F", total, 1, rows, detF, dxpl.get());
-            writeRows(group.get(), "sigma", total, 9, rows, sigma, dxpl.get());
-            writeRows(group.get(), "vertex", total, 1, rows, vertex, dxpl.get());
+            writeRows(file, group.get(), "x", total, 3, rows, x);
+            writeRows(file, group.get(), "reference_map", total, 3, rows, X);
+            writeRows(file, group.get(), "id", total, 1, rows, ids);
+            writeRows(file, group.get(), "body", total, 1, rows, bodies);
+            writeRows(file, group.get(), "det_F", total, 1, rows, detF);
+            writeRows(file, group.get(), "sigma", total, 9, rows, sigma);
+            writeRows(file, group.get(), "vertex", total, 1, rows, vertex);
         }
+        file.commit();
     }
     m_series.push_back(Entry{s.step, s.time, particleCount});
+    std::string problem;
     if (m_comm.isRoot()) {
-        std::ofstream index(dir / "snapshots.csv", std::ios::trunc);
+        std::ostringstream index;
         index << "step,time,particles\n" << std::setprecision(17);
         for (const Entry& e : m_series) {
             index << e.step << "," << e.time << "," << e.particles << "\n";
         }
-        writeXdmf();
+        problem = replaceTextFile((dir / "snapshots.csv").string(), index.str());
+        if (problem.empty()) {
+            problem = writeXdmf();
+        }
+    }
+    m_comm.broadcast(problem);
+    if (!problem.empty()) {
+        throw IoError("snapshot: " + problem);
     }
 }
 
-void SnapshotWriter::writeXdmf() const {
+std::string SnapshotWriter::writeXdmf() const {
     const int d = m_config.domain.dimension;
     const Int3 cubes{m_config.mesh.cubes[0], m_config.mesh.cubes[1], d == 3 ? m_config.mesh.cubes[2] : 1};
     const int n = m_config.mesh.cellsPerCube;
@@ -317,8 +329,9 @@ void SnapshotWriter::writeXdmf() const {
     };
     auto footer = [](std::ostream& o) { o << "  </Grid>\n </Domain>\n</Xdmf>\n"; };
     const std::vector<CellOutput> outputs = cellOutputs(m_config);
+    std::string problem;
     if (!outputs.empty()) {
-        std::ofstream x(fieldsXdmfPath(), std::ios::trunc);
+        std::ostringstream x;
         header(x, "fields");
         for (const Entry& e : m_series) {
             const std::string file = snapshotName(e.step);
@@ -337,9 +350,10 @@ void SnapshotWriter::writeXdmf() const {
             x << "   </Grid>\n";
         }
         footer(x);
+        problem = replaceTextFile(fieldsXdmfPath(), x.str());
     }
-    if (wants(m_config, "particles")) {
-        std::ofstream x(particlesXdmfPath(), std::ios::trunc);
+    if (wants(m_config, "particles") && problem.empty()) {
+        std::ostringstream x;
         header(x, "particles");
         for (const Entry& e : m_series) {
             const std::string file = snapshotName(e.step);
@@ -372,7 +386,9 @@ void SnapshotWriter::writeXdmf() const {
             x << "   </Grid>\n";
         }
         footer(x);
+        problem = replaceTextFile(particlesXdmfPath(), x.str());
     }
+    return problem;
 }
 
 } // namespace cubefsi

@@ -38,7 +38,8 @@ public:
     std::string particlesXdmfPath() const;
 
 private:
-    void writeXdmf() const;
+    // Rank 0: rewrites fields.xmf and particles.xmf; "" or what went wrong.
+    std::string writeXdmf() const;
 
     CaseConfig m_config;
     Comm m_comm;

@@ -106,9 +106,12 @@ expect_io() { # NAME FRAGMENT ARGS...
 }
 expect_io truncated "truncated or not an HDF5 file" --restart "$bad/truncated.h5"
 expect_io newer "newer than this cubefsi reads" --restart "$bad/newer.h5"
-expect_io missing "lacks the data set /fields/pressure" --restart "$bad/missing.h5"
+expect_io missing "the data set /fields/pressure is missing or damaged" --restart "$bad/missing.h5"
 expect_io nofile "does not exist" --restart "$bad/nothing.h5"
-expect_io other-mesh "is from another case: its mesh is" --set mesh.cubes=[2,2] --restart "$bad/good.h5"
+# shellcheck disable=SC2046
+out=$(run 2 "$bad" --set mesh.cubes=[2,2] --restart "$bad/good.h5")
+[ $? -eq 2 ] && grep -qF "mesh.cubes.0, mesh.cubes.1: cannot change on a restart" <<<"$out" ||
+  fail "(c) --set of the mesh on a restart: $out"
 expect_io latest-none "no readable checkpoint" --restart latest
 after=$(cd "$bad" && find . -type f -exec md5sum {} + | sort)
 [ "$before" = "$after" ] || fail "(c) a refused restart changed the output folder"
@@ -116,7 +119,8 @@ after=$(cd "$bad" && find . -type f -exec md5sum {} + | sort)
 # shellcheck disable=SC2046
 out=$(mpirun $(cubefsi_mpirun_flags 1) "$exe" "$cases/cavity2d_re100.yaml" --set mesh.cubes=[4,4] \
   --set mesh.cells_per_cube=8 --set output.directory="$work/c-fluid" --quiet --restart "$bad/good.h5" 2>&1)
-[ $? -eq 4 ] && grep -qF "solid bodies" <<<"$out" || fail "(c) other case (bodies): $out"
+[ $? -eq 4 ] && grep -qF "is from another case: the case file differs from the case stored in it in" <<<"$out" &&
+  grep -qF "solids" <<<"$out" || fail "(c) other case (bodies): $out"
 
 # ---- kill -9 while writing: the previous checkpoint survives
 kill9=$work/kill9
@@ -151,7 +155,8 @@ wait "$job"
 rc=$?
 [ "$rc" -eq 0 ] || fail "SIGUSR1: exit $rc: $(tail -3 "$work/usr1.log")"
 grep -q "stopped by SIGUSR1 at step" "$work/usr1.log" || fail "SIGUSR1: no stop message: $(tail -3 "$work/usr1.log")"
-grep -q "resume with: mpirun -n 2 cubefsi .* --restart latest" "$work/usr1.log" || fail "SIGUSR1: no resume hint"
+grep -q "resume with: mpirun -n 2 cubefsi .* --restart .*/checkpoints/checkpoint_[0-9]*.h5" "$work/usr1.log" ||
+  fail "SIGUSR1: no resume hint"
 n=$(find "$sig/checkpoints" -name 'checkpoint_*.h5' | wc -l)
 [ "$n" -eq 1 ] || fail "SIGUSR1: $n checkpoints, expected 1"
 out=$(run 2 "$sig" --set time.max_steps=$(($(cut -d, -f2 <"$sig/monitors.csv" | tail -1) + 5)) --restart latest) ||

@@ -1,0 +1,130 @@
+#!/usr/bin/env bash
+# Output a user can trust, fault by fault:
+#   overwrite  output.overwrite removes the previous run's files, so
+#              `--restart latest` cannot pick the old run's checkpoint
+#   checksum   a checkpoint with damaged data bytes is refused (exit 4, the
+#              data set named)
+#   disk full  a 3 MiB tmpfs (needs root; else reported as skipped): the run
+#              stops with exit 4 and the reason, leaves no .tmp, no hang, no
+#              crash, and the previous checkpoint restarts
+#   resume     a run with --set overrides stopped by SIGUSR1 resumes with the
+#              command it prints, as printed
+#   test_faults_output.sh path/to/cubefsi
+set -uo pipefail
+exe=$1
+source "$(dirname "${BASH_SOURCE[0]}")/../../scripts/env.sh"
+cavity="$CUBEFSI_ROOT/cases/cavity2d_re100.yaml"
+work=$(mktemp -d)
+mounted=""
+cleanup() {
+  [ -n "$mounted" ] && umount -l "$mounted" 2>/dev/null
+  rm -rf "$work"
+}
+trap cleanup EXIT
+cd "$work" || exit 1
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+# run NP args... -> OUT, RC
+run() {
+  local np=$1
+  shift
+  # shellcheck disable=SC2046
+  OUT=$(timeout 120 mpirun $(cubefsi_mpirun_flags "$np") "$exe" "$@" 2>&1)
+  RC=$?
+}
+small=(--set mesh.cells_per_cube=8 --quiet)
+
+# --- overwrite -------------------------------------------------------------
+run 2 "$cavity" "${small[@]}" --set output.directory=ow --set time.end=1 --set checkpoint.every_steps=20
+[ "$RC" -eq 0 ] || fail "overwrite: run A exit $RC"
+old=$(ls ow/checkpoints | tail -1)
+run 2 "$cavity" "${small[@]}" --set output.directory=ow --set time.end=0.3 --set checkpoint.every_steps=20 \
+  --set output.overwrite=true
+[ "$RC" -eq 0 ] || fail "overwrite: run B exit $RC"
+last=$(sed -n 's/.*last checkpoint \(.*\.h5\).*/\1/p' <<<"$OUT")
+[ -f "$last" ] || fail "overwrite: run B's last checkpoint '$last' does not exist"
+[ ! -f "ow/checkpoints/$old" ] || fail "overwrite: run A's checkpoint $old survived"
+run 2 "$cavity" "${small[@]}" --set output.directory=ow --restart latest --set time.end=0.4
+grep -qF "restarted from $last" <<<"$OUT" || fail "overwrite: --restart latest did not pick run B's $last"
+steps=$(tail -n +2 ow/monitors.csv | cut -d, -f2 | tr '\n' ' ')
+sort -n -c <(tr ' ' '\n' <<<"$steps" | sed '/^$/d') 2>/dev/null || fail "overwrite: monitor steps not increasing: $steps"
+
+# --- checksum --------------------------------------------------------------
+cp "$last" damaged.h5
+/usr/bin/python3 - damaged.h5 <<'EOF' || fail "checksum: could not damage the file"
+import sys, h5py
+with h5py.File(sys.argv[1], "r") as f:
+    d = f["fields/velocity"]
+    assert d.fletcher32, "no checksum filter"
+    chunk = d.id.get_chunk_info(0)
+with open(sys.argv[1], "r+b") as g:  # flip 8 bytes inside the first chunk's data
+    g.seek(chunk.byte_offset + chunk.size // 2)
+    b = g.read(8)
+    g.seek(chunk.byte_offset + chunk.size // 2)
+    g.write(bytes(x ^ 0x5A for x in b))
+EOF
+for np in 1 3; do
+  run "$np" "$cavity" "${small[@]}" --set output.directory=ow --restart damaged.h5 --set time.end=0.5
+  [ "$RC" -eq 4 ] || fail "checksum: np=$np damaged checkpoint: exit $RC, expected 4"
+  grep -qF "/fields/velocity" <<<"$OUT" || { fail "checksum: message does not name /fields/velocity"; echo "$OUT" | grep error; }
+done
+
+# --- disk full ---------------------------------------------------------------
+mkdir -p full
+skipped=""
+if mount -t tmpfs -o size=3m tmpfs "$work/full" 2>/dev/null; then
+  mounted="$work/full"
+  for np in 1 2; do
+    rm -rf full/run
+    run "$np" "$cavity" --quiet --set output.directory="$work/full/run" --set time.end=3 \
+      --set checkpoint.every_steps=20 --set checkpoint.keep=100
+    [ "$RC" -eq 4 ] || { fail "disk full: np=$np exit $RC, expected 4"; echo "$OUT" | tail -5; }
+    grep -qF "No space left on device" <<<"$OUT" || { fail "disk full: np=$np no reason given"; echo "$OUT" | grep error; }
+    left=$(find full/run -name '*.tmp' | wc -l)
+    [ "$left" -eq 0 ] || fail "disk full: np=$np left $left .tmp file(s)"
+    ls full/run/checkpoints/checkpoint_*.h5 >/dev/null 2>&1 || fail "disk full: np=$np no checkpoint before the disk filled"
+  done
+  rm -rf copy && cp -r full/run copy
+  run 2 "$cavity" --quiet --set output.directory=copy --restart latest --set time.end=0.7 --set checkpoint.every_steps=0
+  [ "$RC" -eq 0 ] || { fail "disk full: the previous checkpoint does not restart (exit $RC)"; echo "$OUT" | tail -3; }
+else
+  # `ulimit -f` cannot stand in: Open MPI's shared-memory files exceed it and
+  # the ranks die in MPI_Init.
+  skipped="disk full: mounting a small tmpfs needs root (CI runs as root)"
+fi
+
+# --- resume as printed -------------------------------------------------------
+# shellcheck disable=SC2046
+mpirun $(cubefsi_mpirun_flags 2) "$exe" "$cavity" --set mesh.cells_per_cube=8 --set fluid.viscosity=0.02 \
+  --set output.directory=rs --set time.end=100 --set monitors.progress_every=1 >resume.log 2>&1 &
+pid=$!
+for _ in $(seq 200); do
+  grep -q "^step " resume.log && break
+  sleep 0.1
+done
+kill -USR1 "$pid"
+wait "$pid"
+RC=$?
+[ "$RC" -eq 0 ] || fail "resume: the stopped run exit $RC"
+command=$(sed -n 's/^resume with: //p' resume.log)
+grep -q -- "--restart rs/checkpoints/checkpoint_" <<<"$command" || fail "resume: printed command '$command'"
+# As printed, with the program's path and a shorter end time added.
+command=${command/ cubefsi / $exe }
+# shellcheck disable=SC2046,SC2086
+OUT=$(timeout 120 mpirun $(cubefsi_mpirun_flags 2) ${command#mpirun -n 2 } --set time.end=0.3 --quiet 2>&1)
+RC=$?
+[ "$RC" -eq 0 ] || { fail "resume: the printed command failed with exit $RC"; echo "$OUT" | tail -3; }
+grep -q "viscosity: 0.02" <<<"$(/usr/bin/python3 -c "
+import h5py, glob; print(h5py.File(sorted(glob.glob('rs/checkpoints/*.h5'))[-1])['/'].attrs['case_yaml'].decode())")" ||
+  fail "resume: the continued run lost the first run's --set fluid.viscosity=0.02"
+
+if [ "$failures" -ne 0 ]; then
+  echo "$failures failure(s)"
+  exit 1
+fi
+if [ -n "$skipped" ]; then
+  echo "SKIPPED: $skipped"
+  exit 77
+fi
+echo "all output faults handled"
