@@ -1,5 +1,6 @@
 #include "app/Decomposition.hpp"
 
+#include "app/MemoryEstimate.hpp"
 #include "cube/Partition.hpp"
 
 #include <algorithm>
@@ -83,7 +84,27 @@ void printDecomposition(std::ostream& out, const CaseConfig& config, const CubeG
     out << std::fixed << std::setprecision(2) << "imbalance: " << 100.0 * s.imbalance
         << " %   edge cut: " << s.edgeCut << " face cells (" << s.edgeCut / std::max(1LL, faceCells)
         << " of " << totalFaces << " cube faces)\n";
+    if (!particles.empty()) {
+        const long long lo = *std::min_element(particles.begin(), particles.end());
+        const long long hi = *std::max_element(particles.begin(), particles.end());
+        long long total = 0;
+        for (long long p : particles) {
+            total += p;
+        }
+        const double mean = static_cast<double>(total) / static_cast<double>(particles.size());
+        out << "particles per rank: min / mean / max = " << lo << " / " << mean << " / " << hi
+            << "   imbalance: " << (mean > 0.0 ? 100.0 * (static_cast<double>(hi) / mean - 1.0) : 0.0) << " %\n";
+    }
     out.unsetf(std::ios::floatfield);
+    const std::vector<double> memory = estimatedPeakBytesPerRank(config, grid, partition, particlesPerCube);
+    const auto largest = std::max_element(memory.begin(), memory.end());
+    double totalMemory = 0.0;
+    for (double b : memory) {
+        totalMemory += b;
+    }
+    out << "memory estimate (peak resident, docs/running.md): max " << formatBytes(*largest) << " per rank (rank "
+        << largest - memory.begin() << "), total " << formatBytes(totalMemory) << "; available on this node: "
+        << formatBytes(availableMemoryBytes()) << "\n";
 }
 
 } // namespace cubefsi

@@ -4,6 +4,7 @@
 // documented exit status; nothing is written before the input is validated.
 #include "app/CommandLine.hpp"
 #include "app/Decomposition.hpp"
+#include "app/MemoryEstimate.hpp"
 #include "app/RunControl.hpp"
 #include "core/MeshSetup.hpp"
 #include "core/Simulation.hpp"
@@ -115,6 +116,9 @@ int run(const Comm& comm, int argc, char** argv) {
     }
     const int ranks = cl.dryRun && cl.dryRunRanks > 0 ? cl.dryRunRanks : comm.size();
     validateForRanks(config, ranks);
+    for (const std::string& warning : caseWarnings(config)) {
+        out << "warning: " << warning << "\n";
+    }
     CubeGrid grid = makeGrid(config);
 
     if (cl.dryRun) {
@@ -141,7 +145,9 @@ int run(const Comm& comm, int argc, char** argv) {
         readCheckpointHeader(restartFile, comm);
     }
     std::vector<long long> particles;
+    checkMemoryFits(comm, config, grid); // before partitioning a run far too large
     Partition partition = buildPartition(config, grid, comm, &particles);
+    checkMemoryFits(comm, config, grid, &partition, particles);
     if (!cl.quiet) {
         printDecomposition(out, config, grid, partition, particles);
     }

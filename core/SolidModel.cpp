@@ -46,6 +46,14 @@ int cubesFor(StressTransfer user, const CaseConfig& config, const SimulationStat
 
 } // namespace
 
+double elasticWaveSpeed(const MaterialConfig& material) {
+    return std::sqrt(material.shearModulus / material.density);
+}
+
+double dampedSolidViscosity(const MaterialConfig& material, double artificialViscosity, double h) {
+    return material.viscosity + artificialViscosity * material.density * elasticWaveSpeed(material) * h;
+}
+
 SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const Comm& comm, HaloExchanger& halo,
                        BoundaryFill& boundary)
     : m_config(config), m_state(state), m_comm(comm), m_halo(halo), m_boundary(boundary),
@@ -72,10 +80,8 @@ SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const C
     // alpha (omega h / c_s) for a motion of frequency omega.
     const double h = state.grid().dx();
     for (const SolidConfig& s : config.solids) {
-        const double waveSpeed = std::sqrt(s.material.shearModulus / s.material.density);
-        const double damping = config.artificialViscosity * s.material.density * waveSpeed * h;
-        m_materials.push_back(
-            Material{s.material.density, s.material.shearModulus, s.material.viscosity + damping});
+        m_materials.push_back(Material{s.material.density, s.material.shearModulus,
+                                       dampedSolidViscosity(s.material, config.artificialViscosity, h)});
     }
 }
 

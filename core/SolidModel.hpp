@@ -41,6 +41,12 @@
 
 namespace cubefsi {
 
+// sqrt(G / rho_s): the speed of a solid's elastic (shear) waves.
+double elasticWaveSpeed(const MaterialConfig& material);
+// A body's viscosity in the mixture: mu_s plus the artificial Kelvin-Voigt
+// damping alpha rho_s c_s h (key solid_model.artificial_viscosity = alpha).
+double dampedSolidViscosity(const MaterialConfig& material, double artificialViscosity, double h);
+
 struct SolidBodyDiagnostics {
     Vec3 centroid = Vec3::Zero();      // volume-weighted mean of x - wrapShift
     Vec3 meanVelocity = Vec3::Zero();  // volume-weighted mean of vPrev

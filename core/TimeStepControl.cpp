@@ -1,8 +1,11 @@
 #include "core/TimeStepControl.hpp"
 
+#include "core/ExactSolutions.hpp"
+#include "core/SolidModel.hpp"
 #include "core/base/Error.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -50,25 +53,107 @@ TimeStepLimits timeStepLimits(const SimulationState& state, const Comm& comm, do
     TimeStepLimits limits;
     limits.advective = maxSpeed > 0.0 ? h / maxSpeed : 0.0;
     const double factor = implicit ? L.dim - 1 : 4.0 * (L.dim + 1);
-    limits.viscous = maxNu > 0.0 ? h * h / (factor * maxNu) : 0.0;
+    // factor * maxNu can overflow to inf, which would read as "no limit".
+    const double denominator = factor * maxNu;
+    limits.viscous = maxNu <= 0.0                ? 0.0
+                     : std::isfinite(denominator) ? h * h / denominator
+                                                  : h * h / factor / maxNu;
     limits.elastic = waveSpeed > 0.0 ? h / waveSpeed : 0.0;
     return limits;
 }
 
+namespace {
+
+// sum_a |u_b,a| of a wall or inflow face (0 for other faces).
+double faceSpeed(const CaseConfig& config, int f) {
+    const FaceConfig& face = config.boundary.faces[static_cast<std::size_t>(f)];
+    if (face.type != FaceType::Wall && face.type != FaceType::Inflow) {
+        return 0.0;
+    }
+    double sum = 0.0;
+    for (int a = 0; a < config.domain.dimension; ++a) {
+        sum += std::abs(face.velocity[static_cast<std::size_t>(a)]);
+    }
+    return sum;
+}
+
+// max sum_a |u_a| of the initial velocity over (a lattice of) the cell centres.
+double initialSpeed(const CaseConfig& config) {
+    if (config.initial.velocity == InitialVelocity::Rest) {
+        return 0.0;
+    }
+    const int dim = config.domain.dimension;
+    const double h = config.dx();
+    std::array<long long, 3> cells{1, 1, 1};
+    std::array<long long, 3> stride{1, 1, 1};
+    for (int a = 0; a < dim; ++a) {
+        const auto ua = static_cast<std::size_t>(a);
+        cells[ua] = static_cast<long long>(config.mesh.cubes[ua]) * config.mesh.cellsPerCube;
+        stride[ua] = std::max(1LL, (cells[ua] - 1) / 128);
+    }
+    auto centre = [&](int a, long long i) {
+        return config.domain.lo[static_cast<std::size_t>(a)] + (static_cast<double>(i) + 0.5) * h;
+    };
+    double speed = 0.0;
+    for (long long k = 0; k < cells[2]; k += stride[2]) {
+        for (long long j = 0; j < cells[1]; j += stride[1]) {
+            for (long long i = 0; i < cells[0]; i += stride[0]) {
+                const Vec3 x(centre(0, i), centre(1, j), dim == 3 ? centre(2, k) : 0.0);
+                const Vec3 u = exactVelocity(config, x, 0.0);
+                double sum = 0.0;
+                for (int a = 0; a < dim; ++a) {
+                    sum += std::abs(u[a]);
+                }
+                speed = std::max(speed, sum);
+            }
+        }
+    }
+    return speed;
+}
+
+} // namespace
+
 double boundarySpeed(const CaseConfig& config) {
     double speed = 0.0;
     for (int f = 0; f < 2 * config.domain.dimension; ++f) {
-        const FaceConfig& face = config.boundary.faces[static_cast<std::size_t>(f)];
-        if (face.type != FaceType::Wall && face.type != FaceType::Inflow) {
-            continue;
-        }
-        double sum = 0.0;
-        for (int a = 0; a < config.domain.dimension; ++a) {
-            sum += std::abs(face.velocity[static_cast<std::size_t>(a)]);
-        }
-        speed = std::max(speed, sum);
+        speed = std::max(speed, faceSpeed(config, f));
     }
     return speed;
+}
+
+InitialTimeStepLimits initialTimeStepLimits(const CaseConfig& config) {
+    InitialTimeStepLimits out;
+    const int dim = config.domain.dimension;
+    const double h = config.dx();
+    out.speed = initialSpeed(config);
+    for (int f = 0; f < 2 * dim; ++f) {
+        const double speed = faceSpeed(config, f);
+        if (speed > out.speed) {
+            out.speed = speed;
+            out.speedFace = f;
+        }
+    }
+    out.nu = config.fluid.viscosity / config.fluid.density;
+    for (std::size_t b = 0; b < config.solids.size(); ++b) {
+        const MaterialConfig& m = config.solids[b].material;
+        const double nu = dampedSolidViscosity(m, config.artificialViscosity, h) / m.density;
+        if (nu > out.nu) {
+            out.nu = nu;
+            out.nuSolid = static_cast<int>(b);
+        }
+        const double c = elasticWaveSpeed(m);
+        if (c > out.waveSpeed) {
+            out.waveSpeed = c;
+            out.waveSolid = static_cast<int>(b);
+        }
+    }
+    // The same formulas as timeStepLimits.
+    out.limits.advective = out.speed > 0.0 ? h / out.speed : 0.0;
+    if (config.fluid.viscousIntegration == ViscousIntegration::Explicit && out.nu > 0.0) {
+        out.limits.viscous = h * h / (4.0 * (dim + 1)) / out.nu;
+    }
+    out.limits.elastic = out.waveSpeed > 0.0 ? h / out.waveSpeed : 0.0;
+    return out;
 }
 
 double nextTimeStep(const SimulationState& state, const CaseConfig& config, const Comm& comm, double waveSpeed) {

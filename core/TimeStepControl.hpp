@@ -48,6 +48,27 @@ TimeStepLimits timeStepLimits(const SimulationState& state, const Comm& comm, do
 // oscillating wall; a face following the exact solution counts as at rest).
 double boundarySpeed(const CaseConfig& config);
 
+// The limits timeStepLimits finds at step 0 of a fresh run, from the
+// parameters alone, and what sets them, so that a case can be checked before
+// anything is built (io/CaseConfig). speed: the walls' and inflows' speeds
+// (boundarySpeed) and the initial velocity at the cell centres (at most 129
+// per axis, spread evenly over them: a lower bound of its maximum, so the
+// advective limit is never below the run's). nu: the largest mu / rho of
+// the fluid and of the solids (mu_s with its artificial damping); a mixture
+// cell lies between the two. waveSpeed: the fastest sqrt(G / rho_s). With
+// crank_nicolson the viscous limit follows the mixture's viscosity jumps
+// from cell to cell, known only once the volume fraction is: viscous = 0.
+struct InitialTimeStepLimits {
+    TimeStepLimits limits;
+    double speed = 0.0;
+    int speedFace = -1; // the wall or inflow face of `speed`; -1: the initial velocity
+    double nu = 0.0;
+    int nuSolid = -1;   // the solid of `nu`; -1: the fluid
+    double waveSpeed = 0.0;
+    int waveSolid = -1; // the solid of `waveSpeed`
+};
+InitialTimeStepLimits initialTimeStepLimits(const CaseConfig& config);
+
 // The step to take from state.time: fixed dt or the CFL rule (with the
 // viscous bound of config.fluid's integration), never past t_end.
 double nextTimeStep(const SimulationState& state, const CaseConfig& config, const Comm& comm,

@@ -1,4 +1,4 @@
-add_library(cubefsi_io CaseConfig.cpp MonitorWriter.cpp CaseReader.cpp Checkpoint.cpp SnapshotWriter.cpp)
+add_library(cubefsi_io CaseConfig.cpp CaseChecks.cpp MonitorWriter.cpp CaseReader.cpp Checkpoint.cpp SnapshotWriter.cpp)
 target_include_directories(cubefsi_io PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(cubefsi_io SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(cubefsi_io PRIVATE ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})

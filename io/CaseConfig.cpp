@@ -1,6 +1,7 @@
 #include "io/CaseConfig.hpp"
 
 #include "core/base/Error.hpp"
+#include "io/CaseChecks.hpp"
 #include "io/CaseReader.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -489,6 +490,8 @@ void readCase(NodeReader& r, CaseConfig& c) {
         readPartition(*s, c.partition);
     }
     r.finish();
+    checkSolidGeometry(r, c);
+    checkTimeStep(r, c);
 }
 
 // ---- overrides --------------------------------------------------------------
@@ -708,6 +711,10 @@ void validateForRanks(const CaseConfig& config, int numRanks) {
         throw InputError(std::to_string(numRanks) + " ranks but only " + std::to_string(cubes) +
                          " cubes; use at most " + std::to_string(cubes) + " ranks or more cubes (mesh.cubes)");
     }
+}
+
+std::vector<std::string> caseWarnings(const CaseConfig& config) {
+    return solidGeometryWarnings(config);
 }
 
 // ---- emitting ---------------------------------------------------------------

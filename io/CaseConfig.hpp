@@ -41,6 +41,10 @@ CaseConfig loadCase(const std::string& path, const std::vector<Override>& overri
 // Checks that need the run's context: more ranks than cubes is an error.
 void validateForRanks(const CaseConfig& config, int numRanks);
 
+// What in a valid case is suspicious but can work (a body closer than 2
+// cells to a wall or to another body), one line each; the run goes on.
+std::vector<std::string> caseWarnings(const CaseConfig& config);
+
 // Full YAML of the resolved config (every key, defaults included).
 std::string toYaml(const CaseConfig& config);
 

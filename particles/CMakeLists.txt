@@ -4,6 +4,7 @@ add_library(cubefsi_particles
   ParticleSet.cpp
   ParticleContainer.cpp
   Shape.cpp
+  ShapeGeometry.cpp
   Seeding.cpp
   Migration.cpp
   Transfer.cpp)

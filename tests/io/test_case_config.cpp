@@ -389,7 +389,7 @@ boundary:
   z_lo: {type: slip}
   z_hi: {type: wall, velocity: [0.3, 0.7, 0]}
 solids:
-  - shape: {type: sphere, center: [0, 0, 0], radius: 0.25}
+  - shape: {type: sphere, center: [0.75, 0, 0], radius: 0.2}
     material: {shear_modulus: 3.5}
   - name: blob
     shape:
@@ -398,7 +398,7 @@ solids:
         - type: union
           of:
             - {type: box, lo: [-0.5, -0.5, -0.2], hi: [0.5, 0.5, 0.2]}
-            - {type: slab, axis: z, from: -0.1, to: 0.1}
+            - {type: box, lo: [-0.1, -0.1, -0.3], hi: [0.1, 0.1, 0.3]}
         - {type: sphere, center: [0.1, 0.2, 0.3], radius: 0.1}
     material: {density: 2.5, shear_modulus: 0.1, viscosity: 0.3}
     particles_per_cell: [1, 2, 3]
@@ -427,8 +427,8 @@ solid_model: {particle_velocity: cell, artificial_viscosity: 0.3, volume_fractio
     REQUIRE(c.solids[1].shape.parts.size() == 2);
     CHECK(c.solids[1].shape.parts[0].kind == ShapeKind::Union);
     REQUIRE(c.solids[1].shape.parts[0].parts.size() == 2);
-    CHECK(c.solids[1].shape.parts[0].parts[1].axis == 2);
-    CHECK(c.solids[1].shape.parts[0].parts[1].from == -0.1);
+    CHECK(c.solids[1].shape.parts[0].parts[1].kind == ShapeKind::Box);
+    CHECK(c.solids[1].shape.parts[0].parts[1].lo[2] == -0.3);
     CHECK(c.solids[1].particlesPerCell == std::array<int, 3>{1, 2, 3});
     CHECK(c.time.mode == TimeStepMode::Cfl);
     CHECK(c.time.cfl == 0.9);
@@ -492,12 +492,14 @@ TEST_CASE("doubles round-trip exactly and awkward strings stay strings", "[io][c
     c.fluid.viscosity = 0.1 + 0.2; // not the shortest decimal of anything "nice"
     c.time.dt = 1.0 / 3.0;
     c.time.end = 1e300;
+    c.time.maxSteps = 10; // a run may not take more than 1e12 steps
     c.domain.hi = {3.0 * 0.1 * 20, 3.0 * 0.1 * 20, 1.0};
     c.solids.push_back(SolidConfig{});
     c.solids[0].name = "~";
     c.solids[0].shape.kind = ShapeKind::Circle;
+    c.solids[0].shape.center = {3.0, 3.0, 0.0}; // inside the domain
     c.solids[0].shape.radius = 1e-7;
-    c.solids[0].material.shearModulus = 2.0;
+    c.solids[0].material.shearModulus = 0.5; // dt = 1/3 within the elastic limit h / sqrt(G / rho)
     c.solids[0].particlesPerCell = {1, 8, 1};
     for (const char* name : {"true", "123", "a: b", "- x", "#x", "", " padded ", "multi\nline"}) {
         c.name = name;
@@ -525,11 +527,11 @@ TEST_CASE("--set overrides replace and add values", "[io][case]") {
     c = parseCase(kBase2d, "t.yaml",
                   {parseOverride("poisson.solver=rbsor"), parseOverride("boundary.y_hi.type=wall"),
                    parseOverride("boundary.y_hi.velocity=[1, 0]"), parseOverride("name = renamed"),
-                   parseOverride("time.dt=0.5"), parseOverride("solids=[]")});
+                   parseOverride("time.dt=0.05"), parseOverride("solids=[]")});
     CHECK(c.poisson.solver == PoissonSolverKind::RbSor);
     CHECK(c.boundary.faces[3].velocity == std::array<double, 3>{1, 0, 0});
     CHECK(c.name == "renamed"); // the path is trimmed; the value is YAML
-    CHECK(c.time.dt == 0.5);
+    CHECK(c.time.dt == 0.05);
 
     // Later overrides win; a value may contain '='.
     c = parseCase(kBase2d, "t.yaml",
