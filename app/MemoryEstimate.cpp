@@ -19,19 +19,22 @@ namespace {
 // timing summary of short runs (--set time.max_steps=2, snapshots on),
 //   cubefsi cases/{cavity2d_re100,cavity3d_re1000,soft_disc_cavity,
 //           soft_sphere_cube}.yaml --set mesh.cubes=[..] --set mesh.cells_per_cube=..
-//           [--set poisson.solver=mgcg] [--set solids.0.particles_per_cell=..]
+//           [--set solids.0.particles_per_cell=..] [--set solids=[two bodies]]
 // at 1, 2 and 4 ranks, fitted per cell with ghost layers, per particle and per
-// cube, and then raised by 20 % over the largest configuration measured
-// (mgcg, two bodies) so that the estimate errs high. The measured figures
+// cube (and --dry-run's own peak for the grid of 1024^2 cubes), each raised
+// by 20 % so that the estimate errs high; poisson.solver mgcg needs ~6 %
+// more than the default multigrid and is within that. The measured figures
 // are in docs/running.md.
 constexpr double kMiB = 1024.0 * 1024.0;
 constexpr double kBaseBytes = 40.0 * kMiB;     // MPI, libraries, the case
 constexpr double kBytesPerGridCube = 400.0;    // the grid and partition every rank holds
 constexpr double kBytesPerRankCube = 2400.0;   // halo plans, solver levels per cube
-constexpr double kBytesPerCell2d = 570.0;      // fluid fields and solvers, per cell with ghosts
-constexpr double kBytesPerCell2dSolid = 740.0; // with the solid model's fields
-constexpr double kBytesPerCell3d = 760.0;
-constexpr double kBytesPerCell3dSolid = 940.0;
+constexpr double kBytesPerCell2d = 535.0;      // fluid fields and solvers, per cell with ghosts
+constexpr double kBytesPerCell2dSolid = 650.0; // with the solid model's fields
+constexpr double kBytesPerCell3d = 700.0;
+constexpr double kBytesPerCell3dSolid = 845.0;
+constexpr double kBytesPerCell2dBodies = 50.0; // more than one body: per-body deposits
+constexpr double kBytesPerCell3dBodies = 55.0;
 constexpr double kBytesPerParticle = 600.0;
 
 } // namespace
@@ -39,8 +42,11 @@ constexpr double kBytesPerParticle = 600.0;
 double estimatedPeakBytes(const CaseConfig& config, const CubeGrid& grid, long long cubes, long long particles) {
     const bool three = grid.dimension() == 3;
     const bool solids = !config.solids.empty();
-    const double perCell = three ? (solids ? kBytesPerCell3dSolid : kBytesPerCell3d)
-                                 : (solids ? kBytesPerCell2dSolid : kBytesPerCell2d);
+    double perCell = three ? (solids ? kBytesPerCell3dSolid : kBytesPerCell3d)
+                           : (solids ? kBytesPerCell2dSolid : kBytesPerCell2d);
+    if (config.solids.size() > 1) {
+        perCell += three ? kBytesPerCell3dBodies : kBytesPerCell2dBodies;
+    }
     const double side = grid.cellsPerCube() + 2.0 * kGhostWidth;
     const double paddedCellsPerCube = three ? side * side * side : side * side;
     return kBaseBytes + kBytesPerGridCube * grid.numCubes() +

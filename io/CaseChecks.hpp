@@ -19,9 +19,10 @@
 
 namespace cubefsi {
 
-// More steps than this is not a run that will finish: 1e12 steps of the
-// smallest case (4^2 cells) would take weeks, and t + dt stays exact in
-// double precision up to ~1e15 steps, so the limit is set well below that.
+// More steps than this is not a run that will finish: at tens of
+// microseconds for a step of the smallest mesh (4^2 cells) 1e12 steps take
+// years. It is also well below the ~1e15 steps up to which t + n dt stays
+// exact in double precision.
 constexpr double kMaxSteps = 1e12;
 
 // mu dt / (rho h^2) at most this. crank_nicolson is stable for any value,

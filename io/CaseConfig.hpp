@@ -32,7 +32,9 @@ struct Override {
 };
 Override parseOverride(const std::string& keyEqualsValue); // InputError on malformed text
 
-// Parse and validate. `source` names the text in messages (usually the file name).
+// Parse and validate, including the checks that look at several sections at
+// once (io/CaseChecks: solid geometry, time step against its limits).
+// `source` names the text in messages (usually the file name).
 CaseConfig parseCase(const std::string& yamlText, const std::string& source,
                      const std::vector<Override>& overrides = {});
 // Reads the file, then parseCase. InputError if the file cannot be read.

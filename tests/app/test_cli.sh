@@ -65,10 +65,13 @@ head -1 output/cavity2d_re100/monitors.csv | grep -q "^t,step,dt,kinetic_energy"
 # A second run into the same directory is refused unless told to overwrite.
 expect 1 2 "holds the files of a previous run" "$cases/cavity2d_re100.yaml" --set time.end=0.01
 expect 1 0 "finished: " "$cases/cavity2d_re100.yaml" --set time.end=0.01 --set output.overwrite=true
-# A step far beyond the CFL limit stops with exit 3, naming step, cube and cell.
-expect 2 3 "advective CFL number" "$cases/cavity2d_re100.yaml" --set time.cfl=null --set time.dt=0.5 \
-  --set output.directory=output/blowup
-grep -q "at step 1, t = 0.5, cube [0-9]*, cell (" <<<"$LAST_OUT" || fail "CFL message lacks step/cube/cell: $LAST_OUT"
+# A flow that outruns its step stops with exit 3, naming step, cube and cell
+# (a fixed dt above the initial limit is refused before the run instead, see
+# test_faults_limits.sh; here gravity, which sets no limit, accelerates a
+# heavy disc beyond the CFL limit within the first step).
+expect 2 3 "advective CFL number" "$cases/soft_disc_cavity.yaml" --set "fluid.gravity=[0, -1e5]" \
+  --set solids.0.material.density=2 --set output.directory=output/blowup
+grep -q "at step 1, t = 0.0078125, cube [0-9]*, cell (" <<<"$LAST_OUT" || fail "CFL message lacks step/cube/cell: $LAST_OUT"
 # A solid case runs and reports its body.
 expect 2 0 "disc: centroid" "$cases/soft_disc_cavity.yaml" --set time.end=0.05 --set monitors.progress_every=10
 grep -q "disc_centroid_x" output/soft_disc_cavity/monitors.csv || fail "no body columns in monitors.csv"

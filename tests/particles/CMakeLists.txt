@@ -1,5 +1,6 @@
 cubefsi_add_test(test_particle_set SOURCES test_particle_set.cpp LIBS cubefsi_particles LABELS particles)
 cubefsi_add_test(test_shape SOURCES test_shape.cpp LIBS cubefsi_particles LABELS particles)
+cubefsi_add_test(test_shape_geometry SOURCES test_shape_geometry.cpp LIBS cubefsi_particles LABELS particles)
 cubefsi_add_mpi_test(test_seeding SOURCES test_seeding.cpp LIBS cubefsi_particles TIMEOUT 60 LABELS particles)
 cubefsi_add_mpi_test(test_migration SOURCES test_migration.cpp LIBS cubefsi_particles TIMEOUT 60 LABELS particles)
 cubefsi_add_mpi_test(test_transfer SOURCES test_transfer.cpp LIBS cubefsi_particles TIMEOUT 120 LABELS particles)
