@@ -32,7 +32,9 @@ struct Override {
 };
 Override parseOverride(const std::string& keyEqualsValue); // InputError on malformed text
 
-// Parse and validate. `source` names the text in messages (usually the file name).
+// Parse and validate, including the checks that look at several sections at
+// once (io/CaseChecks: solid geometry, time step against its limits).
+// `source` names the text in messages (usually the file name).
 CaseConfig parseCase(const std::string& yamlText, const std::string& source,
                      const std::vector<Override>& overrides = {});
 // Reads the file, then parseCase. InputError if the file cannot be read.
@@ -40,6 +42,10 @@ CaseConfig loadCase(const std::string& path, const std::vector<Override>& overri
 
 // Checks that need the run's context: more ranks than cubes is an error.
 void validateForRanks(const CaseConfig& config, int numRanks);
+
+// What in a valid case is suspicious but can work (a body closer than 2
+// cells to a wall or to another body), one line each; the run goes on.
+std::vector<std::string> caseWarnings(const CaseConfig& config);
 
 // Full YAML of the resolved config (every key, defaults included).
 std::string toYaml(const CaseConfig& config);

@@ -6,3 +6,5 @@ add_test(NAME rebalance COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_rebalance.
 set_tests_properties(rebalance PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app;rebalance")
 add_test(NAME faults_output COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_faults_output.sh $<TARGET_FILE:cubefsi>)
 set_tests_properties(faults_output PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app;faults;io" SKIP_RETURN_CODE 77)
+add_test(NAME faults_limits COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_faults_limits.sh $<TARGET_FILE:cubefsi>)
+set_tests_properties(faults_limits PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app;faults")
