@@ -4,6 +4,7 @@
 // documented exit status; nothing is written before the input is validated.
 #include "app/CommandLine.hpp"
 #include "app/Decomposition.hpp"
+#include "app/NumericalFailure.hpp"
 #include "app/RunControl.hpp"
 #include "core/MeshSetup.hpp"
 #include "core/Simulation.hpp"
@@ -169,7 +170,7 @@ int run(const Comm& comm, int argc, char** argv) {
     commCounters() = CommCounters{};
     const long long firstStep = simulation.state().step;
     const double loopStart = MPI_Wtime();
-    simulation.run(out, cl.quiet, [&](const StepReport& r, double wall) {
+    const Simulation::StepObserver afterStep = [&](const StepReport& r, double wall) {
         const ScopedTimer timedIo(ioTimer);
         const SimulationState& s = simulation.state();
         if (s.step % every == 0 || simulation.finished()) {
@@ -189,7 +190,21 @@ int run(const Comm& comm, int argc, char** argv) {
             stopped = d;
         }
         return !d.stop;
-    });
+    };
+    try {
+        simulation.run(out, cl.quiet, afterStep);
+    } catch (const NumericalError& e) {
+        // Thrown on every rank together: the failure state is written
+        // collectively, the error itself is printed by main().
+        {
+            const ScopedTimer timedIo(ioTimer);
+            writeFailureState(e, simulation, snapshots, comm, out, cl.casePath,
+                              lastCheckpoint.empty() ? restartFile : lastCheckpoint);
+        }
+        printTimingSummary(out, comm, simulation, ioTimer.seconds(), MPI_Wtime() - loopStart,
+                           simulation.state().step - firstStep);
+        throw;
+    }
     const SimulationState& state = simulation.state();
     printTimingSummary(out, comm, simulation, ioTimer.seconds(), MPI_Wtime() - loopStart, state.step - firstStep);
     if (stopped.stop) {

@@ -16,5 +16,8 @@ target_sources(cubefsi_core PRIVATE
   RedBlackSor.cpp
   MgCg.cpp)
 
+# Where a failure happened (the first bad cell over the ranks).
+target_sources(cubefsi_core PRIVATE CellLocation.cpp)
+
 # Fluid step and time loop.
 target_sources(cubefsi_core PRIVATE FluidSolver.cpp ViscousSolver.cpp TimeStepControl.cpp Simulation.cpp SolidModel.cpp DeformationGradient.cpp SolidSeeding.cpp)

@@ -1,5 +1,7 @@
 #include "core/FluidSolver.hpp"
 
+#include "core/base/Error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -482,12 +484,17 @@ double FluidSolver::maxFaceDivergence() const {
 
 FluidStepStats FluidSolver::step(double dt) {
     FluidStepStats stats;
-    predict(dt, stats);                  // u*: AB2 on advection, (viscous stress,) body force; CN viscous
-    faceVelocitiesFrom(m_predicted, dt); // Rhie-Chow: U*_f from u* and p^n
-    divergenceRhs(dt);                   // div U*_f / dt
-    m_poissonTimer.start();
-    stats.poisson = m_poisson.solve(m_state.pressureIncrement, m_poissonRhs);
-    m_poissonTimer.stop();
+    try {
+        predict(dt, stats);                  // u*: AB2 on advection, (viscous stress,) body force; CN viscous
+        faceVelocitiesFrom(m_predicted, dt); // Rhie-Chow: U*_f from u* and p^n
+        divergenceRhs(dt);                   // div U*_f / dt
+        const ScopedTimer timed(m_poissonTimer);
+        stats.poisson = m_poisson.solve(m_state.pressureIncrement, m_poissonRhs);
+    } catch (const NumericalError&) {
+        // The failure state shows how far the step got: u = u*.
+        m_state.velocity.data() = m_predicted.data();
+        throw;
+    }
     correct(dt, m_gravity);              // U_f with grad_f dp; p += dp; u with a_c
     return stats;
 }

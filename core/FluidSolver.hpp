@@ -59,7 +59,10 @@ public:
                 PoissonSolver& poisson, const Vec3& gravity, ViscousSolver* viscous = nullptr);
 
     // Advance u, p, U_f from t^n to t^n + dt. The boundary must already hold
-    // the wall velocities of t^n + dt (time-dependent walls).
+    // the wall velocities of t^n + dt (time-dependent walls). When the
+    // viscous or pressure solve fails (NumericalError) u is left as the
+    // predicted velocity u* (and, when the pressure solve fails, U_f as
+    // U*_f): the failure state shows how far the step got.
     FluidStepStats step(double dt);
 
     // The momentum right-hand side R of the current state (no history update),

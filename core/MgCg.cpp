@@ -1,10 +1,8 @@
 #include "core/MgCg.hpp"
 
-#include "core/base/Error.hpp"
 #include "cube/Partition.hpp"
 
 #include <cmath>
-#include <sstream>
 
 namespace cubefsi {
 
@@ -69,10 +67,7 @@ double MgCg::precondition(int iterations) {
     m_mg.vcycle(m_z, m_r);
     const double rz = m_fine.globalSum(m_fine.dots(m_r, m_z));
     if (!std::isfinite(rz)) {
-        std::ostringstream s;
-        s << "pressure solver mgcg: NaN/Inf in the preconditioner after " << iterations
-          << " iterations";
-        throw NumericalError(s.str());
+        throwNonFinite(m_z, "preconditioned residual", iterations);
     }
     return rz;
 }

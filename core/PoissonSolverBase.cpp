@@ -1,5 +1,6 @@
 #include "core/PoissonSolverBase.hpp"
 
+#include "core/CellLocation.hpp"
 #include "core/base/Error.hpp"
 #include "cube/BoundaryFill.hpp"
 #include "cube/CubeGrid.hpp"
@@ -31,7 +32,7 @@ PoissonSolverBase::PoissonSolverBase(const PoissonConfig& config, const CubeGrid
     : m_config(config), m_grid(grid), m_partition(partition), m_fill(fill),
       m_singular(!anyOutflow(grid, fill)),
       m_fine(grid, partition, comm, fill, grid.cellsPerCube(), halo.layout().ghost, grid.dx()),
-      m_b("poisson_rhs", halo.layout(), partition.numMyCubes()), m_halo(halo) {
+      m_b("poisson_rhs", halo.layout(), partition.numMyCubes()), m_comm(comm), m_halo(halo) {
     const CubeLayout& L = halo.layout();
     if (L.dim != grid.dimension() || L.n != grid.cellsPerCube() || L.ghost < 1) {
         throw InternalError("PoissonSolver: the halo exchanger does not have the state layout");
@@ -68,24 +69,34 @@ double PoissonSolverBase::loadRhs(const Field& rhs) {
     return after <= 64.0 * std::numeric_limits<double>::epsilon() * before ? 0.0 : after;
 }
 
-void PoissonSolverBase::checkFinite(double relative, int iterations) const {
+void PoissonSolverBase::throwNonFinite(const Field& f, const char* fieldName, int iterations,
+                                       const std::string& detail) const {
+    std::ostringstream s;
+    s << "pressure solver " << name() << ": NaN/Inf in the " << fieldName;
+    if (iterations > 0) {
+        s << " after " << iterations << " iterations";
+    }
+    s << detail << "; " << describeWorstValue(m_grid, m_partition, m_comm, f);
+    throw NumericalError(s.str());
+}
+
+void PoissonSolverBase::checkFinite(double relative, int iterations, const Field& f, const char* fieldName) const {
     if (!std::isfinite(relative)) {
         std::ostringstream s;
-        s << "pressure solver " << name() << ": NaN/Inf after " << iterations
-          << " iterations (relative residual " << relative << ")";
-        throw NumericalError(s.str());
+        s << " (relative residual " << relative << ")";
+        throwNonFinite(f, fieldName, iterations, s.str());
     }
 }
 
 double PoissonSolverBase::currentResidual(const Field& p, int iterations) const {
     const double rel = std::sqrt(m_fine.globalSum(m_fine.residualSquares(p, m_b, 0.0))) / m_bNorm;
-    checkFinite(rel, iterations);
+    checkFinite(rel, iterations, p, "solution");
     return rel;
 }
 
 double PoissonSolverBase::residualRatio(const Field& r, int iterations) const {
     const double rel = std::sqrt(m_fine.globalSum(m_fine.squares(r, 0.0))) / m_bNorm;
-    checkFinite(rel, iterations);
+    checkFinite(rel, iterations, r, "residual");
     return rel;
 }
 
@@ -98,7 +109,10 @@ PoissonStats PoissonSolverBase::solve(Field& p, const Field& rhs) {
                             "' does not have the state layout");
     }
     m_bNorm = loadRhs(rhs);
-    checkFinite(m_bNorm, 0);
+    if (!std::isfinite(m_bNorm)) {
+        // The given rhs, not m_b: a mean projection spreads one NaN everywhere.
+        throwNonFinite(rhs, "right-hand side", 0);
+    }
     if (m_bNorm == 0.0) {
         p.fill(0.0); // the solution; its ghosts (all zero) are valid too
         return PoissonStats{0, 0.0, true};

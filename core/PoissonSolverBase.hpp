@@ -32,10 +32,16 @@ protected:
     virtual PoissonStats iterate(Field& p) = 0;
 
     // Collective. ||m_b - A p||_2 / ||m_b||_2; p's first ghost layer valid.
-    // Throws NumericalError on NaN or infinity.
+    // Throws NumericalError on NaN or infinity, naming the first non-finite
+    // cell of p.
     double currentResidual(const Field& p, int iterations) const;
-    // Collective. ||r||_2 / ||m_b||_2 for a residual field r; same checks.
+    // Collective. ||r||_2 / ||m_b||_2 for a residual field r; same checks
+    // (the cell named is r's).
     double residualRatio(const Field& r, int iterations) const;
+    // Collective. Throws NumericalError: NaN/Inf in f (called `fieldName`)
+    // after `iterations`, `detail` appended, and its first non-finite cell.
+    [[noreturn]] void throwNonFinite(const Field& f, const char* fieldName, int iterations,
+                                     const std::string& detail = "") const;
     bool reached(double relative) const { return relative <= m_config.tolerance; }
     // Call at the end of setDensity().
     void markDensitySet() { m_hasDensity = true; }
@@ -49,9 +55,10 @@ protected:
     Field m_b;           // rhs, projected to zero mean when singular
 
 private:
-    void checkFinite(double relative, int iterations) const;
+    void checkFinite(double relative, int iterations, const Field& f, const char* fieldName) const;
     double loadRhs(const Field& rhs); // returns ||m_b||_2
 
+    Comm m_comm;
     HaloExchanger& m_halo; // width 2, for the final ghost update of p
     double m_bNorm = 0.0;
     bool m_hasDensity = false;

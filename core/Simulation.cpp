@@ -3,6 +3,7 @@
 #include "core/ExactSolutions.hpp"
 #include "core/MeshSetup.hpp"
 #include "core/TimeStepControl.hpp"
+#include "core/base/Error.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +11,22 @@
 #include <sstream>
 
 namespace cubefsi {
+
+namespace {
+
+// A solver knows where it failed, not when: the step and time go first.
+NumericalError atStep(const NumericalError& e, long long step, double time, double dt) {
+    std::ostringstream s;
+    s.precision(6);
+    s << "at step " << step << ", t = " << time;
+    if (dt > 0.0) {
+        s << " (dt = " << dt << ")";
+    }
+    s << ": " << e.what();
+    return NumericalError(s.str());
+}
+
+} // namespace
 
 Simulation::Simulation(const CaseConfig& config, const Comm& comm, Start start)
     : Simulation(config, comm, buildPartition(config, makeGrid(config), comm), start) {}
@@ -29,15 +46,36 @@ Simulation::Simulation(const CaseConfig& config, const Comm& comm, Partition par
     m_boundary->fillScalar(s.density, ScalarBoundary::ZeroGradient);
     m_boundary->fillScalar(s.viscosity, ScalarBoundary::ZeroGradient);
     buildSolvers();
-    if (m_solid && start == Start::Fresh) {
+    if (start == Start::Fresh) {
+        try {
+            initialState();
+        } catch (const NumericalError& e) {
+            throw atStep(e, s.step, s.time, 0.0);
+        }
+    }
+}
+
+void Simulation::initialState() {
+    if (m_solid) {
         m_solid->initialise(); // particles, phi, rho, mu, stress of the initial state
         m_fluid->densityChanged();
     }
-    if (start == Start::Fresh && config.initial.velocity != InitialVelocity::Rest) {
-        setVelocity([this](const Vec3& x) { return exactVelocity(m_config, x, 0.0); });
-    } else if (start == Start::Fresh) {
-        m_fluid->balanceBodyForce(); // (setVelocity does it after its projection)
+    const bool movingBodies = std::any_of(m_config.solids.begin(), m_config.solids.end(), [](const SolidConfig& b) {
+        return b.velocity != std::array<double, 3>{0.0, 0.0, 0.0};
+    });
+    if (m_config.initial.velocity == InitialVelocity::Rest && !movingBodies) {
+        m_fluid->balanceBodyForce(); // (projectInitialVelocity does it after its projection)
+        return;
     }
+    if (m_config.initial.velocity == InitialVelocity::Rest) {
+        m_state->velocity.fill(0.0);
+    } else {
+        fillVelocity([this](const Vec3& x) { return exactVelocity(m_config, x, 0.0); });
+    }
+    if (movingBodies) {
+        m_solid->imposeBodyVelocities(m_state->velocity); // the mixture's mass-averaged velocity
+    }
+    projectInitialVelocity();
 }
 
 void Simulation::buildSolvers() {
@@ -71,6 +109,11 @@ void Simulation::buildSolvers() {
 }
 
 void Simulation::setVelocity(const std::function<Vec3(const Vec3&)>& f) {
+    fillVelocity(f);
+    projectInitialVelocity();
+}
+
+void Simulation::fillVelocity(const std::function<Vec3(const Vec3&)>& f) {
     SimulationState& s = *m_state;
     const CubeLayout& L = s.layout();
     const Real h = s.grid().dx();
@@ -88,6 +131,10 @@ void Simulation::setVelocity(const std::function<Vec3(const Vec3&)>& f) {
             }
         }
     }
+}
+
+void Simulation::projectInitialVelocity() {
+    SimulationState& s = *m_state;
     m_halo->exchange(s.velocity);
     m_boundary->fillVector(s.velocity);
     m_fluid->projectVelocity();
@@ -98,10 +145,14 @@ void Simulation::restored() {
     // The checkpoint holds every field with its ghost layers as they were
     // (halo copies do not depend on the partition), so nothing is refilled:
     // refilling would not reproduce the running state bit for bit.
-    if (m_solid) {
-        m_solid->update(); // F, sigma on particles, phi, mixture: as the last step left them
+    try {
+        if (m_solid) {
+            m_solid->update(); // F, sigma on particles, phi, mixture: as the last step left them
+        }
+        m_fluid->densityChanged();
+    } catch (const NumericalError& e) {
+        throw atStep(e, m_state->step, m_state->time, 0.0);
     }
-    m_fluid->densityChanged();
 }
 
 bool Simulation::finished() const {
@@ -116,20 +167,31 @@ StepReport Simulation::step(double dt) {
     const double waveSpeed = m_solid ? m_solid->maxWaveSpeed() : 0.0;
     report.dt = dt > 0.0 ? dt : nextTimeStep(s, m_config, m_comm, waveSpeed);
     m_boundary->setTime(s.time + report.dt); // boundary data of t^{n+1}
-    if (m_solid) {
-        const ScopedTimer timed(m_particleTimer);
-        m_solid->sampleVelocity();           // v^n at the particles, from U_f^n
-    }
-    m_fluidTimer.start();
-    report.fluid = m_fluid->step(report.dt); // predictor, pressure Poisson, correction
-    m_fluidTimer.stop();
-    if (m_solid) {
-        m_particleTimer.start();
-        m_solid->advect(report.dt);          // x^{n+1} by AB2 from v^n, v^{n-1}; migrate
-        m_particleTimer.stop();
-        const ScopedTimer timed(m_solidUpdateTimer);
-        m_solid->update();                   // X -> F -> sigma -> faces; phi -> rho, mu
-        m_fluid->densityChanged();           // the Poisson coefficients follow rho
+    try {
+        if (m_solid) {
+            const ScopedTimer timed(m_particleTimer);
+            m_solid->sampleVelocity();           // v^n at the particles, from U_f^n
+        }
+        {
+            const ScopedTimer timed(m_fluidTimer);
+            report.fluid = m_fluid->step(report.dt); // predictor, pressure Poisson, correction
+        }
+        if (m_solid) {
+            {
+                const ScopedTimer timed(m_particleTimer);
+                m_solid->advect(report.dt);      // x^{n+1} by AB2 from v^n, v^{n-1}; migrate
+            }
+            const ScopedTimer timed(m_solidUpdateTimer);
+            m_solid->update();                   // X -> F -> sigma -> faces; phi -> rho, mu
+            m_fluid->densityChanged();           // the Poisson coefficients follow rho
+        }
+    } catch (const NumericalError& e) {
+        // The state is what the failing step left; it takes that step's
+        // number and end time, as after checkHealth, so that it can be
+        // written out as the failure state.
+        s.time += report.dt;
+        ++s.step;
+        throw atStep(e, s.step, s.time, report.dt);
     }
     s.time += report.dt;
     ++s.step;
@@ -285,7 +347,13 @@ void Simulation::run(std::ostream& progress, bool quiet, const StepObserver& aft
         if (!quiet && (s.step % every == 0 || finished() || !goOn)) {
             const double wall = MPI_Wtime() - wallStart;
             const double perStep = wall / static_cast<double>(s.step - firstStep);
-            const double fraction = (s.time - firstTime) / (m_config.time.end - firstTime);
+            // Done so far towards t_end or towards max_steps, whichever ends the run first.
+            double fraction = (s.time - firstTime) / (m_config.time.end - firstTime);
+            if (m_config.time.maxSteps > firstStep) {
+                fraction = std::max(fraction, static_cast<double>(s.step - firstStep) /
+                                                  static_cast<double>(m_config.time.maxSteps - firstStep));
+            }
+            fraction = std::min(fraction, 1.0);
             const double eta = fraction > 0.0 ? wall * (1.0 - fraction) / fraction : 0.0;
             progress << "step " << std::setw(7) << s.step << "  t " << std::setprecision(5) << std::setw(9)
                      << s.time << " / " << m_config.time.end << "  dt " << std::setprecision(3) << r.dt
@@ -297,19 +365,20 @@ void Simulation::run(std::ostream& progress, bool quiet, const StepObserver& aft
                      << "  max|div| " << maxDivergence() << "  " << std::setprecision(3)
                      << perStep * 1e3 << " ms/step  ETA " << std::setprecision(4) << eta << " s\n";
             if (m_solid) {
+                // One line per body, with that body's own figures.
                 const SolidDiagnostics d = m_solid->diagnostics();
                 for (std::size_t b = 0; b < d.bodies.size(); ++b) {
-                    const Vec3& c = d.bodies[b].centroid;
+                    const SolidBodyDiagnostics& body = d.bodies[b];
+                    const Vec3& c = body.centroid;
                     progress << "    " << m_config.solids[b].name << ": centroid (" << std::setprecision(5) << c[0]
                              << ", " << c[1];
                     if (s.dimension() == 3) {
                         progress << ", " << c[2];
                     }
-                    progress << ")";
+                    progress << ")  " << (s.dimension() == 3 ? "volume" : "area") << " on mesh (clipped) "
+                             << std::setprecision(6) << body.clippedMeshVolume << "  det F [" << std::setprecision(4)
+                             << body.detFMin << ", " << body.detFMax << "]  max|sigma| " << body.maxStress << "\n";
                 }
-                progress << "  area/volume on mesh (clipped) " << std::setprecision(6) << d.clippedMeshVolume
-                         << "  det F [" << std::setprecision(4) << d.detFMin << ", " << d.detFMax << "]  max|sigma| "
-                         << d.maxStress << "\n";
             }
             progress << std::flush;
         }

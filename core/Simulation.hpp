@@ -28,7 +28,10 @@ struct StepReport {
 
 class Simulation {
 public:
-    // Fresh: seeds the solids and sets the initial velocity. FromCheckpoint:
+    // Fresh: seeds the solids and sets the initial velocity: the fluid's
+    // (initial.velocity), in the cells a body covers the mixture's
+    // mass-averaged velocity with the body's (solids[].velocity), projected
+    // to a divergence-free field. FromCheckpoint:
     // leaves particles empty and the fields at rest; the caller fills state()
     // (io/Checkpoint) and then calls restored().
     enum class Start { Fresh, FromCheckpoint };
@@ -57,10 +60,15 @@ public:
     void setVelocity(const std::function<Vec3(const Vec3&)>& f);
 
     // One step of size dt (or the controller's choice when dt <= 0).
+    // Numerical failures (NumericalError, thrown on every rank together) name
+    // the step and the time; the state is then left as the failing step left
+    // it, with that step's number and end time: the failure state, to be
+    // written out for inspection, never checkpointed or continued.
     StepReport step(double dt = 0.0);
     bool finished() const;
     // Steps until t_end (or time.max_steps), printing a progress line every
-    // monitors.progress_every steps on rank 0 unless quiet, and calling
+    // monitors.progress_every steps on rank 0 unless quiet (the ETA from
+    // whichever limit ends the run first; one more line per body), and calling
     // afterStep (if given) after every step; the run stops early when
     // afterStep returns false.
     using StepObserver = std::function<bool(const StepReport&, double wallSeconds)>;
@@ -109,6 +117,12 @@ private:
     // The halo plan and boundary fill (when absent), Poisson, fluid and
     // solid objects for the state's current partition; touches no field.
     void buildSolvers();
+    // A fresh start: solids seeded, the initial velocity set and projected.
+    void initialState();
+    // u at every cell centre from f(x) (interior cells only).
+    void fillVelocity(const std::function<Vec3(const Vec3&)>& f);
+    // Ghosts of u, the projection and the body-force balance of an initial u.
+    void projectInitialVelocity();
 
     CaseConfig m_config;
     Comm m_comm;

@@ -8,7 +8,9 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 namespace cubefsi {
 
@@ -285,26 +287,24 @@ void SolidModel::cellStressToFaces() {
 }
 
 void SolidModel::volumeFractionAndMixture() {
-    const ParticleContainer& particles = m_state.particles;
     const CubeLayout& L = m_state.layout();
     const Real fullCell = std::pow(m_state.grid().dx(), m_dim);
     const double rhoF = m_config.fluid.density;
     const double muF = m_config.fluid.viscosity;
-    const CellKernel kernel = m_config.volumeFractionKernel == VolumeFractionKernel::Quadratic
-                                  ? CellKernel::QuadraticBSpline
-                                  : CellKernel::Tent;
     m_state.volumeFraction.fill(0.0);
     m_state.density.fill(0.0);   // sum_b phi_b rho_b, then the mixture
     m_state.viscosity.fill(0.0); // sum_b phi_b mu_b, then the mixture
+    const auto numCubes = static_cast<std::size_t>(m_state.partition().numMyCubes());
+    m_bodyClippedVolume.assign(m_materials.size(), std::vector<double>(numCubes, 0.0));
     for (std::size_t b = 0; b < m_materials.size(); ++b) {
-        m_transfer.depositToCells(particles, m_cellWeight, static_cast<int>(b), kernel);
-        m_transfer.completeDeposit(m_workHalo, DepositFields{&m_cellWeight, nullptr, kCellCentred});
+        depositBodyVolume(static_cast<int>(b));
         const Material& mat = m_materials[b];
         for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
             const ConstFieldView w = static_cast<const Field&>(m_cellWeight).view(cube);
             const FieldView phi = m_state.volumeFraction.view(cube);
             const FieldView rho = m_state.density.view(cube);
             const FieldView mu = m_state.viscosity.view(cube);
+            double clipped = 0.0;
             for (int k = 0; k < L.nz(); ++k) {
                 for (int j = 0; j < L.n; ++j) {
                     for (int i = 0; i < L.n; ++i) {
@@ -312,9 +312,11 @@ void SolidModel::volumeFractionAndMixture() {
                         phi(i, j, k) += phiB;
                         rho(i, j, k) += phiB * mat.density;
                         mu(i, j, k) += phiB * mat.viscosity;
+                        clipped += std::min(phiB, 1.0) * fullCell;
                     }
                 }
             }
+            m_bodyClippedVolume[b][static_cast<std::size_t>(cube)] = clipped;
         }
     }
     // Mixture with the solid fraction clipped at 1 (an over-full cell is solid).
@@ -339,6 +341,64 @@ void SolidModel::volumeFractionAndMixture() {
     m_boundary.fillScalar(m_state.viscosity, ScalarBoundary::ZeroGradient);
 }
 
+void SolidModel::depositBodyVolume(int body) {
+    const CellKernel kernel = m_config.volumeFractionKernel == VolumeFractionKernel::Quadratic
+                                  ? CellKernel::QuadraticBSpline
+                                  : CellKernel::Tent;
+    m_transfer.depositToCells(m_state.particles, m_cellWeight, body, kernel);
+    m_transfer.completeDeposit(m_workHalo, DepositFields{&m_cellWeight, nullptr, kCellCentred});
+}
+
+void SolidModel::imposeBodyVelocities(Field& velocity) {
+    const CubeLayout& L = m_state.layout();
+    const Real fullCell = std::pow(m_state.grid().dx(), m_dim);
+    const int numCubes = m_state.partition().numMyCubes();
+    const double rhoF = m_config.fluid.density;
+    // The momentum of the mixture, rho u = (1 - phi) rho_f u_f + sum_b phi_b
+    // rho_b u_b (phi clipped at 1 as in rho), over its density rho: the
+    // mixture velocity is the mass-averaged one.
+    for (int cube = 0; cube < numCubes; ++cube) {
+        const ConstFieldView phi = static_cast<const Field&>(m_state.volumeFraction).view(cube);
+        const ConstFieldView rho = static_cast<const Field&>(m_state.density).view(cube);
+        for (int a = 0; a < m_dim; ++a) {
+            const FieldView u = velocity.view(cube, a);
+            for (int k = 0; k < L.nz(); ++k) {
+                for (int j = 0; j < L.n; ++j) {
+                    for (int i = 0; i < L.n; ++i) {
+                        u(i, j, k) *= (1.0 - std::min(phi(i, j, k), 1.0)) * rhoF / rho(i, j, k);
+                    }
+                }
+            }
+        }
+    }
+    for (std::size_t b = 0; b < m_config.solids.size(); ++b) {
+        const std::array<double, 3>& ub = m_config.solids[b].velocity;
+        if (ub == std::array<double, 3>{0.0, 0.0, 0.0}) {
+            continue;
+        }
+        depositBodyVolume(static_cast<int>(b));
+        const double rhoB = m_materials[b].density;
+        for (int cube = 0; cube < numCubes; ++cube) {
+            const ConstFieldView w = static_cast<const Field&>(m_cellWeight).view(cube);
+            const ConstFieldView phi = static_cast<const Field&>(m_state.volumeFraction).view(cube);
+            const ConstFieldView rho = static_cast<const Field&>(m_state.density).view(cube);
+            for (int a = 0; a < m_dim; ++a) {
+                const FieldView u = velocity.view(cube, a);
+                for (int k = 0; k < L.nz(); ++k) {
+                    for (int j = 0; j < L.n; ++j) {
+                        for (int i = 0; i < L.n; ++i) {
+                            const Real total = phi(i, j, k);
+                            const Real scale = total > 1.0 ? 1.0 / total : 1.0;
+                            const Real phiB = scale * w(i, j, k) / fullCell;
+                            u(i, j, k) += phiB * rhoB / rho(i, j, k) * ub[static_cast<std::size_t>(a)];
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
 void SolidModel::referenceMapAtCells(Field& out) const { m_deformation.referenceMapAtCells(out); }
 
 SolidDiagnostics SolidModel::diagnostics() const {
@@ -353,6 +413,8 @@ SolidDiagnostics SolidModel::diagnostics() const {
     std::vector<long long> bodyCounts(nb, 0);
     std::vector<double> detF;
     double maxStress = 0.0;
+    // Per body: min det F, -max det F, max |sigma| (one MPI_MAX reduction).
+    std::vector<double> bodyExtremes(nb * 3, -std::numeric_limits<double>::infinity());
     for (int l = 0; l < particles.numSets(); ++l) {
         const ParticleSet& set = particles.set(l);
         for (std::size_t p = 0; p < set.size(); ++p) {
@@ -370,15 +432,21 @@ SolidDiagnostics SolidModel::diagnostics() const {
                     F(r, c) = set.defGrad(ParticleSet::defGradIndex(r, c))[p];
                 }
             }
-            detF.push_back(F.determinant());
+            const double det = F.determinant();
+            detF.push_back(det);
             double s2 = 0.0;
             for (int c = 0; c < ParticleSet::kStressComponents; ++c) {
                 const double s = set.sigma(c)[p];
                 s2 += (c < 3 ? 1.0 : 2.0) * s * s;
             }
             maxStress = std::max(maxStress, std::sqrt(s2));
+            bodyExtremes[b * 3 + 0] = std::max(bodyExtremes[b * 3 + 0], -det);
+            bodyExtremes[b * 3 + 1] = std::max(bodyExtremes[b * 3 + 1], det);
+            bodyExtremes[b * 3 + 2] = std::max(bodyExtremes[b * 3 + 2], std::sqrt(s2));
         }
     }
+    MPI_Allreduce(MPI_IN_PLACE, bodyExtremes.data(), static_cast<int>(bodyExtremes.size()), MPI_DOUBLE, MPI_MAX,
+                  m_comm.raw());
     // Normalised limbs add as integers over ranks without overflow (ExactSum).
     constexpr std::size_t kWords = std::tuple_size_v<ExactSum::Limbs>;
     std::vector<std::int64_t> limbs(sums.size() * kWords);
@@ -404,6 +472,12 @@ SolidDiagnostics SolidModel::diagnostics() const {
             d.centroid = Vec3(global[b * kSums + 1], global[b * kSums + 2], global[b * kSums + 3]) / d.particleVolume;
             d.meanVelocity = Vec3(global[b * kSums + 4], global[b * kSums + 5], global[b * kSums + 6]) / d.particleVolume;
         }
+        if (d.particles > 0) {
+            d.detFMin = -bodyExtremes[b * 3 + 0];
+            d.detFMax = bodyExtremes[b * 3 + 1];
+            d.maxStress = bodyExtremes[b * 3 + 2];
+        }
+        d.clippedMeshVolume = b < m_bodyClippedVolume.size() ? m_comm.sumReproducible(m_bodyClippedVolume[b]) : 0.0;
         out.bodies.push_back(d);
     }
     // Mesh volumes.

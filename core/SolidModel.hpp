@@ -46,6 +46,9 @@ struct SolidBodyDiagnostics {
     Vec3 meanVelocity = Vec3::Zero();  // volume-weighted mean of vPrev
     double particleVolume = 0.0;       // sum V_p
     long long particles = 0;
+    double clippedMeshVolume = 0.0;    // sum min(phi_body, 1) V_cell of the last update
+    double detFMin = 0.0, detFMax = 0.0; // over the body's particles
+    double maxStress = 0.0;            // max |sigma_p| (Frobenius) over them
 };
 
 struct SolidDiagnostics {
@@ -75,6 +78,12 @@ public:
     void advect(double dt);
     // Rebuilds F, sigma on particles, stress on faces, phi, rho, mu.
     void update();
+    // The initial velocity of the bodies (solids[].velocity) in the cells
+    // they cover: u becomes the mixture's mass-averaged velocity
+    // ((1 - phi) rho_f u + sum_b phi_b rho_b u_b) / rho, with phi clipped at
+    // 1 as in rho (with equal densities: (1 - phi) u + sum_b phi_b u_b).
+    // Interior cells only; after update().
+    void imposeBodyVelocities(Field& velocity);
 
     // The fastest elastic wave speed sqrt(G / rho_s) over the bodies (0: none).
     double maxWaveSpeed() const;
@@ -98,6 +107,8 @@ private:
     void faceStress();
     void cellStressToFaces();
     void volumeFractionAndMixture();
+    // m_cellWeight = phi_b V_cell of body b, folded and complete (collective).
+    void depositBodyVolume(int body);
 
     struct Material {
         double density, shearModulus, viscosity;
@@ -126,6 +137,8 @@ private:
     Field m_cellStress; // the unique stress components at cells (cellStressToFaces)
     ParticleValues m_velocity;
     long long m_unsupported = 0;
+    // Per body, per local cube: sum min(phi_b, 1) V_cell of the last update.
+    std::vector<std::vector<double>> m_bodyClippedVolume;
     Timer m_migrationTimer;
 };
 

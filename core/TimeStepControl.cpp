@@ -1,5 +1,6 @@
 #include "core/TimeStepControl.hpp"
 
+#include "core/CellLocation.hpp"
 #include "core/base/Error.hpp"
 
 #include <algorithm>
@@ -102,69 +103,38 @@ double nextTimeStep(const SimulationState& state, const CaseConfig& config, cons
 void checkHealth(const SimulationState& state, double dt, const Comm& comm) {
     const CubeLayout& L = state.layout();
     const Real h = state.grid().dx();
-    // First bad cell on this rank: what went wrong, and where.
-    int badCube = -1;
-    int bad[3] = {0, 0, 0};
-    std::string what;
-    for (int cube = 0; cube < state.partition().numMyCubes() && badCube < 0; ++cube) {
-        const ConstFieldView p = state.pressure.view(cube);
-        for (int k = 0; k < L.nz() && badCube < 0; ++k) {
-            for (int j = 0; j < L.n && badCube < 0; ++j) {
-                for (int i = 0; i < L.n; ++i) {
-                    Real speed = 0.0;
-                    bool finite = std::isfinite(p(i, j, k));
-                    for (int a = 0; a < L.dim; ++a) {
-                        const Real v = state.velocity.view(cube, a)(i, j, k);
-                        finite = finite && std::isfinite(v);
-                        speed += std::abs(v);
-                    }
-                    const Real cfl = speed * dt / h;
-                    if (!finite || cfl > 1.0) {
-                        badCube = state.partition().myCubes()[static_cast<std::size_t>(cube)];
-                        bad[0] = i;
-                        bad[1] = j;
-                        bad[2] = k;
-                        std::ostringstream s;
-                        s.precision(4);
-                        if (!finite) {
-                            s << "non-finite velocity or pressure";
-                        } else {
-                            s << "advective CFL number " << cfl << " > 1";
-                        }
-                        what = s.str();
-                        break;
-                    }
-                }
-            }
+    // sum_a |u_a| at a cell, NaN when u or p is not finite there.
+    auto speed = [&](int cube, int i, int j, int k) {
+        Real sum = std::isfinite(state.pressure.view(cube)(i, j, k)) ? 0.0 : std::numeric_limits<Real>::quiet_NaN();
+        for (int a = 0; a < L.dim; ++a) {
+            sum += std::abs(state.velocity.view(cube, a)(i, j, k));
         }
-    }
-    // The lowest rank with a problem reports it.
-    struct {
-        int flag;
-        int rank;
-    } mine{badCube >= 0 ? 0 : 1, comm.rank()}, first{};
-    MPI_Allreduce(&mine, &first, 1, MPI_2INT, MPI_MINLOC, comm.raw());
-    if (first.flag == 1) {
+        return sum;
+    };
+    const CellLocation bad = findFirstCell(state.grid(), state.partition(), comm, [&](int cube, int i, int j, int k) {
+        const Real s = speed(cube, i, j, k);
+        return !std::isfinite(s) || s * dt / h > 1.0;
+    });
+    if (!bad.found()) {
         return;
     }
-    std::string message;
-    if (comm.rank() == first.rank) {
-        const Int3 origin = state.grid().cellOrigin(badCube);
-        std::ostringstream s;
-        s << what << " at step " << state.step << ", t = " << state.time << ", cube " << badCube
-          << ", cell (" << bad[0] << ", " << bad[1];
-        if (L.dim == 3) {
-            s << ", " << bad[2];
+    std::ostringstream s;
+    s.precision(4);
+    if (comm.rank() == bad.owner) {
+        const Real v = speed(bad.localCube, bad.cell[0], bad.cell[1], bad.cell[2]);
+        if (!std::isfinite(v)) {
+            s << "non-finite velocity or pressure";
+        } else {
+            s << "advective CFL number " << v * dt / h << " > 1";
         }
-        s << ") of the cube = global cell (" << origin[0] + bad[0] << ", " << origin[1] + bad[1];
-        if (L.dim == 3) {
-            s << ", " << origin[2] + bad[2];
-        }
-        s << "), dt = " << dt << "; reduce time.dt or time.cfl";
-        message = s.str();
     }
-    comm.broadcast(message, first.rank);
-    throw NumericalError(message);
+    std::string what = s.str();
+    comm.broadcast(what, bad.owner);
+    std::ostringstream message;
+    message.precision(4);
+    message << what << " at step " << state.step << ", t = " << state.time << ", "
+            << describeCell(state.grid(), bad) << ", dt = " << dt << "; reduce time.dt or time.cfl";
+    throw NumericalError(message.str());
 }
 
 } // namespace cubefsi

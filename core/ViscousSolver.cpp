@@ -1,5 +1,6 @@
 #include "core/ViscousSolver.hpp"
 
+#include "core/CellLocation.hpp"
 #include "core/base/Error.hpp"
 #include "cube/BoundaryFill.hpp"
 #include "cube/CubeGrid.hpp"
@@ -166,6 +167,13 @@ ViscousStats ViscousSolver::solve(Field& u, const Field& rhs) {
               << (std::isfinite(residual) ? "not converged" : "NaN/Inf") << " after " << cycles
               << (sweepsOnly ? " red-black sweeps" : " V-cycles") << " (relative residual " << residual / std::max(rhsNorm, 1e-300) << ", tolerance "
               << m_tolerance << ")";
+            if (!std::isfinite(residual)) {
+                // A right-hand side beyond double range, or a correction that blew up.
+                const bool badRhs = !std::isfinite(rhsNorm);
+                s << "; in the " << (badRhs ? "right-hand side" : "correction") << ", "
+                  << (badRhs ? describeWorstValue(m_grid, m_partition, m_comm, rhs, m)
+                             : describeWorstValue(m_grid, m_partition, m_comm, m_delta));
+            }
             throw NumericalError(s.str());
         }
         stats.iterations += cycles;

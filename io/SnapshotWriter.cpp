@@ -375,4 +375,28 @@ void SnapshotWriter::writeXdmf() const {
     }
 }
 
+std::string SnapshotWriter::writeFailure(const Simulation& simulation, const std::string& message) {
+    write(simulation);
+    const std::filesystem::path dir(m_config.output.directory);
+    const std::string path = (dir / snapshotName(simulation.state().step)).string();
+    // Rank 0 adds the attribute; every rank learns whether it could.
+    int ok = 1;
+    if (m_comm.isRoot()) {
+        H5Id file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+        ok = file.valid() && H5Aexists(file.get(), "failure") == 0 ? 1 : 0;
+        if (ok) {
+            try {
+                writeStringAttribute(file.get(), "failure", message);
+            } catch (const IoError&) {
+                ok = 0;
+            }
+        }
+    }
+    MPI_Bcast(&ok, 1, MPI_INT, 0, m_comm.raw());
+    if (!ok) {
+        throw IoError("snapshot: cannot add the failure message to '" + path + "'");
+    }
+    return path;
+}
+
 } // namespace cubefsi

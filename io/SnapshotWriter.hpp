@@ -50,6 +50,13 @@ private:
         long long particles;
     };
     std::vector<Entry> m_series; // the snapshots written, oldest first
+
+public:
+    // The state a numerical failure left (Simulation::step: labelled with the
+    // failing step) as the snapshot of that step, the last entry of the
+    // series, with the error message as the file's attribute "failure".
+    // Written whether or not snapshots are due; returns the file's path.
+    std::string writeFailure(const Simulation& simulation, const std::string& message);
 };
 
 } // namespace cubefsi
