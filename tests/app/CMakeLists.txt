@@ -8,3 +8,5 @@ add_test(NAME faults_output COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_faults
 set_tests_properties(faults_output PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app;faults;io" SKIP_RETURN_CODE 77)
 add_test(NAME faults_limits COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_faults_limits.sh $<TARGET_FILE:cubefsi>)
 set_tests_properties(faults_limits PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app;faults")
+add_test(NAME faults_failures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_faults_failures.sh $<TARGET_FILE:cubefsi>)
+set_tests_properties(faults_failures PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app;faults")
