@@ -1,4 +1,4 @@
-add_library(cubefsi_app_lib CommandLine.cpp Decomposition.cpp RunControl.cpp)
+add_library(cubefsi_app_lib CommandLine.cpp Decomposition.cpp RunChecks.cpp RunControl.cpp)
 target_include_directories(cubefsi_app_lib PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(cubefsi_app_lib PUBLIC cubefsi_io cubefsi_core)
 

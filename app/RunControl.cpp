@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
+#include <string>
 
 namespace cubefsi {
 
@@ -12,10 +14,18 @@ volatile std::sig_atomic_t g_stopSignal = 0;
 
 extern "C" void onStopSignal(int signal) { g_stopSignal = signal; }
 
-const char* signalName(int signal) {
+// mpirun sets OMPI_COMM_WORLD_SIZE for every process it starts; read at
+// load time, before MPI_Init can change the environment.
+const bool g_startedByMpirun = std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr;
+
+std::string signalName(int signal) {
     switch (signal) {
     case SIGTERM:
-        return "SIGTERM";
+        // mpirun cannot forward SIGINT or SIGTERM: it answers both by
+        // sending the ranks SIGTERM (after odls_base_sigkill_timeout
+        // seconds, and SIGKILL as long again later), so the user may have
+        // pressed Ctrl-C.
+        return g_startedByMpirun ? "SIGTERM (mpirun turns SIGINT and SIGTERM into SIGTERM)" : "SIGTERM";
     case SIGINT:
         return "SIGINT";
     case SIGUSR1:

@@ -1,7 +1,10 @@
 // RunControl: when a run writes checkpoints and when it stops early.
 //   - SIGTERM, SIGINT and SIGUSR1 (what batch systems send before the time
 //     limit) only set a flag; the run finishes its step, writes a checkpoint
-//     and exits 0 with a message saying how to resume.
+//     and exits 0 with a message saying how to resume. Under mpirun only
+//     SIGUSR1 reaches the ranks at once; mpirun answers SIGINT and SIGTERM
+//     with SIGTERM to the ranks odls_base_sigkill_timeout seconds later and
+//     SIGKILL as long again after that (docs/running.md, "Signals").
 //   - time.walltime_limit: the same, when the next step might not fit.
 //   - checkpoint.every_steps / every_time / every_minutes: periodic
 //     checkpoints, the last checkpoint.keep kept.

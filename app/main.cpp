@@ -4,6 +4,7 @@
 // documented exit status; nothing is written before the input is validated.
 #include "app/CommandLine.hpp"
 #include "app/Decomposition.hpp"
+#include "app/RunChecks.hpp"
 #include "app/RunControl.hpp"
 #include "core/MeshSetup.hpp"
 #include "core/Simulation.hpp"
@@ -21,6 +22,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <sys/resource.h>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <utility>
@@ -33,20 +35,26 @@ namespace {
 // Rank 0 reads the file; every rank gets the text or the same InputError.
 std::string readCaseText(const Comm& comm, const std::string& path) {
     std::string text;
-    int ok = 1;
+    std::string problem;
     if (comm.isRoot()) {
-        std::ifstream in(path, std::ios::binary);
-        if (!in) {
-            ok = 0;
+        std::error_code ec;
+        std::ifstream in;
+        if (std::filesystem::is_directory(path, ec)) {
+            // A directory opens on Linux and reads as empty text.
+            problem = "'" + path + "' is a directory, not a case file";
         } else {
+            in.open(path, std::ios::binary);
             std::ostringstream s;
             s << in.rdbuf();
             text = s.str();
+            if (!in) {
+                problem = "cannot read case file '" + path + "'";
+            }
         }
     }
-    MPI_Bcast(&ok, 1, MPI_INT, 0, comm.raw());
-    if (!ok) {
-        throw InputError("cannot read case file '" + path + "'");
+    comm.broadcast(problem);
+    if (!problem.empty()) {
+        throw InputError(problem);
     }
     comm.broadcast(text);
     return text;
@@ -130,6 +138,7 @@ int run(const Comm& comm, int argc, char** argv) {
             const Partition part = buildPartition(config, grid, comm, &particles);
             printDecomposition(out, config, grid, part, particles);
         }
+        checkDryRunFiles(out, cl, config, comm);
         out << "dry run: case is valid\n";
         return ExitOk;
     }
@@ -138,7 +147,8 @@ int run(const Comm& comm, int argc, char** argv) {
     std::string restartFile;
     if (!cl.restart.empty()) {
         restartFile = cl.restart == "latest" ? latestCheckpoint(config, comm) : cl.restart;
-        readCheckpointHeader(restartFile, comm);
+        const CheckpointHeader header = readCheckpointHeader(restartFile, comm);
+        checkRestartHasWork(config, header);
     }
     std::vector<long long> particles;
     Partition partition = buildPartition(config, grid, comm, &particles);

@@ -396,9 +396,42 @@ void readPoisson(NodeReader& r, PoissonConfig& p) {
     r.finish();
 }
 
+// The files a run writes inside output.directory add at most this much to
+// its path ("/checkpoints/checkpoint_<9 digits>.h5.tmp" and the like).
+constexpr std::size_t kOutputFileNameRoom = 64;
+
+// Why the system would refuse paths inside `dir` (too long as a whole, or a
+// name in it too long), or "".
+std::string pathLimitProblem(const std::string& dir) {
+    const std::size_t maxLength = PATH_MAX - 1 - kOutputFileNameRoom;
+    if (dir.size() > maxLength) {
+        return "is " + std::to_string(dir.size()) + " characters long; at most " + std::to_string(maxLength) +
+               " are allowed (the system limits a path to PATH_MAX = " + std::to_string(PATH_MAX) +
+               " bytes, and the files written inside it add up to " + std::to_string(kOutputFileNameRoom) + ")";
+    }
+    for (std::size_t start = 0; start < dir.size();) {
+        std::size_t end = dir.find('/', start);
+        if (end == std::string::npos) {
+            end = dir.size();
+        }
+        if (end - start > NAME_MAX) {
+            return "has a name of " + std::to_string(end - start) + " characters ('" + dir.substr(start, 16) +
+                   "...'); the system allows at most NAME_MAX = " + std::to_string(NAME_MAX) + " per name";
+        }
+        start = end + 1;
+    }
+    return "";
+}
+
 void readOutput(NodeReader& r, OutputConfig& o) {
-    if (r.get("directory", o.directory) && o.directory.empty()) {
-        r.fail("directory", "is empty; expected a directory name");
+    if (r.get("directory", o.directory)) {
+        if (o.directory.empty()) {
+            r.fail("directory", "is empty; expected a directory name");
+        }
+        const std::string tooLong = pathLimitProblem(o.directory);
+        if (!tooLong.empty()) {
+            r.fail("directory", tooLong);
+        }
     }
     r.get("every_steps", o.everySteps, Range::atLeast(0));
     r.get("every_time", o.everyTime, Range::atLeast(0.0));
@@ -527,6 +560,10 @@ bool isIndex(const std::string& s) {
 }
 
 YAML::Node parseOverrideValue(const Override& o) {
+    if (const std::optional<YamlTextProblem> p = findYamlTextProblem(o.value)) {
+        throw InputError("--set '" + o.path + "=" + o.value + "': line " + std::to_string(p->mark.line + 1) +
+                         " of the value: " + p->message);
+    }
     try {
         return YAML::Load(o.value);
     } catch (const YAML::Exception& e) {
@@ -643,6 +680,9 @@ Override parseOverride(const std::string& keyEqualsValue) {
 
 CaseConfig parseCase(const std::string& yamlText, const std::string& source, const std::vector<Override>& overrides) {
     const YamlSource src(source);
+    if (const std::optional<YamlTextProblem> p = findYamlTextProblem(yamlText)) {
+        src.fail(p->mark, "", p->message);
+    }
     std::vector<YAML::Node> docs;
     try {
         docs = YAML::LoadAll(yamlText);

@@ -2,10 +2,14 @@
 
 #include "core/base/Error.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <map>
+#include <sstream>
 #include <system_error>
 
 namespace cubefsi {
@@ -225,6 +229,119 @@ std::string readString(const YamlSource& src, const YAML::Node& node, const std:
         src.fail(node, path, "got " + describeNode(node) + "; expected a string");
     }
     return node.Scalar();
+}
+
+namespace {
+
+// Counts the nodes that aliases repeat, from the parser's events (nothing is
+// expanded), and stops the parse at the alias that passes the bound.
+class AliasCounter : public YAML::EventHandler {
+public:
+    struct TooMany {
+        YAML::Mark mark;
+    };
+
+    void OnDocumentStart(const YAML::Mark&) override {}
+    void OnDocumentEnd() override {}
+    void OnNull(const YAML::Mark&, YAML::anchor_t anchor) override { leaf(anchor); }
+    void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t anchor, const std::string&) override {
+        leaf(anchor);
+    }
+    void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+        // An alias of a collection still open (a recursive alias) counts 1.
+        const auto known = m_size.find(anchor);
+        const long long nodes = known != m_size.end() ? known->second : 1;
+        m_aliased += nodes;
+        if (m_aliased > kMaxAliasedNodes) {
+            throw TooMany{mark};
+        }
+        add(nodes);
+    }
+    void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t anchor,
+                         YAML::EmitterStyle::value) override {
+        open(anchor);
+    }
+    void OnSequenceEnd() override { close(); }
+    void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t anchor,
+                    YAML::EmitterStyle::value) override {
+        open(anchor);
+    }
+    void OnMapEnd() override { close(); }
+
+private:
+    struct Open {
+        YAML::anchor_t anchor;
+        long long nodes; // this collection and everything in it so far
+    };
+    void add(long long nodes) {
+        if (!m_open.empty()) {
+            m_open.back().nodes += nodes;
+        }
+    }
+    void leaf(YAML::anchor_t anchor) {
+        if (anchor != YAML::NullAnchor) {
+            m_size[anchor] = 1;
+        }
+        add(1);
+    }
+    void open(YAML::anchor_t anchor) { m_open.push_back({anchor, 1}); }
+    void close() {
+        const Open done = m_open.back();
+        m_open.pop_back();
+        if (done.anchor != YAML::NullAnchor) {
+            m_size[done.anchor] = done.nodes;
+        }
+        add(done.nodes);
+    }
+
+    std::vector<Open> m_open;
+    std::map<YAML::anchor_t, long long> m_size; // nodes of each anchored node, aliases expanded
+    long long m_aliased = 0;
+};
+
+// The first line up to `lastLine` (0-based) whose indentation holds a tab.
+std::optional<YAML::Mark> tabInIndentation(const std::string& text, int lastLine) {
+    int line = 0;
+    std::size_t start = 0;
+    while (start <= text.size() && line <= lastLine) {
+        std::size_t end = text.find('\n', start);
+        if (end == std::string::npos) {
+            end = text.size();
+        }
+        const std::size_t content = text.find_first_not_of(" \t", start);
+        const std::size_t tab = text.find('\t', start);
+        if (tab < end && tab < content && content < end && text[content] != '\r') {
+            YAML::Mark mark;
+            mark.line = line;
+            mark.column = static_cast<int>(tab - start);
+            return mark;
+        }
+        start = end + 1;
+        ++line;
+    }
+    return std::nullopt;
+}
+
+} // namespace
+
+std::optional<YamlTextProblem> findYamlTextProblem(const std::string& text) {
+    std::istringstream in(text);
+    AliasCounter counter;
+    try {
+        YAML::Parser parser(in);
+        while (parser.HandleNextDocument(counter)) {
+        }
+    } catch (const AliasCounter::TooMany& e) {
+        return YamlTextProblem{e.mark, "YAML aliases here repeat more than " + std::to_string(kMaxAliasedNodes) +
+                                           " nodes in all; a case needs far fewer: write the values out"};
+    } catch (const YAML::Exception& e) {
+        // The caller's own parse reports the syntax error, unless a tab in
+        // the indentation up to the error's line explains it better.
+        if (const std::optional<YAML::Mark> tab = tabInIndentation(text, e.mark.line)) {
+            return YamlTextProblem{*tab, "tab character in indentation; YAML allows only spaces"};
+        }
+    }
+    return std::nullopt;
 }
 
 YAML::Node copyWithoutMarks(const YAML::Node& node) {

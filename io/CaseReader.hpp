@@ -87,6 +87,22 @@ long long readInteger(const YamlSource& src, const YAML::Node& node, const std::
 bool readBool(const YamlSource& src, const YAML::Node& node, const std::string& path);
 std::string readString(const YamlSource& src, const YAML::Node& node, const std::string& path);
 
+// Problems of YAML text that yaml-cpp reports badly or not at all, found
+// without building its tree:
+//   - a tab in the indentation of a line (yaml-cpp says "illegal map
+//     value"); looked for only when the text does not parse, since a tab
+//     inside a flow list or a block scalar is legal;
+//   - aliases (*name) that repeat more than kMaxAliasedNodes nodes in all: an
+//     alias bomb of a few hundred bytes stands for billions of nodes, which
+//     every copy or emit of the tree would expand.
+// The mark locates the offending line (0-based, as yaml-cpp's marks).
+struct YamlTextProblem {
+    YAML::Mark mark;
+    std::string message;
+};
+constexpr long long kMaxAliasedNodes = 10000;
+std::optional<YamlTextProblem> findYamlTextProblem(const std::string& text);
+
 // A copy of `node` whose nodes carry no mark, so that messages about values
 // that came from a --set override say so instead of pointing into the file.
 YAML::Node copyWithoutMarks(const YAML::Node& node);

@@ -2,29 +2,103 @@
 
 #include "core/base/Error.hpp"
 
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iomanip>
 
+#include <unistd.h>
+
 namespace cubefsi {
 
-void prepareOutputDirectory(const CaseConfig& config, const Comm& comm, bool restart) {
-    std::string problem;
+namespace {
+
+// What keeps a run from using its output directory, seen on rank 0; every
+// rank then throws the same error.
+struct DirectoryProblem {
+    std::string message;
+    bool io = false; // IoError (exit 4) rather than InputError (exit 2)
+};
+
+void throwOnEveryRank(const Comm& comm, DirectoryProblem problem) {
+    std::string text = problem.message.empty() ? "" : (problem.io ? "4" : "2") + problem.message;
+    comm.broadcast(text);
+    if (text.empty()) {
+        return;
+    }
+    if (text[0] == '4') {
+        throw IoError(text.substr(1));
+    }
+    throw InputError(text.substr(1));
+}
+
+// The directory exists and can be written into, or its nearest existing
+// ancestor is a directory that can (so that it can be created); nothing is
+// created.
+DirectoryProblem usableDirectory(const std::filesystem::path& dir) {
+    const std::string prefix = "output.directory: cannot create '" + dir.string() + "': ";
+    std::error_code ec;
+    std::filesystem::path existing = dir;
+    while (!existing.empty() && !std::filesystem::exists(existing, ec)) {
+        if (ec) {
+            return {prefix + ec.message(), true};
+        }
+        existing = existing.parent_path();
+    }
+    if (existing.empty()) {
+        existing = ".";
+    }
+    if (!std::filesystem::is_directory(existing, ec)) {
+        if (existing == dir) {
+            return {"output.directory: '" + dir.string() + "' exists and is not a directory", true};
+        }
+        return {prefix + "'" + existing.string() + "' is not a directory", true};
+    }
+    if (::access(existing.c_str(), W_OK | X_OK) != 0) {
+        const std::string what = existing == dir ? "cannot write into '" + dir.string() + "'"
+                                                 : "cannot create '" + dir.string() + "' in '" + existing.string() + "'";
+        return {"output.directory: " + what + ": " + std::strerror(errno), true};
+    }
+    return {};
+}
+
+DirectoryProblem outputDirectoryProblem(const CaseConfig& config, bool restart) {
+    const std::filesystem::path dir(config.output.directory);
+    std::error_code ec;
+    if (std::filesystem::exists(dir / "monitors.csv", ec) && !config.output.overwrite && !restart) {
+        return {"output.directory: '" + dir.string() +
+                    "' holds the files of a previous run; choose another directory or set "
+                    "output.overwrite: true (e.g. --set output.overwrite=true)",
+                false};
+    }
+    return usableDirectory(dir);
+}
+
+} // namespace
+
+std::string checkOutputDirectory(const CaseConfig& config, const Comm& comm, bool restart) {
+    DirectoryProblem problem;
     if (comm.isRoot()) {
-        const std::filesystem::path dir(config.output.directory);
+        problem = outputDirectoryProblem(config, restart);
+    }
+    if (!problem.message.empty() && !problem.io) {
+        return problem.message; // a note, the same on every rank
+    }
+    throwOnEveryRank(comm, problem);
+    return "";
+}
+
+void prepareOutputDirectory(const CaseConfig& config, const Comm& comm, bool restart) {
+    DirectoryProblem problem;
+    if (comm.isRoot()) {
+        problem = outputDirectoryProblem(config, restart);
         std::error_code ec;
-        if (std::filesystem::exists(dir / "monitors.csv") && !config.output.overwrite && !restart) {
-            problem = "output.directory: '" + dir.string() +
-                      "' holds the files of a previous run; choose another directory or set "
-                      "output.overwrite: true (e.g. --set output.overwrite=true)";
-        } else if (!std::filesystem::create_directories(dir, ec) && ec) {
-            problem = "output.directory: cannot create '" + dir.string() + "': " + ec.message();
+        if (problem.message.empty() && !std::filesystem::create_directories(config.output.directory, ec) && ec) {
+            problem = {"output.directory: cannot create '" + config.output.directory + "': " + ec.message(), true};
         }
     }
-    comm.broadcast(problem);
-    if (!problem.empty()) {
-        throw InputError(problem);
-    }
+    throwOnEveryRank(comm, problem);
 }
 
 MonitorWriter::MonitorWriter(const CaseConfig& config, const Comm& comm, long long resumeStep)

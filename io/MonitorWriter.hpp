@@ -35,7 +35,14 @@ private:
 
 // Creates the output directory (rank 0) after refusing to overwrite a previous
 // run's monitors unless output.overwrite is true or the run restarts
-// (InputError, exit 2). Collective.
+// (InputError, exit 2). A directory that cannot be created or written into
+// is an IoError (exit 4). Collective.
 void prepareOutputDirectory(const CaseConfig& config, const Comm& comm, bool restart = false);
+// The same checks without creating anything (for --dry-run): the directory,
+// or else its nearest existing ancestor, must be a directory this process
+// can write into (IoError otherwise). A previous run's files are not an
+// error here (a dry run plans, e.g. for another rank count): what the run
+// would say about them is returned, on rank 0, "" when nothing. Collective.
+std::string checkOutputDirectory(const CaseConfig& config, const Comm& comm, bool restart = false);
 
 } // namespace cubefsi
