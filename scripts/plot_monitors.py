@@ -1,24 +1,44 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Plots a run's monitors.csv: the solid centroids' paths (if any) and the
-kinetic energy, into monitors.png next to it.
-
-usage: plot_monitors.py OUTPUT_DIR/monitors.csv
-"""
+kinetic energy (with the det F percentiles of a solid), into monitors.png
+next to it."""
+import argparse
 import os
-import sys
 
-import matplotlib
+from script_support import import_or_exit
 
+matplotlib = import_or_exit("matplotlib")
 matplotlib.use("Agg")
+np = import_or_exit("numpy")
 import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+
+
+def read_monitors(parser, path):
+    """Header names and columns of a cubefsi monitors.csv; parser.error (exit 2) otherwise."""
+    if not os.path.isfile(path):
+        parser.error(f"'{path}' does not exist" if not os.path.exists(path) else f"'{path}' is not a file")
+    try:
+        with open(path, encoding="utf-8") as f:
+            header = f.readline().strip().split(",")
+        if header[:2] != ["t", "step"] or "kinetic_energy" not in header:
+            parser.error(f"'{path}' is not a cubefsi monitors.csv (its first line should start with "
+                         f"'t,step,' and name kinetic_energy)")
+        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    except (OSError, UnicodeDecodeError, ValueError) as e:
+        parser.error(f"cannot read '{path}' as a monitors.csv: {e}")
+    if data.shape[0] == 0:
+        parser.error(f"'{path}' has no rows yet (the run has not written a monitor row)")
+    if data.shape[1] != len(header):
+        parser.error(f"'{path}': {data.shape[1]} values per row but {len(header)} column names")
+    return header, {name: data[:, i] for i, name in enumerate(header)}
 
 
 def main():
-    path = sys.argv[1]
-    header = open(path).readline().strip().split(",")
-    data = np.atleast_2d(np.loadtxt(path, delimiter=",", skiprows=1))
-    col = {name: data[:, i] for i, name in enumerate(header)}
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("monitors", metavar="OUTPUT_DIR/monitors.csv", help="the monitors file of a run")
+    args = parser.parse_args()
+    path = args.monitors
+    header, col = read_monitors(parser, path)
     bodies = sorted({h[: -len("_centroid_x")] for h in header if h.endswith("_centroid_x")})
     fig, axes = plt.subplots(1, 2 if bodies else 1, figsize=(11 if bodies else 6, 5))
     axes = np.atleast_1d(axes)
@@ -47,7 +67,10 @@ def main():
     ax.legend(loc="upper left")
     fig.tight_layout()
     out = os.path.join(os.path.dirname(os.path.abspath(path)), "monitors.png")
-    fig.savefig(out, dpi=110)
+    try:
+        fig.savefig(out, dpi=110)
+    except OSError as e:
+        parser.exit(2, f"{parser.prog}: error: cannot write '{out}': {e.strerror}\n")
     print(f"plot written to {out}")
 
 

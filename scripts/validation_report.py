@@ -1,19 +1,19 @@
-#!/usr/bin/env python3
-"""Turns the validation runs' CSV output into report/validation.md and plots.
-
-usage: validation_report.py REPORT_DIR DATA_DIR
-"""
+#!/usr/bin/python3
+"""Turns the validation runs' CSV output (REPORT_DIR, written by
+scripts/validate.sh) into REPORT_DIR/validation.md and plots, with the
+reference data of DATA_DIR (tests/data)."""
+import argparse
 import csv
 import glob
 import os
 import re
-import sys
 
-import matplotlib
+from script_support import import_or_exit
 
+matplotlib = import_or_exit("matplotlib")
 matplotlib.use("Agg")
+np = import_or_exit("numpy")
 import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
 
 
 def read_table(path):
@@ -241,7 +241,14 @@ def summary_rows(path):
 
 
 def main():
-    report, data_dir = sys.argv[1], sys.argv[2]
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("report", metavar="REPORT_DIR", help="the validation runs' output (e.g. report/)")
+    parser.add_argument("data_dir", metavar="DATA_DIR", help="the reference data (tests/data)")
+    args = parser.parse_args()
+    for d in (args.report, args.data_dir):
+        if not os.path.isdir(d):
+            parser.error(f"'{d}' is not a directory")
+    report, data_dir = args.report, args.data_dir
     lines = ["# cubefsi validation report", "", "Produced by `scripts/validate.sh`.", ""]
     summary = os.path.join(report, "summary.csv")
     if os.path.exists(summary):

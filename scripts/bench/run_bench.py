@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """cubefsi benchmark suite (issue 6): fixed cases, fixed step counts after a
 warm-up, per-stage split from cubefsi's own timing table.
 

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Scaling projection for cubefsi past this machine (issue 6). A MODEL, not a
 measurement: measured single-node inputs, a stated network model.
 
