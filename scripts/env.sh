@@ -30,3 +30,35 @@ cubefsi_mpirun_flags() {
 # first on PATH may not.
 CUBEFSI_PYTHON=${CUBEFSI_PYTHON:-/usr/bin/python3}
 export CUBEFSI_PYTHON
+
+# mpirun ARGS... in its own process group, waited for; returns its status.
+# Ctrl-C (which then reaches only this shell) and SIGTERM to this shell are
+# passed on as SIGUSR1, the stop signal mpirun forwards to the ranks at
+# once: the run finishes its step, writes a checkpoint and exits 0. (mpirun
+# answers SIGINT and SIGTERM itself by sending the ranks SIGTERM only
+# odls_base_sigkill_timeout seconds later, 1 s by default, and SIGKILL as
+# long again after that; a longer timeout delays every abnormal end of a
+# job by twice its length, so it is not raised here.) A second Ctrl-C is
+# passed on as SIGTERM, which mpirun answers by ending the ranks.
+cubefsi_mpirun_stoppable() {
+  local pid rc stops=0 seen=0 monitor=+m
+  [[ $- == *m* ]] && monitor=-m
+  set -m
+  mpirun "$@" &
+  pid=$!
+  set "$monitor"
+  trap 'stops=$((stops + 1)); if [ "$stops" -eq 1 ]; then kill -USR1 "$pid"; else kill -TERM "$pid"; fi 2>/dev/null || true' INT TERM
+  while :; do
+    rc=0
+    wait "$pid" || rc=$?
+    # A status above 128 with a new stop counted is the trap interrupting
+    # the wait, not mpirun's end: wait again (bash keeps the status).
+    if [ "$rc" -gt 128 ] && [ "$stops" -gt "$seen" ]; then
+      seen=$stops
+      continue
+    fi
+    break
+  done
+  trap - INT TERM
+  return "$rc"
+}
