@@ -7,8 +7,6 @@ import os
 
 from script_support import import_or_exit
 
-h5py = import_or_exit("h5py")
-
 # Attributes every cubefsi checkpoint has (docs/running.md, "What a checkpoint holds").
 REQUIRED = ("format_version", "cubefsi_version", "case_name", "case_yaml", "step", "time", "ranks",
             "dimension", "cubes", "cells_per_cube", "ghost_width", "num_bodies")
@@ -27,6 +25,7 @@ def main():
     path = args.checkpoint
     if not os.path.exists(path):
         parser.error(f"'{path}' does not exist")
+    h5py = import_or_exit("h5py")  # only now: --help and a wrong argument answer at once
     try:
         f = h5py.File(path, "r")
     except OSError:

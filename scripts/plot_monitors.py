@@ -7,16 +7,9 @@ import os
 
 from script_support import import_or_exit
 
-matplotlib = import_or_exit("matplotlib")
-matplotlib.use("Agg")
-np = import_or_exit("numpy")
-import matplotlib.pyplot as plt  # noqa: E402
 
-
-def read_monitors(parser, path):
+def read_monitors(parser, np, path):
     """Header names and columns of a cubefsi monitors.csv; parser.error (exit 2) otherwise."""
-    if not os.path.isfile(path):
-        parser.error(f"'{path}' does not exist" if not os.path.exists(path) else f"'{path}' is not a file")
     try:
         with open(path, encoding="utf-8") as f:
             header = f.readline().strip().split(",")
@@ -38,7 +31,15 @@ def main():
     parser.add_argument("monitors", metavar="OUTPUT_DIR/monitors.csv", help="the monitors file of a run")
     args = parser.parse_args()
     path = args.monitors
-    header, col = read_monitors(parser, path)
+    if not os.path.isfile(path):
+        parser.error(f"'{path}' does not exist" if not os.path.exists(path) else f"'{path}' is not a file")
+    # Imported only now: --help and a wrong argument answer at once.
+    np = import_or_exit("numpy")
+    matplotlib = import_or_exit("matplotlib")
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    header, col = read_monitors(parser, np, path)
     bodies = sorted({h[: -len("_centroid_x")] for h in header if h.endswith("_centroid_x")})
     fig, axes = plt.subplots(1, 2 if bodies else 1, figsize=(11 if bodies else 6, 5))
     axes = np.atleast_1d(axes)

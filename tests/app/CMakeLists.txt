@@ -4,3 +4,5 @@ add_test(NAME restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_restart.sh $
 set_tests_properties(restart PROPERTIES TIMEOUT 600 PROCESSORS 2 LABELS "app;io")
 add_test(NAME rebalance COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_rebalance.sh $<TARGET_FILE:cubefsi>)
 set_tests_properties(rebalance PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app;rebalance")
+add_test(NAME faults_misc COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_faults_misc.sh $<TARGET_FILE:cubefsi>)
+set_tests_properties(faults_misc PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app;faults")
