@@ -21,16 +21,25 @@ struct DirectoryProblem {
     bool io = false; // IoError (exit 4) rather than InputError (exit 2)
 };
 
-void throwOnEveryRank(const Comm& comm, DirectoryProblem problem) {
+// Rank 0's problem on every rank (it travels as one string: the exit
+// status's digit, then the message).
+DirectoryProblem shareProblem(const Comm& comm, const DirectoryProblem& problem) {
     std::string text = problem.message.empty() ? "" : (problem.io ? "4" : "2") + problem.message;
     comm.broadcast(text);
     if (text.empty()) {
+        return {};
+    }
+    return {text.substr(1), text[0] == '4'};
+}
+
+void throwIfAny(const DirectoryProblem& problem) {
+    if (problem.message.empty()) {
         return;
     }
-    if (text[0] == '4') {
-        throw IoError(text.substr(1));
+    if (problem.io) {
+        throw IoError(problem.message);
     }
-    throw InputError(text.substr(1));
+    throw InputError(problem.message);
 }
 
 // The directory exists and can be written into, or its nearest existing
@@ -82,11 +91,11 @@ std::string checkOutputDirectory(const CaseConfig& config, const Comm& comm, boo
     if (comm.isRoot()) {
         problem = outputDirectoryProblem(config, restart);
     }
-    if (!problem.message.empty() && !problem.io) {
-        return problem.message; // a note, the same on every rank
+    problem = shareProblem(comm, problem);
+    if (!problem.io) {
+        return problem.message; // a note (or nothing), the same on every rank
     }
-    throwOnEveryRank(comm, problem);
-    return "";
+    throw IoError(problem.message);
 }
 
 void prepareOutputDirectory(const CaseConfig& config, const Comm& comm, bool restart) {
@@ -98,7 +107,7 @@ void prepareOutputDirectory(const CaseConfig& config, const Comm& comm, bool res
             problem = {"output.directory: cannot create '" + config.output.directory + "': " + ec.message(), true};
         }
     }
-    throwOnEveryRank(comm, problem);
+    throwIfAny(shareProblem(comm, problem));
 }
 
 MonitorWriter::MonitorWriter(const CaseConfig& config, const Comm& comm, long long resumeStep)

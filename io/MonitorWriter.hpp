@@ -42,7 +42,7 @@ void prepareOutputDirectory(const CaseConfig& config, const Comm& comm, bool res
 // or else its nearest existing ancestor, must be a directory this process
 // can write into (IoError otherwise). A previous run's files are not an
 // error here (a dry run plans, e.g. for another rank count): what the run
-// would say about them is returned, on rank 0, "" when nothing. Collective.
+// would say about them is returned ("" when nothing). Collective.
 std::string checkOutputDirectory(const CaseConfig& config, const Comm& comm, bool restart = false);
 
 } // namespace cubefsi

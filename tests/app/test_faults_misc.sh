@@ -123,6 +123,9 @@ expect 2 4 "--restart latest: no readable checkpoint" "$cavity" "${small[@]}" --
 ck=$work/ck
 expect 2 0 "finished: " "$cavity" "${small[@]}" --set output.directory="$ck" --set time.end=0.1 \
   --set checkpoint.every_steps=4
+# A dry run into another run's folder only notes what the run would refuse.
+expect 2 0 "note (the run itself would stop with exit 2): output.directory: '$ck' holds the files of a previous run" \
+  "$cavity" "${small[@]}" --set output.directory="$ck" --dry-run
 latest=$work/latest.h5
 cp "$(find "$ck/checkpoints" -name 'checkpoint_*.h5' | sort | tail -1)" "$latest"
 expect 2 2 "time.end = 0.1 is not after the checkpoint's time" "$cavity" "${small[@]}" \

@@ -48,9 +48,9 @@ TEST_CASE("a tab in the indentation is named with its line") {
 }
 
 TEST_CASE("legal tabs and valid text are not problems") {
-    CHECK_FALSE(findYamlTextProblem("a: [1,\n\t2]\n"));          // inside a flow list
-    CHECK_FALSE(findYamlTextProblem("a: |\n  x\n  \ty\n"));     // content of a block scalar
-    CHECK_FALSE(findYamlTextProblem("a:\tb\n"));                 // separation inside a line
+    CHECK_FALSE(findYamlTextProblem("a: [1,\n\t2]\n"));     // inside a flow list
+    CHECK_FALSE(findYamlTextProblem("a: |\n  x\n  \ty\n")); // content of a block scalar
+    CHECK_FALSE(findYamlTextProblem("a:\tb\n"));            // separation inside a line
     CHECK_FALSE(findYamlTextProblem(""));
     // A syntax error without a tab is left to the caller's parse.
     CHECK_FALSE(findYamlTextProblem("a: [1, 2\n"));
