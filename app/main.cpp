@@ -7,6 +7,7 @@
 #include "app/MemoryEstimate.hpp"
 #include "app/NumericalFailure.hpp"
 #include "app/RestartCase.hpp"
+#include "app/RunChecks.hpp"
 #include "app/RunControl.hpp"
 #include "core/MeshSetup.hpp"
 #include "core/Simulation.hpp"
@@ -25,6 +26,7 @@
 #include <csignal>
 #include <cstdio>
 #include <sys/resource.h>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <utility>
@@ -37,20 +39,26 @@ namespace {
 // Rank 0 reads the file; every rank gets the text or the same InputError.
 std::string readCaseText(const Comm& comm, const std::string& path) {
     std::string text;
-    int ok = 1;
+    std::string problem;
     if (comm.isRoot()) {
-        std::ifstream in(path, std::ios::binary);
-        if (!in) {
-            ok = 0;
+        std::error_code ec;
+        std::ifstream in;
+        if (std::filesystem::is_directory(path, ec)) {
+            // A directory opens on Linux and reads as empty text.
+            problem = "'" + path + "' is a directory, not a case file";
         } else {
+            in.open(path, std::ios::binary);
             std::ostringstream s;
             s << in.rdbuf();
             text = s.str();
+            if (!in) {
+                problem = "cannot read case file '" + path + "'";
+            }
         }
     }
-    MPI_Bcast(&ok, 1, MPI_INT, 0, comm.raw());
-    if (!ok) {
-        throw InputError("cannot read case file '" + path + "'");
+    comm.broadcast(problem);
+    if (!problem.empty()) {
+        throw InputError(problem);
     }
     comm.broadcast(text);
     return text;
@@ -122,7 +130,9 @@ int run(const Comm& comm, int argc, char** argv) {
     std::string restartFile;
     if (!cl.restart.empty()) {
         restartFile = cl.restart == "latest" ? latestCheckpoint(config, comm) : cl.restart;
-        config = restartCase(config, readCheckpointHeader(restartFile, comm), restartFile, cl.overrides, out);
+        const CheckpointHeader header = readCheckpointHeader(restartFile, comm);
+        config = restartCase(config, header, restartFile, cl.overrides, out);
+        checkRestartHasWork(config, header);
     }
     const int ranks = cl.dryRun && cl.dryRunRanks > 0 ? cl.dryRunRanks : comm.size();
     validateForRanks(config, ranks);
@@ -144,6 +154,7 @@ int run(const Comm& comm, int argc, char** argv) {
             const Partition part = buildPartition(config, grid, comm, &particles);
             printDecomposition(out, config, grid, part, particles);
         }
+        checkDryRunFiles(out, cl, config, comm);
         out << "dry run: case is valid\n";
         return ExitOk;
     }

@@ -2,14 +2,88 @@
 
 #include "core/base/Error.hpp"
 
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iomanip>
 #include <regex>
 
+#include <unistd.h>
+
 namespace cubefsi {
 
 namespace {
+
+// What keeps a run from using its output directory, seen on rank 0; every
+// rank then throws the same error.
+struct DirectoryProblem {
+    std::string message;
+    bool io = false; // IoError (exit 4) rather than InputError (exit 2)
+};
+
+// Rank 0's problem on every rank (it travels as one string: the exit
+// status's digit, then the message).
+DirectoryProblem shareProblem(const Comm& comm, const DirectoryProblem& problem) {
+    std::string text = problem.message.empty() ? "" : (problem.io ? "4" : "2") + problem.message;
+    comm.broadcast(text);
+    if (text.empty()) {
+        return {};
+    }
+    return {text.substr(1), text[0] == '4'};
+}
+
+void throwIfAny(const DirectoryProblem& problem) {
+    if (problem.message.empty()) {
+        return;
+    }
+    if (problem.io) {
+        throw IoError(problem.message);
+    }
+    throw InputError(problem.message);
+}
+
+// The directory exists and can be written into, or its nearest existing
+// ancestor is a directory that can (so that it can be created); nothing is
+// created.
+DirectoryProblem usableDirectory(const std::filesystem::path& dir) {
+    const std::string prefix = "output.directory: cannot create '" + dir.string() + "': ";
+    std::error_code ec;
+    std::filesystem::path existing = dir;
+    while (!existing.empty() && !std::filesystem::exists(existing, ec)) {
+        if (ec) {
+            return {prefix + ec.message(), true};
+        }
+        existing = existing.parent_path();
+    }
+    if (existing.empty()) {
+        existing = ".";
+    }
+    if (!std::filesystem::is_directory(existing, ec)) {
+        if (existing == dir) {
+            return {"output.directory: '" + dir.string() + "' exists and is not a directory", true};
+        }
+        return {prefix + "'" + existing.string() + "' is not a directory", true};
+    }
+    if (::access(existing.c_str(), W_OK | X_OK) != 0) {
+        const std::string what = existing == dir ? "cannot write into '" + dir.string() + "'"
+                                                 : "cannot create '" + dir.string() + "' in '" + existing.string() + "'";
+        return {"output.directory: " + what + ": " + std::strerror(errno), true};
+    }
+    return {};
+}
+
+DirectoryProblem outputDirectoryProblem(const CaseConfig& config, bool restart) {
+    const std::filesystem::path dir(config.output.directory);
+    std::error_code ec;
+    if (std::filesystem::exists(dir / "monitors.csv", ec) && !config.output.overwrite && !restart) {
+        return {"output.directory: '" + dir.string() +
+                    "' holds the files of a previous run; choose another directory or set "
+                    "output.overwrite: true (e.g. --set output.overwrite=true)",
+                false};
+    }
+    return usableDirectory(dir);
+}
 
 // The files a run writes into its output folder (nothing else is touched):
 // a new run that overwrites must not inherit the old run's checkpoints, which
@@ -34,26 +108,31 @@ std::string removePreviousRun(const std::filesystem::path& dir) {
 
 } // namespace
 
-void prepareOutputDirectory(const CaseConfig& config, const Comm& comm, bool restart) {
-    std::string problem;
+std::string checkOutputDirectory(const CaseConfig& config, const Comm& comm, bool restart) {
+    DirectoryProblem problem;
     if (comm.isRoot()) {
-        const std::filesystem::path dir(config.output.directory);
+        problem = outputDirectoryProblem(config, restart);
+    }
+    problem = shareProblem(comm, problem);
+    if (!problem.io) {
+        return problem.message; // a note (or nothing), the same on every rank
+    }
+    throw IoError(problem.message);
+}
+
+void prepareOutputDirectory(const CaseConfig& config, const Comm& comm, bool restart) {
+    DirectoryProblem problem;
+    if (comm.isRoot()) {
+        problem = outputDirectoryProblem(config, restart);
+        if (problem.message.empty() && config.output.overwrite && !restart) {
+            problem = {removePreviousRun(config.output.directory), true};
+        }
         std::error_code ec;
-        if (std::filesystem::exists(dir / "monitors.csv") && !config.output.overwrite && !restart) {
-            problem = "output.directory: '" + dir.string() +
-                      "' holds the files of a previous run; choose another directory or set "
-                      "output.overwrite: true (e.g. --set output.overwrite=true)";
-        } else if (config.output.overwrite && !restart) {
-            problem = removePreviousRun(dir);
-        }
-        if (problem.empty() && !std::filesystem::create_directories(dir, ec) && ec) {
-            problem = "output.directory: cannot create '" + dir.string() + "': " + ec.message();
+        if (problem.message.empty() && !std::filesystem::create_directories(config.output.directory, ec) && ec) {
+            problem = {"output.directory: cannot create '" + config.output.directory + "': " + ec.message(), true};
         }
     }
-    comm.broadcast(problem);
-    if (!problem.empty()) {
-        throw InputError(problem);
-    }
+    throwIfAny(shareProblem(comm, problem));
 }
 
 MonitorWriter::MonitorWriter(const CaseConfig& config, const Comm& comm, long long resumeStep)

@@ -10,3 +10,5 @@ add_test(NAME faults_limits COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_faults
 set_tests_properties(faults_limits PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app;faults")
 add_test(NAME faults_failures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_faults_failures.sh $<TARGET_FILE:cubefsi>)
 set_tests_properties(faults_failures PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app;faults")
+add_test(NAME faults_misc COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_faults_misc.sh $<TARGET_FILE:cubefsi>)
+set_tests_properties(faults_misc PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app;faults")
