@@ -47,17 +47,13 @@ CaseConfig restartCase(const CaseConfig& fromFile, const CheckpointHeader& heade
                          "' (the checkpoint's state is laid out for its mesh, domain and bodies); only other keys, "
                          "e.g. time.end, may change");
     }
+    // The name says which case this is; its mesh may differ from the case
+    // file's when the first run set it with --set.
+    if (fromFile.name != stored.name) {
+        throw IoError("'" + checkpoint + "' is from another case: it was written by case '" + stored.name +
+                      "', the case file is '" + fromFile.name + "'");
+    }
     const std::vector<std::string> differ = differingKeys(fromFile, config);
-    std::vector<std::string> otherCase;
-    for (const std::string& key : differ) {
-        if (fixedByCheckpoint(key)) {
-            otherCase.push_back(key);
-        }
-    }
-    if (!otherCase.empty()) {
-        throw IoError("'" + checkpoint + "' is from another case: the case file differs from the case stored in it in " +
-                      joined(otherCase) + " (the mesh, the domain and the bodies must be the same)");
-    }
     if (!differ.empty()) {
         out << "note: the case file differs from the case stored in the checkpoint in " << joined(differ)
             << "; the stored case is run (change a key with --set KEY=VALUE)\n";

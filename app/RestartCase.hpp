@@ -3,8 +3,8 @@
 // applied on top. So `--restart` needs no repetition of the first run's
 // overrides, and --set may still change what can change mid-run (time.end,
 // output, checkpoints, monitors, physical parameters); the mesh, the domain
-// and the bodies' geometry cannot change (exit 2), and a case file that
-// differs from the stored case in them is another case (exit 4).
+// and the bodies' geometry cannot change (exit 2). A case file of another
+// name is another case (exit 4).
 #pragma once
 
 #include "core/base/Comm.hpp"

@@ -92,7 +92,7 @@ std::string removePreviousRun(const std::filesystem::path& dir) {
     const std::regex ours("(monitors\\.csv|snapshots\\.csv|fields\\.xmf|particles\\.xmf)(\\.tmp)?|"
                           "(snapshot|failure|checkpoint)_[0-9]+\\.h5(\\.tmp)?");
     std::error_code ec;
-    for (const std::filesystem::path folder : {dir, dir / "snapshots", dir / "checkpoints"}) {
+    for (const std::filesystem::path& folder : {dir, dir / "snapshots", dir / "checkpoints"}) {
         for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
             if (entry.is_regular_file() && std::regex_match(entry.path().filename().string(), ours)) {
                 std::error_code removed;

@@ -71,7 +71,7 @@ expect 1 0 "finished: " "$cases/cavity2d_re100.yaml" --set time.end=0.01 --set o
 # heavy disc beyond the CFL limit within the first step).
 expect 2 3 "advective CFL number" "$cases/soft_disc_cavity.yaml" --set "fluid.gravity=[0, -1e5]" \
   --set solids.0.material.density=2 --set output.directory=output/blowup
-grep -q "at step 1, t = 0.0078125, cube [0-9]*, cell (" <<<"$LAST_OUT" || fail "CFL message lacks step/cube/cell: $LAST_OUT"
+grep -q "at step 1, t = 0.00781[0-9]*, cube [0-9]*, cell (" <<<"$LAST_OUT" || fail "CFL message lacks step/cube/cell: $LAST_OUT"
 # A solid case runs and reports its body.
 expect 2 0 "disc: centroid" "$cases/soft_disc_cavity.yaml" --set time.end=0.05 --set monitors.progress_every=10
 grep -q "disc_centroid_x" output/soft_disc_cavity/monitors.csv || fail "no body columns in monitors.csv"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Numerical failures, body velocities and the progress line of cubefsi:
-#   (A) a NaN in the pressure solve (a lid velocity of 1e306, accepted, whose
-#       viscous flux overflows) and a pressure solve that cannot converge:
+#   (A) a non-finite pressure solve (a lid velocity of 1e200 for at most 20
+#       steps, accepted, whose advective flux overflows) and a pressure solve
+#       that cannot converge:
 #       exit 3, the message names the solver, step, time, cube, cell and
 #       position, the same at 1 and 3 ranks;
 #   (B) at that failure: the failure state as the last snapshot (readable,
@@ -37,12 +38,12 @@ has() { grep -qF -- "$1" <<<"$out" || fail "$2: output lacks '$1'"; }
 # ---- (A) the first bad cell of the pressure solve, named the same at any rank count
 cavity=("$cases/cavity2d_re100.yaml" --set mesh.cubes=[4,4] --set mesh.cells_per_cube=8
         --set fluid.viscous_time_integration=explicit --quiet)
-blowup=(--set "boundary.y_hi.velocity=[1e306,0]" --set time.cfl=null --set time.dt=0.01)
+blowup=(--set "boundary.y_hi.velocity=[1e200,0]" --set time.max_steps=20)
 declare -A message
 for np in 1 3; do
   run "$np" "${cavity[@]}" "${blowup[@]}" --set output.directory=nan$np
   [ "$rc" -eq 3 ] || fail "(A) np=$np: NaN in the Poisson solve: exit $rc, expected 3"
-  for f in "pressure solver multigrid: NaN/Inf in the right-hand side" "at step 1, t = 0.01" "cube 12, cell (0, 7)" \
+  for f in "pressure solver multigrid: NaN/Inf in the right-hand side" "at step 1, t = 1.5625e-202" "cube 12, cell (0, 7)" \
            "global cell (0, 31)" "x = (0.015625, 0.984375)"; do
     has "$f" "(A) np=$np"
   done

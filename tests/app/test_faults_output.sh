@@ -109,10 +109,12 @@ RC=$?
 [ "$RC" -eq 0 ] || fail "resume: the stopped run exit $RC"
 command=$(sed -n 's/^resume with: //p' resume.log)
 grep -q -- "--restart rs/checkpoints/checkpoint_" <<<"$command" || fail "resume: printed command '$command'"
-# As printed, with the program's path and a shorter end time added.
+# As printed, with the program's path and a bound of 5 more steps added.
+stopped=$(sed -n 's/^stopped by .* at step \([0-9]*\),.*/\1/p' resume.log)
 command=${command/ cubefsi / $exe }
 # shellcheck disable=SC2046,SC2086
-OUT=$(timeout 120 mpirun $(cubefsi_mpirun_flags 2) ${command#mpirun -n 2 } --set time.end=0.3 --quiet 2>&1)
+OUT=$(timeout 120 mpirun $(cubefsi_mpirun_flags 2) ${command#mpirun -n 2 } --set time.max_steps=$((stopped + 5)) \
+  --quiet 2>&1)
 RC=$?
 [ "$RC" -eq 0 ] || { fail "resume: the printed command failed with exit $RC"; echo "$OUT" | tail -3; }
 grep -q "viscosity: 0.02" <<<"$(/usr/bin/python3 -c "

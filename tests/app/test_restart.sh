@@ -119,8 +119,8 @@ after=$(cd "$bad" && find . -type f -exec md5sum {} + | sort)
 # shellcheck disable=SC2046
 out=$(mpirun $(cubefsi_mpirun_flags 1) "$exe" "$cases/cavity2d_re100.yaml" --set mesh.cubes=[4,4] \
   --set mesh.cells_per_cube=8 --set output.directory="$work/c-fluid" --quiet --restart "$bad/good.h5" 2>&1)
-[ $? -eq 4 ] && grep -qF "is from another case: the case file differs from the case stored in it in" <<<"$out" &&
-  grep -qF "solids" <<<"$out" || fail "(c) other case (bodies): $out"
+[ $? -eq 4 ] && grep -qF "is from another case: it was written by case 'soft_disc_cavity'" <<<"$out" ||
+  fail "(c) other case: $out"
 
 # ---- kill -9 while writing: the previous checkpoint survives
 kill9=$work/kill9
