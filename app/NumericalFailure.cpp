@@ -16,7 +16,7 @@ void writeFailureState(const NumericalError& error, const Simulation& simulation
     }
     if (!lastCheckpoint.empty()) {
         out << "last good checkpoint " << lastCheckpoint << "; continue from it with: mpirun -n " << comm.size()
-            << " cubefsi " << casePath << " --restart latest\n";
+            << " cubefsi " << casePath << " --restart " << lastCheckpoint << "\n";
     }
     out << std::flush;
 }
