@@ -1,5 +1,6 @@
 #include "core/FluidSolver.hpp"
 
+#include "core/base/Ab2.hpp"
 #include "core/base/Error.hpp"
 
 #include <algorithm>
@@ -219,13 +220,9 @@ void FluidSolver::predict(double dt, FluidStepStats& stats) {
     } else {
         momentumRhs(m_rhs);
     }
-    Real b0 = 1.0;
-    Real b1 = 0.0;
-    if (m_state.hasRhsHistory) {
-        const Real ratio = dt / m_state.dtPrev;
-        b0 = 1.0 + 0.5 * ratio;
-        b1 = 0.5 * ratio;
-    }
+    const Ab2Weights ab2 = ab2Weights(dt, m_state.hasRhsHistory ? m_state.dtPrev : 0.0);
+    const Real b0 = ab2.current;
+    const Real b1 = ab2.previous;
     const Real explicitViscous = implicit ? 1.0 - m_viscous->theta() : 0.0;
     // The guess takes the viscous change at t^n (forward Euler) unless the
     // operator is stiff, where forward Euler would amplify the grid modes.

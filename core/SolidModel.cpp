@@ -1,7 +1,7 @@
 #include "core/SolidModel.hpp"
 
+#include "core/base/Ab2.hpp"
 #include "core/base/ExactSum.hpp"
-
 #include "core/base/Error.hpp"
 #include "core/SolidSeeding.hpp"
 
@@ -103,12 +103,9 @@ void SolidModel::sampleVelocity() {
 
 void SolidModel::advect(double dt) {
     ParticleContainer& particles = m_state.particles;
-    Real b0 = 1.0;
-    Real b1 = 0.0;
-    if (m_state.particleDtPrev > 0.0) {
-        b0 = 1.0 + 0.5 * dt / m_state.particleDtPrev;
-        b1 = 0.5 * dt / m_state.particleDtPrev;
-    }
+    const Ab2Weights ab2 = ab2Weights(dt, m_state.particleDtPrev);
+    const Real b0 = ab2.current;
+    const Real b1 = ab2.previous;
     const CubeGrid& grid = m_state.grid();
     const Vec3 lo = grid.lo();
     const Vec3 hi = grid.hi();
