@@ -48,10 +48,33 @@ if(NOT CUBEFSI_GIT_DESCRIBE)
   set(CUBEFSI_GIT_DESCRIBE "unknown")
 endif()
 
-# Layers, bottom up; each folder is one library and depends only downward.
+# cubefsi_include_root(TARGET FOLDER): TARGET's headers are FOLDER/*.hpp, and
+# TARGET exports an include root that holds those headers and nothing else
+# (symbolic links under build/include-roots/TARGET/FOLDER). A library thus
+# sees only its own headers and those of the libraries it links, so an
+# include of a layer above, or of a sibling, does not compile.
+function(cubefsi_include_root target folder)
+  set(root ${CMAKE_BINARY_DIR}/include-roots/${target})
+  file(REMOVE_RECURSE ${root})
+  file(MAKE_DIRECTORY ${root}/${folder})
+  file(GLOB headers CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${folder}/*.hpp)
+  foreach(header ${headers})
+    get_filename_component(name ${header} NAME)
+    file(CREATE_LINK ${header} ${root}/${folder}/${name} SYMBOLIC)
+  endforeach()
+  target_include_directories(${target} PUBLIC ${root})
+endfunction()
+
+# Layers, bottom up; each folder is one library and links only downward:
+#   core/base < cube < particles < core/state < core/poisson < core/fluid,
+#   core/state < core/solid;  core (Simulation) < io < app.
 add_subdirectory(core/base)
 add_subdirectory(cube)
 add_subdirectory(particles)
+add_subdirectory(core/state)
+add_subdirectory(core/poisson)
+add_subdirectory(core/fluid)
+add_subdirectory(core/solid)
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(app)

@@ -1,5 +1,5 @@
 add_library(cubefsi_app_lib CommandLine.cpp Decomposition.cpp MemoryEstimate.cpp NumericalFailure.cpp RestartCase.cpp RunChecks.cpp RunControl.cpp)
-target_include_directories(cubefsi_app_lib PUBLIC ${CMAKE_SOURCE_DIR})
+cubefsi_include_root(cubefsi_app_lib app)
 target_link_libraries(cubefsi_app_lib PUBLIC cubefsi_io cubefsi_core)
 
 add_executable(cubefsi main.cpp)

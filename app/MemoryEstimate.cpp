@@ -1,6 +1,6 @@
 #include "app/MemoryEstimate.hpp"
 
-#include "core/SimulationState.hpp"
+#include "core/state/SimulationState.hpp"
 #include "core/base/Error.hpp"
 #include "cube/Partition.hpp"
 

@@ -13,7 +13,7 @@
 //   mpirun -n P cubefsi-poisson-bench [--dim 3] [--cells 128] [--cube 16]
 //       [--ratio 1000] [--solver multigrid|mgcg|rbsor] [--tolerance 1e-8]
 //       [--repeat 3]
-#include "core/PoissonSolver.hpp"
+#include "core/poisson/PoissonFactory.hpp"
 #include "core/base/Comm.hpp"
 #include "core/base/Error.hpp"
 #include "cube/BoundaryFill.hpp"
@@ -166,7 +166,7 @@ int run(const Options& o, const Comm& comm) {
     config.multigridSweeps = o.sweeps;
     config.multigridOmega = o.omega;
     config.maxIterations = o.solver == PoissonSolverKind::RbSor ? 1000000 : 200;
-    const auto solver = PoissonSolver::create(config, grid, part, comm, halo, fill);
+    const auto solver = makePoissonSolver(config, grid, part, comm, halo, fill);
     std::vector<double> setTimes;
     std::vector<double> solveTimes;
     PoissonStats stats;

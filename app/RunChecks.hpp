@@ -5,7 +5,7 @@
 #pragma once
 
 #include "app/CommandLine.hpp"
-#include "core/CaseParameters.hpp"
+#include "core/state/CaseParameters.hpp"
 #include "core/base/Comm.hpp"
 #include "io/Checkpoint.hpp"
 

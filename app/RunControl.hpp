@@ -12,8 +12,8 @@
 // agrees. afterStep() is collective.
 #pragma once
 
-#include "core/CaseParameters.hpp"
-#include "core/SimulationState.hpp"
+#include "core/state/CaseParameters.hpp"
+#include "core/state/SimulationState.hpp"
 #include "core/base/Comm.hpp"
 #include "core/base/TimeSchedule.hpp"
 

@@ -9,7 +9,7 @@
 #include "app/RestartCase.hpp"
 #include "app/RunChecks.hpp"
 #include "app/RunControl.hpp"
-#include "core/MeshSetup.hpp"
+#include "core/state/MeshSetup.hpp"
 #include "core/Simulation.hpp"
 #include "core/base/Comm.hpp"
 #include "core/base/CommCounters.hpp"

@@ -1,7 +1,9 @@
 #include "core/Simulation.hpp"
 
-#include "core/ExactSolutions.hpp"
-#include "core/MeshSetup.hpp"
+#include "core/poisson/PoissonFactory.hpp"
+
+#include "core/fluid/ExactSolutions.hpp"
+#include "core/state/MeshSetup.hpp"
 #include "core/TimeStepControl.hpp"
 #include "core/base/Error.hpp"
 
@@ -84,7 +86,7 @@ void Simulation::buildSolvers() {
         m_halo = std::make_unique<HaloExchanger>(s.grid(), s.partition(), m_comm, s.layout(), kGhostWidth);
         m_boundary = std::make_unique<BoundaryFill>(s.grid(), s.partition(), makeFaceBoundaries(m_config));
     }
-    m_poisson = PoissonSolver::create(m_config.poisson, s.grid(), s.partition(), m_comm, *m_halo, *m_boundary);
+    m_poisson = makePoissonSolver(m_config.poisson, s.grid(), s.partition(), m_comm, *m_halo, *m_boundary);
     const auto& g = m_config.fluid.gravity;
     m_viscous.reset();
     if (m_config.fluid.viscousIntegration == ViscousIntegration::CrankNicolson) {
@@ -263,7 +265,7 @@ bool Simulation::maybeRebalance(std::ostream& progress) {
     if (before.particles <= m_config.partition.rebalanceThreshold) {
         return false;
     }
-    // The same weights as the initial partition (core/MeshSetup), with the
+    // The same weights as the initial partition (core/state/MeshSetup), with the
     // particles where they are now; every rank gets the same owners.
     const Partition built = Partition::build(s.grid(), m_comm, {}, particles);
     Partition next(s.grid(), Partition::matchLabels(built.owners(), s.partition().owners(), m_comm.size()),

@@ -3,12 +3,12 @@
 // the method's recipe. All calls are collective.
 #pragma once
 
-#include "core/CaseParameters.hpp"
-#include "core/FluidSolver.hpp"
-#include "core/PoissonSolver.hpp"
-#include "core/SolidModel.hpp"
-#include "core/SimulationState.hpp"
-#include "core/ViscousSolver.hpp"
+#include "core/state/CaseParameters.hpp"
+#include "core/fluid/FluidSolver.hpp"
+#include "core/poisson/PoissonSolver.hpp"
+#include "core/solid/SolidModel.hpp"
+#include "core/state/SimulationState.hpp"
+#include "core/fluid/ViscousSolver.hpp"
 #include "core/base/Comm.hpp"
 #include "core/base/Timer.hpp"
 #include "cube/BoundaryFill.hpp"
@@ -35,7 +35,7 @@ public:
     // leaves particles empty and the fields at rest; the caller fills state()
     // (io/Checkpoint) and then calls restored().
     enum class Start { Fresh, FromCheckpoint };
-    // The partition of buildPartition(config, makeGrid(config), comm) (core/MeshSetup).
+    // The partition of buildPartition(config, makeGrid(config), comm) (core/state/MeshSetup).
     Simulation(const CaseConfig& config, const Comm& comm, Start start = Start::Fresh);
     // With a partition the caller built (and printed) already, so it is not
     // computed twice; it must be for this case's grid and comm.

@@ -1,8 +1,8 @@
 #include "core/TimeStepControl.hpp"
 
-#include "core/CellLocation.hpp"
-#include "core/ExactSolutions.hpp"
-#include "core/SolidModel.hpp"
+#include "core/state/CellLocation.hpp"
+#include "core/fluid/ExactSolutions.hpp"
+#include "core/solid/SolidModel.hpp"
 #include "core/base/Error.hpp"
 
 #include <algorithm>

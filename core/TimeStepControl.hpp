@@ -26,8 +26,8 @@
 //   elasticity  h / sqrt(G / rho_s)  (once solids exist)
 #pragma once
 
-#include "core/CaseParameters.hpp"
-#include "core/SimulationState.hpp"
+#include "core/state/CaseParameters.hpp"
+#include "core/state/SimulationState.hpp"
 #include "core/base/Comm.hpp"
 
 namespace cubefsi {

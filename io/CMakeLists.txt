@@ -1,5 +1,5 @@
 add_library(cubefsi_io CaseConfig.cpp CaseChecks.cpp CaseReader.cpp Checkpoint.cpp MonitorWriter.cpp ParallelFile.cpp SnapshotWriter.cpp TextFile.cpp)
-target_include_directories(cubefsi_io PUBLIC ${CMAKE_SOURCE_DIR})
+cubefsi_include_root(cubefsi_io io)
 target_include_directories(cubefsi_io SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(cubefsi_io PRIVATE ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})
 target_link_libraries(cubefsi_io PUBLIC cubefsi_core yaml-cpp ${HDF5_C_LIBRARIES})

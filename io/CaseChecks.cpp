@@ -1,6 +1,6 @@
 #include "io/CaseChecks.hpp"
 
-#include "core/SolidSeeding.hpp"
+#include "core/state/SolidSeeding.hpp"
 #include "core/TimeStepControl.hpp"
 #include "io/CaseConfig.hpp"
 #include "particles/ShapeGeometry.hpp"

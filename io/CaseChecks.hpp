@@ -11,7 +11,7 @@
 // deterministic, like the rest of parsing.
 #pragma once
 
-#include "core/CaseParameters.hpp"
+#include "core/state/CaseParameters.hpp"
 #include "io/CaseReader.hpp"
 
 #include <string>

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "core/CaseParameters.hpp"
+#include "core/state/CaseParameters.hpp"
 #include "cube/FaceType.hpp"
 
 namespace cubefsi {

@@ -7,8 +7,8 @@
 // of each cube's range. All functions are collective.
 #pragma once
 
-#include "core/CaseParameters.hpp"
-#include "core/SimulationState.hpp"
+#include "core/state/CaseParameters.hpp"
+#include "core/state/SimulationState.hpp"
 #include "core/base/Comm.hpp"
 
 #include <string>

@@ -6,7 +6,7 @@
 // rank gets the same verdict); write() is collective (diagnostics reduce).
 #pragma once
 
-#include "core/CaseParameters.hpp"
+#include "core/state/CaseParameters.hpp"
 #include "core/Simulation.hpp"
 #include "core/base/Comm.hpp"
 

@@ -11,7 +11,7 @@
 // Construction and write() are collective.
 #pragma once
 
-#include "core/CaseParameters.hpp"
+#include "core/state/CaseParameters.hpp"
 #include "core/Simulation.hpp"
 #include "core/base/Comm.hpp"
 #include "core/base/TimeSchedule.hpp"

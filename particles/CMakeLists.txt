@@ -8,5 +8,5 @@ add_library(cubefsi_particles
   Seeding.cpp
   Migration.cpp
   Transfer.cpp)
-target_include_directories(cubefsi_particles PUBLIC ${CMAKE_SOURCE_DIR})
+cubefsi_include_root(cubefsi_particles particles)
 target_link_libraries(cubefsi_particles PUBLIC cubefsi_cube)

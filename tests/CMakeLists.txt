@@ -10,7 +10,7 @@ endif()
 
 add_library(cubefsi_test_main STATIC support/MpiCatchMain.cpp)
 target_link_libraries(cubefsi_test_main PUBLIC Catch2::Catch2 cubefsi_base)
-target_include_directories(cubefsi_test_main PUBLIC ${CMAKE_SOURCE_DIR})
+cubefsi_include_root(cubefsi_test_main tests/support)
 
 set(CUBEFSI_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 

@@ -1,5 +1,5 @@
 add_library(cubefsi_base Comm.cpp ExactSum.cpp Log.cpp)
-target_include_directories(cubefsi_base PUBLIC ${CMAKE_SOURCE_DIR})
+cubefsi_include_root(cubefsi_base core/base)
 target_link_libraries(cubefsi_base PUBLIC MPI::MPI_C Eigen3::Eigen)
 target_compile_definitions(cubefsi_base PUBLIC CUBEFSI_VERSION="${PROJECT_VERSION}-${CUBEFSI_GIT_DESCRIBE}")
 # The deprecated MPI C++ bindings are not used; keep them out of every TU.

@@ -9,13 +9,13 @@
 // Every expected value is independent of the rank count, and every REQUIRE
 // tests a value that is identical on all ranks (global reductions), so a
 // failure never leaves some ranks waiting in a collective.
-#include "core/Multigrid.hpp"
-#include "core/PoissonCoarseSolver.hpp"
-#include "core/PoissonLevel.hpp"
-#include "core/PoissonMultigrid.hpp"
-#include "core/PoissonSolver.hpp"
-#include "core/PoissonTransfer.hpp"
-#include "core/ReplicatedCoarseSolver.hpp"
+#include "core/poisson/Multigrid.hpp"
+#include "core/poisson/PoissonCoarseSolver.hpp"
+#include "core/poisson/PoissonLevel.hpp"
+#include "core/poisson/PoissonMultigrid.hpp"
+#include "core/poisson/PoissonFactory.hpp"
+#include "core/poisson/PoissonTransfer.hpp"
+#include "core/poisson/ReplicatedCoarseSolver.hpp"
 #include "core/base/Comm.hpp"
 #include "core/base/Error.hpp"
 #include "cube/BoundaryFill.hpp"
@@ -297,7 +297,7 @@ struct Run {
 };
 
 Run solveOn(Problem& pr, PoissonSolverKind kind, double tolerance, int maxIterations) {
-    auto solver = PoissonSolver::create(config(kind, tolerance, maxIterations), pr.grid, pr.part,
+    auto solver = makePoissonSolver(config(kind, tolerance, maxIterations), pr.grid, pr.part,
                                         pr.comm, pr.halo, pr.fill);
     solver->setDensity(pr.rho);
     pr.p.fill(0.0);
@@ -331,7 +331,7 @@ ErrorNorms manufacturedError(const ProblemSpec& s, PoissonSolverKind kind) {
         return beta * (m.lap(x) + 0.5 * lambda * cosProductGrad(x, s.dim).dot(m.grad(x)));
     });
     auto solver =
-        PoissonSolver::create(config(kind, 1e-10, 100), pr.grid, pr.part, comm, pr.halo, pr.fill);
+        makePoissonSolver(config(kind, 1e-10, 100), pr.grid, pr.part, comm, pr.halo, pr.fill);
     solver->setDensity(pr.rho);
     pr.p.fill(0.0);
     const PoissonStats stats = solver->solve(pr.p, pr.rhs);
@@ -576,7 +576,7 @@ TEST_CASE("Poisson: non-convergence and NaN throw NumericalError", "[poisson][mp
     for (PoissonSolverKind kind :
          {PoissonSolverKind::RbSor, PoissonSolverKind::Multigrid, PoissonSolverKind::MgCg}) {
         auto solver =
-            PoissonSolver::create(config(kind, 1e-10, 1), pr.grid, pr.part, comm, pr.halo, pr.fill);
+            makePoissonSolver(config(kind, 1e-10, 1), pr.grid, pr.part, comm, pr.halo, pr.fill);
         solver->setDensity(pr.rho);
         pr.p.fill(0.0);
         REQUIRE_THROWS_AS(solver->solve(pr.p, pr.rhs), NumericalError);
@@ -588,7 +588,7 @@ TEST_CASE("Poisson: non-convergence and NaN throw NumericalError", "[poisson][mp
     if (pr.part.isMine(0)) {
         pr.rhs.view(pr.part.localIndex(0))(1, 2) = std::numeric_limits<double>::quiet_NaN();
     }
-    auto solver = PoissonSolver::create(config(PoissonSolverKind::MgCg, 1e-10, 50), pr.grid,
+    auto solver = makePoissonSolver(config(PoissonSolverKind::MgCg, 1e-10, 50), pr.grid,
                                         pr.part, comm, pr.halo, pr.fill);
     solver->setDensity(pr.rho);
     REQUIRE_THROWS_AS(solver->solve(pr.p, pr.rhs), NumericalError);
@@ -601,7 +601,7 @@ TEST_CASE("Poisson: zero rhs, converged guesses and valid ghosts on return", "[p
     pr.setDensity(blobDensity(s, kRatio, 2.0));
     for (PoissonSolverKind kind :
          {PoissonSolverKind::RbSor, PoissonSolverKind::Multigrid, PoissonSolverKind::MgCg}) {
-        auto solver = PoissonSolver::create(config(kind, 1e-8, 5000), pr.grid, pr.part, comm,
+        auto solver = makePoissonSolver(config(kind, 1e-8, 5000), pr.grid, pr.part, comm,
                                             pr.halo, pr.fill);
         solver->setDensity(pr.rho);
         // Zero rhs: p = 0 at once, whatever the guess.
@@ -644,7 +644,7 @@ TEST_CASE("Poisson: a constant rhs of a singular problem is the zero rhs", "[poi
     Problem pr(s, comm);
     pr.setDensity([](const Vec3&) { return 1.0; });
     pr.rhs.fill(0.7);
-    auto solver = PoissonSolver::create(config(PoissonSolverKind::Multigrid, 1e-8, 20), pr.grid,
+    auto solver = makePoissonSolver(config(PoissonSolverKind::Multigrid, 1e-8, 20), pr.grid,
                                         pr.part, comm, pr.halo, pr.fill);
     solver->setDensity(pr.rho);
     pr.p.fill(1.0);
@@ -1168,7 +1168,7 @@ TEST_CASE("Poisson: large sweeps and report", "[.large][poisson]") {
         pr.setDensity(blobDensity(s, kRatio, 2.0));
         setNoisyRhs(pr);
         for (PoissonSolverKind kind : {PoissonSolverKind::Multigrid, PoissonSolverKind::MgCg}) {
-            auto solver = PoissonSolver::create(config(kind, 1e-8, 50), pr.grid, pr.part, comm,
+            auto solver = makePoissonSolver(config(kind, 1e-8, 50), pr.grid, pr.part, comm,
                                                 pr.halo, pr.fill);
             const double t0 = MPI_Wtime();
             solver->setDensity(pr.rho);

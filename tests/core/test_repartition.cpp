@@ -5,7 +5,7 @@
 // explicit partitions (METIS, round robin, everything on one rank, reversed
 // blocks, back), in 2D and 3D, with empty sets and ranks without cubes; the
 // scalars stay; CubeRedistribution counts the cubes that changed owner.
-#include "core/SimulationState.hpp"
+#include "core/state/SimulationState.hpp"
 #include "core/base/Comm.hpp"
 #include "cube/CubeRedistribution.hpp"
 #include "cube/Partition.hpp"

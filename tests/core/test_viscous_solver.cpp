@@ -1,11 +1,11 @@
-// The implicit viscous solve (core/ViscousSolver):
+// The implicit viscous solve (core/fluid/ViscousSolver):
 //   - a manufactured solution of (rho/dt) u_m - theta div(c mu grad u_m) = f_m
 //     with variable rho and mu (c = 2 along m), walls carrying the exact
 //     values, or a periodic axis: second-order convergence in 2D and 3D;
 //   - the homogeneous rule of each component (velocityComponentBoundary) is
 //     the ghost rule BoundaryFill applies to the velocity, for every face type;
 //   - the same solution bit for bit on any rank count (against a serial solve).
-#include "core/ViscousSolver.hpp"
+#include "core/fluid/ViscousSolver.hpp"
 #include "core/base/Comm.hpp"
 #include "cube/BoundaryFill.hpp"
 #include "cube/HaloExchanger.hpp"

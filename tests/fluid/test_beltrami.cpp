@@ -1,7 +1,7 @@
 // 3D Ethier-Steinman Beltrami flow (docs/verification.md F2) with Dirichlet data
 // from the exact solution on every face: velocity errors at 16^3, 32^3, 48^3
 // converge at second order (dt proportional to h).
-#include "core/ExactSolutions.hpp"
+#include "core/fluid/ExactSolutions.hpp"
 #include "tests/support/FluidCases.hpp"
 
 #include <catch2/catch.hpp>

@@ -14,7 +14,7 @@
 #include "cube/Partition.hpp"
 #include "particles/Migration.hpp"
 #include "particles/Seeding.hpp"
-#include "tests/particles/ParticleTestUtil.hpp"
+#include "tests/support/ParticleTestUtil.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -9,7 +9,7 @@
 #include "core/base/Error.hpp"
 #include "cube/Partition.hpp"
 #include "particles/Seeding.hpp"
-#include "tests/particles/ParticleTestUtil.hpp"
+#include "tests/support/ParticleTestUtil.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -30,7 +30,7 @@
 #include "particles/Shape.hpp"
 #include "particles/Transfer.hpp"
 #include "particles/TransferWeights.hpp"
-#include "tests/particles/ParticleTestUtil.hpp"
+#include "tests/support/ParticleTestUtil.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -2,7 +2,7 @@
 // exact solution. "[couette]" (validation, scripts/validate.sh) runs h = 1/32
 // and 1/64 to t = 16 and 16.8 and compares u(y) at phases 0 and 0.8 with the
 // exact periodic solution; the suite runs a short start-up check.
-#include "core/ExactSolutions.hpp"
+#include "core/fluid/ExactSolutions.hpp"
 #include "core/TimeStepControl.hpp"
 #include "tests/support/FluidCases.hpp"
 #include "tests/support/SolidCases.hpp"

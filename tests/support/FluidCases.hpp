@@ -2,7 +2,7 @@
 // gather cell fields into global arrays for comparisons.
 #pragma once
 
-#include "core/CaseParameters.hpp"
+#include "core/state/CaseParameters.hpp"
 #include "core/Simulation.hpp"
 #include "core/base/Comm.hpp"
 

@@ -1,7 +1,7 @@
 // Case parameters for solid tests, built in code (no YAML).
 #pragma once
 
-#include "core/CaseParameters.hpp"
+#include "core/state/CaseParameters.hpp"
 
 #include <cstdlib>
 #include <stdexcept>

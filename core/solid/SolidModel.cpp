@@ -1,0 +1,539 @@
+#include "core/solid/SolidModel.hpp"
+
+#include "core/base/Ab2.hpp"
+#include "core/base/ExactSum.hpp"
+#include "core/base/Error.hpp"
+#include "core/state/SolidSeeding.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace cubefsi {
+
+namespace {
+
+// The stress deposited as (sum w V sigma_p, sum w V) normalised inside the
+// solid: the weighted mean of the particles' stress, scaled by the covered
+// fraction min(weight / full, 1) where the solid is partial; zero where no
+// particle reaches. Both stress transfers use it.
+inline Real normalisedInSolid(Real sum, Real weight, Real full) {
+    return weight > 0.0 ? sum / weight * std::min(weight / full, 1.0) : 0.0;
+}
+
+// Cubes to allocate for a field only one stress transfer uses: all of this
+// rank's when the case runs that transfer, none otherwise.
+int cubesFor(StressTransfer user, const CaseConfig& config, const SimulationState& state) {
+    return config.stressTransfer == user ? state.partition().numMyCubes() : 0;
+}
+
+} // namespace
+
+double elasticWaveSpeed(const MaterialConfig& material) {
+    return std::sqrt(material.shearModulus / material.density);
+}
+
+double dampedSolidViscosity(const MaterialConfig& material, double artificialViscosity, double h) {
+    return material.viscosity + artificialViscosity * material.density * elasticWaveSpeed(material) * h;
+}
+
+SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const Comm& comm, HaloExchanger& halo,
+                       BoundaryFill& boundary)
+    : m_config(config), m_state(state), m_comm(comm), m_halo(halo), m_boundary(boundary),
+      m_transfer(state.grid(), state.partition()), m_migration(state.grid(), state.partition(), comm),
+      m_dim(state.dimension()),
+      m_workLayout{state.dimension(), state.layout().n, 1},
+      m_workHalo(state.grid(), state.partition(), comm, m_workLayout, 1),
+      m_deformation(config, state, m_workLayout, m_workHalo, boundary, m_transfer),
+      m_cellWeight("cell_weight", m_workLayout, state.partition().numMyCubes(), 1),
+      // Only the face transfer needs these (4 components in 3D: ~39 B per cell).
+      m_faceWeight("face_weight", m_workLayout, cubesFor(StressTransfer::Faces, config, state), 1),
+      m_faceValues("face_values", m_workLayout, cubesFor(StressTransfer::Faces, config, state),
+                   state.dimension()),
+      // Only the cell transfer needs it (6 components in 3D: ~58 B per cell).
+      m_cellStress("cell_stress", m_workLayout, cubesFor(StressTransfer::Cells, config, state),
+                   state.dimension() * (state.dimension() + 1) / 2) {
+    // The marker particles sample the mesh at offsets that change as the solid
+    // moves; the transfers are then not adjoint to each other and a purely
+    // elastic solid (mu_s = 0) has grid modes that grow from round-off
+    // (measured in the Couette sandwich: rate ~2 per unit time at h = 1/32,
+    // ~5 at 1/64; Eastwood 1987 describes the same anti-diffusion of shifted
+    // particle quadrature). A Kelvin-Voigt damping alpha rho_s c_s h removes
+    // them; it vanishes as O(h) and, relative to the elastic stress, is
+    // alpha (omega h / c_s) for a motion of frequency omega.
+    const double h = state.grid().dx();
+    for (const SolidConfig& s : config.solids) {
+        m_materials.push_back(Material{s.material.density, s.material.shearModulus,
+                                       dampedSolidViscosity(s.material, config.artificialViscosity, h)});
+    }
+}
+
+void SolidModel::initialise() {
+    seedSolids(m_config, m_state.grid(), m_state.partition(), m_state.particles);
+    if (m_state.particles.globalCount(m_comm) == 0) {
+        throw InputError("solids: no particle was seeded; every body lies outside the domain or is thinner "
+                         "than the particle spacing");
+    }
+    update();
+}
+
+double SolidModel::maxWaveSpeed() const {
+    double c = 0.0;
+    for (const Material& m : m_materials) {
+        c = std::max(c, std::sqrt(m.shearModulus / m.density));
+    }
+    return c;
+}
+
+void SolidModel::sampleVelocity() {
+    ParticleContainer& particles = m_state.particles;
+    // Particle velocity: the projected face velocities (divergence-free), or
+    // the paper's cell-centred velocity.
+    if (m_config.particleVelocity == ParticleVelocity::Face) {
+        m_halo.exchange(m_state.faceVelocity);
+        m_boundary.fillFaceVector(m_state.faceVelocity);
+        m_transfer.interpolateFaceVelocity(m_state.faceVelocity, particles, m_velocity);
+    } else {
+        m_transfer.interpolateCells(m_state.velocity, particles, m_velocity);
+    }
+}
+
+void SolidModel::advect(double dt) {
+    ParticleContainer& particles = m_state.particles;
+    const Ab2Weights ab2 = ab2Weights(dt, m_state.particleDtPrev);
+    const Real b0 = ab2.current;
+    const Real b1 = ab2.previous;
+    const CubeGrid& grid = m_state.grid();
+    const Vec3 lo = grid.lo();
+    const Vec3 hi = grid.hi();
+    const Real margin = 1e-9 * grid.dx();
+    for (int l = 0; l < particles.numSets(); ++l) {
+        ParticleSet& set = particles.set(l);
+        for (int a = 0; a < m_dim; ++a) {
+            const std::span<Real> x = set.x(a);
+            const std::span<Real> vPrev = set.vPrev(a);
+            const std::span<const Real> v = m_velocity.values(l, a);
+            const bool wall = !grid.periodic(a);
+            for (std::size_t p = 0; p < x.size(); ++p) {
+                x[p] += dt * (b0 * v[p] - b1 * vPrev[p]);
+                // AB2 can overshoot a wall; a particle stays inside the domain.
+                if (wall) {
+                    x[p] = std::clamp(x[p], lo[a] + margin, hi[a] - margin);
+                }
+                vPrev[p] = v[p];
+            }
+        }
+    }
+    m_state.particleDtPrev = dt;
+    const ScopedTimer timed(m_migrationTimer);
+    migrate(particles, m_migration);
+}
+
+void SolidModel::update() {
+    // m_cellWeight is scratch here and in cellStressToFaces(); the volume
+    // fraction refills it last.
+    m_deformation.rebuild(m_cellWeight); // X to cells, F^-1 = dX/dx, F (extended two cells)
+    particleStress();             // F at particles (masked), sigma_p = G (F F^T - I)
+    if (m_config.stressTransfer == StressTransfer::Cells) {
+        cellStressToFaces();          // sigma_c = (sum w sigma / sum w) min(phi_c, 1); faces: mean of two cells
+    } else {
+        faceStress();                 // sigma_f = (sum w sigma / sum w) min(phi_f, 1)
+    }
+    volumeFractionAndMixture();   // phi, rho, mu (ghosts valid)
+}
+
+void SolidModel::particleStress() {
+    ParticleContainer& particles = m_state.particles;
+    const int d = m_dim;
+    // F straight into the particles' work arrays (row-major d x d components).
+    const long long unsupported =
+        m_transfer.interpolateCellsMasked(m_deformation.values(), m_deformation.mask(), particles, [&](int l, int c) {
+            return particles.set(l).defGrad(ParticleSet::defGradIndex(c / d, c % d));
+        });
+    m_unsupported = m_comm.sum(unsupported);
+    for (int l = 0; l < particles.numSets(); ++l) {
+        ParticleSet& set = particles.set(l);
+        const std::span<const int> body = set.bodies();
+        for (std::size_t p = 0; p < set.size(); ++p) {
+            Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
+            bool known = false;
+            for (int r = 0; r < d; ++r) {
+                for (int c = 0; c < d; ++c) {
+                    F(r, c) = set.defGrad(ParticleSet::defGradIndex(r, c))[p];
+                    known = known || F(r, c) != 0.0;
+                }
+            }
+            if (!known) {
+                F = Eigen::Matrix3d::Identity(); // no valid cell near: unstressed
+            }
+            const double G = m_materials[static_cast<std::size_t>(body[p])].shearModulus;
+            const Eigen::Matrix3d sigma = G * (F * F.transpose() - Eigen::Matrix3d::Identity());
+            for (int r = 0; r < 3; ++r) {
+                for (int c = 0; c < 3; ++c) {
+                    set.defGrad(ParticleSet::defGradIndex(r, c))[p] = F(r, c);
+                }
+            }
+            set.sigma(SigmaXX)[p] = sigma(0, 0);
+            set.sigma(SigmaYY)[p] = sigma(1, 1);
+            set.sigma(SigmaZZ)[p] = sigma(2, 2);
+            set.sigma(SigmaXY)[p] = sigma(0, 1);
+            set.sigma(SigmaYZ)[p] = sigma(1, 2);
+            set.sigma(SigmaZX)[p] = sigma(2, 0);
+        }
+    }
+}
+
+void SolidModel::faceStress() {
+    ParticleContainer& particles = m_state.particles;
+    const CubeLayout& L = m_state.layout();
+    const int d = m_dim;
+    const Real fullCell = std::pow(m_state.grid().dx(), d);
+    for (int a = 0; a < d; ++a) {
+        ParticleColumns columns(particles);
+        for (int m = 0; m < d; ++m) {
+            columns.addStress(stressIndex(a, m));
+        }
+        m_transfer.depositToFaces(a, particles, columns, m_faceWeight, m_faceValues);
+        m_transfer.completeDeposit(m_workHalo, DepositFields{&m_faceWeight, &m_faceValues, a});
+        const Axis e(a);
+        for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+            const int id = m_state.partition().myCubes()[static_cast<std::size_t>(cube)];
+            const bool lowWall = m_state.grid().isBoundaryFace(id, 2 * a);
+            const bool highWall = m_state.grid().isBoundaryFace(id, 2 * a + 1);
+            const ConstFieldView w = static_cast<const Field&>(m_faceWeight).view(cube);
+            // Faces 0..n along a (face n: the high wall's, or filled from the
+            // neighbour by the exchange below).
+            const int ni = L.n + e.di;
+            const int nj = L.n + e.dj;
+            const int nk = L.nz() + (d == 3 ? e.dk : 0);
+            for (int m = 0; m < d; ++m) {
+                const ConstFieldView q = static_cast<const Field&>(m_faceValues).view(cube, m);
+                const FieldView out = m_state.solidStress.view(cube, a * d + m);
+                for (int k = 0; k < nk; ++k) {
+                    for (int j = 0; j < nj; ++j) {
+                        for (int i = 0; i < ni; ++i) {
+                            const int along = e.di * i + e.dj * j + e.dk * k;
+                            // A wall face has half a control volume in the domain.
+                            const bool wallFace = (along == 0 && lowWall) || (along == L.n && highWall);
+                            out(i, j, k) = normalisedInSolid(q(i, j, k), w(i, j, k),
+                                                             wallFace ? 0.5 * fullCell : fullCell);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    m_halo.exchange(m_state.solidStress);
+}
+
+void SolidModel::cellStressToFaces() {
+    ParticleContainer& particles = m_state.particles;
+    const CubeLayout& L = m_state.layout();
+    const int d = m_dim;
+    const Real fullCell = std::pow(m_state.grid().dx(), d);
+    // Each symmetric component is deposited once; slot[a][m] is where sigma_am is.
+    ParticleColumns columns(particles);
+    int slot[3][3];
+    int unique = 0;
+    for (int a = 0; a < d; ++a) {
+        for (int m = a; m < d; ++m) {
+            columns.addStress(stressIndex(a, m));
+            slot[a][m] = slot[m][a] = unique++;
+        }
+    }
+    m_transfer.depositToCells(particles, columns, m_cellWeight, m_cellStress);
+    m_transfer.completeDeposit(m_workHalo, DepositFields{&m_cellWeight, &m_cellStress, kCellCentred});
+    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+        const ConstFieldView w = static_cast<const Field&>(m_cellWeight).view(cube);
+        for (int c = 0; c < unique; ++c) {
+            const FieldView q = m_cellStress.view(cube, c);
+            for (int k = 0; k < L.nz(); ++k) {
+                for (int j = 0; j < L.n; ++j) {
+                    for (int i = 0; i < L.n; ++i) {
+                        q(i, j, k) = normalisedInSolid(q(i, j, k), w(i, j, k), fullCell);
+                    }
+                }
+            }
+        }
+    }
+    // Beyond a wall the stress mirrors evenly: a wall face carries the stress
+    // of the cell next to it (the deposits there were folded back already).
+    m_workHalo.exchange(m_cellStress);
+    m_boundary.fillScalar(m_cellStress, ScalarBoundary::ZeroGradient, 1);
+    // Face value = mean of the two cells: the compact divergence of it is the
+    // central divergence of the cell stress, the adjoint of the central
+    // differences that give F.
+    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+        for (int a = 0; a < d; ++a) {
+            const Axis e(a);
+            const int ni = L.n + e.di;
+            const int nj = L.n + e.dj;
+            const int nk = L.nz() + (d == 3 ? e.dk : 0);
+            for (int m = 0; m < d; ++m) {
+                const ConstFieldView q = static_cast<const Field&>(m_cellStress).view(cube, slot[a][m]);
+                const FieldView out = m_state.solidStress.view(cube, a * d + m);
+                for (int k = 0; k < nk; ++k) {
+                    for (int j = 0; j < nj; ++j) {
+                        for (int i = 0; i < ni; ++i) {
+                            out(i, j, k) = 0.5 * (q(i, j, k) + q(i - e.di, j - e.dj, k - e.dk));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    // No exchange: every face a cube's momentum balance reads (its own faces
+    // 0..n along each axis) was just computed from valid cell ghosts.
+}
+
+void SolidModel::volumeFractionAndMixture() {
+    const CubeLayout& L = m_state.layout();
+    const Real fullCell = std::pow(m_state.grid().dx(), m_dim);
+    const double rhoF = m_config.fluid.density;
+    const double muF = m_config.fluid.viscosity;
+    m_state.volumeFraction.fill(0.0);
+    m_state.density.fill(0.0);   // sum_b phi_b rho_b, then the mixture
+    m_state.viscosity.fill(0.0); // sum_b phi_b mu_b, then the mixture
+    const auto numCubes = static_cast<std::size_t>(m_state.partition().numMyCubes());
+    m_bodyClippedVolume.assign(m_materials.size(), std::vector<double>(numCubes, 0.0));
+    for (std::size_t b = 0; b < m_materials.size(); ++b) {
+        depositBodyVolume(static_cast<int>(b));
+        const Material& mat = m_materials[b];
+        for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+            const ConstFieldView w = static_cast<const Field&>(m_cellWeight).view(cube);
+            const FieldView phi = m_state.volumeFraction.view(cube);
+            const FieldView rho = m_state.density.view(cube);
+            const FieldView mu = m_state.viscosity.view(cube);
+            double clipped = 0.0;
+            for (int k = 0; k < L.nz(); ++k) {
+                for (int j = 0; j < L.n; ++j) {
+                    for (int i = 0; i < L.n; ++i) {
+                        const Real phiB = w(i, j, k) / fullCell;
+                        phi(i, j, k) += phiB;
+                        rho(i, j, k) += phiB * mat.density;
+                        mu(i, j, k) += phiB * mat.viscosity;
+                        clipped += std::min(phiB, 1.0) * fullCell;
+                    }
+                }
+            }
+            m_bodyClippedVolume[b][static_cast<std::size_t>(cube)] = clipped;
+        }
+    }
+    // Mixture with the solid fraction clipped at 1 (an over-full cell is solid).
+    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+        const ConstFieldView phi = static_cast<const Field&>(m_state.volumeFraction).view(cube);
+        const FieldView rho = m_state.density.view(cube);
+        const FieldView mu = m_state.viscosity.view(cube);
+        for (int k = 0; k < L.nz(); ++k) {
+            for (int j = 0; j < L.n; ++j) {
+                for (int i = 0; i < L.n; ++i) {
+                    const Real total = phi(i, j, k);
+                    const Real scale = total > 1.0 ? 1.0 / total : 1.0;
+                    rho(i, j, k) = (1.0 - total * scale) * rhoF + scale * rho(i, j, k);
+                    mu(i, j, k) = (1.0 - total * scale) * muF + scale * mu(i, j, k);
+                }
+            }
+        }
+    }
+    m_halo.exchange({&m_state.volumeFraction, &m_state.density, &m_state.viscosity});
+    m_boundary.fillScalar(m_state.volumeFraction, ScalarBoundary::ZeroGradient);
+    m_boundary.fillScalar(m_state.density, ScalarBoundary::ZeroGradient);
+    m_boundary.fillScalar(m_state.viscosity, ScalarBoundary::ZeroGradient);
+}
+
+void SolidModel::depositBodyVolume(int body) {
+    const CellKernel kernel = m_config.volumeFractionKernel == VolumeFractionKernel::Quadratic
+                                  ? CellKernel::QuadraticBSpline
+                                  : CellKernel::Tent;
+    m_transfer.depositToCells(m_state.particles, m_cellWeight, body, kernel);
+    m_transfer.completeDeposit(m_workHalo, DepositFields{&m_cellWeight, nullptr, kCellCentred});
+}
+
+void SolidModel::imposeBodyVelocities(Field& velocity) {
+    const CubeLayout& L = m_state.layout();
+    const Real fullCell = std::pow(m_state.grid().dx(), m_dim);
+    const int numCubes = m_state.partition().numMyCubes();
+    const double rhoF = m_config.fluid.density;
+    // The momentum of the mixture, rho u = (1 - phi) rho_f u_f + sum_b phi_b
+    // rho_b u_b (phi clipped at 1 as in rho), over its density rho: the
+    // mixture velocity is the mass-averaged one.
+    for (int cube = 0; cube < numCubes; ++cube) {
+        const ConstFieldView phi = static_cast<const Field&>(m_state.volumeFraction).view(cube);
+        const ConstFieldView rho = static_cast<const Field&>(m_state.density).view(cube);
+        for (int a = 0; a < m_dim; ++a) {
+            const FieldView u = velocity.view(cube, a);
+            for (int k = 0; k < L.nz(); ++k) {
+                for (int j = 0; j < L.n; ++j) {
+                    for (int i = 0; i < L.n; ++i) {
+                        u(i, j, k) *= (1.0 - std::min(phi(i, j, k), 1.0)) * rhoF / rho(i, j, k);
+                    }
+                }
+            }
+        }
+    }
+    for (std::size_t b = 0; b < m_config.solids.size(); ++b) {
+        const std::array<double, 3>& ub = m_config.solids[b].velocity;
+        if (ub == std::array<double, 3>{0.0, 0.0, 0.0}) {
+            continue;
+        }
+        depositBodyVolume(static_cast<int>(b));
+        const double rhoB = m_materials[b].density;
+        for (int cube = 0; cube < numCubes; ++cube) {
+            const ConstFieldView w = static_cast<const Field&>(m_cellWeight).view(cube);
+            const ConstFieldView phi = static_cast<const Field&>(m_state.volumeFraction).view(cube);
+            const ConstFieldView rho = static_cast<const Field&>(m_state.density).view(cube);
+            for (int a = 0; a < m_dim; ++a) {
+                const FieldView u = velocity.view(cube, a);
+                for (int k = 0; k < L.nz(); ++k) {
+                    for (int j = 0; j < L.n; ++j) {
+                        for (int i = 0; i < L.n; ++i) {
+                            const Real total = phi(i, j, k);
+                            const Real scale = total > 1.0 ? 1.0 / total : 1.0;
+                            const Real phiB = scale * w(i, j, k) / fullCell;
+                            u(i, j, k) += phiB * rhoB / rho(i, j, k) * ub[static_cast<std::size_t>(a)];
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+void SolidModel::referenceMapAtCells(Field& out) const { m_deformation.referenceMapAtCells(out); }
+
+SolidDiagnostics SolidModel::diagnostics() const {
+    SolidDiagnostics out;
+    const ParticleContainer& particles = m_state.particles;
+    const std::size_t nb = m_materials.size();
+    // Per body: volume, volume-weighted position and velocity (exact sums, so
+    // the monitors do not depend on which rank holds which particle: they
+    // stay bit for bit the same when the partition changes), and the count.
+    constexpr std::size_t kSums = 7;
+    std::vector<ExactSum> sums(nb * kSums);
+    std::vector<long long> bodyCounts(nb, 0);
+    std::vector<double> detF;
+    double maxStress = 0.0;
+    // Per body: min det F, -max det F, max |sigma| (one MPI_MAX reduction).
+    std::vector<double> bodyExtremes(nb * 3, -std::numeric_limits<double>::infinity());
+    for (int l = 0; l < particles.numSets(); ++l) {
+        const ParticleSet& set = particles.set(l);
+        for (std::size_t p = 0; p < set.size(); ++p) {
+            const std::size_t b = static_cast<std::size_t>(set.bodies()[p]);
+            const double V = set.volume()[p];
+            sums[b * kSums + 0].add(V);
+            for (int a = 0; a < 3; ++a) {
+                sums[b * kSums + 1 + static_cast<std::size_t>(a)].add(V * (set.x(a)[p] - set.wrapShift(a)[p]));
+                sums[b * kSums + 4 + static_cast<std::size_t>(a)].add(V * set.vPrev(a)[p]);
+            }
+            ++bodyCounts[b];
+            Eigen::Matrix3d F;
+            for (int r = 0; r < 3; ++r) {
+                for (int c = 0; c < 3; ++c) {
+                    F(r, c) = set.defGrad(ParticleSet::defGradIndex(r, c))[p];
+                }
+            }
+            const double det = F.determinant();
+            detF.push_back(det);
+            double s2 = 0.0;
+            for (int c = 0; c < ParticleSet::kStressComponents; ++c) {
+                const double s = set.sigma(c)[p];
+                s2 += (c < 3 ? 1.0 : 2.0) * s * s;
+            }
+            maxStress = std::max(maxStress, std::sqrt(s2));
+            bodyExtremes[b * 3 + 0] = std::max(bodyExtremes[b * 3 + 0], -det);
+            bodyExtremes[b * 3 + 1] = std::max(bodyExtremes[b * 3 + 1], det);
+            bodyExtremes[b * 3 + 2] = std::max(bodyExtremes[b * 3 + 2], std::sqrt(s2));
+        }
+    }
+    MPI_Allreduce(MPI_IN_PLACE, bodyExtremes.data(), static_cast<int>(bodyExtremes.size()), MPI_DOUBLE, MPI_MAX,
+                  m_comm.raw());
+    // Normalised limbs add as integers over ranks without overflow (ExactSum).
+    constexpr std::size_t kWords = std::tuple_size_v<ExactSum::Limbs>;
+    std::vector<std::int64_t> limbs(sums.size() * kWords);
+    for (std::size_t q = 0; q < sums.size(); ++q) {
+        sums[q].normalise();
+        std::copy(sums[q].limbs().begin(), sums[q].limbs().end(), limbs.begin() + static_cast<long>(q * kWords));
+    }
+    MPI_Allreduce(MPI_IN_PLACE, limbs.data(), static_cast<int>(limbs.size()), MPI_INT64_T, MPI_SUM, m_comm.raw());
+    MPI_Allreduce(MPI_IN_PLACE, bodyCounts.data(), static_cast<int>(bodyCounts.size()), MPI_LONG_LONG, MPI_SUM,
+                  m_comm.raw());
+    std::vector<double> global(sums.size());
+    for (std::size_t q = 0; q < sums.size(); ++q) {
+        ExactSum total;
+        std::copy(limbs.begin() + static_cast<long>(q * kWords), limbs.begin() + static_cast<long>((q + 1) * kWords),
+                  total.limbs().begin());
+        global[q] = total.toDouble();
+    }
+    for (std::size_t b = 0; b < nb; ++b) {
+        SolidBodyDiagnostics d;
+        d.particleVolume = global[b * kSums];
+        d.particles = bodyCounts[b];
+        if (d.particleVolume > 0.0) {
+            d.centroid = Vec3(global[b * kSums + 1], global[b * kSums + 2], global[b * kSums + 3]) / d.particleVolume;
+            d.meanVelocity = Vec3(global[b * kSums + 4], global[b * kSums + 5], global[b * kSums + 6]) / d.particleVolume;
+        }
+        if (d.particles > 0) {
+            d.detFMin = -bodyExtremes[b * 3 + 0];
+            d.detFMax = bodyExtremes[b * 3 + 1];
+            d.maxStress = bodyExtremes[b * 3 + 2];
+        }
+        d.clippedMeshVolume = b < m_bodyClippedVolume.size() ? m_comm.sumReproducible(m_bodyClippedVolume[b]) : 0.0;
+        out.bodies.push_back(d);
+    }
+    // Mesh volumes.
+    const CubeLayout& L = m_state.layout();
+    const Real cell = std::pow(m_state.grid().dx(), m_dim);
+    // Per-cube partial sums added exactly: independent of the partition.
+    const auto numCubes = static_cast<std::size_t>(m_state.partition().numMyCubes());
+    std::vector<double> meshPerCube(numCubes, 0.0), clippedPerCube(numCubes, 0.0);
+    double solid = 0.0, overfull = 0.0; // whole numbers: exact in any order
+    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+        const ConstFieldView phi = m_state.volumeFraction.view(cube);
+        double mesh = 0.0, clipped = 0.0;
+        for (int k = 0; k < L.nz(); ++k) {
+            for (int j = 0; j < L.n; ++j) {
+                for (int i = 0; i < L.n; ++i) {
+                    const double f = phi(i, j, k);
+                    mesh += f * cell;
+                    clipped += std::min(f, 1.0) * cell;
+                    if (f > 0.5) {
+                        solid += 1.0;
+                        overfull += f > 1.05 ? 1.0 : 0.0;
+                    }
+                }
+            }
+        }
+        meshPerCube[static_cast<std::size_t>(cube)] = mesh;
+        clippedPerCube[static_cast<std::size_t>(cube)] = clipped;
+    }
+    out.meshVolume = m_comm.sumReproducible(meshPerCube);
+    out.clippedMeshVolume = m_comm.sumReproducible(clippedPerCube);
+    const double solidCells = m_comm.sum(solid);
+    out.overfullFraction = solidCells > 0.0 ? m_comm.sum(overfull) / solidCells : 0.0;
+    out.maxStress = m_comm.max(maxStress);
+    // det F percentiles over all particles (gathered: diagnostics are occasional).
+    int mine = static_cast<int>(detF.size());
+    std::vector<int> counts(static_cast<std::size_t>(m_comm.size()));
+    MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, m_comm.raw());
+    std::vector<int> displs(counts.size(), 0);
+    for (std::size_t r = 1; r < counts.size(); ++r) {
+        displs[r] = displs[r - 1] + counts[r - 1];
+    }
+    std::vector<double> all(static_cast<std::size_t>(displs.back() + counts.back()));
+    MPI_Allgatherv(detF.data(), mine, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
+                   m_comm.raw());
+    if (!all.empty()) {
+        std::sort(all.begin(), all.end());
+        out.detFMin = all.front();
+        out.detFMax = all.back();
+        out.detFP01 = all[static_cast<std::size_t>(0.01 * static_cast<double>(all.size() - 1))];
+        out.detFP99 = all[static_cast<std::size_t>(0.99 * static_cast<double>(all.size() - 1))];
+        out.detFOutside = std::count_if(all.begin(), all.end(), [](double v) { return v < 0.5 || v > 2.0; });
+    }
+    return out;
+}
+
+} // namespace cubefsi

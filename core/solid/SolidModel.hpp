@@ -1,0 +1,151 @@
+// SolidModel: the marker-particle solid of docs/method.md. Each step,
+// after the fluid step, it moves the particles with the face velocities and
+// rebuilds the solid's influence on the mesh:
+//
+//   sampleVelocity()  v^n_p = U_f^n at x^n_p (or the cell velocity), before
+//               the fluid step
+//   advect()    x^{n+1} = x^n + dt (3/2 v^n - 1/2 v^{n-1}) (AB2 as the paper's
+//               eq. 10, variable-dt weights, Euler first), kept inside walls,
+//               then migrate
+//   update()    reference map to cells -> F^-1 -> F (valid cells, extended
+//               two cells) -> F at particles (masked) -> sigma_p = G (B - I)
+//               -> stress on faces (normalised inside the solid) -> phi -> rho, mu
+//
+// F at cells comes from core/solid/DeformationGradient (differences of the
+// particles' mean maps, exact for affine maps, extended two cells).
+//
+// The solid stress reaches the fluid through state.solidStress on faces.
+// Default (solid_model.stress_transfer: cells): sigma_c = (sum w sigma_p /
+// sum w) min(phi_c, 1) at the cells (tent weights, phi_c = sum w V_p / V)
+// and each face the mean of its two cells, so the force, the compact
+// divergence of the face values, is the central divergence of sigma_c: the
+// adjoint of the central differences that give F, blind like them to the
+// grid-scale (odd-even) velocity. Option `faces`: sigma_f = (sum w sigma_p /
+// sum w) min(phi_f, 1) per face family; it forces the odd-even velocity, and
+// in S4 the discrete system gains 11-12 % energy that way (docs/verification.md). Both
+// normalise inside the solid, so particle-density noise does not become
+// force. All calls are collective.
+#pragma once
+
+#include "core/state/CaseParameters.hpp"
+#include "core/solid/DeformationGradient.hpp"
+#include "core/state/SimulationState.hpp"
+#include "core/base/Comm.hpp"
+#include "core/base/Timer.hpp"
+#include "cube/BoundaryFill.hpp"
+#include "cube/HaloExchanger.hpp"
+#include "particles/Migration.hpp"
+#include "particles/Transfer.hpp"
+
+#include <vector>
+
+namespace cubefsi {
+
+// sqrt(G / rho_s): the speed of a solid's elastic (shear) waves.
+double elasticWaveSpeed(const MaterialConfig& material);
+// A body's viscosity in the mixture: mu_s plus the artificial Kelvin-Voigt
+// damping alpha rho_s c_s h (key solid_model.artificial_viscosity = alpha).
+double dampedSolidViscosity(const MaterialConfig& material, double artificialViscosity, double h);
+
+struct SolidBodyDiagnostics {
+    Vec3 centroid = Vec3::Zero();      // volume-weighted mean of x - wrapShift
+    Vec3 meanVelocity = Vec3::Zero();  // volume-weighted mean of vPrev
+    double particleVolume = 0.0;       // sum V_p
+    long long particles = 0;
+    double clippedMeshVolume = 0.0;    // sum min(phi_body, 1) V_cell of the last update
+    double detFMin = 0.0, detFMax = 0.0; // over the body's particles
+    double maxStress = 0.0;            // max |sigma_p| (Frobenius) over them
+};
+
+struct SolidDiagnostics {
+    std::vector<SolidBodyDiagnostics> bodies;
+    double meshVolume = 0.0;        // sum phi V_cell (conserved by the weights)
+    double clippedMeshVolume = 0.0; // sum min(phi, 1) V_cell (what is meaningful)
+    double overfullFraction = 0.0;  // solid cells (phi > 0.5) with phi > 1.05, fraction
+    double detFMin = 0.0, detFMax = 0.0;
+    double detFP01 = 0.0, detFP99 = 0.0; // 1st and 99th percentiles over particles
+    long long detFOutside = 0;           // particles with det F outside [0.5, 2]
+    double maxStress = 0.0;              // max |sigma_p| (Frobenius)
+};
+
+class SolidModel {
+public:
+    SolidModel(const CaseConfig& config, SimulationState& state, const Comm& comm, HaloExchanger& halo,
+               BoundaryFill& boundary);
+
+    bool empty() const { return m_materials.empty(); }
+
+    // Seeds every body (deterministic, rank-independent) and computes F, sigma,
+    // phi, rho and mu of the initial state.
+    void initialise();
+    // Interpolates the current velocity to the particles (v^n at x^n).
+    void sampleVelocity();
+    // Moves the particles over dt with v^n and v^{n-1} (AB2); vPrev becomes v^n.
+    void advect(double dt);
+    // Rebuilds F, sigma on particles, stress on faces, phi, rho, mu.
+    void update();
+    // The initial velocity of the bodies (solids[].velocity) in the cells
+    // they cover: u becomes the mixture's mass-averaged velocity
+    // ((1 - phi) rho_f u + sum_b phi_b rho_b u_b) / rho, with phi clipped at
+    // 1 as in rho (with equal densities: (1 - phi) u + sum_b phi_b u_b).
+    // Interior cells only; after update().
+    void imposeBodyVelocities(Field& velocity);
+
+    // The fastest elastic wave speed sqrt(G / rho_s) over the bodies (0: none).
+    double maxWaveSpeed() const;
+
+    SolidDiagnostics diagnostics() const;
+    // Wall seconds this rank spent migrating particles.
+    double migrationSeconds() const { return m_migrationTimer.seconds(); }
+
+    // Output hooks (cell fields of the last update; particles are in
+    // state.particles with x, X, sigma and F). F at cells, row-major dim x dim,
+    // zero where unknown; the mask is 1 at valid cells, 2 at extended ones.
+    const Field& deformationGradient() const { return m_deformation.values(); }
+    const Field& deformationMask() const { return m_deformation.mask(); }
+    // X at cell centres (DeformationGradient::referenceMapAtCells). Local.
+    void referenceMapAtCells(Field& out) const;
+    // Particles that found no valid cell for F in the last update (collective sum).
+    long long unsupportedParticles() const { return m_unsupported; }
+
+private:
+    void particleStress();
+    void faceStress();
+    void cellStressToFaces();
+    void volumeFractionAndMixture();
+    // m_cellWeight = phi_b V_cell of body b, folded and complete (collective).
+    void depositBodyVolume(int body);
+
+    struct Material {
+        double density, shearModulus, viscosity;
+    };
+
+    CaseConfig m_config;
+    SimulationState& m_state;
+    Comm m_comm;
+    HaloExchanger& m_halo;
+    BoundaryFill& m_boundary;
+    ParticleTransfer m_transfer;
+    MigrationPlan m_migration;
+    std::vector<Material> m_materials;
+    int m_dim;
+    // The model's own cell fields need one ghost layer (deposits and stencils
+    // reach layer 1 only), not the state's two: a third less memory in 3D.
+    CubeLayout m_workLayout;
+    HaloExchanger m_workHalo;
+
+    DeformationGradient m_deformation;
+    // Folded sums w V at cells: scratch of m_deformation.rebuild() and the
+    // cell stress transfer, then phi V_cell (the volume-fraction deposit, last).
+    Field m_cellWeight;
+    Field m_faceWeight; // face transfer: sum w V per face family
+    Field m_faceValues; // face transfer: sum w V sigma per face family
+    Field m_cellStress; // the unique stress components at cells (cellStressToFaces)
+    ParticleValues m_velocity;
+    long long m_unsupported = 0;
+    // Per body, per local cube: sum min(phi_b, 1) V_cell of the last update.
+    std::vector<std::vector<double>> m_bodyClippedVolume;
+    Timer m_migrationTimer;
+};
+
+} // namespace cubefsi
