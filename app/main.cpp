@@ -6,6 +6,7 @@
 #include "app/Decomposition.hpp"
 #include "app/MemoryEstimate.hpp"
 #include "app/NumericalFailure.hpp"
+#include "app/Progress.hpp"
 #include "app/RestartCase.hpp"
 #include "app/RunChecks.hpp"
 #include "app/RunControl.hpp"
@@ -24,8 +25,6 @@
 
 #include <algorithm>
 #include <csignal>
-#include <cstdio>
-#include <sys/resource.h>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -62,51 +61,6 @@ std::string readCaseText(const Comm& comm, const std::string& path) {
     }
     comm.broadcast(text);
     return text;
-}
-
-// Per-stage wall time, min and max over the ranks (rank 0 prints).
-void printTimingSummary(std::ostream& out, const Comm& comm, const Simulation& simulation, double io,
-                        double total, long long steps) {
-    const CommCounters sent = commCounters(); // before this summary's own reductions
-    const Simulation::StageTimes t = simulation.stageTimes();
-    const std::pair<const char*, double> rows[] = {
-        {"fluid predictor + correction", t.fluid - t.poisson - t.viscous}, {"pressure Poisson", t.poisson},
-        {"implicit viscous solve", t.viscous},
-        {"particles (velocity, AB2)", t.particles - t.migration}, {"particle migration", t.migration},
-        {"solid update (X, F, sigma, phi)", t.solidUpdate},     {"rebalance (check, partition, move)", t.rebalance},
-        {"I/O (monitors, snapshots, checkpoints)", io},
-        {"  of these: halo exchange", sent.haloSeconds},                   {"total run loop", total}};
-    out << "timing (wall seconds, min / max over " << comm.size() << " ranks):\n";
-    for (const auto& [name, seconds] : rows) {
-        const double lo = comm.min(seconds);
-        const double hi = comm.max(seconds);
-        char line[160];
-        std::snprintf(line, sizeof line, "  %-40s %10.3f / %10.3f\n", name, lo, hi);
-        out << line;
-    }
-    char line[160];
-    std::snprintf(line, sizeof line, "  %-40s %10lld\n", "rebalances (partition.rebalance_every)", t.rebalances);
-    out << line;
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    const double mib = static_cast<double>(usage.ru_maxrss) / 1024.0; // ru_maxrss is in KiB on Linux
-    std::snprintf(line, sizeof line, "  %-40s %10.1f / %10.1f\n", "peak resident memory per rank (MiB)",
-                  comm.min(mib), comm.max(mib));
-    out << line;
-    // What a rank sends per step (the scaling model's input).
-    const double perStep = 1.0 / static_cast<double>(std::max(steps, 1LL));
-    const std::pair<const char*, double> sends[] = {
-        {"halo exchanges + accumulates", static_cast<double>(sent.haloCalls)},
-        {"halo messages to other ranks", static_cast<double>(sent.haloMessages)},
-        {"halo bytes to other ranks", sent.haloBytes},
-        {"collectives (allreduce, allgather)", static_cast<double>(sent.collectives)},
-        {"collective bytes contributed", sent.collectiveBytes}};
-    out << "communication per step (min / max over ranks):\n";
-    for (const auto& [name, count] : sends) {
-        std::snprintf(line, sizeof line, "  %-40s %10.1f / %10.1f\n", name, comm.min(count * perStep),
-                      comm.max(count * perStep));
-        out << line;
-    }
 }
 
 int run(const Comm& comm, int argc, char** argv) {
@@ -189,30 +143,38 @@ int run(const Comm& comm, int argc, char** argv) {
     Timer ioTimer;
     commCounters() = CommCounters{};
     const long long firstStep = simulation.state().step;
+    if (!cl.quiet) {
+        printStages(out, simulation);
+    }
+    ProgressPrinter progress(out, simulation, cl.quiet);
     const double loopStart = MPI_Wtime();
     const Simulation::StepObserver afterStep = [&](const StepReport& r, double wall) {
-        const ScopedTimer timedIo(ioTimer);
         const SimulationState& s = simulation.state();
-        if (s.step % every == 0 || simulation.finished()) {
-            monitors.write(simulation, r, wall);
-        }
-        const RunControl::Decision d = control.afterStep(s, simulation.finished(), wall);
-        if (snapshots.due(s, simulation.finished() || d.stop)) {
-            snapshots.write(simulation);
-        }
-        if (d.checkpoint) {
-            lastCheckpoint = checkpointPath(config, s.step);
-            writeCheckpoint(lastCheckpoint, s, config, comm);
-            pruneCheckpoints(config, config.checkpoint.keep, comm);
-            control.checkpointWritten(wall);
+        RunControl::Decision d;
+        {
+            const ScopedTimer timedIo(ioTimer);
+            if (s.step % every == 0 || simulation.finished()) {
+                monitors.write(simulation, r, wall);
+            }
+            d = control.afterStep(s, simulation.finished(), wall);
+            if (snapshots.due(s, simulation.finished() || d.stop)) {
+                snapshots.write(simulation);
+            }
+            if (d.checkpoint) {
+                lastCheckpoint = checkpointPath(config, s.step);
+                writeCheckpoint(lastCheckpoint, s, config, comm);
+                pruneCheckpoints(config, config.checkpoint.keep, comm);
+                control.checkpointWritten(wall);
+            }
         }
         if (d.stop) {
             stopped = d;
         }
+        progress.afterStep(r, wall, simulation.finished() || d.stop);
         return !d.stop;
     };
     try {
-        simulation.run(out, cl.quiet, afterStep);
+        simulation.run(afterStep);
     } catch (const NumericalError& e) {
         // Thrown on every rank together: the failure state is written
         // collectively, the error itself is printed by main().

@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iomanip>
 #include <sstream>
 
 namespace cubefsi {
@@ -28,13 +27,30 @@ NumericalError atStep(const NumericalError& e, long long step, double time, doub
     return NumericalError(s.str());
 }
 
+std::vector<std::string> stageNames() {
+    std::vector<std::string> names(static_cast<std::size_t>(Stage::Count));
+    const auto set = [&](Stage stage, const char* name) { names[static_cast<std::size_t>(stage)] = name; };
+    set(Stage::ParticleVelocity, "particle velocity (v^n at x^n)");
+    set(Stage::Predictor, "predictor (u*, Rhie-Chow U*_f)");
+    set(Stage::Poisson, "pressure Poisson");
+    set(Stage::Correction, "velocity correction");
+    set(Stage::ParticleMove, "particle move (AB2)");
+    set(Stage::Migration, "particle migration");
+    set(Stage::ReferenceMapToCells, "X to cells");
+    set(Stage::DeformationGradient, "F^-1 = dX/dx, F");
+    set(Stage::ParticleStress, "sigma on particles");
+    set(Stage::SolidToMesh, "stress and phi to the mesh");
+    set(Stage::Rebalance, "rebalance (check, partition, move)");
+    return names;
+}
+
 } // namespace
 
 Simulation::Simulation(const CaseConfig& config, const Comm& comm, Start start)
     : Simulation(config, comm, buildPartition(config, makeGrid(config), comm), start) {}
 
 Simulation::Simulation(const CaseConfig& config, const Comm& comm, Partition partition, Start start)
-    : m_config(config), m_comm(comm) {
+    : m_config(config), m_comm(comm), m_stages(stageNames()) {
     CubeGrid grid = makeGrid(config);
     m_state = std::make_unique<SimulationState>(std::move(grid), std::move(partition));
     SimulationState& s = *m_state;
@@ -168,50 +184,63 @@ StepReport Simulation::step(double dt) {
     StepReport report;
     const double waveSpeed = m_solid ? m_solid->maxWaveSpeed() : 0.0;
     report.dt = dt > 0.0 ? dt : nextTimeStep(s, m_config, m_comm, waveSpeed);
-    m_boundary->setTime(s.time + report.dt); // boundary data of t^{n+1}
+    dt = report.dt;
+    m_boundary->setTime(s.time + dt); // boundary data of t^{n+1}
+    SolidModel* const solid = m_solid.get();
     try {
-        if (m_solid) {
-            const ScopedTimer timed(m_particleTimer);
-            m_solid->sampleVelocity();           // v^n at the particles, from U_f^n
+        if (solid) {
+            m_stages.run(Stage::ParticleVelocity, [&] { solid->sampleVelocity(); });
         }
-        {
-            const ScopedTimer timed(m_fluidTimer);
-            report.fluid = m_fluid->step(report.dt); // predictor, pressure Poisson, correction
-        }
-        if (m_solid) {
-            {
-                const ScopedTimer timed(m_particleTimer);
-                m_solid->advect(report.dt);      // x^{n+1} by AB2 from v^n, v^{n-1}; migrate
-            }
-            const ScopedTimer timed(m_solidUpdateTimer);
-            m_solid->update();                   // X -> F -> sigma -> faces; phi -> rho, mu
-            m_fluid->densityChanged();           // the Poisson coefficients follow rho
+        report.fluid.viscous = m_stages.run(Stage::Predictor, [&] { return m_fluid->predict(dt); });
+        report.fluid.poisson = m_stages.run(Stage::Poisson, [&] { return m_fluid->solvePressure(); });
+        m_stages.run(Stage::Correction, [&] { m_fluid->correct(dt); });
+        if (solid) {
+            m_stages.run(Stage::ParticleMove, [&] { solid->moveParticles(dt); });
+            m_stages.run(Stage::Migration, [&] { solid->migrateParticles(); });
+            m_stages.run(Stage::ReferenceMapToCells, [&] { solid->referenceMapToCells(); });
+            m_stages.run(Stage::DeformationGradient, [&] { solid->deformationGradientAtCells(); });
+            m_stages.run(Stage::ParticleStress, [&] { solid->particleStress(); });
+            m_stages.run(Stage::SolidToMesh, [&] {
+                solid->solidToMesh();
+                m_fluid->densityChanged(); // the Poisson coefficients follow rho
+            });
         }
     } catch (const NumericalError& e) {
         // The state is what the failing step left; it takes that step's
         // number and end time, as after checkHealth, so that it can be
         // written out as the failure state.
-        s.time += report.dt;
+        s.time += dt;
         ++s.step;
-        throw atStep(e, s.step, s.time, report.dt);
+        throw atStep(e, s.step, s.time, dt);
     }
-    s.time += report.dt;
+    s.time += dt;
     ++s.step;
-    checkHealth(s, report.dt, m_comm);       // NaN or CFL > 1 stops the run here
+    checkHealth(s, dt, m_comm); // NaN or CFL > 1 stops the run here
     return report;
 }
 
-Simulation::StageTimes Simulation::stageTimes() const {
-    StageTimes t;
-    t.fluid = m_fluidTimer.seconds();
-    t.poisson = m_poissonSecondsBefore + m_fluid->poissonSeconds();
-    t.viscous = m_viscousSecondsBefore + m_fluid->viscousSeconds();
-    t.particles = m_particleTimer.seconds();
-    t.migration = m_migrationSecondsBefore + (m_solid ? m_solid->migrationSeconds() : 0.0);
-    t.solidUpdate = m_solidUpdateTimer.seconds();
-    t.rebalance = m_rebalanceTimer.seconds();
-    t.rebalances = m_rebalances;
-    return t;
+std::vector<Stage> Simulation::stages() const {
+    std::vector<Stage> list;
+    for (int i = 0; i < static_cast<int>(Stage::Rebalance); ++i) {
+        const auto stage = static_cast<Stage>(i);
+        const bool particleStage = stage == Stage::ParticleVelocity || stage >= Stage::ParticleMove;
+        if (!particleStage || m_solid) {
+            list.push_back(stage);
+        }
+    }
+    return list;
+}
+
+std::vector<StageSeconds> Simulation::stageSeconds() const {
+    std::vector<StageSeconds> list;
+    for (const Stage stage : stages()) {
+        list.push_back({stageName(stage), m_stages.seconds(stage)});
+    }
+    if (m_viscous) {
+        list.push_back({"  of the predictor: implicit viscous", m_viscousSecondsBefore + m_fluid->viscousSeconds()});
+    }
+    list.push_back({stageName(Stage::Rebalance), m_stages.seconds(Stage::Rebalance)});
+    return list;
 }
 
 namespace {
@@ -253,45 +282,43 @@ Simulation::Imbalance Simulation::imbalance(const Partition& partition, const st
     return b;
 }
 
-bool Simulation::maybeRebalance(std::ostream& progress) {
+std::optional<RebalanceReport> Simulation::maybeRebalance() {
     if (!m_solid || m_comm.size() == 1) {
-        return false;
+        return std::nullopt;
     }
-    const ScopedTimer timed(m_rebalanceTimer);
-    const double start = MPI_Wtime();
-    SimulationState& s = *m_state;
-    const std::vector<long long> particles = s.particles.globalCountPerCube(m_comm, s.grid().numCubes());
-    const Imbalance before = imbalance(s.partition(), particles);
-    if (before.particles <= m_config.partition.rebalanceThreshold) {
-        return false;
-    }
-    // The same weights as the initial partition (core/state/MeshSetup), with the
-    // particles where they are now; every rank gets the same owners.
-    const Partition built = Partition::build(s.grid(), m_comm, {}, particles);
-    Partition next(s.grid(), Partition::matchLabels(built.owners(), s.partition().owners(), m_comm.size()),
-                   m_comm.size(), m_comm.rank());
-    const Imbalance after = imbalance(next, particles);
-    if (after.stepCost >= before.stepCost) {
-        return false; // no cheaper partition: moving would only cost
-    }
-    const int moved = rebalance(std::move(next));
-    const double seconds = MPI_Wtime() - start;
-    if (m_comm.isRoot()) {
-        std::ostringstream line; // its own stream: the progress stream's precision stays as it was
-        line << "rebalanced at step " << s.step << ": particle imbalance " << std::setprecision(3)
-             << before.particles << " -> " << after.particles << ", cells " << before.cells << " -> " << after.cells
-             << ", " << moved << " cubes moved, " << seconds << " s\n";
-        progress << line.str() << std::flush;
-    }
-    return true;
+    return m_stages.run(Stage::Rebalance, [&]() -> std::optional<RebalanceReport> {
+        const double start = MPI_Wtime();
+        SimulationState& s = *m_state;
+        const std::vector<long long> particles = s.particles.globalCountPerCube(m_comm, s.grid().numCubes());
+        const Imbalance before = imbalance(s.partition(), particles);
+        if (before.particles <= m_config.partition.rebalanceThreshold) {
+            return std::nullopt;
+        }
+        // The same weights as the initial partition (core/state/MeshSetup),
+        // with the particles where they are now; every rank gets the same owners.
+        const Partition built = Partition::build(s.grid(), m_comm, {}, particles);
+        Partition next(s.grid(), Partition::matchLabels(built.owners(), s.partition().owners(), m_comm.size()),
+                       m_comm.size(), m_comm.rank());
+        const Imbalance after = imbalance(next, particles);
+        if (after.stepCost >= before.stepCost) {
+            return std::nullopt; // no cheaper partition: moving would only cost
+        }
+        RebalanceReport report;
+        report.step = s.step;
+        report.particleImbalanceBefore = before.particles;
+        report.particleImbalanceAfter = after.particles;
+        report.cellImbalanceBefore = before.cells;
+        report.cellImbalanceAfter = after.cells;
+        report.cubesMoved = rebalance(std::move(next));
+        report.seconds = MPI_Wtime() - start;
+        return report;
+    });
 }
 
 int Simulation::rebalance(Partition to) {
     // Everything below refers to the old partition's cubes; drop it before
     // the state changes under it, keeping the timers' totals.
-    m_poissonSecondsBefore += m_fluid->poissonSeconds();
     m_viscousSecondsBefore += m_fluid->viscousSeconds();
-    m_migrationSecondsBefore += m_solid ? m_solid->migrationSeconds() : 0.0;
     m_solid.reset();
     m_fluid.reset();
     m_viscous.reset();
@@ -333,58 +360,15 @@ double Simulation::kineticEnergy() const {
     return m_comm.sumReproducible(perCube);
 }
 
-void Simulation::run(std::ostream& progress, bool quiet, const StepObserver& afterStep) {
+void Simulation::run(const StepObserver& afterStep) {
     const double wallStart = MPI_Wtime();
-    const SimulationState& s = *m_state;
-    const long long every = std::max(1LL, m_config.monitors.progressEvery);
-    const long long firstStep = s.step;
-    const double firstTime = s.time;
     const long long rebalanceEvery = m_config.partition.rebalanceEvery;
     while (!finished()) {
-        const StepReport r = step();
-        if (rebalanceEvery > 0 && s.step % rebalanceEvery == 0 && !finished()) {
-            maybeRebalance(progress);
+        StepReport r = step();
+        if (rebalanceEvery > 0 && m_state->step % rebalanceEvery == 0 && !finished()) {
+            r.rebalance = maybeRebalance();
         }
-        const bool goOn = !afterStep || afterStep(r, MPI_Wtime() - wallStart);
-        if (!quiet && (s.step % every == 0 || finished() || !goOn)) {
-            const double wall = MPI_Wtime() - wallStart;
-            const double perStep = wall / static_cast<double>(s.step - firstStep);
-            // Done so far towards t_end or towards max_steps, whichever ends the run first.
-            double fraction = (s.time - firstTime) / (m_config.time.end - firstTime);
-            if (m_config.time.maxSteps > firstStep) {
-                fraction = std::max(fraction, static_cast<double>(s.step - firstStep) /
-                                                  static_cast<double>(m_config.time.maxSteps - firstStep));
-            }
-            fraction = std::min(fraction, 1.0);
-            const double eta = fraction > 0.0 ? wall * (1.0 - fraction) / fraction : 0.0;
-            progress << "step " << std::setw(7) << s.step << "  t " << std::setprecision(5) << std::setw(9)
-                     << s.time << " / " << m_config.time.end << "  dt " << std::setprecision(3) << r.dt
-                     << "  poisson " << std::setw(3) << r.fluid.poisson.iterations << " it";
-            if (m_viscous) {
-                progress << "  viscous " << std::setw(2) << r.fluid.viscous.iterations << " it";
-            }
-            progress
-                     << "  max|div| " << maxDivergence() << "  " << std::setprecision(3)
-                     << perStep * 1e3 << " ms/step  ETA " << std::setprecision(4) << eta << " s\n";
-            if (m_solid) {
-                // One line per body, with that body's own figures.
-                const SolidDiagnostics d = m_solid->diagnostics();
-                for (std::size_t b = 0; b < d.bodies.size(); ++b) {
-                    const SolidBodyDiagnostics& body = d.bodies[b];
-                    const Vec3& c = body.centroid;
-                    progress << "    " << m_config.solids[b].name << ": centroid (" << std::setprecision(5) << c[0]
-                             << ", " << c[1];
-                    if (s.dimension() == 3) {
-                        progress << ", " << c[2];
-                    }
-                    progress << ")  " << (s.dimension() == 3 ? "volume" : "area") << " on mesh (clipped) "
-                             << std::setprecision(6) << body.clippedMeshVolume << "  det F [" << std::setprecision(4)
-                             << body.detFMin << ", " << body.detFMax << "]  max|sigma| " << body.maxStress << "\n";
-                }
-            }
-            progress << std::flush;
-        }
-        if (!goOn) {
+        if (afterStep && !afterStep(r, MPI_Wtime() - wallStart)) {
             break;
         }
     }

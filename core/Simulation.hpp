@@ -1,6 +1,7 @@
 // Simulation: the time loop of a case. Owns the state, the halo plan, the
-// boundary fill, the Poisson solver and the fluid solver; step() reads as
-// the method's recipe. All calls are collective.
+// boundary fill, the Poisson, fluid and solid solvers; step() runs the
+// method's flowchart as a pipeline of named stages (Stage), each timed by the
+// one call that runs it. All calls are collective.
 #pragma once
 
 #include "core/state/CaseParameters.hpp"
@@ -10,20 +11,56 @@
 #include "core/state/SimulationState.hpp"
 #include "core/fluid/ViscousSolver.hpp"
 #include "core/base/Comm.hpp"
+#include "core/base/StageTimers.hpp"
 #include "core/base/Timer.hpp"
 #include "cube/BoundaryFill.hpp"
 #include "cube/HaloExchanger.hpp"
 
 #include <functional>
 #include <memory>
-#include <ostream>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace cubefsi {
 
+// The stages of a step, in the order step() runs them (docs/method.md); the
+// particle stages run only when the case has solids. Rebalance is not part
+// of a step: run() calls it between steps.
+enum class Stage {
+    ParticleVelocity,    // v^n = U_f^n at x^n (the move's AB2 needs it before the predictor overwrites U_f)
+    Predictor,           // u* (AB2 advection and stress, body force; CN viscous), U*_f by Rhie-Chow
+    Poisson,             // div(grad dp / rho) = div U*_f / dt
+    Correction,          // U_f, p^{n+1}, u^{n+1}
+    ParticleMove,        // x^{n+1} by AB2
+    Migration,           // particles to the cubes and ranks that hold them now
+    ReferenceMapToCells, // X at cell centres
+    DeformationGradient, // F^-1 = dX/dx by central differences, F
+    ParticleStress,      // F at the particles, B = F F^T, sigma_p = G (B - I)
+    SolidToMesh,         // stress on faces, phi -> rho, mu, Poisson coefficients
+    Rebalance,           // between steps: check, partition, move
+    Count
+};
+
+// What a rebalance did (run() rebalances between steps).
+struct RebalanceReport {
+    long long step = 0;
+    double particleImbalanceBefore = 0.0, particleImbalanceAfter = 0.0;
+    double cellImbalanceBefore = 0.0, cellImbalanceAfter = 0.0;
+    int cubesMoved = 0;
+    double seconds = 0.0;
+};
+
 struct StepReport {
     double dt = 0.0;
     FluidStepStats fluid;
+    std::optional<RebalanceReport> rebalance; // set by run() after the step, when it rebalanced
+};
+
+// A stage's wall seconds on this rank.
+struct StageSeconds {
+    std::string name;
+    double seconds = 0.0;
 };
 
 class Simulation {
@@ -66,24 +103,21 @@ public:
     // written out for inspection, never checkpointed or continued.
     StepReport step(double dt = 0.0);
     bool finished() const;
-    // Steps until t_end (or time.max_steps), printing a progress line every
-    // monitors.progress_every steps on rank 0 unless quiet (the ETA from
-    // whichever limit ends the run first; one more line per body), and calling
-    // afterStep (if given) after every step; the run stops early when
-    // afterStep returns false.
+    // Steps until t_end (or time.max_steps), rebalancing every
+    // partition.rebalance_every steps (maybeRebalance), and calling afterStep
+    // (if given) after every step with the wall seconds since run() began;
+    // the run stops early when afterStep returns false.
     using StepObserver = std::function<bool(const StepReport&, double wallSeconds)>;
-    void run(std::ostream& progress, bool quiet, const StepObserver& afterStep = {});
+    void run(const StepObserver& afterStep = {});
 
-    // Wall seconds of this rank per stage since construction. fluid includes
-    // poisson and viscous (the implicit viscous solves), particles includes
-    // migration (halo time: commCounters()).
-    // rebalance: the checks, new partitions and moves (rebalances of them).
-    struct StageTimes {
-        double fluid = 0.0, poisson = 0.0, viscous = 0.0, particles = 0.0, migration = 0.0, solidUpdate = 0.0;
-        double rebalance = 0.0;
-        long long rebalances = 0;
-    };
-    StageTimes stageTimes() const;
+    // The stages this case runs, in step order (without Rebalance).
+    std::vector<Stage> stages() const;
+    const std::string& stageName(Stage stage) const { return m_stages.name(stage); }
+    // Wall seconds of this rank per stage since construction: the stages in
+    // step order, then the implicit viscous solves (part of the predictor;
+    // crank_nicolson only) and the rebalances. Halo time: commCounters().
+    std::vector<StageSeconds> stageSeconds() const;
+    long long rebalances() const { return m_rebalances; }
 
     // Moves every cube to its owner under `to` (a partition of this grid and
     // comm), rebuilds the halo plans, boundary fill, Poisson solver, fluid
@@ -94,10 +128,10 @@ public:
     // The rebalancing policy of partition.*, called by run() every
     // rebalance_every steps: measures the particle imbalance of the current
     // partition; above the threshold, partitions again with the particles in
-    // each cube now and rebalances if that lowers the step-time model's cost;
-    // prints one line on rank 0 when it does. True if it rebalanced.
+    // each cube now and rebalances if that lowers the step-time model's cost.
+    // Returns what it did, or nothing when it did not rebalance.
     // Collective; nothing without solids or on one rank.
-    bool maybeRebalance(std::ostream& progress);
+    std::optional<RebalanceReport> maybeRebalance();
 
     // Of a partition, with the particles per cube: max / mean - 1 of the
     // cells and of the particles per rank, and the partitioner's step-time
@@ -133,9 +167,9 @@ private:
     std::unique_ptr<ViscousSolver> m_viscous; // crank_nicolson only
     std::unique_ptr<FluidSolver> m_fluid;
     std::unique_ptr<SolidModel> m_solid;
-    Timer m_fluidTimer, m_particleTimer, m_solidUpdateTimer, m_rebalanceTimer;
-    // Stage seconds of the solvers a rebalance replaced.
-    double m_poissonSecondsBefore = 0.0, m_viscousSecondsBefore = 0.0, m_migrationSecondsBefore = 0.0;
+    StageTimers<Stage> m_stages;
+    // Implicit viscous seconds of the fluid solvers a rebalance replaced.
+    double m_viscousSecondsBefore = 0.0;
     long long m_rebalances = 0;
 };
 

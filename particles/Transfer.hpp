@@ -83,9 +83,9 @@ constexpr int kAllBodies = -1;
 
 // Weights of a cell-centred weight-only deposit. The tent is the kernel of
 // every other transfer; the quadratic B-spline (3 cells per axis) is for the
-// volume fraction: a homogeneously stretched particle lattice (stretch 1.25,
-// 2 per cell) sampled by the tent gives phi ripples of +-7 % and loses 1.5-2 %
-// of the clipped area sum min(phi, 1); the B-spline about a fifth of that.
+// volume fraction: on a stretched particle lattice the tent's phi ripples
+// and its loss of clipped area are several times the B-spline's
+// (docs/method.md, volume fraction).
 enum class CellKernel { Tent, QuadraticBSpline };
 
 // Per-particle results for every set of a container: numComponents arrays per

@@ -213,7 +213,7 @@ void FluidSolver::momentumRhs(Field& out, Field* compact) const {
     }
 }
 
-void FluidSolver::predict(double dt, FluidStepStats& stats) {
+void FluidSolver::predictCells(double dt, ViscousStats& viscous) {
     const bool implicit = m_viscous != nullptr;
     if (implicit) {
         momentumRhs(m_rhs, &m_viscousWork); // m_viscousWork: D u^n, the compact viscous part
@@ -280,7 +280,7 @@ void FluidSolver::predict(double dt, FluidStepStats& stats) {
         // The guess's ghosts carry the boundary values of t^{n+1}: the solve
         // keeps them (Dirichlet walls, inflow, profiles) and corrects the interior.
         const ScopedTimer timed(m_viscousTimer);
-        stats.viscous = m_viscous->solve(m_predicted, m_viscousWork);
+        viscous = m_viscous->solve(m_predicted, m_viscousWork);
         m_halo.exchange(m_predicted);
         m_boundary.fillVector(m_predicted);
     }
@@ -479,22 +479,32 @@ double FluidSolver::maxFaceDivergence() const {
     return m_comm.max(worst);
 }
 
-FluidStepStats FluidSolver::step(double dt) {
-    FluidStepStats stats;
+ViscousStats FluidSolver::predict(double dt) {
+    ViscousStats viscous;
     try {
-        predict(dt, stats);                  // u*: AB2 on advection, (viscous stress,) body force; CN viscous
+        predictCells(dt, viscous);           // u*: AB2 on advection, (viscous stress,) body force; CN viscous
         faceVelocitiesFrom(m_predicted, dt); // Rhie-Chow: U*_f from u* and p^n
         divergenceRhs(dt);                   // div U*_f / dt
-        const ScopedTimer timed(m_poissonTimer);
-        stats.poisson = m_poisson.solve(m_state.pressureIncrement, m_poissonRhs);
     } catch (const NumericalError&) {
-        // The failure state shows how far the step got: u = u*.
-        m_state.velocity.data() = m_predicted.data();
+        showPredicted();
         throw;
     }
-    correct(dt, m_gravity);              // U_f with grad_f dp; p += dp; u with a_c
-    return stats;
+    return viscous;
 }
+
+PoissonStats FluidSolver::solvePressure() {
+    try {
+        return m_poisson.solve(m_state.pressureIncrement, m_poissonRhs);
+    } catch (const NumericalError&) {
+        showPredicted();
+        throw;
+    }
+}
+
+void FluidSolver::correct(double dt) { correct(dt, m_gravity); }
+
+// The failure state shows how far the step got: u = u*.
+void FluidSolver::showPredicted() { m_state.velocity.data() = m_predicted.data(); }
 
 FluidStepStats FluidSolver::projectVelocity() {
     // A unit pseudo-step from p = 0: u* = u, then the usual projection. The

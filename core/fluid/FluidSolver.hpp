@@ -29,8 +29,8 @@
 // the O(dt) slip error the pressure-free form leaves at Dirichlet walls
 // (Kim & Moin's boundary correction, in increment form).
 //
-// All calls are collective. On entry to step() the ghosts of u, p, rho, mu
-// are valid (exchanged + boundary-filled); on return u and p have valid
+// All calls are collective. On entry to predict() the ghosts of u, p, rho, mu
+// are valid (exchanged + boundary-filled); after correct() u and p have valid
 // ghosts and U_f holds every face of every owned cell.
 #pragma once
 
@@ -58,13 +58,18 @@ public:
     FluidSolver(SimulationState& state, const Comm& comm, HaloExchanger& halo, BoundaryFill& boundary,
                 PoissonSolver& poisson, const Vec3& gravity, ViscousSolver* viscous = nullptr);
 
-    // Advance u, p, U_f from t^n to t^n + dt. The boundary must already hold
-    // the wall velocities of t^n + dt (time-dependent walls). When the
-    // viscous or pressure solve fails (NumericalError) u is left as the
-    // predicted velocity u* (and, when the pressure solve fails, U_f as
+    // One step from t^n to t^n + dt is three calls, the stages of the method
+    // in this order. The boundary must already hold the wall velocities of
+    // t^n + dt (time-dependent walls). When a stage fails (NumericalError) u
+    // is left as the predicted velocity u* (and, after the predictor, U_f as
     // U*_f): the failure state shows how far the step got.
-    FluidStepStats step(double dt);
-
+    //   predict: u* (and the implicit viscous solve), U*_f by Rhie-Chow and
+    //   the Poisson right-hand side div U*_f / dt;
+    ViscousStats predict(double dt);
+    //   solvePressure: the pressure increment dp;
+    PoissonStats solvePressure();
+    //   correct: U_f, p^{n+1} = p^n + dp and u with the new pressure.
+    void correct(double dt);
     // The momentum right-hand side R of the current state (no history update),
     // the whole viscous stress included.
     void momentumRhs(Field& out) const;
@@ -98,15 +103,14 @@ public:
     // The Poisson right-hand side of the last step: div U*_f / dt.
     const Field& poissonRhs() const { return m_poissonRhs; }
 
-    // Wall seconds this rank spent in the pressure solves.
-    double poissonSeconds() const { return m_poissonTimer.seconds(); }
-    // ... and in the implicit viscous solves (crank_nicolson).
+    // Wall seconds this rank spent in the implicit viscous solves
+    // (crank_nicolson; part of the predictor).
     double viscousSeconds() const { return m_viscousTimer.seconds(); }
 
 private:
-    Timer m_poissonTimer;
     Timer m_viscousTimer;
-    void predict(double dt, FluidStepStats& stats);
+    void predictCells(double dt, ViscousStats& viscous);
+    void showPredicted();
     void faceVelocitiesFrom(const Field& cellVelocity, double dt);
     void divergenceRhs(double dt);
     // out = scale * (sum over axes of the face field's high minus low face) per cell.

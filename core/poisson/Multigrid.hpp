@@ -63,12 +63,8 @@ struct MultigridOptions {
     // finest with at most max(maxDirectCells, min(replicateBelowCells,
     // finest / replicateBelowFraction)) cells in the whole domain (or at one
     // cell per cube). Both from global sizes, so the hierarchy does not
-    // depend on the number of ranks. Measured (docs/verification.md, Poisson solvers):
-    // with 2 copy cycles the V-cycles to 1e-8 fall 8 -> 7 on a 3D 64^3 and
-    // 11 -> 8 on a 2D 512^2 solve; on B1 (128^2) a copy of 1/16 of the
-    // cells with 2 cycles cost 5 % more Poisson time at 2 ranks than the
-    // direct solve at 256 cells, with the same 5 V-cycles per step, hence
-    // the fraction (B1's copy is its 256-cell direct level).
+    // depend on the number of ranks. The measurements behind the defaults:
+    // docs/method.md (multigrid coarse levels).
     int replicateBelowCells = 4096;
     int replicateBelowFraction = 64;
     // Replicated: V-cycles of the copy per coarse solve while the copy has
@@ -77,8 +73,7 @@ struct MultigridOptions {
     int coarseCycles = 2;
     // Direct: the coarsening stops at the first level (the finest included)
     // with at most this many cells. The LDL^T is refactorised on every
-    // setDensity(): measured 0.05 ms for 256 cells (2D), 0.66 ms for 1024,
-    // against ~4 ms for a whole B1 step at 2 ranks.
+    // setDensity(), which is why the level is kept small (docs/method.md).
     int maxDirectCells = 256;
 
     static MultigridOptions fromConfig(const PoissonConfig& config) {

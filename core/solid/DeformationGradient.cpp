@@ -25,8 +25,7 @@ DeformationGradient::DeformationGradient(const CaseConfig& config, SimulationSta
       m_defGrad("deformation_gradient", layout, state.partition().numMyCubes(),
                 state.dimension() * state.dimension()) {}
 
-void DeformationGradient::rebuild(Field& scratch) {
-    depositDisplacements();   // mean D_c and d_c per cell (the heaviest body's), valid cells
+void DeformationGradient::differentiate(Field& scratch) {
     differenceCells(scratch); // F^-1 = M_X M_x^-1 at valid cells
     extend(scratch);          // two cells beyond the valid set
 }
@@ -89,7 +88,7 @@ void DeformationGradient::keepHeaviestBody(int body, const Field& bodyWeight,
     }
 }
 
-void DeformationGradient::depositDisplacements() {
+void DeformationGradient::referenceMapToCells() {
     ParticleContainer& particles = m_state.particles;
     const CubeLayout& L = m_state.layout();
     const Real h = m_state.grid().dx();

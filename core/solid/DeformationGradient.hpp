@@ -17,22 +17,11 @@
 // A valid cell whose reconstructed det F is not within (1/k, k), k =
 // kMaxCellVolumeChange = 1.5, is treated as unknown and refilled by the
 // extension: the mixture is incompressible, so such a volume change is a
-// reconstruction failure, not a strain (S2 at 128^2 keeps det F of the
-// particles within 0.95-1.10, 1st-99th percentile). It happens at the thin
-// edge of a stretched body where a cell holding two particles is differenced
-// one-sidedly with neighbours whose mean reference maps are nearly collinear:
-// in S2 at 128^2 (cell transfer, t = 5.42) one such cell had det F = 4.2
-// (det M_X 0.21 of its nominal value while det M_x was 0.87), the extension
-// copied it along the edge, and the run failed at t = 5.52. Unlike rescaling F
-// by det F^(-1/d) (docs/method.md), no value is altered; the cell's F is
-// discarded.
-//
-// Measured alternatives that were not kept (S4, docs/verification.md): a 0/1 valid mask
-// replaced by a smooth support cut S4's largest one-step jump of the energy
-// sum from 1.07 % to 0.30 % but not its drift (2.80 %), and S2 at 128^2 then
-// failed at t = 5.5 near the lid; a local least-squares fit of D with
-// quadratic B-spline weights blew up in S4 unless the artificial viscosity was
-// >= 0.2 at 128^2, and at 256^2 even then.
+// reconstruction failure, not a strain. It happens at the thin edge of a
+// stretched body, where a cell holding few particles is differenced
+// one-sidedly with neighbours whose mean reference maps are nearly collinear
+// (docs/method.md, deformation gradient). Unlike rescaling F by det F^(-1/d),
+// no value is altered; the cell's F is discarded.
 //
 // X + wrapShift is used throughout, so periodic seams do not show. With
 // several bodies a cell holds the moments of the body with the largest W
@@ -59,9 +48,13 @@ public:
                         HaloExchanger& halo, BoundaryFill& boundary,
                         const ParticleTransfer& transfer);
 
-    // Rebuilds F and its mask from the particles (collective). scratch: a
+    // Rebuilding F and its mask from the particles takes two calls, the two
+    // stages of the method (both collective):
+    // the particles' mean displacement and offset per cell (X at cells) ...
+    void referenceMapToCells();
+    // ... then F^-1 from their differences, F, and the extension. scratch: a
     // one-component field of the work layout whose contents may be destroyed.
-    void rebuild(Field& scratch);
+    void differentiate(Field& scratch);
 
     // F at cells, row-major dim x dim, zero where unknown; ghosts valid.
     const Field& values() const { return m_defGrad; }
@@ -73,7 +66,6 @@ public:
     void referenceMapAtCells(Field& out) const;
 
 private:
-    void depositDisplacements();
     void depositBody(int body, Field& weight, Field& moments);
     void keepHeaviestBody(int body, const Field& bodyWeight, const Field& bodyMoments);
     void differenceCells(Field& nextMask);

@@ -101,7 +101,7 @@ void SolidModel::sampleVelocity() {
     }
 }
 
-void SolidModel::advect(double dt) {
+void SolidModel::moveParticles(double dt) {
     ParticleContainer& particles = m_state.particles;
     const Ab2Weights ab2 = ab2Weights(dt, m_state.particleDtPrev);
     const Real b0 = ab2.current;
@@ -128,21 +128,30 @@ void SolidModel::advect(double dt) {
         }
     }
     m_state.particleDtPrev = dt;
-    const ScopedTimer timed(m_migrationTimer);
-    migrate(particles, m_migration);
+}
+
+void SolidModel::migrateParticles() { migrate(m_state.particles, m_migration); }
+
+void SolidModel::referenceMapToCells() { m_deformation.referenceMapToCells(); }
+
+// m_cellWeight is scratch here and in cellStressToFaces(); the volume fraction
+// refills it last (solidToMesh).
+void SolidModel::deformationGradientAtCells() { m_deformation.differentiate(m_cellWeight); }
+
+void SolidModel::solidToMesh() {
+    if (m_config.stressTransfer == StressTransfer::Cells) {
+        cellStressToFaces(); // sigma_c = (sum w sigma / sum w) min(phi_c, 1); faces: mean of two cells
+    } else {
+        faceStress();        // sigma_f = (sum w sigma / sum w) min(phi_f, 1)
+    }
+    volumeFractionAndMixture(); // phi, rho, mu (ghosts valid)
 }
 
 void SolidModel::update() {
-    // m_cellWeight is scratch here and in cellStressToFaces(); the volume
-    // fraction refills it last.
-    m_deformation.rebuild(m_cellWeight); // X to cells, F^-1 = dX/dx, F (extended two cells)
-    particleStress();             // F at particles (masked), sigma_p = G (F F^T - I)
-    if (m_config.stressTransfer == StressTransfer::Cells) {
-        cellStressToFaces();          // sigma_c = (sum w sigma / sum w) min(phi_c, 1); faces: mean of two cells
-    } else {
-        faceStress();                 // sigma_f = (sum w sigma / sum w) min(phi_f, 1)
-    }
-    volumeFractionAndMixture();   // phi, rho, mu (ghosts valid)
+    referenceMapToCells();
+    deformationGradientAtCells();
+    particleStress();
+    solidToMesh();
 }
 
 void SolidModel::particleStress() {

@@ -1,15 +1,21 @@
-// SolidModel: the marker-particle solid of docs/method.md. Each step,
-// after the fluid step, it moves the particles with the face velocities and
-// rebuilds the solid's influence on the mesh:
+// SolidModel: the marker-particle solid of docs/method.md, one call per
+// stage of the step (Simulation::step runs them in this order):
 //
-//   sampleVelocity()  v^n_p = U_f^n at x^n_p (or the cell velocity), before
-//               the fluid step
-//   advect()    x^{n+1} = x^n + dt (3/2 v^n - 1/2 v^{n-1}) (AB2 as the paper's
-//               eq. 10, variable-dt weights, Euler first), kept inside walls,
-//               then migrate
-//   update()    reference map to cells -> F^-1 -> F (valid cells, extended
-//               two cells) -> F at particles (masked) -> sigma_p = G (B - I)
-//               -> stress on faces (normalised inside the solid) -> phi -> rho, mu
+//   sampleVelocity()              v^n_p = U_f^n at x^n_p (or the cell velocity),
+//                                 before the fluid step overwrites U_f^n
+//   moveParticles(dt)             x^{n+1} = x^n + dt (3/2 v^n - 1/2 v^{n-1}) (AB2
+//                                 as the paper's eq. 10, variable-dt weights,
+//                                 Euler first), kept inside walls
+//   migrateParticles()            to the cubes (and ranks) that now hold them
+//   referenceMapToCells()         X at cell centres from the particles
+//   deformationGradientAtCells()  F^-1 = dX/dx at cells, F (valid cells,
+//                                 extended two cells)
+//   particleStress()              F at particles (masked), sigma_p = G (B - I),
+//                                 B = F F^T
+//   solidToMesh()                 stress on faces (normalised inside the
+//                                 solid), phi -> rho, mu
+//
+// update() runs the last four (a restart or a rebalance rebuilds with it).
 //
 // F at cells comes from core/solid/DeformationGradient (differences of the
 // particles' mean maps, exact for affine maps, extended two cells).
@@ -22,7 +28,7 @@
 // adjoint of the central differences that give F, blind like them to the
 // grid-scale (odd-even) velocity. Option `faces`: sigma_f = (sum w sigma_p /
 // sum w) min(phi_f, 1) per face family; it forces the odd-even velocity, and
-// in S4 the discrete system gains 11-12 % energy that way (docs/verification.md). Both
+// the discrete system gains energy that way (docs/verification.md, S4). Both
 // normalise inside the solid, so particle-density noise does not become
 // force. All calls are collective.
 #pragma once
@@ -31,7 +37,6 @@
 #include "core/solid/DeformationGradient.hpp"
 #include "core/state/SimulationState.hpp"
 #include "core/base/Comm.hpp"
-#include "core/base/Timer.hpp"
 #include "cube/BoundaryFill.hpp"
 #include "cube/HaloExchanger.hpp"
 #include "particles/Migration.hpp"
@@ -78,11 +83,22 @@ public:
     // Seeds every body (deterministic, rank-independent) and computes F, sigma,
     // phi, rho and mu of the initial state.
     void initialise();
+    // The stages, in the order of a step (see above).
     // Interpolates the current velocity to the particles (v^n at x^n).
     void sampleVelocity();
     // Moves the particles over dt with v^n and v^{n-1} (AB2); vPrev becomes v^n.
-    void advect(double dt);
-    // Rebuilds F, sigma on particles, stress on faces, phi, rho, mu.
+    void moveParticles(double dt);
+    // Hands every particle to the cube that holds it now (collective).
+    void migrateParticles();
+    // X at cell centres from the particles (DeformationGradient).
+    void referenceMapToCells();
+    // F^-1 = dX/dx by central differences, F, and its mask (valid, extended).
+    void deformationGradientAtCells();
+    // F at the particles (masked), B = F F^T, sigma_p = G (B - I).
+    void particleStress();
+    // The stress on the faces, phi, rho and mu (ghosts valid).
+    void solidToMesh();
+    // referenceMapToCells() to solidToMesh(): everything the particles imply.
     void update();
     // The initial velocity of the bodies (solids[].velocity) in the cells
     // they cover: u becomes the mixture's mass-averaged velocity
@@ -95,8 +111,6 @@ public:
     double maxWaveSpeed() const;
 
     SolidDiagnostics diagnostics() const;
-    // Wall seconds this rank spent migrating particles.
-    double migrationSeconds() const { return m_migrationTimer.seconds(); }
 
     // Output hooks (cell fields of the last update; particles are in
     // state.particles with x, X, sigma and F). F at cells, row-major dim x dim,
@@ -109,7 +123,6 @@ public:
     long long unsupportedParticles() const { return m_unsupported; }
 
 private:
-    void particleStress();
     void faceStress();
     void cellStressToFaces();
     void volumeFractionAndMixture();
@@ -145,7 +158,6 @@ private:
     long long m_unsupported = 0;
     // Per body, per local cube: sum min(phi_b, 1) V_cell of the last update.
     std::vector<std::vector<double>> m_bodyClippedVolume;
-    Timer m_migrationTimer;
 };
 
 } // namespace cubefsi

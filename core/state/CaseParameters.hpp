@@ -134,10 +134,9 @@ struct PoissonConfig {
     int maxIterations = 200;   // > 0
     double sorOmega = 0.0;     // 0 = automatic; else in (0, 2)
     // Red-black sweeps before and after each coarse correction of the
-    // multigrid V-cycle (`multigrid` and `mgcg`), and their relaxation factor.
-    // Measured (cubefsi-poisson-bench, ball of ratio 1000, p = 0 to 1e-8):
-    // 2 sweeps at 1.0 need 9/10/12 V-cycles at 32^3/64^3/128^3; 3 sweeps at
-    // 1.15 need 7/8/8 (2D 64^2..512^2: 8/9/9/9) for about the same time.
+    // multigrid V-cycle (`multigrid` and `mgcg`), and their relaxation factor
+    // (the defaults keep the V-cycle count flat as the mesh is refined:
+    // docs/method.md, multigrid smoother).
     int multigridSweeps = 3;    // >= 1
     double multigridOmega = 1.15; // in (0, 2)
     bool operator==(const PoissonConfig&) const = default;

@@ -89,7 +89,7 @@ TEST_CASE("Lid-driven cube Re 1000 at 64^3 against Albensoeder & Kuhlmann", "[.v
     const Comm comm;
     const double end = std::getenv("CUBEFSI_CAVITY3D_END") ? std::atof(std::getenv("CUBEFSI_CAVITY3D_END")) : 30.0;
     Simulation sim(cubeCase(4, 16, end), comm);
-    sim.run(comm.isRoot() ? std::cout : std::cerr, !comm.isRoot());
+    sim.run();
     // Their v(x_AK) along y = z = 0 is our u(z) at x = y = 0.5 (x_AK = 1/2 - z);
     // their u(y_AK) along x = z = 0 is -w(x) at y = z = 0.5 (y_AK = x - 1/2).
     const std::vector<double> uz = centreline(sim, 0, 2, comm);

@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# The step as the method's flowchart, seen from outside: a run prints the
+# stages of its step in the method's order at start-up (all ten with a solid,
+# the three fluid stages without), and its timing summary has one row per
+# stage, in the same order, whose seconds add up to no more than the loop.
+#   test_stages.sh path/to/cubefsi
+set -uo pipefail
+exe=$1
+source "$(dirname "${BASH_SOURCE[0]}")/../../scripts/env.sh"
+cases="$CUBEFSI_ROOT/cases"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+solid_stages="particle velocity (v^n at x^n) -> predictor (u*, Rhie-Chow U*_f) -> pressure Poisson -> velocity correction -> particle move (AB2) -> particle migration -> X to cells -> F^-1 = dX/dx, F -> sigma on particles -> stress and phi to the mesh"
+fluid_stages="predictor (u*, Rhie-Chow U*_f) -> pressure Poisson -> velocity correction"
+
+# The timing rows: the stages, in the same order, then the run loop's total;
+# the stages' seconds (max over ranks) add up to no more than the total.
+timing_check='
+import re, sys
+stages = sys.argv[1].split(" -> ")
+rows = re.findall(r"^  (\S.*?)\s+(-?[0-9.]+) /\s+(-?[0-9.]+)$", sys.stdin.read(), re.M)
+names = [r[0] for r in rows]
+seconds = {r[0]: float(r[2]) for r in rows}
+assert names[:len(stages)] == stages, (names, stages)
+assert all(seconds[s] >= 0 for s in stages), seconds
+assert sum(seconds[s] for s in stages) <= 0.002 * len(stages) + 1.01 * seconds["total run loop"], seconds
+'
+
+# check NP CASE EXPECTED_STAGES overrides...
+check() {
+  local np=$1 case=$2 stages=$3
+  shift 3
+  local out
+  # shellcheck disable=SC2046
+  out=$(mpirun $(cubefsi_mpirun_flags "$np") "$exe" "$cases/$case" --set output.directory="$work/$case-$np" "$@" 2>&1) ||
+    { fail "$case at $np ranks: exit $?"; echo "$out" | tail -5; return; }
+  local printed
+  printed=$(grep '^step stages: ' <<<"$out" | sed 's/^step stages: //')
+  [ "$printed" = "$stages" ] || fail "$case at $np ranks: stages printed as '$printed', expected '$stages'"
+  [ "$(grep -c '^step stages: ' <<<"$out")" = 1 ] || fail "$case at $np ranks: the stage list is not printed once"
+  # The timing rows: the same stages, same order, then the run loop's total.
+  python3 -c "$timing_check" "$stages" <<<"$out" || fail "$case at $np ranks: timing rows do not match the stages"
+}
+
+for np in 1 3; do
+  check "$np" soft_disc_cavity.yaml "$solid_stages" --set mesh.cubes="[4,4]" --set mesh.cells_per_cube=8 --set time.max_steps=10
+  check "$np" cavity2d_re100.yaml "$fluid_stages" --set mesh.cubes="[4,4]" --set mesh.cells_per_cube=8 --set time.max_steps=10
+done
+
+if [ "$failures" -gt 0 ]; then
+  echo "$failures failure(s)"
+  exit 1
+fi
+echo "stages: all checks passed"
