@@ -15,6 +15,7 @@ const char* usageText() {
            "  --restart FILE|latest  continue from a checkpoint\n"
            "  --quiet                no progress lines (batch logs)\n"
            "  --print-output-directory  print the case's output directory and exit (for scripts)\n"
+           "  --case-reference       print the reference of every case-file key (Markdown) and exit\n"
            "  --version, --help\n"
            "exit status: 0 ok, 2 bad input, 3 numerical failure, 4 I/O failure\n";
 }
@@ -44,6 +45,8 @@ CommandLine parseCommandLine(int argc, char** argv) {
             cl.help = true;
         } else if (arg == "--version") {
             cl.version = true;
+        } else if (arg == "--case-reference") {
+            cl.caseReference = true;
         } else if (arg == "--print-output-directory") {
             cl.printOutputDirectory = true;
         } else if (arg == "--quiet" || arg == "-q") {
@@ -69,7 +72,7 @@ CommandLine parseCommandLine(int argc, char** argv) {
             throw InputError("more than one case file given ('" + cl.casePath + "' and '" + arg + "')");
         }
     }
-    if (cl.casePath.empty() && !cl.help && !cl.version) {
+    if (cl.casePath.empty() && !cl.help && !cl.version && !cl.caseReference) {
         throw InputError(std::string("no case file given\n") + usageText());
     }
     return cl;

@@ -1,6 +1,7 @@
 // CommandLine: the options of the cubefsi executable.
 //   cubefsi CASE.yaml [--set key.path=value]... [--dry-run[=RANKS]] [--quiet]
 //                     [--restart FILE.h5|latest] [--help] [--version]
+//   cubefsi --case-reference
 // parseCommandLine throws InputError for unknown options or a missing case file.
 #pragma once
 
@@ -21,6 +22,7 @@ struct CommandLine {
     bool help = false;
     bool version = false;
     bool printOutputDirectory = false; // print output.directory of the case and exit
+    bool caseReference = false;        // print docs/case-reference.md (every case key) and exit
 };
 
 CommandLine parseCommandLine(int argc, char** argv);

@@ -18,6 +18,7 @@
 #include "core/base/Timer.hpp"
 #include "cube/Partition.hpp"
 #include "io/CaseConfig.hpp"
+#include "io/CaseReference.hpp"
 #include "io/Checkpoint.hpp"
 #include "io/MonitorWriter.hpp"
 #include "io/SnapshotWriter.hpp"
@@ -118,6 +119,10 @@ int run(const Comm& comm, int argc, char** argv) {
     }
     if (cl.version) {
         out << "cubefsi " << CUBEFSI_VERSION << "\n";
+        return ExitOk;
+    }
+    if (cl.caseReference) {
+        out << caseReferenceMarkdown();
         return ExitOk;
     }
     CaseConfig config = parseCase(readCaseText(comm, cl.casePath), cl.casePath, cl.overrides);

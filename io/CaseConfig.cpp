@@ -61,7 +61,9 @@ const std::vector<std::string>& outputFieldNames() {
 // ---- sections ---------------------------------------------------------------
 
 void readDomain(NodeReader& r, DomainConfig& d) {
-    if (r.get("dimension", d.dimension) && d.dimension != 2 && d.dimension != 3) {
+    const bool hasDimension = r.get("dimension", d.dimension);
+    r.recordAllowed("dimension", "2, 3");
+    if (hasDimension && d.dimension != 2 && d.dimension != 3) {
         r.fail("dimension", std::to_string(d.dimension) + " is not allowed; must be 2 or 3");
     }
     // In 2D the z extent is meaningless; it is pinned to [0, 1] so that the
@@ -83,7 +85,9 @@ void readMesh(NodeReader& r, CaseConfig& c) {
     const int dim = c.domain.dimension;
     r.getVector("cubes", c.mesh.cubes, dim, 1, Range::atLeast(1));
     int n = c.mesh.cellsPerCube;
-    if (r.get("cells_per_cube", n)) {
+    const bool hasCellsPerCube = r.get("cells_per_cube", n);
+    r.recordAllowed("cells_per_cube", "4, 8, 16, 32, 64");
+    if (hasCellsPerCube) {
         if (n < 4 || n > 64) {
             r.fail("cells_per_cube", std::to_string(n) + " is out of range; must be a power of two in [4, 64]");
         }
@@ -146,8 +150,12 @@ void readFace(NodeReader& r, FaceConfig& f, int face, int dim) {
     bool hasVelocity = r.getVector("velocity", f.velocity, dim, 0.0);
     std::string profile = "constant";
     const bool hasProfile = r.get("profile", profile);
+    r.recordAllowed("profile", "constant, exact");
     const bool hasOscillation = r.get("oscillation", f.oscillation, Range::greaterThan(0.0));
     r.finish();
+    if (r.recording()) {
+        return;
+    }
     if (hasOscillation && f.type != FaceType::Wall && f.type != FaceType::Inflow) {
         r.fail("oscillation", std::string("an oscillation is not allowed for type ") + faceTypeName(f.type) +
                                   "; only wall and inflow faces take one");
@@ -179,6 +187,13 @@ void readFace(NodeReader& r, FaceConfig& f, int face, int dim) {
 }
 
 void readBoundary(NodeReader& r, BoundaryConfig& b, int dim) {
+    if (r.recording()) {
+        // The faces take the same keys: one placeholder stands for all six.
+        NodeReader face = r.recordPlaceholder("<face>", "map",
+                                              "x_lo, x_hi, y_lo, y_hi, z_lo, z_hi (z faces when dimension is 3)");
+        readFace(face, b.faces[0], 0, dim);
+        return;
+    }
     for (int f = 0; f < kNumFaces; ++f) {
         std::optional<NodeReader> face = r.section(faceName(f));
         if (!face) {
@@ -212,17 +227,32 @@ void checkBoxCorners(NodeReader& r, const ShapeConfig& s, int dim) {
     }
 }
 
+const std::initializer_list<Choice<ShapeKind>> kShapeChoices = {
+    {"circle", ShapeKind::Circle}, {"sphere", ShapeKind::Sphere}, {"rectangle", ShapeKind::Rectangle},
+    {"box", ShapeKind::Box},       {"slab", ShapeKind::Slab},     {"union", ShapeKind::Union},
+    {"difference", ShapeKind::Difference}};
+
+void readShapeOfKind(NodeReader& r, ShapeConfig& s, int dim);
+
 void readShape(NodeReader& r, ShapeConfig& s, int dim) {
-    r.requireEnum("type", s.kind,
-                  {{"circle", ShapeKind::Circle},
-                   {"sphere", ShapeKind::Sphere},
-                   {"rectangle", ShapeKind::Rectangle},
-                   {"box", ShapeKind::Box},
-                   {"slab", ShapeKind::Slab},
-                   {"union", ShapeKind::Union},
-                   {"difference", ShapeKind::Difference}});
+    r.requireEnum("type", s.kind, kShapeChoices);
+    if (r.recording()) {
+        // The keys of every type, each marked with the types that take it.
+        for (const Choice<ShapeKind>& choice : kShapeChoices) {
+            r.recordOnlyWhen("type", choice.name);
+            ShapeConfig variant;
+            variant.kind = choice.value;
+            readShapeOfKind(r, variant, dim);
+        }
+        return;
+    }
+    readShapeOfKind(r, s, dim);
+}
+
+// The keys that s.kind takes (its type is read).
+void readShapeOfKind(NodeReader& r, ShapeConfig& s, int dim) {
     auto needDimension = [&](int want, const char* alternative) {
-        if (dim != want) {
+        if (dim != want && !r.recording()) {
             r.fail("type", std::string(shapeKindName(s.kind)) + " needs dimension " + std::to_string(want) +
                                " but dimension is " + std::to_string(dim) + "; use " + alternative);
         }
@@ -249,7 +279,9 @@ void readShape(NodeReader& r, ShapeConfig& s, int dim) {
         r.requireVector("lo", s.lo, dim, 0.0);
         r.requireVector("hi", s.hi, dim, 0.0);
         r.finish();
-        checkBoxCorners(r, s, dim);
+        if (!r.recording()) {
+            checkBoxCorners(r, s, dim);
+        }
         break;
     case ShapeKind::Slab:
         r.requireEnum("axis", s.axis, {{"x", 0}, {"y", 1}, {"z", 2}});
@@ -259,7 +291,7 @@ void readShape(NodeReader& r, ShapeConfig& s, int dim) {
         r.require("from", s.from);
         r.require("to", s.to);
         r.finish();
-        if (!(s.to > s.from)) {
+        if (!r.recording() && !(s.to > s.from)) {
             r.fail("to", "to = " + formatNumber(s.to) + " is not above from = " + formatNumber(s.from) +
                              "; need from < to");
         }
@@ -268,6 +300,10 @@ void readShape(NodeReader& r, ShapeConfig& s, int dim) {
     case ShapeKind::Difference: {
         const std::string expected = "expected a list of at least 2 shapes";
         const YAML::Node of = r.requireValue("of", expected);
+        if (r.recording()) {
+            // Each entry is a shape: the keys above, not repeated below "of".
+            break;
+        }
         if (!of.IsSequence() || of.size() < 2) {
             r.fail("of", "got " + describeNode(of) + "; " + expected);
         }
@@ -311,7 +347,22 @@ void readSolid(NodeReader& r, SolidConfig& s, int dim) {
     r.finish();
 }
 
+SolidConfig defaultSolid(int index, int dim) {
+    SolidConfig s;
+    s.particlesPerCell = {2, 2, dim == 2 ? 1 : 2};
+    s.name = "solid" + std::to_string(index);
+    return s;
+}
+
 void readSolids(NodeReader& root, CaseConfig& c) {
+    if (root.recording()) {
+        // One placeholder entry stands for every solid.
+        NodeReader r = root.recordPlaceholder("solids[]", "list of maps", "");
+        SolidConfig s = defaultSolid(0, c.domain.dimension);
+        s.name = "solid<index>";
+        readSolid(r, s, c.domain.dimension);
+        return;
+    }
     const YAML::Node list = root.value("solids");
     if (!list.IsDefined() || list.IsNull()) {
         return;
@@ -323,9 +374,7 @@ void readSolids(NodeReader& root, CaseConfig& c) {
     std::size_t i = 0;
     for (const YAML::Node& item : list) {
         NodeReader r(root.source(), item, "solids." + std::to_string(i), item.Mark());
-        SolidConfig s;
-        s.particlesPerCell = {2, 2, c.domain.dimension == 2 ? 1 : 2};
-        s.name = "solid" + std::to_string(i);
+        SolidConfig s = defaultSolid(static_cast<int>(i), c.domain.dimension);
         readSolid(r, s, c.domain.dimension);
         for (std::size_t j = 0; j < c.solids.size(); ++j) {
             if (c.solids[j].name == s.name) {
@@ -348,6 +397,9 @@ void readTime(NodeReader& r, TimeConfig& t) {
     r.get("max_steps", t.maxSteps, Range::atLeast(0));
     r.get("walltime_limit", t.walltimeLimit, Range::atLeast(0.0));
     r.finish();
+    if (r.recording()) {
+        return;
+    }
     const std::string allowed = "give exactly one: dt for a fixed step or cfl for an adaptive step";
     if (hasDt && hasCfl) {
         r.failHere("both dt and cfl are given; " + allowed);
@@ -436,7 +488,9 @@ void readOutput(NodeReader& r, OutputConfig& o) {
     }
     r.get("every_steps", o.everySteps, Range::atLeast(0));
     r.get("every_time", o.everyTime, Range::atLeast(0.0));
-    if (r.get("fields", o.fields)) {
+    const bool hasFields = r.get("fields", o.fields);
+    r.recordAllowed("fields", joinNames(outputFieldNames()));
+    if (hasFields) {
         const YAML::Node list = r.value("fields");
         const std::vector<std::string>& allowed = outputFieldNames();
         for (std::size_t i = 0; i < o.fields.size(); ++i) {
@@ -523,6 +577,9 @@ void readCase(NodeReader& r, CaseConfig& c) {
         readPartition(*s, c.partition);
     }
     r.finish();
+    if (r.recording()) {
+        return;
+    }
     checkSolidGeometry(r, c);
     checkTimeStep(r, c);
 }
@@ -722,6 +779,15 @@ CaseConfig parseCase(const std::string& yamlText, const std::string& source, con
         src.fail(e.mark, "", "cannot read YAML: " + e.msg);
     }
     return config;
+}
+
+std::vector<SchemaKey> caseSchema() {
+    const YamlSource src("schema");
+    SchemaRecorder recorder;
+    NodeReader reader(recorder, src, "");
+    CaseConfig config;
+    readCase(reader, config);
+    return recorder.keys();
 }
 
 CaseConfig loadCase(const std::string& path, const std::vector<Override>& overrides) {

@@ -19,6 +19,8 @@
 
 namespace cubefsi {
 
+struct SchemaKey; // io/CaseReader.hpp
+
 // Boundary faces, in this order everywhere: x_lo, x_hi, y_lo, y_hi, z_lo, z_hi
 // (FaceType and kNumFaces live in cube/FaceType.hpp, shared with BoundaryFill).
 const char* faceName(int face);        // "x_lo", ...
@@ -46,6 +48,12 @@ void validateForRanks(const CaseConfig& config, int numRanks);
 // What in a valid case is suspicious but can work (a body closer than 2
 // cells to a wall or to another body), one line each; the run goes on.
 std::vector<std::string> caseWarnings(const CaseConfig& config);
+
+// Every key the case reader asks for, in the order it asks (the schema, for
+// docs/case-reference.md): the reader run in recording mode on no input.
+// A list (solids) is one entry "solids[]", the boundary faces one
+// "boundary.<face>", a shape's keys carry the types that take them.
+std::vector<SchemaKey> caseSchema();
 
 // Full YAML of the resolved config (every key, defaults included).
 std::string toYaml(const CaseConfig& config);

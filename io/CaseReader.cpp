@@ -371,7 +371,66 @@ YAML::Node copyWithoutMarks(const YAML::Node& node) {
     }
 }
 
+// ---- SchemaRecorder ---------------------------------------------------------
+
+void SchemaRecorder::add(SchemaKey key) {
+    for (SchemaKey& known : m_keys) {
+        if (known.path == key.path) {
+            // The same key in another variant: taken by both, or by all.
+            if (known.onlyWhen.empty() || key.onlyWhen.empty()) {
+                known.onlyWhen.clear();
+            } else {
+                const std::size_t is = key.onlyWhen.find(" is ");
+                known.onlyWhen += ", " + key.onlyWhen.substr(is + 4);
+            }
+            return;
+        }
+    }
+    m_keys.push_back(std::move(key));
+}
+
+void SchemaRecorder::setAllowed(const std::string& path, const std::string& allowed) {
+    for (SchemaKey& known : m_keys) {
+        if (known.path == path) {
+            known.allowed = allowed;
+            return;
+        }
+    }
+    throw InternalError("SchemaRecorder::setAllowed: no key " + path + " was recorded");
+}
+
 // ---- NodeReader -------------------------------------------------------------
+
+NodeReader::NodeReader(SchemaRecorder& recorder, const YamlSource& source, std::string path)
+    : m_source(&source), m_path(std::move(path)), m_recorder(&recorder) {}
+
+void NodeReader::record(const std::string& key, std::string type, std::string defaultValue, std::string allowed,
+                        bool required) {
+    m_recorder->add(SchemaKey{pathOf(key), std::move(type), std::move(defaultValue), std::move(allowed), required,
+                              m_onlyWhen});
+}
+
+void NodeReader::recordAllowed(const std::string& key, const std::string& allowed) {
+    if (recording()) {
+        m_recorder->setAllowed(pathOf(key), allowed);
+    }
+}
+
+NodeReader NodeReader::recordPlaceholder(const std::string& name, const std::string& type,
+                                         const std::string& allowed) {
+    if (!recording()) {
+        throw InternalError("NodeReader::recordPlaceholder(" + pathOf(name) + ") outside recording mode");
+    }
+    record(name, type, "", allowed, false);
+    return NodeReader(*m_recorder, *m_source, pathOf(name));
+}
+
+void NodeReader::recordOnlyWhen(const std::string& key, const std::string& value) {
+    if (!recording()) {
+        throw InternalError("NodeReader::recordOnlyWhen(" + pathOf(key) + ") outside recording mode");
+    }
+    m_onlyWhen = key + " is " + value;
+}
 
 NodeReader::NodeReader(const YamlSource& source, const YAML::Node& node, std::string path,
                        const YAML::Mark& keyMark)
@@ -422,17 +481,28 @@ void NodeReader::markAsked(const std::string& key) {
 }
 
 bool NodeReader::has(const std::string& key) {
+    if (recording()) {
+        return false;
+    }
     markAsked(key);
     return find(key) != nullptr;
 }
 
 YAML::Node NodeReader::value(const std::string& key) {
+    if (recording()) {
+        return YAML::Node(YAML::NodeType::Undefined);
+    }
     markAsked(key);
     const Entry* e = find(key);
     return e != nullptr ? e->value : YAML::Node(YAML::NodeType::Undefined);
 }
 
 YAML::Node NodeReader::requireValue(const std::string& key, const std::string& expected) {
+    if (recording()) {
+        const std::string prefix = "expected ";
+        record(key, expected.rfind(prefix, 0) == 0 ? expected.substr(prefix.size()) : expected, "", "", true);
+        return YAML::Node(YAML::NodeType::Undefined);
+    }
     markAsked(key);
     const Entry* e = find(key);
     if (e == nullptr) {
@@ -442,6 +512,10 @@ YAML::Node NodeReader::requireValue(const std::string& key, const std::string& e
 }
 
 std::optional<NodeReader> NodeReader::section(const std::string& key) {
+    if (recording()) {
+        record(key, "map", "", "", false);
+        return NodeReader(*m_recorder, *m_source, pathOf(key));
+    }
     markAsked(key);
     const Entry* e = find(key);
     if (e == nullptr) {
@@ -451,6 +525,10 @@ std::optional<NodeReader> NodeReader::section(const std::string& key) {
 }
 
 NodeReader NodeReader::requireSection(const std::string& key) {
+    if (recording()) {
+        record(key, "map", "", "", true);
+        return NodeReader(*m_recorder, *m_source, pathOf(key));
+    }
     std::optional<NodeReader> s = section(key);
     if (!s) {
         failMissing(key, "expected a map");
@@ -506,6 +584,9 @@ void NodeReader::failMissing(const std::string& key, const std::string& expected
 }
 
 void NodeReader::finish() const {
+    if (recording()) {
+        return;
+    }
     for (const Entry& e : m_entries) {
         if (std::find(m_asked.begin(), m_asked.end(), e.key) == m_asked.end()) {
             failUnknown(e);

@@ -107,6 +107,32 @@ std::optional<YamlTextProblem> findYamlTextProblem(const std::string& text);
 // that came from a --set override say so instead of pointing into the file.
 YAML::Node copyWithoutMarks(const YAML::Node& node);
 
+// One key of the case-file schema as the schema code asks for it, recorded by
+// a NodeReader in recording mode. Entries of a list are written "[]"
+// ("solids[].name"), a key that stands for several names "<...>"
+// ("boundary.<face>.type").
+struct SchemaKey {
+    std::string path;
+    std::string type;         // "number", "integer", "name", "map", ...
+    std::string defaultValue; // the value get() leaves when the key is absent; "" when required or a map
+    std::string allowed;      // a range ("> 0") or the names allowed; "" for any value of the type
+    bool required = false;
+    std::string onlyWhen;     // "type is circle, sphere" when only some variants take the key
+};
+
+// The keys recorded, in the order the schema asks for them. A key asked for
+// again (by another variant of a section) is kept once, its variants joined.
+class SchemaRecorder {
+public:
+    void add(SchemaKey key);
+    // Sets `allowed` of the key recorded at `path`; InternalError if none is.
+    void setAllowed(const std::string& path, const std::string& allowed);
+    const std::vector<SchemaKey>& keys() const { return m_keys; }
+
+private:
+    std::vector<SchemaKey> m_keys;
+};
+
 class NodeReader {
 public:
     // `node` must be a map, or null / undefined (read as an empty map).
@@ -114,6 +140,28 @@ public:
     // has no useful mark (an empty value).
     NodeReader(const YamlSource& source, const YAML::Node& node, std::string path,
                const YAML::Mark& keyMark = YAML::Mark::null_mark());
+
+    // Recording mode: reads no YAML; every get / require / section ... records
+    // its key (type, default as given, range or names, required) in
+    // `recorder` and finds the key absent, so the schema code runs on its
+    // defaults. get / getEnum / getVector return false, has() is false,
+    // value() is undefined, section() returns a recording reader, finish()
+    // accepts. Checks of the values read must be skipped when recording():
+    // they would judge defaults, not input.
+    NodeReader(SchemaRecorder& recorder, const YamlSource& source, std::string path);
+    bool recording() const { return m_recorder != nullptr; }
+
+    // Recording mode only: a reader for `name` below this one that stands
+    // for several keys or list entries ("<face>", or "[]" appended to a list
+    // key), recorded as a `type` with the names `allowed`.
+    NodeReader recordPlaceholder(const std::string& name, const std::string& type, const std::string& allowed);
+    // Recording mode only: the keys recorded from now on are taken only when
+    // `key` is `value` (the variants of a shape).
+    void recordOnlyWhen(const std::string& key, const std::string& value);
+    // The values a key allows when the schema code checks them itself (not
+    // through a Range or choices); recorded for the key already asked for,
+    // nothing outside recording mode.
+    void recordAllowed(const std::string& key, const std::string& allowed);
 
     const YamlSource& source() const { return *m_source; }
     const std::string& path() const { return m_path; }
@@ -172,6 +220,12 @@ private:
     T convert(const YAML::Node& node, const std::string& path, const Range& range) const;
     template <class T>
     static std::string expectedText(const Range& range);
+    template <class T>
+    static std::string typeName();
+    template <class T>
+    static std::string valueText(const T& value);
+    void record(const std::string& key, std::string type, std::string defaultValue, std::string allowed,
+                bool required);
 
     const YamlSource* m_source;
     YAML::Node m_node;
@@ -179,6 +233,8 @@ private:
     YAML::Mark m_keyMark;
     std::vector<Entry> m_entries;
     std::vector<std::string> m_asked;
+    SchemaRecorder* m_recorder = nullptr;
+    std::string m_onlyWhen;
 };
 
 // ---- template implementations ----------------------------------------------
@@ -196,6 +252,36 @@ std::string NodeReader::expectedText(const Range& range) {
         return "expected a string";
     } else {
         return "expected a list of strings";
+    }
+}
+
+template <class T>
+std::string NodeReader::typeName() {
+    if constexpr (std::is_same_v<T, double>) {
+        return "number";
+    } else if constexpr (std::is_same_v<T, int> || std::is_same_v<T, long long>) {
+        return "integer";
+    } else if constexpr (std::is_same_v<T, bool>) {
+        return "true or false";
+    } else if constexpr (std::is_same_v<T, std::string>) {
+        return "string";
+    } else {
+        return "list of strings";
+    }
+}
+
+template <class T>
+std::string NodeReader::valueText(const T& value) {
+    if constexpr (std::is_same_v<T, double>) {
+        return formatNumber(value);
+    } else if constexpr (std::is_same_v<T, int> || std::is_same_v<T, long long>) {
+        return std::to_string(value);
+    } else if constexpr (std::is_same_v<T, bool>) {
+        return value ? "true" : "false";
+    } else if constexpr (std::is_same_v<T, std::string>) {
+        return value.empty() ? "\"\"" : value;
+    } else {
+        return "[" + joinNames(value) + "]";
     }
 }
 
@@ -230,6 +316,10 @@ T NodeReader::convert(const YAML::Node& node, const std::string& path, const Ran
 
 template <class T>
 bool NodeReader::get(const std::string& key, T& out, const Range& range) {
+    if (recording()) {
+        record(key, typeName<T>(), valueText(out), range.unbounded() ? "" : range.describe(), false);
+        return false;
+    }
     markAsked(key);
     const Entry* e = find(key);
     if (e == nullptr) {
@@ -246,6 +336,10 @@ bool NodeReader::get(const std::string& key, T& out, const Range& range) {
 
 template <class T>
 void NodeReader::require(const std::string& key, T& out, const Range& range) {
+    if (recording()) {
+        record(key, typeName<T>(), "", range.unbounded() ? "" : range.describe(), true);
+        return;
+    }
     if (!get(key, out, range)) {
         failMissing(key, expectedText<T>(range));
     }
@@ -253,6 +347,18 @@ void NodeReader::require(const std::string& key, T& out, const Range& range) {
 
 template <class E>
 bool NodeReader::getEnum(const std::string& key, E& out, std::initializer_list<Choice<E>> choices) {
+    if (recording()) {
+        std::vector<std::string> names;
+        std::string current;
+        for (const Choice<E>& c : choices) {
+            names.push_back(c.name);
+            if (c.value == out) {
+                current = c.name;
+            }
+        }
+        record(key, "name", current, joinNames(names), false);
+        return false;
+    }
     std::string text;
     if (!get(key, text)) {
         return false;
@@ -272,6 +378,14 @@ bool NodeReader::getEnum(const std::string& key, E& out, std::initializer_list<C
 
 template <class E>
 void NodeReader::requireEnum(const std::string& key, E& out, std::initializer_list<Choice<E>> choices) {
+    if (recording()) {
+        std::vector<std::string> names;
+        for (const Choice<E>& c : choices) {
+            names.push_back(c.name);
+        }
+        record(key, "name", "", joinNames(names), true);
+        return;
+    }
     if (!getEnum(key, out, choices)) {
         std::vector<std::string> names;
         for (const Choice<E>& c : choices) {
@@ -284,6 +398,15 @@ void NodeReader::requireEnum(const std::string& key, E& out, std::initializer_li
 template <class T>
 bool NodeReader::getVector(const std::string& key, std::array<T, 3>& out, int dimension, T zIn2d,
                            const Range& range, bool ignoreZIn2d) {
+    const char* noun = std::is_same_v<T, double> ? "numbers" : "integers";
+    if (recording()) {
+        // All three entries: a 2D case gives the first two.
+        const std::string defaults =
+            "[" + valueText(out[0]) + ", " + valueText(out[1]) + ", " + valueText(out[2]) + "]";
+        record(key, std::string("list of 2 or 3 ") + noun, defaults, range.unbounded() ? "" : range.describe(),
+               false);
+        return false;
+    }
     markAsked(key);
     const Entry* e = find(key);
     if (e == nullptr) {
@@ -292,7 +415,6 @@ bool NodeReader::getVector(const std::string& key, std::array<T, 3>& out, int di
         }
         return false;
     }
-    const char* noun = std::is_same_v<T, double> ? "numbers" : "integers";
     std::string expected = "expected a list of " + std::to_string(dimension) + " " + noun;
     if (!range.unbounded()) {
         expected += " " + range.describe();
@@ -340,6 +462,11 @@ bool NodeReader::getVector(const std::string& key, std::array<T, 3>& out, int di
 template <class T>
 void NodeReader::requireVector(const std::string& key, std::array<T, 3>& out, int dimension, T zIn2d,
                                const Range& range, bool ignoreZIn2d) {
+    if (recording()) {
+        const char* noun = std::is_same_v<T, double> ? "numbers" : "integers";
+        record(key, std::string("list of 2 or 3 ") + noun, "", range.unbounded() ? "" : range.describe(), true);
+        return;
+    }
     if (!getVector(key, out, dimension, zIn2d, range, ignoreZIn2d)) {
         failMissing(key, "expected a list of " + std::to_string(dimension) + " numbers");
     }

@@ -1,6 +1,7 @@
 #include "io/MonitorWriter.hpp"
 
 #include "core/base/Error.hpp"
+#include "io/Paths.hpp"
 
 #include <cerrno>
 #include <cstdlib>
@@ -49,15 +50,9 @@ void throwIfAny(const DirectoryProblem& problem) {
 DirectoryProblem usableDirectory(const std::filesystem::path& dir) {
     const std::string prefix = "output.directory: cannot create '" + dir.string() + "': ";
     std::error_code ec;
-    std::filesystem::path existing = dir;
-    while (!existing.empty() && !std::filesystem::exists(existing, ec)) {
-        if (ec) {
-            return {prefix + ec.message(), true};
-        }
-        existing = existing.parent_path();
-    }
-    if (existing.empty()) {
-        existing = ".";
+    const std::filesystem::path existing = nearestExistingPath(dir, ec);
+    if (ec) {
+        return {prefix + ec.message(), true};
     }
     if (!std::filesystem::is_directory(existing, ec)) {
         if (existing == dir) {

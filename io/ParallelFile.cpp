@@ -1,5 +1,7 @@
 #include "io/ParallelFile.hpp"
 
+#include "io/Paths.hpp"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <sys/statvfs.h>
@@ -87,13 +89,10 @@ std::string errorStackText() {
 }
 
 double freeBytes(const std::string& path) {
-    std::filesystem::path at(path);
     std::error_code ec;
-    while (!at.empty() && !std::filesystem::exists(at, ec)) {
-        at = at.parent_path();
-    }
+    const std::filesystem::path at = nearestExistingPath(path, ec);
     struct statvfs fs {};
-    if (statvfs(at.empty() ? "." : at.c_str(), &fs) != 0) {
+    if (ec || statvfs(at.c_str(), &fs) != 0) {
         return -1.0;
     }
     return static_cast<double>(fs.f_bavail) * static_cast<double>(fs.f_frsize);

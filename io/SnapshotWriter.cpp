@@ -16,6 +16,7 @@
 #include <fstream>
 #include <functional>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 namespace cubefsi {
@@ -178,7 +179,12 @@ void SnapshotWriter::write(const Simulation& simulation) {
     const std::filesystem::path dir(m_config.output.directory);
     const std::string relative = snapshotName(s.step);
     const std::string path = (dir / relative).string();
-    const long long particleCount = wants(m_config, "particles") ? s.particles.globalCount(m_comm) : 0;
+    // Collective; its total is the particle count of the file and the index.
+    std::optional<ParticleRows> layout;
+    if (wants(m_config, "particles")) {
+        layout = particleRows(s.particles, s.grid().numCubes(), m_comm);
+    }
+    const long long particleCount = layout ? layout->total() : 0;
     {
         double bytes = 20.0 * sizeof(double) * static_cast<double>(particleCount);
         for (const CellOutput& o : cellOutputs(m_config)) {
@@ -238,10 +244,9 @@ void SnapshotWriter::write(const Simulation& simulation) {
             writeCells(file, cells.get(), o.name, s, o.components, value);
         }
         cells.close();
-        if (wants(m_config, "particles")) {
+        if (layout) {
             const ParticleContainer& particles = s.particles;
-            const ParticleRows layout = particleRows(particles, s.grid().numCubes(), m_comm);
-            const RowBlocks& rows = layout.rows;
+            const RowBlocks& rows = layout->rows;
             std::vector<long long> ids;
             std::vector<int> bodies;
             std::vector<int> vertex; // the Polyvertex connectivity: a particle's global row
@@ -271,7 +276,7 @@ void SnapshotWriter::write(const Simulation& simulation) {
                     }
                 }
             }
-            const hsize_t total = static_cast<hsize_t>(layout.total());
+            const hsize_t total = static_cast<hsize_t>(particleCount);
             H5Id group(H5Gcreate2(file.get(), "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
             writeRows(file, group.get(), "x", total, 3, rows, x);
             writeRows(file, group.get(), "reference_map", total, 3, rows, X);
