@@ -393,6 +393,7 @@ void readTime(NodeReader& r, TimeConfig& t) {
     r.require("end", t.end, Range::greaterThan(0.0));
     bool hasDt = r.get("dt", t.dt, Range::greaterThan(0.0));
     bool hasCfl = r.get("cfl", t.cfl, Range::openClosed(0.0, 1.0));
+    r.recordDefault("cfl", ""); // one of dt and cfl must be given
     bool hasMaxDt = r.get("max_dt", t.maxDt, Range::atLeast(0.0));
     r.get("max_steps", t.maxSteps, Range::atLeast(0));
     r.get("walltime_limit", t.walltimeLimit, Range::atLeast(0.0));

@@ -399,6 +399,16 @@ void SchemaRecorder::setAllowed(const std::string& path, const std::string& allo
     throw InternalError("SchemaRecorder::setAllowed: no key " + path + " was recorded");
 }
 
+void SchemaRecorder::setDefault(const std::string& path, const std::string& defaultValue) {
+    for (SchemaKey& known : m_keys) {
+        if (known.path == path) {
+            known.defaultValue = defaultValue;
+            return;
+        }
+    }
+    throw InternalError("SchemaRecorder::setDefault: no key " + path + " was recorded");
+}
+
 // ---- NodeReader -------------------------------------------------------------
 
 NodeReader::NodeReader(SchemaRecorder& recorder, const YamlSource& source, std::string path)
@@ -413,6 +423,12 @@ void NodeReader::record(const std::string& key, std::string type, std::string de
 void NodeReader::recordAllowed(const std::string& key, const std::string& allowed) {
     if (recording()) {
         m_recorder->setAllowed(pathOf(key), allowed);
+    }
+}
+
+void NodeReader::recordDefault(const std::string& key, const std::string& defaultValue) {
+    if (recording()) {
+        m_recorder->setDefault(pathOf(key), defaultValue);
     }
 }
 

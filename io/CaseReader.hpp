@@ -114,7 +114,10 @@ YAML::Node copyWithoutMarks(const YAML::Node& node);
 struct SchemaKey {
     std::string path;
     std::string type;         // "number", "integer", "name", "map", ...
-    std::string defaultValue; // the value get() leaves when the key is absent; "" when required or a map
+    // The value get() leaves when the key is absent; "" when there is none:
+    // a required key, a map, or a default outside the key's range (such as
+    // 0 for "not given").
+    std::string defaultValue;
     std::string allowed;      // a range ("> 0") or the names allowed; "" for any value of the type
     bool required = false;
     std::string onlyWhen;     // "type is circle, sphere" when only some variants take the key
@@ -125,8 +128,10 @@ struct SchemaKey {
 class SchemaRecorder {
 public:
     void add(SchemaKey key);
-    // Sets `allowed` of the key recorded at `path`; InternalError if none is.
+    // Sets `allowed` or `defaultValue` of the key recorded at `path`;
+    // InternalError if none is.
     void setAllowed(const std::string& path, const std::string& allowed);
+    void setDefault(const std::string& path, const std::string& defaultValue);
     const std::vector<SchemaKey>& keys() const { return m_keys; }
 
 private:
@@ -162,6 +167,9 @@ public:
     // through a Range or choices); recorded for the key already asked for,
     // nothing outside recording mode.
     void recordAllowed(const std::string& key, const std::string& allowed);
+    // Likewise the default, when the value get() leaves is not one (a key
+    // that only counts when given); "" for none.
+    void recordDefault(const std::string& key, const std::string& defaultValue);
 
     const YamlSource& source() const { return *m_source; }
     const std::string& path() const { return m_path; }
@@ -317,7 +325,13 @@ T NodeReader::convert(const YAML::Node& node, const std::string& path, const Ran
 template <class T>
 bool NodeReader::get(const std::string& key, T& out, const Range& range) {
     if (recording()) {
-        record(key, typeName<T>(), valueText(out), range.unbounded() ? "" : range.describe(), false);
+        std::string defaultText = valueText(out);
+        if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+            if (!range.contains(static_cast<double>(out))) {
+                defaultText.clear(); // a placeholder for "not given", not a value
+            }
+        }
+        record(key, typeName<T>(), defaultText, range.unbounded() ? "" : range.describe(), false);
         return false;
     }
     markAsked(key);

@@ -44,7 +44,7 @@ const std::vector<std::pair<std::string, std::string>>& caseKeyMeanings() {
 
         {"boundary",
          "The boundary conditions of the box faces; a face not given is a no-slip wall at rest."},
-        {"boundary.<face>", "One face: x_lo, x_hi, y_lo, y_hi and, in 3D, z_lo, z_hi."},
+        {"boundary.<face>", "The condition on one face of the box."},
         {"boundary.<face>.type", "`wall`: no-slip (moving tangentially with `velocity`); `slip`: "
                                  "no flow through, no friction; "
                                  "`periodic`: wrapped to the opposite face (set on both faces of "
@@ -55,9 +55,10 @@ const std::vector<std::pair<std::string, std::string>>& caseKeyMeanings() {
         {"boundary.<face>.profile", "`exact`: the velocity of the exact solution of `initial` at "
                                     "time t (verification cases); `constant`: "
                                     "`velocity`. Only for wall and inflow faces."},
-        {"boundary.<face>.oscillation", "Angular frequency omega: the face velocity becomes "
-                                        "velocity * sin(omega t). Only for wall and inflow "
-                                        "faces, not with profile exact."},
+        {"boundary.<face>.oscillation",
+         "Angular frequency omega: the face velocity becomes "
+         "velocity * sin(omega t) (none: constant). Only for wall and inflow "
+         "faces, not with profile exact."},
 
         {"solids[]", "The solid bodies, one map each (none by default)."},
         {"solids[].name", "Name of the body in monitors and output; unique among the solids."},
@@ -111,10 +112,10 @@ const std::vector<std::pair<std::string, std::string>>& caseKeyMeanings() {
 
         {"time", "Time stepping: give exactly one of `dt` (fixed step) and `cfl` (adaptive step)."},
         {"time.end", "Simulated time at which the run ends."},
-        {"time.dt",
-         "Fixed time step; it must respect the stability bounds (the run refuses one above them)."},
-        {"time.cfl",
-         "Adaptive step: this fraction of the largest stable step, recomputed every step."},
+        {"time.dt", "Fixed time step (or give cfl); it must respect the stability bounds (the run "
+                    "refuses one above them)."},
+        {"time.cfl", "Adaptive step (or give dt): this fraction of the largest stable step, "
+                     "recomputed every step."},
         {"time.max_dt", "With cfl: upper bound of the step (0: none)."},
         {"time.max_steps", "Stop after this many steps, before time.end if need be (0: no limit)."},
         {"time.walltime_limit",
@@ -253,7 +254,10 @@ std::string renderCaseReference(const std::vector<SchemaKey>& keys,
                 << "| Key | Type | Default | Allowed | Meaning |\n"
                 << "|---|---|---|---|---|\n";
         }
-        std::string defaultText = k.required ? "required" : code(k.defaultValue);
+        const std::string defaultText = k.required               ? "required"
+                                        : k.type == "map"        ? ""
+                                        : k.defaultValue.empty() ? "none"
+                                                                 : code(k.defaultValue);
         std::string meaning = *meaningOf(k.path);
         if (!k.onlyWhen.empty()) {
             meaning += " Only when " + k.onlyWhen + ".";

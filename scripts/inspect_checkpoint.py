@@ -7,7 +7,7 @@ import os
 
 from script_support import import_or_exit
 
-# Attributes every cubefsi checkpoint has (docs/running.md, "What a checkpoint holds").
+# Attributes every cubefsi checkpoint has (docs/checkpoint-format.md).
 REQUIRED = ("format_version", "cubefsi_version", "case_name", "case_yaml", "step", "time", "ranks",
             "dimension", "cubes", "cells_per_cube", "ghost_width", "num_bodies")
 
