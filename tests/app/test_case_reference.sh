@@ -30,12 +30,12 @@ fi
 # Spot checks of the generated text: required key, range, names, list placeholder, variant.
 has() { grep -qF -- "$1" "$work/generated.md" || fail "generated reference lacks: $1"; }
 has '| `fluid.viscosity` | number | required | >= 0 |'
-has '| `time.cfl` | number | `0.5` | in (0, 1] |'
+has '| `time.cfl` | number | none | in (0, 1] |'
 has '| `poisson.solver` | name | `multigrid` | rbsor, multigrid, mgcg |'
 has '| `mesh.cells_per_cube` | integer | `16` | 4, 8, 16, 32, 64 |'
 has '| `solids[].shape.radius` | number | required | > 0 |'
 has 'Only when type is circle, sphere.'
-has '| `boundary.<face>.type` | name | `wall` |'
+has '| `boundary.<face>.type` | name | required | wall, slip, periodic, inflow, outflow |'
 has '| `solids[].name` | string | `solid<index>` |'
 n=$(grep -c '^| `' "$work/generated.md")
 [ "$n" -ge 70 ] || fail "only $n keys in the reference"
