@@ -4,6 +4,8 @@
 // for each key it knows (get / require / getEnum / section ...) and then calls
 // finish(), which rejects every key that was never asked for. The allowed keys
 // are therefore exactly the keys the schema code reads, written in one place.
+// Run in recording mode, the same schema code lists those keys with their
+// types and defaults (caseSchema(), docs/case-reference.md).
 //
 // Every failure is an InputError of the form
 //   <source>:<line>:<col>: <key.path>: <what is wrong>; <what is allowed>
