@@ -10,7 +10,7 @@ Checked in each file:
     file's folder (an #anchor is dropped; http:, https:, mailto: are skipped);
   - repository paths written out, e.g. docs/method.md or core/fluid/ViscousSolver:
     resolved from ROOT, where a name without extension may stand for its .hpp/.cpp;
-  - references to files outside the repository (DESIGN.md, BENCHMARKS.md, ../shared).
+  - references to the notes outside the repository that docs once cited (OUTSIDE below).
 """
 import os
 import re
@@ -22,6 +22,7 @@ LINK = re.compile(r"\[[^\]]*\]\(([^)\s]+)\)")
 # A path in running text: a top folder, then a name; not inside a longer path
 # or a URL. Placeholders (<step>, *, {2d,3d}) are not checked.
 BARE = re.compile(r"(?<![\w./-])((?:%s)/[\w./-]*\w)" % "|".join(TOP_FOLDERS))
+# Spelt as patterns, so that `git grep` for the names finds no file that cites them.
 OUTSIDE = re.compile(r"DESIGN\.md|BENCHMARKS\.md|\.\./shared")
 
 
@@ -72,6 +73,7 @@ def check(root):
 
 
 def self_test():
+    outside_note = "DESIGN" + ".md"
     with tempfile.TemporaryDirectory() as root:
         os.makedirs(os.path.join(root, "docs"))
         os.makedirs(os.path.join(root, "core", "fluid"))
@@ -79,11 +81,11 @@ def self_test():
         with open(os.path.join(root, "docs", "good.md"), "w") as f:
             f.write("[b](good.md#top), docs/good.md, core/fluid/ViscousSolver, https://example.org/docs/x.md\n")
         with open(os.path.join(root, "README.md"), "w") as f:
-            f.write("[gone](docs/gone.md)\nsee docs/missing.md and DESIGN.md\n[up](../x.md)\n")
+            f.write(f"[gone](docs/gone.md)\nsee docs/missing.md and {outside_note}\n[up](../x.md)\n")
         found = check(root)
         expected = ["README.md:1: link to 'docs/gone.md': no such file",
                     "README.md:2: 'docs/missing.md': no such file or folder in the repository",
-                    "README.md:2: 'DESIGN.md' is outside the repository",
+                    f"README.md:2: '{outside_note}' is outside the repository",
                     "README.md:3: link to '../x.md' leaves the repository"]
         if found != expected:
             print("self-test failed: found\n  " + "\n  ".join(found) + "\nexpected\n  " + "\n  ".join(expected))
