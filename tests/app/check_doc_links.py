@@ -20,7 +20,7 @@ import tempfile
 TOP_FOLDERS = ("docs", "scripts", "tests", "cases", "io", "app", "core", "cube", "particles", "report")
 LINK = re.compile(r"\[[^\]]*\]\(([^)\s]+)\)")
 # A path in running text: a top folder, then a name; not inside a longer path
-# or a URL. Placeholders (<step>, *, {2d,3d}) are not checked.
+# or a URL. A match ends at a placeholder (<step>, *, {2d,3d}): the part before it must exist.
 BARE = re.compile(r"(?<![\w./-])((?:%s)/[\w./-]*\w)" % "|".join(TOP_FOLDERS))
 # Spelt as patterns, so that `git grep` for the names finds no file that cites them.
 OUTSIDE = re.compile(r"DESIGN\.md|BENCHMARKS\.md|\.\./shared")
