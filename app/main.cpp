@@ -20,6 +20,7 @@
 #include "io/CaseConfig.hpp"
 #include "io/Checkpoint.hpp"
 #include "io/MonitorWriter.hpp"
+#include "io/RunRecord.hpp"
 #include "io/SnapshotWriter.hpp"
 
 #include <algorithm>
@@ -31,6 +32,8 @@
 #include <iostream>
 #include <utility>
 #include <sstream>
+#include <string>
+#include <vector>
 
 using namespace cubefsi;
 
@@ -64,24 +67,34 @@ std::string readCaseText(const Comm& comm, const std::string& path) {
     return text;
 }
 
+// This rank's wall seconds per stage of the run loop, disjoint and in the
+// order they run (the timing table and timing.json).
+std::vector<std::pair<std::string, double>> stageSeconds(const Simulation& simulation, double io) {
+    const Simulation::StageTimes t = simulation.stageTimes();
+    return {{"fluid predictor + correction", t.fluid - t.poisson - t.viscous},
+            {"pressure Poisson", t.poisson},
+            {"implicit viscous solve", t.viscous},
+            {"particles (velocity, AB2)", t.particles - t.migration},
+            {"particle migration", t.migration},
+            {"solid update (X, F, sigma, phi)", t.solidUpdate},
+            {"rebalance (check, partition, move)", t.rebalance},
+            {"I/O (monitors, snapshots, checkpoints)", io}};
+}
+
 // Per-stage wall time, min and max over the ranks (rank 0 prints).
 void printTimingSummary(std::ostream& out, const Comm& comm, const Simulation& simulation, double io,
                         double total, long long steps) {
     const CommCounters sent = commCounters(); // before this summary's own reductions
     const Simulation::StageTimes t = simulation.stageTimes();
-    const std::pair<const char*, double> rows[] = {
-        {"fluid predictor + correction", t.fluid - t.poisson - t.viscous}, {"pressure Poisson", t.poisson},
-        {"implicit viscous solve", t.viscous},
-        {"particles (velocity, AB2)", t.particles - t.migration}, {"particle migration", t.migration},
-        {"solid update (X, F, sigma, phi)", t.solidUpdate},     {"rebalance (check, partition, move)", t.rebalance},
-        {"I/O (monitors, snapshots, checkpoints)", io},
-        {"  of these: halo exchange", sent.haloSeconds},                   {"total run loop", total}};
+    std::vector<std::pair<std::string, double>> rows = stageSeconds(simulation, io);
+    rows.emplace_back("  of these: halo exchange", sent.haloSeconds);
+    rows.emplace_back("total run loop", total);
     out << "timing (wall seconds, min / max over " << comm.size() << " ranks):\n";
     for (const auto& [name, seconds] : rows) {
         const double lo = comm.min(seconds);
         const double hi = comm.max(seconds);
         char line[160];
-        std::snprintf(line, sizeof line, "  %-40s %10.3f / %10.3f\n", name, lo, hi);
+        std::snprintf(line, sizeof line, "  %-40s %10.3f / %10.3f\n", name.c_str(), lo, hi);
         out << line;
     }
     char line[160];
@@ -109,7 +122,42 @@ void printTimingSummary(std::ostream& out, const Comm& comm, const Simulation& s
     }
 }
 
+// The timing table's figures as max and mean over the ranks (collective).
+// `sent`: the communication counters taken before the table's reductions.
+TimingRecord timingRecord(const Comm& comm, const Simulation& simulation, const CommCounters& sent, double io,
+                          double total, long long steps) {
+    const double ranks = static_cast<double>(comm.size());
+    const auto reduced = [&](const std::string& name, double local) {
+        return RankSpread{name, comm.max(local), comm.sum(local) / ranks};
+    };
+    TimingRecord record;
+    for (const auto& [name, seconds] : stageSeconds(simulation, io)) {
+        const RankSpread s = reduced(name, seconds);
+        record.stages.push_back(StageSeconds{s.name, s.max, s.mean});
+    }
+    record.loopSeconds = reduced(record.loopSeconds.name, total);
+    record.rebalances = simulation.stageTimes().rebalances;
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    record.peakResidentMiB = reduced(record.peakResidentMiB.name, static_cast<double>(usage.ru_maxrss) / 1024.0);
+    const RankSpread halo = reduced("halo exchange", sent.haloSeconds);
+    record.haloSecondsMax = halo.max;
+    record.haloSecondsMean = halo.mean;
+    const double perStep = 1.0 / static_cast<double>(std::max(steps, 1LL));
+    const std::pair<const char*, double> sends[] = {
+        {"halo exchanges + accumulates", static_cast<double>(sent.haloCalls)},
+        {"halo messages to other ranks", static_cast<double>(sent.haloMessages)},
+        {"halo bytes to other ranks", sent.haloBytes},
+        {"collectives (allreduce, allgather)", static_cast<double>(sent.collectives)},
+        {"collective bytes contributed", sent.collectiveBytes}};
+    for (const auto& [name, count] : sends) {
+        record.communicationPerStep.push_back(reduced(name, count * perStep));
+    }
+    return record;
+}
+
 int run(const Comm& comm, int argc, char** argv) {
+    const double programStart = MPI_Wtime();
     const CommandLine cl = parseCommandLine(argc, argv);
     std::ostream& out = rootOut(comm);
     if (cl.help) {
@@ -190,6 +238,18 @@ int run(const Comm& comm, int argc, char** argv) {
     commCounters() = CommCounters{};
     const long long firstStep = simulation.state().step;
     const double loopStart = MPI_Wtime();
+    // Timing table, then run.json and timing.json (collective).
+    const auto finishRecords = [&](const std::string& status, const std::string& reason) {
+        const CommCounters sent = commCounters();
+        const long long steps = simulation.state().step - firstStep;
+        printTimingSummary(out, comm, simulation, ioTimer.seconds(), MPI_Wtime() - loopStart, steps);
+        const TimingRecord timing =
+            timingRecord(comm, simulation, sent, ioTimer.seconds(), MPI_Wtime() - loopStart, steps);
+        const RunRecord record{config.name, toYaml(config), cl.casePath, restartFile, comm.size(), firstStep,
+                               simulation.state().step, simulation.state().time, MPI_Wtime() - programStart,
+                               status, reason};
+        return writeRunRecord(config.output.directory, record, timing, comm);
+    };
     const Simulation::StepObserver afterStep = [&](const StepReport& r, double wall) {
         const ScopedTimer timedIo(ioTimer);
         const SimulationState& s = simulation.state();
@@ -221,12 +281,23 @@ int run(const Comm& comm, int argc, char** argv) {
             writeFailureState(e, simulation, snapshots, comm, out, cl.casePath,
                               lastCheckpoint.empty() ? restartFile : lastCheckpoint);
         }
-        printTimingSummary(out, comm, simulation, ioTimer.seconds(), MPI_Wtime() - loopStart,
-                           simulation.state().step - firstStep);
+        const std::string problem = finishRecords("numerical failure", e.what());
+        if (!problem.empty()) {
+            out << "warning: run record not written: " << problem << "\n"; // the numerical error comes first
+        }
         throw;
     }
     const SimulationState& state = simulation.state();
-    printTimingSummary(out, comm, simulation, ioTimer.seconds(), MPI_Wtime() - loopStart, state.step - firstStep);
+    const std::string status = !stopped.stop                             ? "finished"
+                               : stopped.reason == "time.walltime_limit" ? "stopped by walltime limit"
+                                                                         : "stopped by signal";
+    const std::string recordProblem = finishRecords(status, stopped.reason);
+    if (!recordProblem.empty() && !stopped.stop) {
+        throw IoError(recordProblem);
+    }
+    if (!recordProblem.empty()) {
+        out << "warning: run record not written: " << recordProblem << "\n"; // the checkpoint is what counts
+    }
     if (stopped.stop) {
         out << "stopped by " << stopped.reason << " at step " << state.step << ", t = " << state.time
             << "; checkpoint " << lastCheckpoint << "\nresume with: mpirun -n " << comm.size() << " cubefsi "

@@ -21,3 +21,41 @@ def import_or_exit(name):
         print(f"{script}: error: the Python module '{name}' is missing for {sys.executable}; "
               f"install it with 'sudo apt-get install {package}'{other}", file=sys.stderr)
         sys.exit(2)
+
+
+def read_run_record(directory):
+    """(run, timing): the run.json and timing.json cubefsi writes into its
+    output directory at the end of a run (docs/output.md, "Run record")."""
+    import json
+    records = []
+    for name in ("run.json", "timing.json"):
+        path = os.path.join(directory, name)
+        try:
+            with open(path) as f:
+                records.append(json.load(f))
+        except (OSError, ValueError) as e:
+            raise RuntimeError(f"cannot read the run record {path}: {e}") from e
+    return records[0], records[1]
+
+
+def stage_seconds(timing, kind="seconds_max"):
+    """{stage name: seconds} of a timing.json, `kind` seconds_max or seconds_mean."""
+    return {stage["name"]: stage[kind] for stage in timing["stages"]}
+
+
+def communication_per_step(timing, kind="max"):
+    """{counter name: per-step value} of a timing.json, `kind` max or mean."""
+    return {row["name"]: row[kind] for row in timing["communication_per_step"]}
+
+
+def read_monitors(path):
+    """monitors.csv as {column: list of floats}."""
+    import csv
+    with open(path) as f:
+        reader = csv.reader(line for line in f if line.strip() and not line.startswith("#"))
+        header = [h.strip() for h in next(reader)]
+        columns = {h: [] for h in header}
+        for row in reader:
+            for h, value in zip(header, row):
+                columns[h].append(float(value))
+    return columns

@@ -19,11 +19,13 @@ import argparse
 import json
 import os
 import platform
-import re
 import subprocess
 import sys
 import tempfile
 import time
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # scripts/
+from script_support import communication_per_step, read_monitors, read_run_record, stage_seconds  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 BUILD = os.environ.get("CUBEFSI_BUILD", os.path.join(ROOT, "build"))
@@ -119,17 +121,13 @@ def run_case(case, overrides, ranks, steps, workdir):
     out = subprocess.run(cmd, capture_output=True, text=True, check=False)
     if out.returncode != 0:
         sys.exit("benchmark run failed: %s\n%s%s" % (" ".join(cmd), out.stdout[-2000:], out.stderr[-2000:]))
-    m = re.search(r"peak resident memory per rank \(MiB\)\s+([0-9.]+) /\s+([0-9.]+)", out.stdout)
-    rss = float(m.group(2)) * 1024.0 * 1024.0 if m else 0.0  # bytes, largest rank
-    stages = {}
-    for name in STAGES:
-        m = re.search(re.escape(name) + r"\s+([0-9.]+) /\s+([0-9.]+)", out.stdout)
-        stages[name] = float(m.group(2)) if m else 0.0
-    t = float(re.search(r"finished: \d+ steps, t = ([0-9.eE+-]+)", out.stdout).group(1))
-    comm = {}
-    for name in COMM:  # per step, largest rank
-        m = re.search(re.escape(name) + r"\s+([0-9.]+) /\s+([0-9.]+)", out.stdout)
-        comm[name] = float(m.group(2)) if m else 0.0
+    run, timing = read_run_record(workdir)
+    rss = timing["peak_resident_mib_max"] * 1024.0 * 1024.0  # bytes, largest rank
+    seconds = stage_seconds(timing, "seconds_max")
+    stages = {name: seconds.get(name, 0.0) for name in STAGES}
+    t = run["end_time"]
+    sent = communication_per_step(timing, "max")  # per step, largest rank
+    comm = {name: sent.get(name, 0.0) for name in COMM}
     return stages, t, rss, comm
 
 
@@ -141,11 +139,14 @@ def communication(case, overrides, ranks, steps, workdir):
 def poisson_iterations(case, overrides, workdir):
     cmd = [EXE, os.path.join(ROOT, "cases", case), "--set", "output.directory=" + workdir,
            "--set", "output.overwrite=true", "--set", "time.max_steps=5", "--set", "time.end=1e9",
-           "--set", "monitors.progress_every=1", "--set", "output.every_steps=0", "--set", "output.every_time=0"]
+           "--set", "monitors.every_steps=1", "--set", "output.every_steps=0", "--set", "output.every_time=0"]
     for o in overrides:
         cmd += ["--set", o]
-    out = subprocess.run(cmd, capture_output=True, text=True, check=False).stdout
-    its = re.findall(r"poisson\s+(\d+) it", out)
+    subprocess.run(cmd, capture_output=True, text=True, check=False)
+    monitors = os.path.join(workdir, "monitors.csv")
+    if not os.path.exists(monitors):
+        return None
+    its = read_monitors(monitors).get("poisson_iterations", [])
     return int(its[-1]) if its else None
 
 

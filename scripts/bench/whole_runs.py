@@ -11,7 +11,7 @@ Cases (each a case file of cases/ with overrides):
   S3-64-nu0.001 the same with fluid viscosity 0.001
   cavity-1000   2D lid cavity at Re 1000, 128^2 (2 x 2 cubes of 64^2), to t = 50
   S2-128-c16-t20  S2 at 128^2 in 8 x 8 cubes of 16^2 to t = 20 (rebalancing; the
-                solid update's min / max over ranks shows the balance)
+                solid update's mean / max over ranks shows the balance)
 
 A variant is an executable and optional extra overrides, e.g.
   --variant base=/work/wt-base/build/app/cubefsi
@@ -22,18 +22,20 @@ each case and rank count, every variant runs once, one after the other, so
 that the machine's drift (25 % or more over minutes here) falls on all
 variants alike; the table shows the fastest round and every round is in
 results.json. Reported: steps, wall seconds, wall seconds per unit of
-simulated time, and the stage times (max over ranks) of cubefsi's timing
-table.
+simulated time, and the stage times (max over ranks) of the run's timing.json
+(docs/output.md).
 """
 import argparse
 import json
 import os
 import platform
-import re
 import subprocess
 import sys
 import tempfile
 import time
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # scripts/
+from script_support import read_run_record, stage_seconds  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 BUILD = os.environ.get("CUBEFSI_BUILD", os.path.join(ROOT, "build"))
@@ -48,8 +50,6 @@ CASES = {
     # Small cubes, so that rebalancing has cubes to move; the whole inward spiral.
     "S2-128-c16-t20": ("soft_disc_cavity.yaml", ["mesh.cubes=[8,8]", "mesh.cells_per_cube=16"], 20.0),
 }
-STAGE = re.compile(r"^  (\S.*?)\s+(-?[0-9.]+) /\s+(-?[0-9.]+)$")
-FINISHED = re.compile(r"finished: (\d+) steps, t = ([0-9.eE+-]+)")
 
 if os.geteuid() == 0:
     os.environ.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
@@ -81,18 +81,15 @@ def run(exe, case, overrides, end, ranks, workdir):
     wall = time.time() - start
     if out.returncode != 0:
         return {"error": (out.stdout + out.stderr)[-2000:], "command": " ".join(cmd)}
-    stages, stage_min = {}, {}
-    for line in out.stdout.splitlines():
-        m = STAGE.match(line)
-        if m:
-            stages[m.group(1).strip()] = float(m.group(3))
-            stage_min[m.group(1).strip()] = float(m.group(2))
-    m = FINISHED.search(out.stdout)
-    steps = int(m.group(1)) if m else 0
-    t = float(m.group(2)) if m else end
-    rebalances = re.search(r"rebalances \(partition.rebalance_every\)\s+(\d+)", out.stdout)
+    try:
+        run_record, timing = read_run_record(workdir)
+    except RuntimeError as e:  # an executable older than the run record
+        return {"error": str(e), "command": " ".join(cmd)}
+    steps = run_record["end_step"] - run_record["start_step"]
+    t = run_record["end_time"]
     return {"command": " ".join(cmd), "wall": wall, "steps": steps, "t": t, "per_unit_time": wall / t,
-            "stages": stages, "stages_min": stage_min, "rebalances": int(rebalances.group(1)) if rebalances else 0}
+            "stages": stage_seconds(timing, "seconds_max"), "stages_mean": stage_seconds(timing, "seconds_mean"),
+            "rebalances": timing["rebalances"]}
 
 
 def main():
@@ -129,7 +126,7 @@ def main():
         json.dump({"machine": machine, "runs": results}, f, indent=1)
     lines = ["Machine: " + machine, "",
              "| case | ranks | variant | steps | wall s | s per unit t | Poisson s | viscous s "
-             "| solid update s (min / max over ranks) | rebalances |",
+             "| solid update s (mean / max over ranks) | rebalances |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for name in names:
         for np_ in ranks:
@@ -145,7 +142,7 @@ def main():
                 lines.append("| %s | %d | %s | %d | %.1f | %.2f | %.1f | %.1f | %.1f / %.1f | %d |" % (
                     name, np_, vname, best["steps"], best["wall"], best["per_unit_time"],
                     st.get("pressure Poisson", 0.0), st.get("implicit viscous solve", 0.0),
-                    best["stages_min"].get(solid, 0.0), st.get(solid, 0.0), best["rebalances"]))
+                    best["stages_mean"].get(solid, 0.0), st.get(solid, 0.0), best["rebalances"]))
     with open(os.path.join(args.out, "results.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))

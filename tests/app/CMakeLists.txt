@@ -12,3 +12,5 @@ add_test(NAME faults_failures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_faul
 set_tests_properties(faults_failures PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app;faults")
 add_test(NAME faults_misc COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_faults_misc.sh $<TARGET_FILE:cubefsi>)
 set_tests_properties(faults_misc PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app;faults")
+add_test(NAME run_record COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_run_record.sh $<TARGET_FILE:cubefsi>)
+set_tests_properties(run_record PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app;faults")
