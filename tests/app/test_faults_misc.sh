@@ -155,10 +155,12 @@ pyexpect() { # STATUS FRAGMENT SCRIPT ARGS...: status, message, no traceback
 }
 plot=$root/scripts/plot_monitors.py inspect=$root/scripts/inspect_checkpoint.py
 "$py" -c "import h5py; h5py.File('other.h5', 'w').attrs['x'] = 1"
-for s in "$plot" "$inspect" "$root/scripts/validation_report.py"; do
+for s in "$plot" "$inspect"; do
   pyexpect 0 "usage: " "$s" --help
   pyexpect 2 "the following arguments are required" "$s"
 done
+pyexpect 0 "usage: " "$root/scripts/validate.py" --help
+pyexpect 2 "unknown benchmark 'nothing'" "$root/scripts/validate.py" --only nothing
 pyexpect 2 "'nothing.csv' does not exist" "$plot" nothing.csv
 pyexpect 2 "is not a cubefsi monitors.csv" "$plot" "$cavity"
 pyexpect 2 "is not a file" "$plot" casedir
