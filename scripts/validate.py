@@ -49,6 +49,7 @@ class Runner:
         self.ranks = ranks
         self.work = work
         self.exe = exe
+        self.last = None  # the latest run's output directory
 
     def command_text(self, case, sets):
         """The command as a user would type it (the output directory left out)."""
@@ -73,6 +74,7 @@ class Runner:
             why = [line for line in lines if "error" in line] or lines[-1:] or ["no output"]
             raise Failed(f"{tag}: exit {out.returncode}: {why[0]}")
         print(f"    done in {time.time() - start:.0f} s", flush=True)
+        self.last = directory
         return directory, self.command_text(case, sets)
 
 
@@ -657,8 +659,8 @@ def main():
         plots += p
     version = "unknown"
     try:
-        version = read_run_record(os.path.join(args.work, os.listdir(args.work)[0]))[0]["cubefsi_version"]
-    except (RuntimeError, IndexError, KeyError):
+        version = read_run_record(runner.last)[0]["cubefsi_version"] if runner.last else version
+    except (RuntimeError, KeyError):
         pass
     command = "scripts/validate.py" + (" --quick" if args.quick else "") + \
         (f" --only {args.only}" if set(only) != set(BENCHMARKS) else "") + f" --np {args.np}"

@@ -87,7 +87,8 @@ mkdir again && (cd again && mpirun $(cubefsi_mpirun_flags 1) "$exe" ../as_run.ya
   out3/run.json again/out3/run.json || fail "the recorded case re-reads to a different case"
 
 # A numerical failure and a signal stop leave their records too.
-run 3 "$cases/cavity2d_re100.yaml" "${short[@]}" --set "boundary.y_hi.velocity=[1e200,0]" --set output.directory=nan
+run 3 "$cases/cavity2d_re100.yaml" "${short[@]}" --set "boundary.y_hi.velocity=[1e200,0]" --set time.max_steps=20 \
+  --set fluid.viscous_time_integration=explicit --set output.directory=nan
 [ "$rc" -eq 3 ] || fail "blow-up: exit $rc, expected 3"
 "$py" -c 'import json, sys; r = json.load(open("nan/run.json")); sys.exit(r["status"] != "numerical failure" or "NaN" not in r["reason"])' ||
   fail "blow-up: run.json: $(cat nan/run.json 2>&1 | head -12)"
