@@ -239,15 +239,15 @@ int run(const Comm& comm, int argc, char** argv) {
     const long long firstStep = simulation.state().step;
     const double loopStart = MPI_Wtime();
     // Timing table, then run.json and timing.json (collective).
-    const auto finishRecords = [&](const std::string& status, const std::string& reason) {
+    const auto finishRecords = [&](const std::string& status, const std::string& reason, int exitCode) {
         const CommCounters sent = commCounters();
         const long long steps = simulation.state().step - firstStep;
-        printTimingSummary(out, comm, simulation, ioTimer.seconds(), MPI_Wtime() - loopStart, steps);
-        const TimingRecord timing =
-            timingRecord(comm, simulation, sent, ioTimer.seconds(), MPI_Wtime() - loopStart, steps);
+        const double loopSeconds = MPI_Wtime() - loopStart;
+        printTimingSummary(out, comm, simulation, ioTimer.seconds(), loopSeconds, steps);
+        const TimingRecord timing = timingRecord(comm, simulation, sent, ioTimer.seconds(), loopSeconds, steps);
         const RunRecord record{config.name, toYaml(config), cl.casePath, restartFile, comm.size(), firstStep,
                                simulation.state().step, simulation.state().time, MPI_Wtime() - programStart,
-                               status, reason};
+                               status, reason, exitCode};
         return writeRunRecord(config.output.directory, record, timing, comm);
     };
     const Simulation::StepObserver afterStep = [&](const StepReport& r, double wall) {
@@ -281,7 +281,7 @@ int run(const Comm& comm, int argc, char** argv) {
             writeFailureState(e, simulation, snapshots, comm, out, cl.casePath,
                               lastCheckpoint.empty() ? restartFile : lastCheckpoint);
         }
-        const std::string problem = finishRecords("numerical failure", e.what());
+        const std::string problem = finishRecords("numerical failure", e.what(), ExitNumerical);
         if (!problem.empty()) {
             out << "warning: run record not written: " << problem << "\n"; // the numerical error comes first
         }
@@ -291,7 +291,7 @@ int run(const Comm& comm, int argc, char** argv) {
     const std::string status = !stopped.stop                             ? "finished"
                                : stopped.reason == "time.walltime_limit" ? "stopped by walltime limit"
                                                                          : "stopped by signal";
-    const std::string recordProblem = finishRecords(status, stopped.reason);
+    const std::string recordProblem = finishRecords(status, stopped.reason, ExitOk);
     if (!recordProblem.empty() && !stopped.stop) {
         throw IoError(recordProblem);
     }

@@ -83,6 +83,7 @@ std::string runJson(const RunRecord& run) {
     s += member("wall_seconds", number(run.wallSeconds));
     s += member("status", quoted(run.status));
     s += member("reason", quoted(run.reason));
+    s += member("exit_status", number(static_cast<long long>(run.exitCode)));
     s += member("restart_from", run.restartFrom.empty() ? "null" : quoted(run.restartFrom));
     s += member("case_yaml", quoted(run.caseYaml), true);
     return s + "}\n";

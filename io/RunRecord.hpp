@@ -59,6 +59,7 @@ struct RunRecord {
     std::string
         status; // "finished", "stopped by signal", "stopped by walltime limit", "numerical failure"
     std::string reason; // the signal, or the error message ("" when finished)
+    int exitCode = 0;   // the exit status the run ends with (core/base/Error.hpp)
 };
 
 // The JSON texts (exposed for tests and for the writer below).

@@ -32,7 +32,7 @@ run = json.load(open(directory + "/run.json"))
 timing = json.load(open(directory + "/timing.json"))
 problems = []
 for key in ("case_name", "case_file", "case_yaml", "cubefsi_version", "ranks", "start_step", "end_step",
-            "end_time", "wall_seconds", "status", "reason", "restart_from"):
+            "end_time", "wall_seconds", "status", "reason", "exit_status", "restart_from"):
     if key not in run:
         problems.append("run.json lacks " + key)
 for key in ("ranks", "stages", "loop_seconds_max", "loop_seconds_mean", "peak_resident_mib_max",
@@ -90,7 +90,7 @@ mkdir again && (cd again && mpirun $(cubefsi_mpirun_flags 1) "$exe" ../as_run.ya
 run 3 "$cases/cavity2d_re100.yaml" "${short[@]}" --set "boundary.y_hi.velocity=[1e200,0]" --set time.max_steps=20 \
   --set fluid.viscous_time_integration=explicit --set output.directory=nan
 [ "$rc" -eq 3 ] || fail "blow-up: exit $rc, expected 3"
-"$py" -c 'import json, sys; r = json.load(open("nan/run.json")); sys.exit(r["status"] != "numerical failure" or "NaN" not in r["reason"])' ||
+"$py" -c 'import json, sys; r = json.load(open("nan/run.json")); sys.exit(r["status"] != "numerical failure" or "NaN" not in r["reason"] or r["exit_status"] != 3)' ||
   fail "blow-up: run.json: $(cat nan/run.json 2>&1 | head -12)"
 # shellcheck disable=SC2046
 mpirun $(cubefsi_mpirun_flags 2) "$exe" "$cases/cavity2d_re100.yaml" --quiet --set mesh.cells_per_cube=8 \
@@ -101,6 +101,13 @@ kill -USR1 "$job"
 wait "$job" || fail "SIGUSR1: exit $?: $(tail -3 sig.log)"
 "$py" -c 'import json, sys; r = json.load(open("sig/run.json")); sys.exit(r["status"] != "stopped by signal" or r["reason"] != "SIGUSR1")' ||
   fail "SIGUSR1: run.json: $(head -12 sig/run.json 2>&1)"
+# The restart names its checkpoint and starts at its step.
+end=$("$py" -c 'import json; print(json.load(open("sig/run.json"))["end_time"] + 0.05)')
+run 2 "$cases/cavity2d_re100.yaml" --quiet --set mesh.cells_per_cube=8 --set output.directory=sig --set time.end="$end" \
+  --restart latest
+[ "$rc" -eq 0 ] || fail "restart: exit $rc: $out"
+"$py" -c 'import json, sys; r = json.load(open("sig/run.json")); sys.exit(r["status"] != "finished" or r["start_step"] <= 0 or "checkpoint_" not in (r["restart_from"] or ""))' ||
+  fail "restart: run.json: $(head -14 sig/run.json 2>&1)"
 
 if [ "$failures" -gt 0 ]; then
   echo "$failures failure(s)"
