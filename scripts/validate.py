@@ -392,7 +392,8 @@ def path_distance(a, b):
 
 
 def solid_change(monitors):
-    """Relative change of the clipped solid area/volume on the mesh against t = 0."""
+    """Relative change of the clipped solid area/volume on the mesh against the
+    first row of monitors.csv (step 1: monitors.csv has no row of t = 0)."""
     v = np.array(monitors["solid_volume_mesh_clipped"])
     return (v - v[0]) / v[0]
 
