@@ -123,7 +123,11 @@ def run_case(case, overrides, ranks, steps, workdir):
         sys.exit("benchmark run failed: %s\n%s%s" % (" ".join(cmd), out.stdout[-2000:], out.stderr[-2000:]))
     run, timing = read_run_record(workdir)
     rss = timing["peak_resident_mib_max"] * 1024.0 * 1024.0  # bytes, largest rank
+    # Max over ranks, as the table's right column; the halo time (spent inside
+    # the stages) and the whole loop are fields of their own in timing.json.
     seconds = stage_seconds(timing, "seconds_max")
+    seconds["of these: halo exchange"] = timing["halo_seconds_max"]
+    seconds["total run loop"] = timing["loop_seconds_max"]
     stages = {name: seconds.get(name, 0.0) for name in STAGES}
     t = run["end_time"]
     sent = communication_per_step(timing, "max")  # per step, largest rank

@@ -87,9 +87,12 @@ def run(exe, case, overrides, end, ranks, workdir):
         return {"error": str(e), "command": " ".join(cmd)}
     steps = run_record["end_step"] - run_record["start_step"]
     t = run_record["end_time"]
+    stages, stages_mean = stage_seconds(timing, "seconds_max"), stage_seconds(timing, "seconds_mean")
+    for kind, into in (("max", stages), ("mean", stages_mean)):  # the table's last two rows
+        into["of these: halo exchange"] = timing["halo_seconds_" + kind]
+        into["total run loop"] = timing["loop_seconds_" + kind]
     return {"command": " ".join(cmd), "wall": wall, "steps": steps, "t": t, "per_unit_time": wall / t,
-            "stages": stage_seconds(timing, "seconds_max"), "stages_mean": stage_seconds(timing, "seconds_mean"),
-            "rebalances": timing["rebalances"]}
+            "stages": stages, "stages_mean": stages_mean, "rebalances": timing["rebalances"]}
 
 
 def main():
