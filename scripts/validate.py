@@ -428,7 +428,10 @@ def s2(runner, quick, out):
         rows.append(row("S2 soft disc in cavity", setup, "Zhao et al. 2008 (trajectory)",
                         f"centroid at end ({c[-1, 0]:.4f}, {c[-1, 1]:.4f}); det F over run "
                         f"[{detf[0]:.3f}, {detf[1]:.3f}]", "(indicative)", None, command))
-        axes[0].plot(c[:, 0], c[:, 1], "-", lw=1, label=f"{cells}² (t ≤ {t[-1]:g})")
+        line, = axes[0].plot(c[:, 0], c[:, 1], "-", lw=1, label=f"{cells}² (t ≤ {t[-1]:g})")
+        with h5py.File(last_snapshot(directory), "r") as f:  # the disc's particles at the end
+            x = np.array(f["particles"]["x"])
+        axes[0].plot(x[:, 0], x[:, 1], ",", color=line.get_color(), alpha=0.3)
         axes[1].plot(t, 100 * change, "-", label=f"{cells}²")
     sizes = sorted(paths)
     for a, b in zip(sizes, sizes[1:]):
@@ -441,7 +444,7 @@ def s2(runner, quick, out):
     axes[0].set_aspect("equal")
     axes[0].set_xlabel("$x_c$")
     axes[0].set_ylabel("$y_c$")
-    axes[0].set_title("centroid trajectory")
+    axes[0].set_title("centroid trajectory, particles at the end")
     axes[1].set_xlabel("t")
     axes[1].set_ylabel("clipped area change [%]")
     for ax in axes:
