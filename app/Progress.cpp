@@ -85,48 +85,93 @@ void ProgressPrinter::afterStep(const StepReport& r, double wall, bool force) {
     m_out << std::flush;
 }
 
-void printTimingSummary(std::ostream& out, const Comm& comm, const Simulation& simulation,
-                        double io, double total, long long steps) {
-    const CommCounters sent = commCounters(); // before this summary's own reductions
+namespace {
+
+// This rank's disjoint wall seconds of the run loop, in the order they run:
+// the step's stages, rebalancing, then I/O.
+std::vector<std::pair<std::string, double>> loopRows(const Simulation& simulation, double io) {
     std::vector<std::pair<std::string, double>> rows;
-    for (const StageSeconds& stage : simulation.stageSeconds()) {
+    for (const StageTime& stage : simulation.stageTimes()) {
         rows.emplace_back(stage.name, stage.seconds);
     }
     rows.emplace_back("I/O (monitors, snapshots, checkpoints)", io);
+    return rows;
+}
+
+double peakResidentMiB() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return static_cast<double>(usage.ru_maxrss) / 1024.0; // ru_maxrss is in KiB on Linux
+}
+
+// What a rank sent per step (the scaling model's input).
+std::vector<std::pair<const char*, double>> sentPerStep(const CommCounters& sent, long long steps) {
+    const double perStep = 1.0 / static_cast<double>(std::max(steps, 1LL));
+    return {{"halo exchanges + accumulates", static_cast<double>(sent.haloCalls) * perStep},
+            {"halo messages to other ranks", static_cast<double>(sent.haloMessages) * perStep},
+            {"halo bytes to other ranks", sent.haloBytes * perStep},
+            {"collectives (allreduce, allgather)", static_cast<double>(sent.collectives) * perStep},
+            {"collective bytes contributed", sent.collectiveBytes * perStep}};
+}
+
+} // namespace
+
+void printTimingSummary(std::ostream& out, const Comm& comm, const Simulation& simulation,
+                        double io, double total, long long steps) {
+    const CommCounters sent = commCounters(); // before this summary's own reductions
+    std::vector<std::pair<std::string, double>> rows = loopRows(simulation, io);
+    if (simulation.config().fluid.viscousIntegration == ViscousIntegration::CrankNicolson) {
+        // A part of the predictor, shown under it.
+        const auto predictor = std::find_if(rows.begin(), rows.end(), [&](const auto& row) {
+            return row.first == simulation.stageName(Stage::Predictor);
+        });
+        rows.insert(predictor + 1, {"  of which implicit viscous", simulation.viscousSeconds()});
+    }
     rows.emplace_back("  of all the above: halo exchange", sent.haloSeconds);
     rows.emplace_back("total run loop", total);
     out << "timing (wall seconds, min / max over " << comm.size() << " ranks):\n";
     char line[160];
     for (const auto& [name, seconds] : rows) {
-        const double lo = comm.min(seconds);
-        const double hi = comm.max(seconds);
-        std::snprintf(line, sizeof line, "  %-40s %10.3f / %10.3f\n", name.c_str(), lo, hi);
+        std::snprintf(line, sizeof line, "  %-40s %10.3f / %10.3f\n", name.c_str(),
+                      comm.min(seconds), comm.max(seconds));
         out << line;
     }
     std::snprintf(line, sizeof line, "  %-40s %10lld\n", "rebalances (partition.rebalance_every)",
                   simulation.rebalances());
     out << line;
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    const double mib =
-        static_cast<double>(usage.ru_maxrss) / 1024.0; // ru_maxrss is in KiB on Linux
+    const double mib = peakResidentMiB();
     std::snprintf(line, sizeof line, "  %-40s %10.1f / %10.1f\n",
                   "peak resident memory per rank (MiB)", comm.min(mib), comm.max(mib));
     out << line;
-    // What a rank sends per step (the scaling model's input).
-    const double perStep = 1.0 / static_cast<double>(std::max(steps, 1LL));
-    const std::pair<const char*, double> sends[] = {
-        {"halo exchanges + accumulates", static_cast<double>(sent.haloCalls)},
-        {"halo messages to other ranks", static_cast<double>(sent.haloMessages)},
-        {"halo bytes to other ranks", sent.haloBytes},
-        {"collectives (allreduce, allgather)", static_cast<double>(sent.collectives)},
-        {"collective bytes contributed", sent.collectiveBytes}};
     out << "communication per step (min / max over ranks):\n";
-    for (const auto& [name, count] : sends) {
-        std::snprintf(line, sizeof line, "  %-40s %10.1f / %10.1f\n", name,
-                      comm.min(count * perStep), comm.max(count * perStep));
+    for (const auto& [name, count] : sentPerStep(sent, steps)) {
+        std::snprintf(line, sizeof line, "  %-40s %10.1f / %10.1f\n", name, comm.min(count),
+                      comm.max(count));
         out << line;
     }
+}
+
+TimingRecord timingRecord(const Comm& comm, const Simulation& simulation, const CommCounters& sent,
+                          double io, double total, long long steps) {
+    const double ranks = static_cast<double>(comm.size());
+    const auto reduced = [&](const std::string& name, double local) {
+        return RankSpread{name, comm.max(local), comm.sum(local) / ranks};
+    };
+    TimingRecord record;
+    for (const auto& [name, seconds] : loopRows(simulation, io)) {
+        const RankSpread s = reduced(name, seconds);
+        record.stages.push_back(StageSeconds{s.name, s.max, s.mean});
+    }
+    record.loopSeconds = reduced(record.loopSeconds.name, total);
+    record.rebalances = simulation.rebalances();
+    record.peakResidentMiB = reduced(record.peakResidentMiB.name, peakResidentMiB());
+    const RankSpread halo = reduced("halo exchange", sent.haloSeconds);
+    record.haloSecondsMax = halo.max;
+    record.haloSecondsMean = halo.mean;
+    for (const auto& [name, count] : sentPerStep(sent, steps)) {
+        record.communicationPerStep.push_back(reduced(name, count));
+    }
+    return record;
 }
 
 } // namespace cubefsi

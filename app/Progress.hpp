@@ -7,6 +7,8 @@
 
 #include "core/Simulation.hpp"
 #include "core/base/Comm.hpp"
+#include "core/base/CommCounters.hpp"
+#include "io/RunRecord.hpp"
 
 #include <ostream>
 
@@ -38,5 +40,11 @@ private:
 // total, memory and the communication per step. Collective.
 void printTimingSummary(std::ostream& out, const Comm& comm, const Simulation& simulation,
                         double ioSeconds, double totalSeconds, long long steps);
+
+// The same figures as max and mean over the ranks, for timing.json (disjoint
+// stages, I/O the last). `sent`: the communication counters taken before the
+// table's reductions. Collective.
+TimingRecord timingRecord(const Comm& comm, const Simulation& simulation, const CommCounters& sent,
+                          double ioSeconds, double totalSeconds, long long steps);
 
 } // namespace cubefsi

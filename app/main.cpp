@@ -10,18 +10,19 @@
 #include "app/RestartCase.hpp"
 #include "app/RunChecks.hpp"
 #include "app/RunControl.hpp"
-#include "core/state/MeshSetup.hpp"
 #include "core/Simulation.hpp"
 #include "core/base/Comm.hpp"
 #include "core/base/CommCounters.hpp"
 #include "core/base/Error.hpp"
 #include "core/base/Log.hpp"
 #include "core/base/Timer.hpp"
+#include "core/state/MeshSetup.hpp"
 #include "cube/Partition.hpp"
 #include "io/CaseConfig.hpp"
 #include "io/CaseReference.hpp"
 #include "io/Checkpoint.hpp"
 #include "io/MonitorWriter.hpp"
+#include "io/RunRecord.hpp"
 #include "io/SnapshotWriter.hpp"
 
 #include <algorithm>
@@ -29,8 +30,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <utility>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 using namespace cubefsi;
 
@@ -65,6 +68,7 @@ std::string readCaseText(const Comm& comm, const std::string& path) {
 }
 
 int run(const Comm& comm, int argc, char** argv) {
+    const double programStart = MPI_Wtime();
     const CommandLine cl = parseCommandLine(argc, argv);
     std::ostream& out = rootOut(comm);
     if (cl.help) {
@@ -105,7 +109,8 @@ int run(const Comm& comm, int argc, char** argv) {
         if (cl.dryRunRanks > 0) {
             if (comm.isRoot()) {
                 std::vector<long long> particles;
-                const Partition part(grid, partitionOwners(config, grid, ranks, &particles), ranks, 0);
+                const Partition part(grid, partitionOwners(config, grid, ranks, &particles), ranks,
+                                     0);
                 printDecomposition(out, config, grid, part, particles);
             }
         } else {
@@ -126,13 +131,14 @@ int run(const Comm& comm, int argc, char** argv) {
         printDecomposition(out, config, grid, partition, particles);
     }
     prepareOutputDirectory(config, comm, !restartFile.empty());
-    const Simulation::Start start = restartFile.empty() ? Simulation::Start::Fresh : Simulation::Start::FromCheckpoint;
+    const Simulation::Start start =
+        restartFile.empty() ? Simulation::Start::Fresh : Simulation::Start::FromCheckpoint;
     Simulation simulation(config, comm, std::move(partition), start);
     if (!restartFile.empty()) {
         const CheckpointHeader h = readCheckpoint(restartFile, simulation.state(), config, comm);
         simulation.restored();
-        out << "restarted from " << restartFile << ": step " << h.step << ", t = " << h.time << " (written by "
-            << h.ranks << " ranks)\n";
+        out << "restarted from " << restartFile << ": step " << h.step << ", t = " << h.time
+            << " (written by " << h.ranks << " ranks)\n";
     }
     const long long resumeStep = restartFile.empty() ? -1 : simulation.state().step;
     MonitorWriter monitors(config, comm, resumeStep);
@@ -153,6 +159,29 @@ int run(const Comm& comm, int argc, char** argv) {
     }
     ProgressPrinter progress(out, simulation, cl.quiet);
     const double loopStart = MPI_Wtime();
+    // Timing table, then run.json and timing.json (collective).
+    const auto finishRecords = [&](const std::string& status, const std::string& reason,
+                                   int exitCode) {
+        const CommCounters sent = commCounters();
+        const long long steps = simulation.state().step - firstStep;
+        const double loopSeconds = MPI_Wtime() - loopStart;
+        printTimingSummary(out, comm, simulation, ioTimer.seconds(), loopSeconds, steps);
+        const TimingRecord timing =
+            timingRecord(comm, simulation, sent, ioTimer.seconds(), loopSeconds, steps);
+        const RunRecord record{config.name,
+                               toYaml(config),
+                               cl.casePath,
+                               restartFile,
+                               comm.size(),
+                               firstStep,
+                               simulation.state().step,
+                               simulation.state().time,
+                               MPI_Wtime() - programStart,
+                               status,
+                               reason,
+                               exitCode};
+        return writeRunRecord(config.output.directory, record, timing, comm);
+    };
     const Simulation::StepObserver afterStep = [&](const StepReport& r, double wall) {
         const SimulationState& s = simulation.state();
         RunControl::Decision d;
@@ -188,19 +217,35 @@ int run(const Comm& comm, int argc, char** argv) {
             writeFailureState(e, simulation, snapshots, comm, out, cl.casePath,
                               lastCheckpoint.empty() ? restartFile : lastCheckpoint);
         }
-        printTimingSummary(out, comm, simulation, ioTimer.seconds(), MPI_Wtime() - loopStart,
-                           simulation.state().step - firstStep);
+        const std::string problem = finishRecords("numerical failure", e.what(), ExitNumerical);
+        if (!problem.empty()) {
+            out << "warning: run record not written: " << problem
+                << "\n"; // the numerical error comes first
+        }
         throw;
     }
     const SimulationState& state = simulation.state();
-    printTimingSummary(out, comm, simulation, ioTimer.seconds(), MPI_Wtime() - loopStart, state.step - firstStep);
+    const std::string status = !stopped.stop ? "finished"
+                               : stopped.reason == "time.walltime_limit"
+                                   ? "stopped by walltime limit"
+                                   : "stopped by signal";
+    const std::string recordProblem = finishRecords(status, stopped.reason, ExitOk);
+    if (!recordProblem.empty() && !stopped.stop) {
+        throw IoError(recordProblem);
+    }
+    if (!recordProblem.empty()) {
+        out << "warning: run record not written: " << recordProblem
+            << "\n"; // the checkpoint is what counts
+    }
     if (stopped.stop) {
-        out << "stopped by " << stopped.reason << " at step " << state.step << ", t = " << state.time
-            << "; checkpoint " << lastCheckpoint << "\nresume with: mpirun -n " << comm.size() << " cubefsi "
-            << cl.casePath << " --restart " << lastCheckpoint << "\n";
+        out << "stopped by " << stopped.reason << " at step " << state.step
+            << ", t = " << state.time << "; checkpoint " << lastCheckpoint
+            << "\nresume with: mpirun -n " << comm.size() << " cubefsi " << cl.casePath
+            << " --restart " << lastCheckpoint << "\n";
         return ExitOk;
     }
-    out << "finished: " << state.step << " steps, t = " << state.time << "; monitors in " << monitors.path();
+    out << "finished: " << state.step << " steps, t = " << state.time << "; monitors in "
+        << monitors.path();
     if (snapshots.enabled()) {
         out << "; ParaView: " << snapshots.fieldsXdmfPath();
     }
@@ -228,7 +273,8 @@ int main(int argc, char** argv) {
         }
         return e.code();
     } catch (const std::exception& e) {
-        std::cerr << "cubefsi: internal error on rank " << comm.rank() << ": " << e.what() << std::endl;
+        std::cerr << "cubefsi: internal error on rank " << comm.rank() << ": " << e.what()
+                  << std::endl;
         MPI_Abort(comm.raw(), ExitInternal);
     }
     return ExitInternal;

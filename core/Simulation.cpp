@@ -231,17 +231,16 @@ std::vector<Stage> Simulation::stages() const {
     return list;
 }
 
-std::vector<StageSeconds> Simulation::stageSeconds() const {
-    std::vector<StageSeconds> list;
+std::vector<StageTime> Simulation::stageTimes() const {
+    std::vector<StageTime> list;
     for (const Stage stage : stages()) {
         list.push_back({stageName(stage), m_stages.seconds(stage)});
-    }
-    if (m_viscous) {
-        list.push_back({"  of the predictor: implicit viscous", m_viscousSecondsBefore + m_fluid->viscousSeconds()});
     }
     list.push_back({stageName(Stage::Rebalance), m_stages.seconds(Stage::Rebalance)});
     return list;
 }
+
+double Simulation::viscousSeconds() const { return m_viscousSecondsBefore + m_fluid->viscousSeconds(); }
 
 namespace {
 

@@ -58,7 +58,7 @@ struct StepReport {
 };
 
 // A stage's wall seconds on this rank.
-struct StageSeconds {
+struct StageTime {
     std::string name;
     double seconds = 0.0;
 };
@@ -114,9 +114,11 @@ public:
     std::vector<Stage> stages() const;
     const std::string& stageName(Stage stage) const { return m_stages.name(stage); }
     // Wall seconds of this rank per stage since construction: the stages in
-    // step order, then the implicit viscous solves (part of the predictor;
-    // crank_nicolson only) and the rebalances. Halo time: commCounters().
-    std::vector<StageSeconds> stageSeconds() const;
+    // step order, then the rebalances; disjoint. Halo time: commCounters().
+    std::vector<StageTime> stageTimes() const;
+    // Of the predictor's seconds, those of the implicit viscous solves
+    // (crank_nicolson; 0 otherwise).
+    double viscousSeconds() const;
     long long rebalances() const { return m_rebalances; }
 
     // Moves every cube to its owner under `to` (a partition of this grid and

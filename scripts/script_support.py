@@ -21,3 +21,57 @@ def import_or_exit(name):
         print(f"{script}: error: the Python module '{name}' is missing for {sys.executable}; "
               f"install it with 'sudo apt-get install {package}'{other}", file=sys.stderr)
         sys.exit(2)
+
+
+def read_run_record(directory):
+    """(run, timing): the run.json and timing.json cubefsi writes into its
+    output directory at the end of a run (docs/output.md, "Run record")."""
+    import json
+    records = []
+    for name in ("run.json", "timing.json"):
+        path = os.path.join(directory, name)
+        try:
+            with open(path) as f:
+                records.append(json.load(f))
+        except (OSError, ValueError) as e:
+            raise RuntimeError(f"cannot read the run record {path}: {e}") from e
+    return records[0], records[1]
+
+
+# The benchmark tables group the step's stages (timing.json names them one by
+# one, in step order) into the columns they have always had.
+STAGE_GROUPS = {
+    "fluid predictor + correction": ["predictor (u*, Rhie-Chow U*_f)", "velocity correction"],
+    "particles (velocity, AB2)": ["particle velocity (v^n at x^n)", "particle move (AB2)"],
+    "solid update (X, F, sigma, phi)": ["X to cells", "F^-1 = dX/dx, F", "sigma on particles",
+                                        "stress and phi to the mesh"],
+}
+
+
+def stage_seconds(timing, kind="seconds_max"):
+    """{stage name: seconds} of a timing.json, `kind` seconds_max or seconds_mean,
+    with the STAGE_GROUPS sums added (a group's max is the sum of its stages'
+    maxima: an upper bound of the slowest rank's time)."""
+    seconds = {stage["name"]: stage[kind] for stage in timing["stages"]}
+    for group, members in STAGE_GROUPS.items():
+        if group not in seconds:
+            seconds[group] = sum(seconds.get(m, 0.0) for m in members)
+    return seconds
+
+
+def communication_per_step(timing, kind="max"):
+    """{counter name: per-step value} of a timing.json, `kind` max or mean."""
+    return {row["name"]: row[kind] for row in timing["communication_per_step"]}
+
+
+def read_monitors(path):
+    """monitors.csv as {column: list of floats}."""
+    import csv
+    with open(path) as f:
+        reader = csv.reader(line for line in f if line.strip() and not line.startswith("#"))
+        header = [h.strip() for h in next(reader)]
+        columns = {h: [] for h in header}
+        for row in reader:
+            for h, value in zip(header, row):
+                columns[h].append(float(value))
+    return columns

@@ -20,3 +20,5 @@ add_test(NAME doc_links COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/che
 set_tests_properties(doc_links PROPERTIES LABELS "app;faults;docs")
 add_test(NAME doc_links_refuses_broken COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_doc_links.py --self-test)
 set_tests_properties(doc_links_refuses_broken PROPERTIES LABELS "app;faults;docs")
+add_test(NAME run_record COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_run_record.sh $<TARGET_FILE:cubefsi>)
+set_tests_properties(run_record PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app;faults")
