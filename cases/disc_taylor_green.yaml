@@ -13,8 +13,9 @@
 #    A sin(k xi) cos(k eta) = -U0 k cos(kx) sin(ky).
 # This file therefore uses the translated box [-1/4, 3/4] x [1/4, 5/4] with the
 # disc at (1/4, 3/4), which is the benchmark's (0.5, 0.5). Subtract (-1/4, 1/4)
-# from positions to compare. (tests/solid/test_benchmarks.cpp "[s4]" sets the
-# velocity with Simulation::setVelocity in the untranslated box instead.)
+# from positions to compare. (The S4 smoke test, tests/solid/test_benchmarks.cpp,
+# moves this file's box back with --set-style overrides and sets the velocity
+# with Simulation::setVelocity instead.)
 name: disc_taylor_green
 
 domain:

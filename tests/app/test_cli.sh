@@ -3,31 +3,7 @@
 # bad input -> one message on rank 0 and exit 2, no files written.
 #   test_cli.sh path/to/cubefsi
 set -uo pipefail
-exe=$1
-source "$(dirname "${BASH_SOURCE[0]}")/../../scripts/env.sh"
-cases="$CUBEFSI_ROOT/cases"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work" || exit 1
-failures=0
-
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-
-# run NP EXPECTED_STATUS EXPECTED_FRAGMENT args...
-expect() {
-  local np=$1 status=$2 fragment=$3
-  shift 3
-  local out rc
-  # shellcheck disable=SC2046
-  out=$(mpirun $(cubefsi_mpirun_flags "$np") "$exe" "$@" 2>&1)
-  rc=$?
-  if [ "$rc" -ne "$status" ]; then
-    fail "np=$np '$*': exit $rc, expected $status"; echo "$out" | tail -5
-  elif ! grep -qF -- "$fragment" <<<"$out"; then
-    fail "np=$np '$*': output lacks '$fragment'"; echo "$out" | tail -5
-  fi
-  LAST_OUT=$out
-}
+source "$(dirname "${BASH_SOURCE[0]}")/../support/test_lib.sh" "$1"
 
 for np in 1 2 3 4; do
   expect "$np" 0 "imbalance:" "$cases/cavity2d_re100.yaml" --dry-run
@@ -76,8 +52,4 @@ grep -q "at step 1, t = 0.00781[0-9]*, cube [0-9]*, cell (" <<<"$LAST_OUT" || fa
 expect 2 0 "disc: centroid" "$cases/soft_disc_cavity.yaml" --set time.end=0.05 --set monitors.progress_every=10
 grep -q "disc_centroid_x" output/soft_disc_cavity/monitors.csv || fail "no body columns in monitors.csv"
 
-if [ "$failures" -ne 0 ]; then
-  echo "$failures check(s) failed"
-  exit 1
-fi
-echo "all command-line checks passed"
+finish "all command-line checks passed"

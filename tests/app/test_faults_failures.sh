@@ -15,24 +15,7 @@
 #       its own progress line with its own figures.
 #   test_faults_failures.sh path/to/cubefsi
 set -uo pipefail
-exe=$(realpath "$1")
-source "$(dirname "${BASH_SOURCE[0]}")/../../scripts/env.sh"
-cases="$CUBEFSI_ROOT/cases"
-py=${CUBEFSI_PYTHON:-python3}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work" || exit 1
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-
-# run NP ARGS... -> cubefsi's output (stdout and stderr); status in $rc
-run() {
-  local np=$1
-  shift
-  # shellcheck disable=SC2046
-  out=$(mpirun $(cubefsi_mpirun_flags "$np") "$exe" "$@" 2>&1)
-  rc=$?
-}
+source "$(dirname "${BASH_SOURCE[0]}")/../support/test_lib.sh" "$1"
 has() { grep -qF -- "$1" <<<"$out" || fail "$2: output lacks '$1'"; }
 
 # ---- (A) the first bad cell of the pressure solve, named the same at any rank count
@@ -177,8 +160,4 @@ for body in "small 0.1" "large 0.2"; do
 done
 grep -q "^    small: .*large" <<<"$out" && fail "(D) the bodies share a progress line"
 
-if [ "$failures" -ne 0 ]; then
-  echo "$failures check(s) failed"
-  exit 1
-fi
-echo "all failure, body velocity and progress checks passed"
+finish "all failure, body velocity and progress checks passed"

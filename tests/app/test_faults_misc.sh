@@ -19,41 +19,13 @@
 #       complete checkpoint.
 #   test_faults_misc.sh path/to/cubefsi
 set -uo pipefail
-exe=$(realpath "$1")
-source "$(dirname "${BASH_SOURCE[0]}")/../../scripts/env.sh"
-root=$CUBEFSI_ROOT
+source "$(dirname "${BASH_SOURCE[0]}")/../support/test_lib.sh" "$1"
 cavity=$root/cases/cavity2d_re100.yaml
 py=${CUBEFSI_PYTHON:-/usr/bin/python3}
-work=$(mktemp -d)
-trap 'chmod -R u+w "$work" 2>/dev/null; rm -rf "$work"' EXIT
-cd "$work" || exit 1
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
 small=(--set mesh.cells_per_cube=8 --set output.every_time=null --set monitors.progress_every=1000000)
 
-# expect NP STATUS FRAGMENT args...: cubefsi's exit status and a fragment
-# of its output; no internal error. NP 0: one process without mpirun.
-expect() {
-  local np=$1 status=$2 fragment=$3
-  shift 3
-  local out rc
-  if [ "$np" -eq 0 ]; then
-    out=$(timeout 60 "$exe" "$@" 2>&1)
-  else
-    # shellcheck disable=SC2046
-    out=$(timeout 60 mpirun $(cubefsi_mpirun_flags "$np") "$exe" "$@" 2>&1)
-  fi
-  rc=$?
-  if [ "$rc" -ne "$status" ]; then
-    fail "'${*:1:6}...': exit $rc, expected $status: $(tail -3 <<<"$out")"
-  elif ! grep -qF -- "$fragment" <<<"$out"; then
-    fail "'${*:1:6}...': output lacks '$fragment': $(tail -3 <<<"$out")"
-  elif grep -q "internal error" <<<"$out"; then
-    fail "'${*:1:6}...': internal error: $(tail -3 <<<"$out")"
-  fi
-  LAST_OUT=$out
-}
+run_timeout=60
 
 # ---- (1) output paths beyond the system's limits
 name300=$(printf 'n%.0s' $(seq 300))
@@ -283,8 +255,4 @@ expect 2 0 "restarted from $d/checkpoints/checkpoint_000000010.h5: step 10" "$ca
   --set time.max_steps=40 --set checkpoint.every_steps=10 --set output.directory="$d" --restart latest
 grep -q "finished: 40 steps" <<<"$LAST_OUT" || fail "(9) SIGKILL: the restart did not finish: $LAST_OUT"
 
-if [ "$failures" -ne 0 ]; then
-  echo "$failures check(s) failed"
-  exit 1
-fi
-echo "all fault checks passed"
+finish "all fault checks passed"

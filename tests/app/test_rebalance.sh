@@ -11,15 +11,7 @@
 #   (c) a bad key through --set: exit 2, the key named, nothing run.
 #   test_rebalance.sh path/to/cubefsi
 set -uo pipefail
-exe=$(realpath "$1")
-source "$(dirname "${BASH_SOURCE[0]}")/../../scripts/env.sh"
-cases="$CUBEFSI_ROOT/cases"
-py=${CUBEFSI_PYTHON:-python3}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work" || exit 1
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "${BASH_SOURCE[0]}")/../support/test_lib.sh" "$1"
 
 # 32^2 as 8 x 8 cubes of 4^2: fine enough a cube lattice that a partition
 # cheaper by the model exists as the disc moves, at every rank count.
@@ -27,27 +19,20 @@ disc=(--set mesh.cubes=[8,8] --set mesh.cells_per_cube=4 --set monitors.every_st
       --set monitors.progress_every=1000000 --set time.max_steps=300 --set checkpoint.every_steps=150)
 often=(--set partition.rebalance_every=5 --set partition.rebalance_threshold=1e-9)
 off=(--set partition.rebalance_every=0)
-run() { # NP DIR EXTRA... -> runs cubefsi, echoes its output, returns its status
+run_disc() { # NP DIR EXTRA... -> runs cubefsi, echoes its output, returns its status
   local np=$1 dir=$2
   shift 2
-  # shellcheck disable=SC2046
-  mpirun $(cubefsi_mpirun_flags "$np") "$exe" "$cases/soft_disc_cavity.yaml" "${disc[@]}" \
-    --set output.directory="$dir" --quiet "$@" 2>&1
+  run_cubefsi "$np" "$cases/soft_disc_cavity.yaml" "${disc[@]}" --set output.directory="$dir" --quiet "$@"
 }
-ck() { printf '%s/checkpoints/checkpoint_%09d.h5' "$1" "$2"; }
 
-# compare A.h5 B.h5 TOL: every data set of fields/ and particles/ and the
-# step, time and time-step history agree to TOL relative to the largest
-# value (0: bit for bit).
-compare() { "$py" "$CUBEFSI_ROOT/tests/support/compare_checkpoints.py" "$1" "$2" "$3"; }
 # The monitors without their last column (wall_seconds).
 monitors() { awk -F, 'BEGIN { OFS = "," } { NF = NF - 1; print }' "$1/monitors.csv"; }
 
 # ---- (a) rebalanced == never rebalanced, bit for bit
 for np in 2 3 4; do
   on=$work/on$np no=$work/off$np
-  out=$(run "$np" "$on" "${often[@]}") || fail "(a) np=$np: rebalanced run: $out"
-  run "$np" "$no" "${off[@]}" >/dev/null || fail "(a) np=$np: run without rebalancing"
+  out=$(run_disc "$np" "$on" "${often[@]}") || fail "(a) np=$np: rebalanced run: $out"
+  run_disc "$np" "$no" "${off[@]}" >/dev/null || fail "(a) np=$np: run without rebalancing"
   n=$(grep -c "^rebalanced at step" <<<"$out")
   [ "$n" -ge 1 ] || fail "(a) np=$np: no rebalance happened: $out"
   grep -qE "^  rebalances \(partition.rebalance_every\) +$n\$" <<<"$out" || fail "(a) np=$np: summary count: $out"
@@ -68,7 +53,7 @@ for np in 2 4; do
   part=$work/b$np
   mkdir -p "$part/checkpoints"
   cp "$(ck "$work/on3" 150)" "$part/checkpoints/"
-  out=$(run "$np" "$part" "${often[@]}" --restart latest) || fail "(b) np=$np: restart: $out"
+  out=$(run_disc "$np" "$part" "${often[@]}" --restart latest) || fail "(b) np=$np: restart: $out"
   grep -q "restarted from .*checkpoint_000000150.h5: step 150, .*written by 3 ranks" <<<"$out" ||
     fail "(b) np=$np: restart line: $out"
   r=$(compare "$(ck "$work/off3" 300)" "$(ck "$part" 300)" 1e-12) || fail "(b) np=$np: $r"
@@ -87,8 +72,4 @@ bad "partition.rebalance_every: -1 is out of range; must be >= 0" partition.reba
 bad "partition.rebalance_threshold: 0 is out of range; must be > 0" partition.rebalance_threshold=0
 bad "partition.rebalance_every: got 'x'; expected an integer >= 0" partition.rebalance_every=x
 
-if [ "$failures" -gt 0 ]; then
-  echo "$failures failure(s)"
-  exit 1
-fi
-echo "rebalance tests passed"
+finish "rebalance tests passed"

@@ -11,41 +11,26 @@
 #   time.walltime_limit: checkpoint, exit 0, resume message.
 #   test_restart.sh path/to/cubefsi
 set -uo pipefail
-exe=$(realpath "$1")
-source "$(dirname "${BASH_SOURCE[0]}")/../../scripts/env.sh"
-cases="$CUBEFSI_ROOT/cases"
-py=${CUBEFSI_PYTHON:-python3}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work" || exit 1
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "${BASH_SOURCE[0]}")/../support/test_lib.sh" "$1"
 
 # The soft disc in the cavity at 32^2: fluid, particles, migration.
 disc=(--set mesh.cubes=[4,4] --set mesh.cells_per_cube=8 --set monitors.every_steps=5
       --set monitors.progress_every=1000000)
-run() { # NP DIR EXTRA... -> runs cubefsi, echoes its output, returns its status
+run_disc() { # NP DIR EXTRA... -> runs cubefsi, echoes its output, returns its status
   local np=$1 dir=$2
   shift 2
-  # shellcheck disable=SC2046
-  mpirun $(cubefsi_mpirun_flags "$np") "$exe" "$cases/soft_disc_cavity.yaml" "${disc[@]}" \
-    --set output.directory="$dir" --quiet "$@" 2>&1
+  run_cubefsi "$np" "$cases/soft_disc_cavity.yaml" "${disc[@]}" --set output.directory="$dir" --quiet "$@"
 }
-ck() { printf '%s/checkpoints/checkpoint_%09d.h5' "$1" "$2"; }
-
-# compare A.h5 B.h5 TOL: every data set of fields/ and particles/ agrees to
-# TOL relative to its largest value (0: bit for bit).
-compare() { "$py" "$CUBEFSI_ROOT/tests/support/compare_checkpoints.py" "$1" "$2" "$3"; }
 
 # ---- (a) same rank count, bit for bit; monitors without duplicate rows
 for np in 1 2 3 4; do
   full=$work/a$np-full part=$work/a$np-part
-  run "$np" "$full" --set time.max_steps=40 --set checkpoint.every_steps=20 >/dev/null || fail "(a) np=$np: full run"
+  run_disc "$np" "$full" --set time.max_steps=40 --set checkpoint.every_steps=20 >/dev/null || fail "(a) np=$np: full run"
   mkdir -p "$part/checkpoints"
   cp "$(ck "$full" 20)" "$part/checkpoints/"
   head -5 "$full/monitors.csv" >"$part/monitors.csv" # header + steps 5..20
   echo "0.1,25,junk row a killed run left" >>"$part/monitors.csv"
-  out=$(run "$np" "$part" --set time.max_steps=40 --set checkpoint.every_steps=20 --restart latest) ||
+  out=$(run_disc "$np" "$part" --set time.max_steps=40 --set checkpoint.every_steps=20 --restart latest) ||
     fail "(a) np=$np: restart: $out"
   grep -q "restarted from .*checkpoint_000000020.h5: step 20" <<<"$out" || fail "(a) np=$np: no restart line: $out"
   r=$(compare "$(ck "$full" 40)" "$(ck "$part" 40)" 0) || fail "(a) np=$np: $r"
@@ -77,7 +62,7 @@ for np in 1 2 3; do
   part=$work/b$np
   mkdir -p "$part/checkpoints"
   cp "$(ck "$work/a4-full" 20)" "$part/checkpoints/"
-  out=$(run "$np" "$part" --set time.max_steps=40 --set checkpoint.every_steps=20 \
+  out=$(run_disc "$np" "$part" --set time.max_steps=40 --set checkpoint.every_steps=20 \
     --restart "$(ck "$part" 20)") || fail "(b) np=$np: restart: $out"
   grep -q "written by 4 ranks" <<<"$out" || fail "(b) np=$np: header: $out"
   r=$(compare "$(ck "$work/a4-full" 40)" "$(ck "$part" 40)" 1e-12) || fail "(b) np=$np: $r"
@@ -179,8 +164,4 @@ rc=$?
 [ "$rc" -eq 0 ] && grep -q "stopped by time.walltime_limit" <<<"$out" || fail "walltime: exit $rc: $out"
 [ -n "$(find "$wall/checkpoints" -name 'checkpoint_*.h5')" ] || fail "walltime: no checkpoint"
 
-if [ "$failures" -gt 0 ]; then
-  echo "$failures failure(s)"
-  exit 1
-fi
-echo "restart tests passed"
+finish "restart tests passed"

@@ -10,6 +10,7 @@
 #include "cube/BoundaryFill.hpp"
 #include "cube/HaloExchanger.hpp"
 #include "cube/Partition.hpp"
+#include "tests/support/SerialReference.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -228,26 +229,23 @@ TEST_CASE("Viscous solve: the same solution on any rank count", "[viscous][mpi]"
       for (double dt : {1.0, 1e-3}) { // V-cycles; red-black sweeps alone
         kDt = dt;
         INFO("dimension " << dim << ", dt " << dt);
-        Setup parallel(dim, dim == 3 ? 16 : 32, 8, false, world);
-        const ViscousStats sp = parallel.solve();
-        const std::vector<double> mine = parallel.gathered();
-        MPI_Comm selfComm;
-        MPI_Comm_split(world.raw(), world.rank() == 0 ? 0 : MPI_UNDEFINED, 0, &selfComm);
-        int same = 1;
-        if (world.rank() == 0) {
-            const Comm one(selfComm);
-            Setup serial(dim, dim == 3 ? 16 : 32, 8, false, one);
-            const ViscousStats ss = serial.solve();
-            same = ss.iterations == sp.iterations && serial.gathered() == mine ? 1 : 0;
-            MPI_Comm_free(&selfComm);
-        }
-        MPI_Bcast(&same, 1, MPI_INT, 0, world.raw());
-        CHECK(same == 1);
+        struct Result {
+            int iterations;
+            std::vector<double> solution;
+            double maxError;
+        };
+        const auto [parallel, serial] = test::parallelAndSerial(world, [&](const Comm& comm) {
+            Setup setup(dim, dim == 3 ? 16 : 32, 8, false, comm);
+            const ViscousStats stats = setup.solve();
+            return Result{stats.iterations, setup.gathered(), setup.maxError()};
+        });
+        CHECK(serial.iterations == parallel.iterations);
+        CHECK(serial.solution == parallel.solution);
         if (dt < 1.0) {
             // mu dt / (rho h^2) ~ 0.02: the sweeps converge in a few pairs, and
             // the error is the wall cells' (the ghost mirror), O(mu dt / rho).
-            CHECK(sp.iterations <= 6 * dim);
-            CHECK(parallel.maxError() < 2.5e-4); // measured 7.2e-5 (2D), 1.2e-4 (3D)
+            CHECK(parallel.iterations <= 6 * dim);
+            CHECK(parallel.maxError < 2.5e-4); // measured 7.2e-5 (2D), 1.2e-4 (3D)
         }
       }
     }

@@ -1,49 +1,43 @@
 // 3D Ethier-Steinman Beltrami flow (docs/verification.md F2) with Dirichlet data
 // from the exact solution on every face: velocity errors at 16^3, 32^3, 48^3
 // converge at second order (dt proportional to h).
+#include "core/Simulation.hpp"
 #include "core/fluid/ExactSolutions.hpp"
-#include "tests/support/FluidCases.hpp"
+#include "tests/support/CaseFiles.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <string>
 
 using namespace cubefsi;
 
 namespace {
 
-double runBeltrami(int cubes, int n, const Comm& comm) {
-    CaseConfig c;
-    c.name = "beltrami_test";
-    c.domain.dimension = 3;
-    c.domain.lo = {-1.0, -1.0, -1.0};
-    c.domain.hi = {1.0, 1.0, 1.0};
-    c.mesh.cubes = {cubes, cubes, cubes};
-    c.mesh.cellsPerCube = n;
-    c.fluid.viscosity = 0.1;
-    for (auto& f : c.boundary.faces) {
-        f.type = FaceType::Inflow;
-        f.exactProfile = true;
-    }
-    c.initial.velocity = InitialVelocity::EthierSteinman;
-    c.initial.amplitude = M_PI / 4.0;
-    c.initial.wavenumber = M_PI / 2.0;
-    const double h = 2.0 / (cubes * n);
-    const double end = 0.1;
-    c.time.end = end;
-    c.time.mode = TimeStepMode::Fixed;
+// cases/beltrami3d.yaml with cubes^3 cubes (of 8^3 cells) to t = 0.1, at a
+// fixed step proportional to h, the pressure solved to 1e-10.
+double runBeltrami(int cubes, const Comm& comm) {
+    const double end = 0.1; // the case's end time
+    const double nu = 0.1;  // its viscosity (density 1)
+    const double h = 2.0 / (cubes * 8);
     // Advective CFL about 0.3 (sum |u_a| < 6), half the viscous limit h^2/(16 nu).
-    c.time.dt = end / std::ceil(end / std::min(0.05 * h, 0.5 * h * h / (16.0 * 0.1)));
-    c.poisson.tolerance = 1e-10;
+    const double dt = end / std::ceil(end / std::min(0.05 * h, 0.5 * h * h / (16.0 * nu)));
+    const std::string c3 = std::to_string(cubes);
+    const CaseConfig c =
+        test::loadCaseFile("beltrami3d.yaml", {"mesh.cubes=[" + c3 + "," + c3 + "," + c3 + "]", "time.cfl=null",
+                                               test::setting("time.dt", dt), "poisson.tolerance=1e-10"});
+    REQUIRE(c.time.end == end);
+    REQUIRE(c.fluid.viscosity == nu);
+    REQUIRE(c.mesh.cellsPerCube == 8);
     Simulation sim(c, comm);
     while (!sim.finished()) {
         sim.step();
     }
     const SimulationState& s = sim.state();
     const CubeLayout& L = s.layout();
-    const EthierSteinmanFlow exact{c.initial.amplitude, c.initial.wavenumber, 0.1};
+    const EthierSteinmanFlow exact{c.initial.amplitude, c.initial.wavenumber, nu};
     double sum = 0.0;
     long long cells = 0;
     for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
@@ -69,9 +63,9 @@ double runBeltrami(int cubes, int n, const Comm& comm) {
 
 TEST_CASE("Ethier-Steinman Beltrami flow converges at second order", "[fluid][mpi]") {
     const Comm comm;
-    const double e16 = runBeltrami(2, 8, comm);
-    const double e32 = runBeltrami(4, 8, comm);
-    const double e48 = runBeltrami(6, 8, comm);
+    const double e16 = runBeltrami(2, comm);
+    const double e32 = runBeltrami(4, comm);
+    const double e48 = runBeltrami(6, comm);
     const double order1 = std::log2(e16 / e32);
     const double order2 = std::log(e32 / e48) / std::log(1.5);
     if (comm.isRoot()) {

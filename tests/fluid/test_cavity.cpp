@@ -1,13 +1,13 @@
-// 2D lid-driven cavity against Ghia, Ghia & Shin (1982), docs/verification.md F3.
-// "[cavity]" runs a short 32^2 Re 100 regression in the suite; the full
-// validations (64^2 Re 100, 128^2 Re 1000, to steady state) carry the hidden
-// tag "[.validation]" and are run by scripts/validate.sh.
-#include "tests/support/FluidCases.hpp"
+// 2D lid-driven cavity against Ghia, Ghia & Shin (1982), docs/verification.md F3:
+// a short 32^2 Re 100 regression of cases/cavity2d_re100.yaml. The full
+// validations (64^2 Re 100, 128^2 Re 1000, to steady state) run the case
+// files in scripts/validate.py.
+#include "tests/support/CaseFiles.hpp"
+#include "tests/support/CellFields.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -44,25 +44,17 @@ Profile readGhia(const std::string& file, int column) {
     return p;
 }
 
-
 struct CavityResult {
     double maxDevU = 0.0;
     double maxDevV = 0.0;
 };
 
-CavityResult runCavity(int cubes, int n, double re, double end, int ghiaColumn, const Comm& comm) {
-    CaseConfig c;
-    c.name = "cavity";
-    c.domain.dimension = 2;
-    c.domain.lo = {0.0, 0.0, 0.0};
-    c.domain.hi = {1.0, 1.0, 1.0};
-    c.mesh.cubes = {cubes, cubes, 1};
-    c.mesh.cellsPerCube = n;
-    c.fluid.viscosity = 1.0 / re;
-    c.boundary.faces[3].velocity = {1.0, 0.0, 0.0};
-    c.time.end = end;
-    c.time.mode = TimeStepMode::Cfl;
-    c.time.cfl = 0.5;
+// cases/cavity2d_re100.yaml with n^2 cells per cube, to t = end.
+CavityResult runCavity(int n, double end, const Comm& comm) {
+    const CaseConfig c = test::loadCaseFile(
+        "cavity2d_re100.yaml", {"mesh.cells_per_cube=" + std::to_string(n), test::setting("time.end", end)});
+    const int cubes = c.mesh.cubes[0];
+    const int ghiaColumn = 1; // Re 100
     Simulation sim(c, comm);
     double worstDivergence = 0.0;
     while (!sim.finished()) {
@@ -95,23 +87,10 @@ CavityResult runCavity(int cubes, int n, double re, double end, int ghiaColumn, 
     for (std::size_t m = 0; m < gv.position.size(); ++m) {
         r.maxDevV = std::max(r.maxDevV, std::abs(test::interpolateCellProfile(vMid, 0.0, 0.0, gv.position[m]) - gv.value[m]));
     }
-    // Validation runs leave their profiles for scripts/validate.sh to plot.
-    if (const char* dir = std::getenv("CUBEFSI_REPORT_DIR"); dir != nullptr && comm.isRoot()) {
-        std::ofstream csv(std::string(dir) + "/cavity_re" + std::to_string(static_cast<int>(re)) + "_" +
-                          std::to_string(cells) + ".csv");
-        csv << "# cubefsi lid cavity Re " << re << " " << cells << "^2, t = " << end
-            << "; centreline profiles at cell centres\ncoordinate,u_x0.5,v_y0.5\n";
-        csv.precision(10);
-        for (int m = 0; m < cells; ++m) {
-            csv << (m + 0.5) / cells << "," << uMid[static_cast<std::size_t>(m)] << "," << vMid[static_cast<std::size_t>(m)] << "\n";
-        }
-        std::ofstream summary(std::string(dir) + "/summary.csv", std::ios::app);
-        summary << "cavity2d,Re " << re << " " << cells << "^2,max |u - Ghia|," << r.maxDevU << "\n"
-                << "cavity2d,Re " << re << " " << cells << "^2,max |v - Ghia|," << r.maxDevV << "\n";
-    }
     if (comm.isRoot()) {
-        std::cout << "cavity Re " << re << " " << cells << "^2 t=" << end << ": max |u - Ghia| " << r.maxDevU
-                  << ", max |v - Ghia| " << r.maxDevV << "\n";
+        std::cout << "cavity Re 100 " << cells << "^2 t=" << end << ": max |u - Ghia| " << r.maxDevU
+                  << ", max |v - Ghia| " << r.maxDevV << ", max |div U_f| over steps " << worstDivergence
+                  << "\n";
     }
     return r;
 }
@@ -119,19 +98,9 @@ CavityResult runCavity(int cubes, int n, double re, double end, int ghiaColumn, 
 } // namespace
 
 TEST_CASE("Lid cavity Re 100 at 32^2 follows Ghia (regression)", "[fluid][mpi][cavity]") {
-    const CavityResult r = runCavity(4, 8, 100.0, 12.0, 1, Comm());
-    CHECK(r.maxDevU < 0.04);
-    CHECK(r.maxDevV < 0.04);
-}
-
-TEST_CASE("Lid cavity Re 100 at 64^2 within 0.01 of Ghia", "[.validation][cavity100]") {
-    const CavityResult r = runCavity(4, 16, 100.0, 20.0, 1, Comm());
-    CHECK(r.maxDevU <= 0.01);
-    CHECK(r.maxDevV <= 0.01);
-}
-
-TEST_CASE("Lid cavity Re 1000 at 128^2 within 0.02 of Ghia", "[.validation][cavity1000]") {
-    const CavityResult r = runCavity(4, 32, 1000.0, 50.0, 2, Comm());
-    CHECK(r.maxDevU <= 0.02);
-    CHECK(r.maxDevV <= 0.02);
+    const CavityResult r = runCavity(8, 12.0, Comm());
+    // Bounds of the largest deviation from Ghia's points at t = 12, measured
+    // 0.0047 (u) and 0.0086 (v) at 1 and 3 ranks.
+    CHECK(r.maxDevU < 0.01);
+    CHECK(r.maxDevV < 0.018);
 }

@@ -1,38 +1,19 @@
-// 3D lid-driven cube at Re 1000 against Albensoeder & Kuhlmann (2005),
-// docs/verification.md F4: lid z = 1 moving in +x. The 64^3 steady-state comparison
-// is a validation run ("[.validation]", scripts/validate.sh); the suite runs a
-// short 16^3 smoke test that checks the lid drags the flow the right way.
-#include "tests/support/FluidCases.hpp"
+// 3D lid-driven cube at Re 1000 (cases/cavity3d_re1000.yaml, docs/verification.md
+// F4: lid z = 1 moving in +x): a short 16^3 smoke test that checks the lid
+// drags the flow the right way. The steady-state comparison with Albensoeder
+// & Kuhlmann (2005) runs the case file in scripts/validate.py.
+#include "tests/support/CaseFiles.hpp"
+#include "tests/support/CellFields.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
-
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 using namespace cubefsi;
 
 namespace {
-
-CaseConfig cubeCase(int cubes, int n, double end) {
-    CaseConfig c;
-    c.name = "cavity3d";
-    c.domain.dimension = 3;
-    c.domain.lo = {0.0, 0.0, 0.0};
-    c.domain.hi = {1.0, 1.0, 1.0};
-    c.mesh.cubes = {cubes, cubes, cubes};
-    c.mesh.cellsPerCube = n;
-    c.fluid.viscosity = 0.001;
-    c.boundary.faces[5].velocity = {1.0, 0.0, 0.0};
-    c.time.end = end;
-    c.time.mode = TimeStepMode::Cfl;
-    c.time.cfl = 0.5;
-    return c;
-}
 
 // Value of component `comp` on the line through the cube centre along `axis`,
 // averaged over the 2 x 2 cells around the line (N even), at every cell.
@@ -70,54 +51,24 @@ std::vector<double> centreline(const Simulation& sim, int comp, int axis, const 
     return line;
 }
 
-
 } // namespace
 
 TEST_CASE("Lid-driven cube: the lid drags the top fluid in +x, return flow below", "[fluid][mpi]") {
     const Comm comm;
-    Simulation sim(cubeCase(2, 8, 1.0), comm);
+    // 2^3 cubes of 8^3 cells to t = 1.
+    Simulation sim(test::loadCaseFile("cavity3d_re1000.yaml", {"mesh.cubes=[2,2,2]", "time.end=1"}), comm);
     while (!sim.finished()) {
         sim.step();
     }
     const std::vector<double> u = centreline(sim, 0, 2, comm); // u(z) at x = y = 0.5
-    CHECK(u.back() > 0.2);
-    CHECK(*std::min_element(u.begin(), u.end()) < -0.01);
-    CHECK(sim.fluid().maxFaceDivergence() < 1e-6);
-}
-
-TEST_CASE("Lid-driven cube Re 1000 at 64^3 against Albensoeder & Kuhlmann", "[.validation][cavity3d]") {
-    const Comm comm;
-    const double end = std::getenv("CUBEFSI_CAVITY3D_END") ? std::atof(std::getenv("CUBEFSI_CAVITY3D_END")) : 30.0;
-    Simulation sim(cubeCase(4, 16, end), comm);
-    sim.run(comm.isRoot() ? std::cout : std::cerr, !comm.isRoot());
-    // Their v(x_AK) along y = z = 0 is our u(z) at x = y = 0.5 (x_AK = 1/2 - z);
-    // their u(y_AK) along x = z = 0 is -w(x) at y = z = 0.5 (y_AK = x - 1/2).
-    const std::vector<double> uz = centreline(sim, 0, 2, comm);
-    const std::vector<double> wx = centreline(sim, 2, 0, comm);
-    std::ifstream in(std::string(CUBEFSI_TEST_DATA_DIR) + "/albensoeder_kuhlmann2005_cube_re1000.csv");
-    REQUIRE(in);
-    std::string line;
-    double devU = 0.0;
-    double devW = 0.0;
-    while (std::getline(in, line)) {
-        if (line.empty() || line[0] == '#' || std::isalpha(static_cast<unsigned char>(line[0]))) {
-            continue;
-        }
-        std::stringstream s(line);
-        double xak, vak, yak, uak;
-        char comma;
-        s >> xak >> comma >> vak >> comma >> yak >> comma >> uak;
-        devU = std::max(devU, std::abs(test::interpolateCellProfile(uz, 0.0, 1.0, 0.5 - xak) - vak));
-        devW = std::max(devW, std::abs(-test::interpolateCellProfile(wx, 0.0, 0.0, yak + 0.5) - uak));
-    }
+    const double divergence = sim.fluid().maxFaceDivergence();
     if (comm.isRoot()) {
-        std::cout << "cavity3d Re 1000 64^3 t=" << end << ": max dev u(z) " << devU << ", max dev w(x) " << devW << "\n";
-        if (const char* dir = std::getenv("CUBEFSI_REPORT_DIR")) {
-            std::ofstream summary(std::string(dir) + "/summary.csv", std::ios::app);
-            summary << "cavity3d,Re 1000 64^3 t=" << end << ",max |u - AK|," << devU << "\n"
-                    << "cavity3d,Re 1000 64^3 t=" << end << ",max |w - AK|," << devW << "\n";
-        }
+        std::cout << "cavity3d 16^3 t=1: u(z) top cell " << u.back() << ", min " << *std::min_element(u.begin(), u.end())
+                  << ", max |div U_f| " << divergence << "\n";
     }
-    CHECK(devU < 0.05);
-    CHECK(devW < 0.05);
+    // Measured at 1-4 ranks: u 0.311 in the top cell and -0.0432 at the
+    // strongest return flow; max |div U_f| 1.4e-11 after the last projection.
+    CHECK(u.back() > 0.2);
+    CHECK(*std::min_element(u.begin(), u.end()) < -0.02);
+    CHECK(divergence < 3e-11);
 }

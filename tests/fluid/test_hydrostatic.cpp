@@ -1,6 +1,7 @@
 // Fluid at rest under gravity in a closed box (docs/verification.md S5's box without
 // the disc): the pressure is hydrostatic, dp/dy = rho g_y, and nothing moves.
-#include "tests/support/FluidCases.hpp"
+#include "tests/support/CaseFiles.hpp"
+#include "tests/support/CellFields.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -11,18 +12,12 @@ using namespace cubefsi;
 
 TEST_CASE("Hydrostatic balance in a closed box", "[fluid][mpi]") {
     const Comm comm;
-    CaseConfig c;
-    c.domain.dimension = 2;
-    c.domain.lo = {0.0, 0.0, 0.0};
-    c.domain.hi = {1.0, 2.0, 1.0};
-    c.mesh.cubes = {2, 4, 1};
-    c.mesh.cellsPerCube = 8;
-    c.fluid.density = 1.0;
-    c.fluid.viscosity = 0.01;
-    c.fluid.gravity = {0.0, -1.0, 0.0};
-    c.time.mode = TimeStepMode::Fixed;
-    c.time.dt = 0.005;
-    c.time.end = 0.5;
+    // cases/heavy_disc_settling.yaml without its disc, 16 x 32 cells, the
+    // default (crank_nicolson) viscous step, 100 fixed steps of 0.005.
+    const CaseConfig c = test::loadCaseFile(
+        "heavy_disc_settling.yaml", {"solids=null", "mesh.cells_per_cube=8",
+                                     "fluid.viscous_time_integration=crank_nicolson", "time.cfl=null",
+                                     "time.dt=0.005", "time.end=0.5"});
     Simulation sim(c, comm);
     while (!sim.finished()) {
         sim.step();
@@ -44,6 +39,8 @@ TEST_CASE("Hydrostatic balance in a closed box", "[fluid][mpi]") {
     if (comm.isRoot()) {
         std::cout << "hydrostatic: max |u| " << maxSpeed << ", max |dp/dy - rho g| " << worstSlope << "\n";
     }
-    CHECK(maxSpeed < 1e-10);
-    CHECK(worstSlope < 1e-8);
+    // Both are round-off (at 1-4 ranks: 1.2e-15 and 1.8e-15; the slope's own
+    // scale is eps max|p| / h ~ 7e-15).
+    CHECK(maxSpeed < 1e-14);
+    CHECK(worstSlope < 1e-14);
 }

@@ -1,78 +1,32 @@
 // The same flow on 1, 2, 3, 4 ranks: after 20 steps every cell value equals
-// the serial answer, recomputed on a communicator holding rank 0 alone.
-#include "tests/support/FluidCases.hpp"
+// the serial answer, recomputed on a one-rank communicator.
+#include "tests/support/CaseFiles.hpp"
+#include "tests/support/CellFields.hpp"
+#include "tests/support/SerialReference.hpp"
 
 #include <catch2/catch.hpp>
 
-#include <cmath>
+#include <vector>
 
 using namespace cubefsi;
 
-namespace {
-
-CaseConfig cavityCase() {
-    CaseConfig c;
-    c.name = "cavity_rank_test";
-    c.domain.dimension = 2;
-    c.domain.lo = {0.0, 0.0, 0.0};
-    c.domain.hi = {1.0, 1.0, 1.0};
-    c.mesh.cubes = {4, 4, 1};
-    c.mesh.cellsPerCube = 8;
-    c.fluid.viscosity = 0.01;
-    c.boundary.faces[3].velocity = {1.0, 0.0, 0.0};
-    c.time.end = 1.0;
-    c.time.mode = TimeStepMode::Cfl;
-    c.time.cfl = 0.5;
-    c.time.maxSteps = 20;
-    return c;
-}
-
-double maxRelativeDifference(const std::vector<double>& a, const std::vector<double>& b) {
-    double scale = 0.0;
-    double diff = 0.0;
-    for (std::size_t n = 0; n < a.size(); ++n) {
-        scale = std::max(scale, std::abs(a[n]));
-        diff = std::max(diff, std::abs(a[n] - b[n]));
-    }
-    return scale > 0.0 ? diff / scale : diff;
-}
-
-} // namespace
-
 TEST_CASE("Lid cavity fields after 20 steps do not depend on the rank count", "[fluid][mpi]") {
-    const Comm world;
-    const CaseConfig c = cavityCase();
-    Simulation parallel(c, world);
-    while (!parallel.finished()) {
-        parallel.step();
-    }
-    const auto u = test::gatherCells(parallel, parallel.state().velocity, 0, world);
-    const auto v = test::gatherCells(parallel, parallel.state().velocity, 1, world);
-    const auto p = test::gatherCells(parallel, parallel.state().pressure, 0, world);
-
-    // The serial run, on a communicator of rank 0 alone.
-    MPI_Comm self;
-    MPI_Comm_split(world.raw(), world.rank() == 0 ? 0 : MPI_UNDEFINED, 0, &self);
-    int ok = 1;
-    if (world.rank() == 0) {
-        const Comm one(self);
-        Simulation serial(c, one);
-        while (!serial.finished()) {
-            serial.step();
+    const CaseConfig c = test::loadCaseFile(
+        "cavity2d_re100.yaml", {"mesh.cells_per_cube=8", "time.end=1", "time.max_steps=20"}); // 32^2
+    const auto [parallel, serial] = test::parallelAndSerial(Comm(), [&](const Comm& comm) {
+        Simulation sim(c, comm);
+        while (!sim.finished()) {
+            sim.step();
         }
-        const auto us = test::gatherCells(serial, serial.state().velocity, 0, one);
-        const auto vs = test::gatherCells(serial, serial.state().velocity, 1, one);
-        const auto ps = test::gatherCells(serial, serial.state().pressure, 0, one);
-        const double du = maxRelativeDifference(u, us);
-        const double dv = maxRelativeDifference(v, vs);
-        const double dp = maxRelativeDifference(p, ps);
-        INFO("relative differences u " << du << " v " << dv << " p " << dp);
-        CHECK(du <= 1e-12);
-        CHECK(dv <= 1e-12);
-        CHECK(dp <= 1e-12);
-        ok = du <= 1e-12 && dv <= 1e-12 && dp <= 1e-12;
-        MPI_Comm_free(&self);
-    }
-    MPI_Bcast(&ok, 1, MPI_INT, 0, world.raw());
-    CHECK(ok == 1);
+        return std::vector<std::vector<double>>{test::gatherCells(sim, sim.state().velocity, 0, comm),
+                                                test::gatherCells(sim, sim.state().velocity, 1, comm),
+                                                test::gatherCells(sim, sim.state().pressure, 0, comm)};
+    });
+    const double du = test::maxRelativeDifference(parallel[0], serial[0]);
+    const double dv = test::maxRelativeDifference(parallel[1], serial[1]);
+    const double dp = test::maxRelativeDifference(parallel[2], serial[2]);
+    INFO("relative differences u " << du << " v " << dv << " p " << dp);
+    CHECK(du <= 1e-12);
+    CHECK(dv <= 1e-12);
+    CHECK(dp <= 1e-12);
 }

@@ -2,16 +2,27 @@
 // pressure against the exact decaying solution at 32^2, 64^2, 128^2 converge
 // at second order in space (dt proportional to h, so AB2's dt^2 error scales
 // alike), and the face velocities stay discretely divergence-free.
-#include "tests/support/FluidCases.hpp"
+#include "tests/support/CaseFiles.hpp"
+#include "tests/support/CellFields.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <iostream>
+#include <string>
+#include <vector>
 
 using namespace cubefsi;
 
 namespace {
+
+// cases/taylor_green2d.yaml (4 x 4 cubes, nu = 0.05) with n^2 cells per cube
+// and a fixed step dt to t = end, the pressure solved to 1e-10.
+CaseConfig taylorGreenCase(int n, double dt, double end) {
+    return test::loadCaseFile("taylor_green2d.yaml", {"mesh.cells_per_cube=" + std::to_string(n),
+                                                      test::setting("time.dt", dt), test::setting("time.end", end),
+                                                      "poisson.tolerance=1e-10"});
+}
 
 struct Errors {
     double velocity = 0.0; // L2 (RMS over cells) of |u - u_exact|
@@ -22,12 +33,12 @@ struct Errors {
 // dt: 0 for CFL 0.25 (|u|+|v| <= 2), ending on t = 0.2.
 Errors runTaylorGreen(int n, const Comm& comm, ViscousIntegration viscous = ViscousIntegration::Explicit,
                       double dt = 0.0) {
-    const double nu = 0.05;
     const double h = 2.0 * M_PI / (4 * n);
     if (dt <= 0.0) {
         dt = 0.2 / std::ceil(0.2 / (0.125 * h));
     }
-    CaseConfig c = test::taylorGreenCase(4, n, nu, dt, 0.2);
+    CaseConfig c = taylorGreenCase(n, dt, 0.2);
+    const double nu = c.fluid.viscosity / c.fluid.density;
     c.fluid.viscousIntegration = viscous;
     c.fluid.viscousTolerance = 1e-10;
     Simulation sim(c, comm);
@@ -90,7 +101,7 @@ Errors runTaylorGreen(int n, const Comm& comm, ViscousIntegration viscous = Visc
 // at a fixed dt: no advection and no pressure, so the fixed-mesh differences
 // between step sizes are the viscous time integration's own error.
 std::vector<double> shearWave(double dt, const Comm& comm) {
-    CaseConfig c = test::taylorGreenCase(4, 8, 0.05, dt, 1.0);
+    CaseConfig c = taylorGreenCase(8, dt, 1.0);
     c.initial.velocity = InitialVelocity::Rest;
     c.fluid.viscousIntegration = ViscousIntegration::CrankNicolson;
     c.fluid.viscousTolerance = 1e-12;
@@ -102,18 +113,10 @@ std::vector<double> shearWave(double dt, const Comm& comm) {
     return test::gatherCells(sim, sim.state().velocity, 0, comm);
 }
 
-double maxDistance(const std::vector<double>& a, const std::vector<double>& b) {
-    double worst = 0.0;
-    for (std::size_t k = 0; k < a.size(); ++k) {
-        worst = std::max(worst, std::abs(a[k] - b[k]));
-    }
-    return worst;
-}
-
 // Max over cells of |u_a - u_b| between two runs' velocity fields.
 double velocityDistance(int n, double dtA, double dtB, const Comm& comm, ViscousIntegration viscous) {
     auto velocities = [&](double dt) {
-        CaseConfig c = test::taylorGreenCase(4, n, 0.05, dt, 0.4);
+        CaseConfig c = taylorGreenCase(n, dt, 0.4);
         c.fluid.viscousIntegration = viscous;
         c.fluid.viscousTolerance = 1e-12;
         c.poisson.tolerance = 1e-12;
@@ -126,7 +129,7 @@ double velocityDistance(int n, double dtA, double dtB, const Comm& comm, Viscous
         u.insert(u.end(), v.begin(), v.end());
         return u;
     };
-    return maxDistance(velocities(dtA), velocities(dtB));
+    return test::maxAbsDifference(velocities(dtA), velocities(dtB));
 }
 
 } // namespace
@@ -176,8 +179,8 @@ TEST_CASE("Taylor-Green vortex with Crank-Nicolson viscosity at CFL 0.5: second 
     const auto w1 = shearWave(0.1, comm);
     const auto w2 = shearWave(0.05, comm);
     const auto w3 = shearWave(0.025, comm);
-    const double s1 = maxDistance(w1, w2);
-    const double s2 = maxDistance(w2, w3);
+    const double s1 = test::maxAbsDifference(w1, w2);
+    const double s2 = test::maxAbsDifference(w2, w3);
     const double dCoarse = velocityDistance(8, 0.04, 0.02, comm, ViscousIntegration::CrankNicolson);
     const double dFine = velocityDistance(16, 0.04, 0.02, comm, ViscousIntegration::CrankNicolson);
     if (comm.isRoot()) {

@@ -4,7 +4,7 @@
 // decays, just above it grows -- in 2D and 3D. With crank_nicolson and a
 // uniform viscosity there is no viscous bound: noise decays far beyond it.
 #include "core/TimeStepControl.hpp"
-#include "tests/support/FluidCases.hpp"
+#include "tests/support/CellFields.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -20,7 +20,9 @@ constexpr int kCells = 8; // per cube side
 constexpr double kH = 1.0 / (kCubes * kCells);
 
 // The periodic unit box of these tests, kCubes^d cubes of kCells, viscosity
-// kNu, `steps` fixed steps of dt.
+// kNu, `steps` fixed steps of dt. Built here, not read from cases/: no case
+// is a periodic unit box in 2D and 3D, and the tests set its step as a
+// multiple of the limit they derive from kH and kNu.
 CaseConfig periodicBox(int dim, ViscousIntegration viscous, double dt, int steps) {
     CaseConfig c;
     c.domain.dimension = dim;

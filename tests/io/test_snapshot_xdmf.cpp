@@ -4,8 +4,9 @@
 // data sets, and the values equal the in-memory state at every snapshot.
 // Runs at 1-4 ranks (each rank writes its own cubes' blocks).
 #include "io/SnapshotWriter.hpp"
-#include "tests/support/FluidCases.hpp"
-#include "tests/support/SolidCases.hpp"
+#include "tests/support/CaseFiles.hpp"
+#include "tests/support/CellFields.hpp"
+#include "tests/support/ParticleTestUtil.hpp"
 
 #include <XdmfAttribute.hpp>
 #include <XdmfDomain.hpp>
@@ -26,11 +27,12 @@ using namespace cubefsi;
 
 namespace {
 
+// cases/soft_disc_cavity.yaml on 32^2 cells to t = 0.1, writing into `dir`.
 CaseConfig discCase(const std::string& dir) {
-    CaseConfig c = test::discInCavityCase(1.0, 4, 8);
+    CaseConfig c = test::loadCaseFile("soft_disc_cavity.yaml", {"mesh.cells_per_cube=8", "time.end=0.1"});
     c.name = "snapshot_test";
-    c.time.end = 0.1;
     c.output.directory = dir;
+    c.output.everyTime = 0.0;
     c.output.everySteps = 2; // several snapshots in the few steps to t = 0.1
     c.output.fields = {"velocity", "pressure", "volume_fraction", "reference_map", "deformation", "particles"};
     return c;
@@ -39,22 +41,10 @@ CaseConfig discCase(const std::string& dir) {
 // Particle positions by id, gathered on every rank.
 std::map<long long, Vec3> particlePositions(const Simulation& sim, const Comm& comm) {
     std::vector<double> mine;
-    const ParticleContainer& particles = sim.state().particles;
-    for (int l = 0; l < particles.numSets(); ++l) {
-        const ParticleSet& set = particles.set(l);
-        for (std::size_t p = 0; p < set.size(); ++p) {
-            mine.insert(mine.end(), {static_cast<double>(set.ids()[p]), set.x(0)[p], set.x(1)[p], set.x(2)[p]});
-        }
-    }
-    int count = static_cast<int>(mine.size());
-    std::vector<int> counts(static_cast<std::size_t>(comm.size()));
-    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm.raw());
-    std::vector<int> displs(counts.size(), 0);
-    for (std::size_t r = 1; r < counts.size(); ++r) {
-        displs[r] = displs[r - 1] + counts[r - 1];
-    }
-    std::vector<double> all(static_cast<std::size_t>(displs.back() + counts.back()));
-    MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm.raw());
+    test::forEachParticle(sim.state().particles, [&](const ParticleSet& set, std::size_t p) {
+        mine.insert(mine.end(), {static_cast<double>(set.ids()[p]), set.x(0)[p], set.x(1)[p], set.x(2)[p]});
+    });
+    const std::vector<double> all = test::allGatherv(mine, MPI_DOUBLE, comm);
     std::map<long long, Vec3> out;
     for (std::size_t n = 0; n + 3 < all.size(); n += 4) {
         out[static_cast<long long>(all[n])] = Vec3(all[n + 1], all[n + 2], all[n + 3]);

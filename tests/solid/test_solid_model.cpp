@@ -6,40 +6,45 @@
 // the rank count, bodies in contact do not mix their reference maps, and
 // both stress transfers (faces, cells) carry a uniform stress exactly, the
 // cell transfer without forcing the odd-even velocity mode.
-#include "tests/support/FluidCases.hpp"
-#include "tests/support/SolidCases.hpp"
+#include "tests/support/CaseFiles.hpp"
+#include "tests/support/CellFields.hpp"
+#include "tests/support/ParticleTestUtil.hpp"
+#include "tests/support/SerialReference.hpp"
 
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 using namespace cubefsi;
 
 namespace {
 
-CaseConfig discCase(double lid, int cubes, int n) { return test::discInCavityCase(lid, cubes, n); }
+// cases/soft_disc_cavity.yaml (the disc of radius 0.2 at (0.6, 0.5), G 0.1)
+// with n^2 cells per cube and lid speed `lid` (1 in the case), to t = 1.
+CaseConfig discCase(double lid, int n, const std::vector<std::string>& more = {}) {
+    std::vector<std::string> settings = {"mesh.cells_per_cube=" + std::to_string(n), "time.end=1",
+                                         "boundary.y_hi.velocity=[" + test::exactText(lid) + ",0]"};
+    settings.insert(settings.end(), more.begin(), more.end());
+    return test::loadCaseFile("soft_disc_cavity.yaml", settings);
+}
 
 // The disc at rest on 64^2 cells with the given stress transfer.
 CaseConfig discWithTransfer(StressTransfer transfer) {
-    CaseConfig c = discCase(0.0, 4, 16);
-    c.stressTransfer = transfer;
-    return c;
+    return discCase(0.0, 16, {std::string("solid_model.stress_transfer=") +
+                              (transfer == StressTransfer::Cells ? "cells" : "faces")});
 }
 
 // Replaces every particle's reference map by X = A^-1 (x - c) + c, so F = A.
 void setAffineReferenceMap(Simulation& sim, const Eigen::Matrix2d& A) {
     const Eigen::Matrix2d inv = A.inverse();
-    ParticleContainer& particles = sim.state().particles;
-    for (int l = 0; l < particles.numSets(); ++l) {
-        ParticleSet& set = particles.set(l);
-        for (std::size_t p = 0; p < set.size(); ++p) {
-            const Eigen::Vector2d x(set.x(0)[p] - 0.6, set.x(1)[p] - 0.5);
-            const Eigen::Vector2d X = inv * x;
-            set.refMap(0)[p] = X[0] + 0.6;
-            set.refMap(1)[p] = X[1] + 0.5;
-        }
-    }
+    test::forEachParticle(sim.state().particles, [&](ParticleSet& set, std::size_t p) {
+        const Eigen::Vector2d X = inv * Eigen::Vector2d(set.x(0)[p] - 0.6, set.x(1)[p] - 0.5);
+        set.refMap(0)[p] = X[0] + 0.6;
+        set.refMap(1)[p] = X[1] + 0.5;
+    });
     sim.solid()->update();
 }
 
@@ -50,18 +55,14 @@ std::pair<double, double> affineErrors(const Simulation& sim, const Eigen::Matri
     const int components[3][3] = {{SigmaXX, SigmaXY, SigmaZX}, {SigmaXY, SigmaYY, SigmaYZ}, {SigmaZX, SigmaYZ, SigmaZZ}};
     double errF = 0.0;
     double errS = 0.0;
-    const ParticleContainer& particles = sim.state().particles;
-    for (int l = 0; l < particles.numSets(); ++l) {
-        const ParticleSet& set = particles.set(l);
-        for (std::size_t p = 0; p < set.size(); ++p) {
-            for (int r = 0; r < 3; ++r) {
-                for (int c = 0; c < 3; ++c) {
-                    errF = std::max(errF, std::abs(set.defGrad(ParticleSet::defGradIndex(r, c))[p] - A(r, c)));
-                    errS = std::max(errS, std::abs(set.sigma(components[r][c])[p] - sigma(r, c)));
-                }
+    test::forEachParticle(sim.state().particles, [&](const ParticleSet& set, std::size_t p) {
+        for (int r = 0; r < 3; ++r) {
+            for (int c = 0; c < 3; ++c) {
+                errF = std::max(errF, std::abs(set.defGrad(ParticleSet::defGradIndex(r, c))[p] - A(r, c)));
+                errS = std::max(errS, std::abs(set.sigma(components[r][c])[p] - sigma(r, c)));
             }
         }
-    }
+    });
     return {comm.max(errF), comm.max(errS)};
 }
 
@@ -135,7 +136,7 @@ std::pair<double, double> oddEvenForce(const Simulation& sim, int m, const Comm&
 
 TEST_CASE("F from the reference map is exact for a rigid rotation and a stretch", "[solid][mpi]") {
     const Comm comm;
-    CaseConfig c = discCase(0.0, 4, 16);
+    CaseConfig c = discCase(0.0, 16);
     Simulation sim(c, comm);
     const double angle = 0.7;
     Eigen::Matrix2d R;
@@ -162,7 +163,7 @@ TEST_CASE("A cell's F is kept only inside the volume-change band 1/1.5 < det F <
     // the volume by more than the band is a failed reconstruction and is
     // discarded; an affine map just inside the band is still exact.
     const Comm comm;
-    Simulation sim(discCase(0.0, 4, 16), comm);
+    Simulation sim(discCase(0.0, 16), comm);
     const double k = DeformationGradient::kMaxCellVolumeChange;
     auto countMask = [&](double value) {
         const Field& mask = sim.solid()->deformationMask();
@@ -227,7 +228,7 @@ TEST_CASE("A uniform particle stress reaches the faces inside the body, nothing 
 
 TEST_CASE("A stress-free disc at rest stays at rest", "[solid][mpi]") {
     const Comm comm;
-    CaseConfig c = discCase(0.0, 4, 8);
+    CaseConfig c = discCase(0.0, 8);
     c.time.mode = TimeStepMode::Fixed;
     c.time.dt = 0.002;
     c.time.maxSteps = 100;
@@ -246,43 +247,29 @@ TEST_CASE("A stress-free disc at rest stays at rest", "[solid][mpi]") {
 }
 
 TEST_CASE("Disc in the lid cavity: 40 steps do not depend on the rank count", "[solid][mpi]") {
-    const Comm world;
-    CaseConfig c = discCase(1.0, 4, 8);
+    CaseConfig c = discCase(1.0, 8);
     c.time.maxSteps = 40;
-    Simulation parallel(c, world);
-    while (!parallel.finished()) {
-        parallel.step();
-    }
-    const auto u = test::gatherCells(parallel, parallel.state().velocity, 0, world);
-    const auto phi = test::gatherCells(parallel, parallel.state().volumeFraction, 0, world);
-    const Vec3 centroid = parallel.solid()->diagnostics().bodies[0].centroid;
-    MPI_Comm self;
-    MPI_Comm_split(world.raw(), world.rank() == 0 ? 0 : MPI_UNDEFINED, 0, &self);
-    int ok = 1;
-    if (world.rank() == 0) {
-        const Comm one(self);
-        Simulation serial(c, one);
-        while (!serial.finished()) {
-            serial.step();
+    struct Result {
+        std::vector<double> u, phi;
+        Vec3 centroid;
+    };
+    const auto [parallel, serial] = test::parallelAndSerial(Comm(), [&](const Comm& comm) {
+        Simulation sim(c, comm);
+        while (!sim.finished()) {
+            sim.step();
         }
-        const auto us = test::gatherCells(serial, serial.state().velocity, 0, one);
-        const auto phis = test::gatherCells(serial, serial.state().volumeFraction, 0, one);
-        double du = 0.0, dphi = 0.0, scale = 0.0;
-        for (std::size_t m = 0; m < u.size(); ++m) {
-            du = std::max(du, std::abs(u[m] - us[m]));
-            dphi = std::max(dphi, std::abs(phi[m] - phis[m]));
-            scale = std::max(scale, std::abs(us[m]));
-        }
-        const double dc = (serial.solid()->diagnostics().bodies[0].centroid - centroid).norm();
-        INFO("max |du| " << du << " (scale " << scale << "), max |dphi| " << dphi << ", centroid " << dc);
-        CHECK(du <= 1e-12 * scale);
-        CHECK(dphi <= 1e-12);
-        CHECK(dc <= 1e-12);
-        ok = du <= 1e-12 * scale && dphi <= 1e-12 && dc <= 1e-12;
-        MPI_Comm_free(&self);
-    }
-    MPI_Bcast(&ok, 1, MPI_INT, 0, world.raw());
-    CHECK(ok == 1);
+        return Result{test::gatherCells(sim, sim.state().velocity, 0, comm),
+                      test::gatherCells(sim, sim.state().volumeFraction, 0, comm),
+                      sim.solid()->diagnostics().bodies[0].centroid};
+    });
+    const double du = test::maxAbsDifference(parallel.u, serial.u);
+    const double scale = test::maxAbs(serial.u);
+    const double dphi = test::maxAbsDifference(parallel.phi, serial.phi);
+    const double dc = (serial.centroid - parallel.centroid).norm();
+    INFO("max |du| " << du << " (scale " << scale << "), max |dphi| " << dphi << ", centroid " << dc);
+    CHECK(du <= 1e-12 * scale);
+    CHECK(dphi <= 1e-12);
+    CHECK(dc <= 1e-12);
 }
 
 TEST_CASE("Two bodies in contact do not mix their reference maps", "[solid][mpi]") {
@@ -293,28 +280,20 @@ TEST_CASE("Two bodies in contact do not mix their reference maps", "[solid][mpi]
     // body's reference map and differences do not straddle the bodies; the
     // average over all particles gives det F far from 1 there.
     const Comm comm;
-    CaseConfig c = discCase(0.0, 4, 8);
-    c.solids.clear();
-    for (int b = 0; b < 2; ++b) {
-        SolidConfig block;
-        block.name = b == 0 ? "left" : "right";
-        block.shape.kind = ShapeKind::Rectangle;
-        block.shape.lo = {b == 0 ? 0.2 : 0.5, 0.3, 0.0};
-        block.shape.hi = {b == 0 ? 0.5 : 0.8, 0.7, 0.0};
-        block.material = {1.0, 0.1, 0.01};
-        c.solids.push_back(block);
-    }
-    Simulation sim(c, comm);
+    auto block = [](const std::string& name, const std::string& lo, const std::string& hi) {
+        return "{name: " + name + ", shape: {type: rectangle, lo: " + lo + ", hi: " + hi +
+               "}, material: {density: 1, shear_modulus: 0.1, viscosity: 0.01}, particles_per_cell: 2}";
+    };
+    Simulation sim(discCase(0.0, 8,
+                            {"solids=[" + block("left", "[0.2, 0.3]", "[0.5, 0.7]") + ", " +
+                             block("right", "[0.5, 0.3]", "[0.8, 0.7]") + "]"}),
+                   comm);
     const double shift = sim.state().grid().dx() / 3.0;
-    ParticleContainer& particles = sim.state().particles;
-    for (int l = 0; l < particles.numSets(); ++l) {
-        ParticleSet& set = particles.set(l);
-        for (std::size_t p = 0; p < set.size(); ++p) {
-            if (set.bodies()[p] == 1) {
-                set.x(0)[p] += shift; // X stays: a rigid translation
-            }
+    test::forEachParticle(sim.state().particles, [&](ParticleSet& set, std::size_t p) {
+        if (set.bodies()[p] == 1) {
+            set.x(0)[p] += shift; // X stays: a rigid translation
         }
-    }
+    });
     sim.solid()->update();
     const auto [errF, errS] = affineErrors(sim, Eigen::Matrix3d::Identity(), 0.1, comm);
     CHECK(errF < 1e-12);
@@ -323,37 +302,23 @@ TEST_CASE("Two bodies in contact do not mix their reference maps", "[solid][mpi]
 
 TEST_CASE("F is exact for an affine map of a sphere in 3D", "[solid][mpi]") {
     const Comm comm;
-    CaseConfig c;
-    c.domain.dimension = 3;
-    c.domain.lo = {0.0, 0.0, 0.0};
-    c.domain.hi = {1.0, 1.0, 1.0};
-    c.mesh.cubes = {2, 2, 2};
-    c.mesh.cellsPerCube = 8;
-    c.fluid.viscosity = 0.01;
-    SolidConfig sphere;
-    sphere.shape.kind = ShapeKind::Sphere;
-    sphere.shape.center = {0.45, 0.5, 0.55};
-    sphere.shape.radius = 0.3;
-    sphere.material = {1.0, 0.1, 0.01};
-    c.solids.push_back(sphere);
-    c.time.end = 1.0;
+    // cases/soft_sphere_cube.yaml on 16^3 cells, the lid at rest, a larger
+    // sphere off the centre lines.
+    const CaseConfig c = test::loadCaseFile(
+        "soft_sphere_cube.yaml", {"mesh.cubes=[2,2,2]", "boundary.z_hi.velocity=[0,0,0]", "time.end=1",
+                                  "solids.0.shape.center=[0.45,0.5,0.55]", "solids.0.shape.radius=0.3"});
     Simulation sim(c, comm);
     // A rotation about (1, 2, 2)/3 by 0.6 times a volume-preserving stretch.
     const Eigen::Matrix3d R = Eigen::AngleAxisd(0.6, Eigen::Vector3d(1.0, 2.0, 2.0) / 3.0).toRotationMatrix();
     const Eigen::Matrix3d A = R * Eigen::Vector3d(1.1, 1.0 / 1.1, 1.0).asDiagonal();
     const Eigen::Matrix3d inv = A.inverse();
     const Eigen::Vector3d centre(0.45, 0.5, 0.55);
-    ParticleContainer& particles = sim.state().particles;
-    for (int l = 0; l < particles.numSets(); ++l) {
-        ParticleSet& set = particles.set(l);
-        for (std::size_t p = 0; p < set.size(); ++p) {
-            const Eigen::Vector3d x(set.x(0)[p], set.x(1)[p], set.x(2)[p]);
-            const Eigen::Vector3d X = inv * (x - centre) + centre;
-            for (int a = 0; a < 3; ++a) {
-                set.refMap(a)[p] = X[a];
-            }
+    test::forEachParticle(sim.state().particles, [&](ParticleSet& set, std::size_t p) {
+        const Eigen::Vector3d X = inv * (Eigen::Vector3d(set.x(0)[p], set.x(1)[p], set.x(2)[p]) - centre) + centre;
+        for (int a = 0; a < 3; ++a) {
+            set.refMap(a)[p] = X[a];
         }
-    }
+    });
     sim.solid()->update();
     const auto [errF, errS] = affineErrors(sim, A, 0.1, comm);
     CHECK(errF < 1e-12);
@@ -368,15 +333,11 @@ TEST_CASE("The cell transfer of the stress does not force the odd-even velocity 
     const Comm comm;
     for (StressTransfer transfer : {StressTransfer::Cells, StressTransfer::Faces}) {
         Simulation sim(discWithTransfer(transfer), comm);
-        ParticleContainer& particles = sim.state().particles;
-        for (int l = 0; l < particles.numSets(); ++l) {
-            ParticleSet& set = particles.set(l);
-            for (std::size_t p = 0; p < set.size(); ++p) {
-                const double x = set.x(0)[p], y = set.x(1)[p];
-                set.refMap(0)[p] = x + 0.02 * std::sin(7.0 * x) * std::cos(5.0 * y);
-                set.refMap(1)[p] = y - 0.03 * std::cos(6.0 * x + 1.0) * std::sin(4.0 * y);
-            }
-        }
+        test::forEachParticle(sim.state().particles, [](ParticleSet& set, std::size_t p) {
+            const double x = set.x(0)[p], y = set.x(1)[p];
+            set.refMap(0)[p] = x + 0.02 * std::sin(7.0 * x) * std::cos(5.0 * y);
+            set.refMap(1)[p] = y - 0.03 * std::cos(6.0 * x + 1.0) * std::sin(4.0 * y);
+        });
         sim.solid()->update();
         INFO("transfer " << (transfer == StressTransfer::Cells ? "cells" : "faces"));
         for (int m = 0; m < 2; ++m) {

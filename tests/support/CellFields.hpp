@@ -1,40 +1,18 @@
-// Case parameters for fluid tests, built in code (no YAML), and helpers to
-// gather cell fields into global arrays for comparisons.
+// Cell fields of a Simulation gathered into global arrays for comparisons,
+// and the distances the tests measure between them.
 #pragma once
 
-#include "core/state/CaseParameters.hpp"
 #include "core/Simulation.hpp"
 #include "core/base/Comm.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
 namespace cubefsi::test {
 
-// 2D doubly periodic [0, 2pi]^2, cubes x cubes of n cells, Taylor-Green start.
-inline CaseConfig taylorGreenCase(int cubes, int n, double nu, double dt, double end) {
-    CaseConfig c;
-    c.name = "taylor_green_test";
-    c.domain.dimension = 2;
-    c.domain.lo = {0.0, 0.0, 0.0};
-    c.domain.hi = {2.0 * M_PI, 2.0 * M_PI, 1.0};
-    c.mesh.cubes = {cubes, cubes, 1};
-    c.mesh.cellsPerCube = n;
-    c.fluid.density = 1.0;
-    c.fluid.viscosity = nu;
-    for (int f = 0; f < 4; ++f) {
-        c.boundary.faces[static_cast<std::size_t>(f)].type = FaceType::Periodic;
-    }
-    c.initial.velocity = InitialVelocity::TaylorGreen;
-    c.time.end = end;
-    c.time.mode = TimeStepMode::Fixed;
-    c.time.dt = dt;
-    c.poisson.tolerance = 1e-10;
-    return c;
-}
-
 // Global array of one component of a cell field, cube order then cell order,
-// identical on every rank.
+// identical on every rank. Collective.
 inline std::vector<double> gatherCells(const Simulation& sim, const Field& f, int comp, const Comm& comm) {
     const SimulationState& s = sim.state();
     const CubeLayout& L = s.layout();
@@ -57,6 +35,31 @@ inline std::vector<double> gatherCells(const Simulation& sim, const Field& f, in
     return global;
 }
 
+// Largest |a_n|.
+inline double maxAbs(const std::vector<double>& a) {
+    double worst = 0.0;
+    for (double v : a) {
+        worst = std::max(worst, std::abs(v));
+    }
+    return worst;
+}
+
+// Largest |a_n - b_n| (a and b of equal size).
+inline double maxAbsDifference(const std::vector<double>& a, const std::vector<double>& b) {
+    double worst = 0.0;
+    for (std::size_t n = 0; n < a.size(); ++n) {
+        worst = std::max(worst, std::abs(a[n] - b[n]));
+    }
+    return worst;
+}
+
+// Largest |a_n - b_n| relative to the largest |a_n| (absolute when a is 0).
+inline double maxRelativeDifference(const std::vector<double>& a, const std::vector<double>& b) {
+    const double scale = maxAbs(a);
+    const double diff = maxAbsDifference(a, b);
+    return scale > 0.0 ? diff / scale : diff;
+}
+
 // Linear interpolation of a cell-centred profile (cells at (m + 0.5)/n on
 // [0, 1]) with the wall values at 0 and 1.
 inline double interpolateCellProfile(const std::vector<double>& cells, double wallLo, double wallHi, double x) {
@@ -66,7 +69,8 @@ inline double interpolateCellProfile(const std::vector<double>& cells, double wa
         return wallLo + (cells[0] - wallLo) * (x * n) / 0.5;
     }
     if (s >= n - 1) {
-        return cells[static_cast<std::size_t>(n - 1)] + (wallHi - cells[static_cast<std::size_t>(n - 1)]) * (s - (n - 1)) / 0.5;
+        return cells[static_cast<std::size_t>(n - 1)] +
+               (wallHi - cells[static_cast<std::size_t>(n - 1)]) * (s - (n - 1)) / 0.5;
     }
     const int m = static_cast<int>(s);
     const double w = s - m;
