@@ -62,7 +62,7 @@ done
 # ---- (c) bad keys: exit 2 before anything runs
 bad() { # FRAGMENT SET
   local out rc
-  out=$(run 2 "$work/c" --set "$2")
+  out=$(run_disc 2 "$work/c" --set "$2")
   rc=$?
   [ "$rc" -eq 2 ] || fail "(c) $2: exit $rc, expected 2: $out"
   grep -qF -- "$1" <<<"$out" || fail "(c) $2: message lacks '$1': $out"

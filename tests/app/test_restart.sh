@@ -83,7 +83,7 @@ expect_io() { # NAME FRAGMENT ARGS...
   local name=$1 fragment=$2
   shift 2
   local out rc
-  out=$(run 2 "$bad" "$@")
+  out=$(run_disc 2 "$bad" "$@")
   rc=$?
   [ "$rc" -eq 4 ] || fail "(c) $name: exit $rc, expected 4: $out"
   grep -qF -- "$fragment" <<<"$out" || fail "(c) $name: message lacks '$fragment': $out"
@@ -94,7 +94,7 @@ expect_io newer "newer than this cubefsi reads" --restart "$bad/newer.h5"
 expect_io missing "the data set /fields/pressure is missing or damaged" --restart "$bad/missing.h5"
 expect_io nofile "does not exist" --restart "$bad/nothing.h5"
 # shellcheck disable=SC2046
-out=$(run 2 "$bad" --set mesh.cubes=[2,2] --restart "$bad/good.h5")
+out=$(run_disc 2 "$bad" --set mesh.cubes=[2,2] --restart "$bad/good.h5")
 [ $? -eq 2 ] && grep -qF "mesh.cubes.0, mesh.cubes.1: cannot change on a restart" <<<"$out" ||
   fail "(c) --set of the mesh on a restart: $out"
 expect_io latest-none "no readable checkpoint" --restart latest
@@ -122,7 +122,7 @@ done
 kill -9 -- -"$job" 2>/dev/null
 wait "$job" 2>/dev/null
 [ -f "$(ck "$kill9" 40)" ] && fail "kill -9: a complete-looking checkpoint of the killed write exists"
-out=$(run 2 "$kill9" --set time.max_steps=40 --set checkpoint.every_steps=20 --restart latest) ||
+out=$(run_disc 2 "$kill9" --set time.max_steps=40 --set checkpoint.every_steps=20 --restart latest) ||
   fail "kill -9: restart: $out"
 grep -q "checkpoint_000000020.h5: step 20" <<<"$out" || fail "kill -9: did not restart from step 20: $out"
 r=$(compare "$(ck "$work/a2-full" 40)" "$(ck "$kill9" 40)" 0) || fail "kill -9: result differs: $r"
@@ -144,7 +144,7 @@ grep -q "resume with: mpirun -n 2 cubefsi .* --restart .*/checkpoints/checkpoint
   fail "SIGUSR1: no resume hint"
 n=$(find "$sig/checkpoints" -name 'checkpoint_*.h5' | wc -l)
 [ "$n" -eq 1 ] || fail "SIGUSR1: $n checkpoints, expected 1"
-out=$(run 2 "$sig" --set time.max_steps=$(($(cut -d, -f2 <"$sig/monitors.csv" | tail -1) + 5)) --restart latest) ||
+out=$(run_disc 2 "$sig" --set time.max_steps=$(($(cut -d, -f2 <"$sig/monitors.csv" | tail -1) + 5)) --restart latest) ||
   fail "SIGUSR1: restart: $out"
 
 term=$work/term
@@ -159,7 +159,7 @@ rc=$?
 [ -n "$(find "$term/checkpoints" -name 'checkpoint_*.h5')" ] || fail "SIGTERM: no checkpoint"
 
 wall=$work/wall
-out=$(run 2 "$wall" "${long[@]}" --set time.walltime_limit=3)
+out=$(run_disc 2 "$wall" "${long[@]}" --set time.walltime_limit=3)
 rc=$?
 [ "$rc" -eq 0 ] && grep -q "stopped by time.walltime_limit" <<<"$out" || fail "walltime: exit $rc: $out"
 [ -n "$(find "$wall/checkpoints" -name 'checkpoint_*.h5')" ] || fail "walltime: no checkpoint"

@@ -187,7 +187,7 @@ TEST_CASE("Viscous solve: manufactured solution converges at second order", "[vi
             // The wall cells' ghost mirror costs a little of the order at
             // these sizes (1.89 / 1.90 measured with walls, 2.00 periodic).
             CHECK(std::log2(ea / eb) > (periodicX ? 1.95 : 1.85));
-            CHECK(eb < 2.5e-3);
+            CHECK(eb < (dim == 2 ? 1e-3 : 2.5e-3)); // measured 4.7e-4 / 5.0e-4 (2D), 1.9e-3 / 2.0e-3 (3D)
             CHECK(sb.relativeResidual <= 1e-12);
             // From a zero guess to 1e-12: measured 11-12 V-cycles per component.
             CHECK(sb.iterations <= 13 * dim);
@@ -244,8 +244,12 @@ TEST_CASE("Viscous solve: the same solution on any rank count", "[viscous][mpi]"
         if (dt < 1.0) {
             // mu dt / (rho h^2) ~ 0.02: the sweeps converge in a few pairs, and
             // the error is the wall cells' (the ghost mirror), O(mu dt / rho).
+            if (world.isRoot()) {
+                std::printf("viscous %dD dt 1e-3: max error %.3e, iterations %d\n", dim, parallel.maxError,
+                            parallel.iterations);
+            }
             CHECK(parallel.iterations <= 6 * dim);
-            CHECK(parallel.maxError < 2.5e-4); // measured 7.2e-5 (2D), 1.2e-4 (3D)
+            CHECK(parallel.maxError < (dim == 2 ? 1.5e-4 : 2.5e-4)); // measured 7.2e-5 (2D), 1.2e-4 (3D)
         }
       }
     }

@@ -72,6 +72,7 @@ TEST_CASE("Ethier-Steinman Beltrami flow converges at second order", "[fluid][mp
         std::cout << "Beltrami L2 velocity error 16/32/48: " << e16 << " " << e32 << " " << e48 << "  order "
                   << order1 << " " << order2 << "\n";
     }
-    CHECK(order1 >= 1.8);
-    CHECK(order2 >= 1.8);
+    CHECK(order1 >= 1.8); // measured 2.00
+    CHECK(order2 >= 1.8); // measured 1.96
+    CHECK(e48 < 6e-4);    // measured 3.0e-4
 }

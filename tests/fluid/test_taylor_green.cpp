@@ -149,11 +149,11 @@ TEST_CASE("Taylor-Green vortex converges at second order", "[fluid][mpi]") {
                   << e128.pressure << "  order " << std::log2(e32.pressure / e64.pressure) << " " << orderP
                   << "\nmax |div U_f| " << e128.maxDivergence << "\n";
     }
-    CHECK(orderU1 >= 1.9);
-    CHECK(orderU2 >= 1.9);
-    CHECK(orderP >= 1.0);
-    CHECK(e128.velocity < 1e-3);
-    CHECK(e128.maxDivergence < 1e-7);
+    CHECK(orderU1 >= 1.9); // measured 2.91
+    CHECK(orderU2 >= 1.9); // measured 2.92
+    CHECK(orderP >= 1.0);  // measured 1.56
+    CHECK(e128.velocity < 1.5e-5);       // measured 7.5e-6
+    CHECK(e128.maxDivergence < 3e-13); // measured 1.4e-13 (the largest over the run's steps)
 }
 
 TEST_CASE("Taylor-Green vortex with Crank-Nicolson viscosity at CFL 0.5: second order in space and time",
@@ -188,12 +188,12 @@ TEST_CASE("Taylor-Green vortex with Crank-Nicolson viscosity at CFL 0.5: second 
                   << e64.velocity << " " << e128.velocity << "  order " << orderU1 << " " << orderU2
                   << "\nshear wave (crank_nicolson) differences dt 0.1/0.05/0.025: " << s1 << " " << s2
                   << "  ratio " << s1 / s2 << "\nTaylor-Green dt 0.04 vs 0.02 at 32^2 / 64^2: " << dCoarse << " "
-                  << dFine << "  ratio " << dCoarse / dFine << "\n";
+                  << dFine << "  ratio " << dCoarse / dFine << "\nmax |div U_f| " << e128.maxDivergence << "\n";
     }
     CHECK(orderU1 >= 1.9);
     CHECK(orderU2 >= 1.9);
     CHECK(e128.velocity < 3e-5); // measured 1.40e-5 (the explicit test's, at half the step: 7.5e-6)
-    CHECK(e128.maxDivergence < 1e-7);
+    CHECK(e128.maxDivergence < 5.5e-13); // measured 2.7e-13 (the largest over the run's steps)
     CHECK(s1 / s2 >= 3.5);
     CHECK(dCoarse / dFine >= 3.5);
 }

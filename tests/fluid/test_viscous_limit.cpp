@@ -9,6 +9,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
+#include <utility>
 
 using namespace cubefsi;
 
@@ -71,8 +73,15 @@ TEST_CASE("Viscous time-step limit: stable below, unstable above", "[fluid][mpi]
     const Comm comm;
     for (int dim : {2, 3}) {
         INFO("dimension " << dim);
-        CHECK(checkerboardAmplitude(dim, 0.97, 100, comm) < 1e-6);
-        CHECK(checkerboardAmplitude(dim, 1.05, 100, comm) > 1e-5);
+        const double below = checkerboardAmplitude(dim, 0.97, 100, comm);
+        const double above = checkerboardAmplitude(dim, 1.05, 100, comm);
+        if (comm.isRoot()) {
+            std::printf("viscous limit %dD: checkerboard 1e-6 after 100 steps at 0.97 / 1.05 x the limit: %.3e / %.3e\n",
+                        dim, below, above);
+        }
+        // Measured in 2D and 3D: 5.5e-9 below, 2.3e-4 above.
+        CHECK(below < 1.2e-8);
+        CHECK(above > 1.1e-4);
     }
 }
 
@@ -127,9 +136,17 @@ TEST_CASE("Crank-Nicolson viscosity: constant mu has no viscous time-step bound"
         // Noise of 1e-6 in every component decays at up to 128 times the
         // explicit cross term's own bound rho h^2 / ((d-1) mu) (slowly there:
         // Crank-Nicolson's amplification of the stiffest modes tends to -1).
-        for (double factor : {1.0, 8.0, 128.0}) {
+        // The bounds of the amplitude after 200 steps, twice the larger of the
+        // 2D and 3D measurements (1.9e-15 / 5.9e-15, 2.1e-11 / 2.1e-13,
+        // 8.5e-8 / 9.9e-8).
+        for (const auto [factor, bound] : {std::pair{1.0, 1.2e-14}, std::pair{8.0, 5e-11}, std::pair{128.0, 2e-7}}) {
             INFO("factor " << factor);
-            CHECK(noiseAmplitude(dim, factor, 200, comm) < 2e-7);
+            const double amplitude = noiseAmplitude(dim, factor, 200, comm);
+            if (comm.isRoot()) {
+                std::printf("crank_nicolson %dD: noise 1e-6 after 200 steps at %g x the bound: %.3e\n", dim, factor,
+                            amplitude);
+            }
+            CHECK(amplitude < bound);
         }
     }
 }

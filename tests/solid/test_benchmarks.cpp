@@ -453,7 +453,8 @@ TEST_CASE("S3 smoke: 20 steps of the sphere in the lid cube do not depend on the
     const double dc = (serial.body.centroid - parallel.body.centroid).norm();
     const double dv = (serial.body.meanVelocity - parallel.body.meanVelocity).norm();
     INFO("max |du| " << du << ", centroid " << dc << ", mean velocity " << dv);
-    CHECK(du <= 1e-10);
-    CHECK(dc <= 1e-10);
-    CHECK(dv <= 1e-10);
+    // Bit for bit (measured 0 at 2-4 ranks).
+    CHECK(du == 0.0);
+    CHECK(dc == 0.0);
+    CHECK(dv == 0.0);
 }

@@ -267,9 +267,11 @@ TEST_CASE("Disc in the lid cavity: 40 steps do not depend on the rank count", "[
     const double dphi = test::maxAbsDifference(parallel.phi, serial.phi);
     const double dc = (serial.centroid - parallel.centroid).norm();
     INFO("max |du| " << du << " (scale " << scale << "), max |dphi| " << dphi << ", centroid " << dc);
-    CHECK(du <= 1e-12 * scale);
-    CHECK(dphi <= 1e-12);
-    CHECK(dc <= 1e-12);
+    // Bit for bit (measured 0 at 2-4 ranks).
+    CHECK(scale > 0.0);
+    CHECK(du == 0.0);
+    CHECK(dphi == 0.0);
+    CHECK(dc == 0.0);
 }
 
 TEST_CASE("Two bodies in contact do not mix their reference maps", "[solid][mpi]") {

@@ -14,7 +14,8 @@ namespace cubefsi::test {
 
 // cases/<file> with the overrides "key=value" applied in order, as
 // `cubefsi <file> --set key=value ...` would run it.
-inline CaseConfig loadCaseFile(const std::string& file, const std::vector<std::string>& settings = {}) {
+inline CaseConfig loadCaseFile(const std::string& file,
+                               const std::vector<std::string>& settings = {}) {
     std::vector<Override> overrides;
     overrides.reserve(settings.size());
     for (const std::string& s : settings) {
@@ -32,6 +33,8 @@ inline std::string exactText(double value) {
 }
 
 // "key=value" with the value as exactText.
-inline std::string setting(const std::string& key, double value) { return key + "=" + exactText(value); }
+inline std::string setting(const std::string& key, double value) {
+    return key + "=" + exactText(value);
+}
 
 } // namespace cubefsi::test

@@ -13,7 +13,8 @@ namespace cubefsi::test {
 
 // Global array of one component of a cell field, cube order then cell order,
 // identical on every rank. Collective.
-inline std::vector<double> gatherCells(const Simulation& sim, const Field& f, int comp, const Comm& comm) {
+inline std::vector<double> gatherCells(const Simulation& sim, const Field& f, int comp,
+                                       const Comm& comm) {
     const SimulationState& s = sim.state();
     const CubeLayout& L = s.layout();
     const std::size_t perCube = static_cast<std::size_t>(L.n) * L.n * L.nz();
@@ -31,7 +32,8 @@ inline std::vector<double> gatherCells(const Simulation& sim, const Field& f, in
         }
     }
     std::vector<double> global(local.size());
-    MPI_Allreduce(local.data(), global.data(), static_cast<int>(local.size()), MPI_DOUBLE, MPI_SUM, comm.raw());
+    MPI_Allreduce(local.data(), global.data(), static_cast<int>(local.size()), MPI_DOUBLE, MPI_SUM,
+                  comm.raw());
     return global;
 }
 
@@ -62,7 +64,8 @@ inline double maxRelativeDifference(const std::vector<double>& a, const std::vec
 
 // Linear interpolation of a cell-centred profile (cells at (m + 0.5)/n on
 // [0, 1]) with the wall values at 0 and 1.
-inline double interpolateCellProfile(const std::vector<double>& cells, double wallLo, double wallHi, double x) {
+inline double interpolateCellProfile(const std::vector<double>& cells, double wallLo, double wallHi,
+                                     double x) {
     const int n = static_cast<int>(cells.size());
     const double s = x * n - 0.5;
     if (s <= 0.0) {
@@ -74,7 +77,8 @@ inline double interpolateCellProfile(const std::vector<double>& cells, double wa
     }
     const int m = static_cast<int>(s);
     const double w = s - m;
-    return (1 - w) * cells[static_cast<std::size_t>(m)] + w * cells[static_cast<std::size_t>(m + 1)];
+    return (1 - w) * cells[static_cast<std::size_t>(m)] +
+           w * cells[static_cast<std::size_t>(m + 1)];
 }
 
 } // namespace cubefsi::test

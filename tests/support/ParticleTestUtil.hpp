@@ -117,8 +117,7 @@ inline long long countViolations(const ParticleContainer& particles, const CubeG
 
 // fn(set, p) for every particle p of every set of `particles` (a
 // ParticleContainer, const or not), set by set in the container's order.
-template <class Container, class Fn>
-void forEachParticle(Container& particles, Fn&& fn) {
+template <class Container, class Fn> void forEachParticle(Container& particles, Fn&& fn) {
     for (int l = 0; l < particles.numSets(); ++l) {
         auto& set = particles.set(l);
         for (std::size_t p = 0; p < set.size(); ++p) {

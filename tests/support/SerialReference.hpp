@@ -17,8 +17,7 @@ namespace cubefsi::test {
 // parallel run in the same process deadlock. `measure(comm)` returns what
 // the test compares (gathered fields, diagnostics), identical on every rank
 // of `comm`; each rank then compares its own pair.
-template <class Measure>
-auto parallelAndSerial(const Comm& world, Measure&& measure) {
+template <class Measure> auto parallelAndSerial(const Comm& world, Measure&& measure) {
     auto parallel = measure(world);
     const Comm self(MPI_COMM_SELF);
     auto serial = measure(self);
