@@ -21,8 +21,8 @@
 //   kinetic_faces  sum_faces 1/2 rho_f U_f^2 h^2 (rho_f the mean of the two
 //               cells): the kinetic energy of the projected face velocities,
 //               recorded as a cross-check of the cell-centred one.
-// The target (total within 2 %) is checked with the cell-centred kinetic
-// energy, as specified.
+// The smoke test bounds the drift of the sum (cell-centred kinetic energy)
+// with either dissipation.
 #include "core/TimeStepControl.hpp"
 #include "tests/support/CaseFiles.hpp"
 #include "tests/support/CellFields.hpp"
