@@ -100,7 +100,7 @@ CavityResult runCavity(int n, double end, const Comm& comm) {
 TEST_CASE("Lid cavity Re 100 at 32^2 follows Ghia (regression)", "[fluid][mpi][cavity]") {
     const CavityResult r = runCavity(8, 12.0, Comm());
     // Bounds of the largest deviation from Ghia's points at t = 12, measured
-    // 0.0047 (u) and 0.0086 (v) at 1 and 3 ranks.
+    // 0.0046 (u) and 0.0087 (v) at 1 and 3 ranks.
     CHECK(r.maxDevU < 0.01);
     CHECK(r.maxDevV < 0.018);
 }
