@@ -137,7 +137,7 @@ InitialTimeStepLimits initialTimeStepLimits(const CaseConfig& config) {
     out.nu = config.fluid.viscosity / config.fluid.density;
     for (std::size_t b = 0; b < config.solids.size(); ++b) {
         const MaterialConfig& m = config.solids[b].material;
-        const double nu = dampedSolidViscosity(m, config.artificialViscosity, h) / m.density;
+        const double nu = dampedSolidViscosity(m, config.solidModel.artificialViscosity, h) / m.density;
         if (nu > out.nu) {
             out.nu = nu;
             out.nuSolid = static_cast<int>(b);

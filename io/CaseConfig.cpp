@@ -548,12 +548,12 @@ void readCase(NodeReader& r, CaseConfig& c) {
     }
     readSolids(r, c);
     if (std::optional<NodeReader> s = r.section("solid_model")) {
-        s->getEnum("particle_velocity", c.particleVelocity,
+        s->getEnum("particle_velocity", c.solidModel.particleVelocity,
                    {{"face", ParticleVelocity::Face}, {"cell", ParticleVelocity::Cell}});
-        s->get("artificial_viscosity", c.artificialViscosity, Range::atLeast(0.0));
-        s->getEnum("volume_fraction_kernel", c.volumeFractionKernel,
+        s->get("artificial_viscosity", c.solidModel.artificialViscosity, Range::atLeast(0.0));
+        s->getEnum("volume_fraction_kernel", c.solidModel.volumeFractionKernel,
                    {{"quadratic", VolumeFractionKernel::Quadratic}, {"tent", VolumeFractionKernel::Tent}});
-        s->getEnum("stress_transfer", c.stressTransfer,
+        s->getEnum("stress_transfer", c.solidModel.stressTransfer,
                    {{"cells", StressTransfer::Cells}, {"faces", StressTransfer::Faces}});
         s->finish();
     }
@@ -983,13 +983,13 @@ std::string toYaml(const CaseConfig& c) {
 
     e << YAML::Key << "solid_model" << YAML::Value << YAML::BeginMap;
     e << YAML::Key << "particle_velocity" << YAML::Value
-      << (c.particleVelocity == ParticleVelocity::Face ? "face" : "cell");
+      << (c.solidModel.particleVelocity == ParticleVelocity::Face ? "face" : "cell");
     e << YAML::Key << "artificial_viscosity" << YAML::Value;
-    emitNumber(e, c.artificialViscosity);
+    emitNumber(e, c.solidModel.artificialViscosity);
     e << YAML::Key << "volume_fraction_kernel" << YAML::Value
-      << (c.volumeFractionKernel == VolumeFractionKernel::Quadratic ? "quadratic" : "tent");
+      << (c.solidModel.volumeFractionKernel == VolumeFractionKernel::Quadratic ? "quadratic" : "tent");
     e << YAML::Key << "stress_transfer" << YAML::Value
-      << (c.stressTransfer == StressTransfer::Cells ? "cells" : "faces");
+      << (c.solidModel.stressTransfer == StressTransfer::Cells ? "cells" : "faces");
     e << YAML::EndMap;
 
     e << YAML::Key << "initial" << YAML::Value << YAML::BeginMap;

@@ -27,7 +27,7 @@ inline Real normalisedInSolid(Real sum, Real weight, Real full) {
 // Cubes to allocate for a field only one stress transfer uses: all of this
 // rank's when the case runs that transfer, none otherwise.
 int cubesFor(StressTransfer user, const CaseConfig& config, const SimulationState& state) {
-    return config.stressTransfer == user ? state.partition().numMyCubes() : 0;
+    return config.solidModel.stressTransfer == user ? state.partition().numMyCubes() : 0;
 }
 
 } // namespace
@@ -67,7 +67,7 @@ SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const C
     const double h = state.grid().dx();
     for (const SolidConfig& s : config.solids) {
         m_materials.push_back(Material{s.material.density, s.material.shearModulus,
-                                       dampedSolidViscosity(s.material, config.artificialViscosity, h)});
+                                       dampedSolidViscosity(s.material, config.solidModel.artificialViscosity, h)});
     }
 }
 
@@ -92,7 +92,7 @@ void SolidModel::sampleVelocity() {
     ParticleContainer& particles = m_state.particles;
     // Particle velocity: the projected face velocities (divergence-free), or
     // the paper's cell-centred velocity.
-    if (m_config.particleVelocity == ParticleVelocity::Face) {
+    if (m_config.solidModel.particleVelocity == ParticleVelocity::Face) {
         m_halo.exchange(m_state.faceVelocity);
         m_boundary.fillFaceVector(m_state.faceVelocity);
         m_transfer.interpolateFaceVelocity(m_state.faceVelocity, particles, m_velocity);
@@ -139,7 +139,7 @@ void SolidModel::referenceMapToCells() { m_deformation.referenceMapToCells(); }
 void SolidModel::deformationGradientAtCells() { m_deformation.differentiate(m_cellWeight); }
 
 void SolidModel::solidToMesh() {
-    if (m_config.stressTransfer == StressTransfer::Cells) {
+    if (m_config.solidModel.stressTransfer == StressTransfer::Cells) {
         cellStressToFaces(); // sigma_c = (sum w sigma / sum w) min(phi_c, 1); faces: mean of two cells
     } else {
         faceStress();        // sigma_f = (sum w sigma / sum w) min(phi_f, 1)
@@ -354,7 +354,7 @@ void SolidModel::volumeFractionAndMixture() {
 }
 
 void SolidModel::depositBodyVolume(int body) {
-    const CellKernel kernel = m_config.volumeFractionKernel == VolumeFractionKernel::Quadratic
+    const CellKernel kernel = m_config.solidModel.volumeFractionKernel == VolumeFractionKernel::Quadratic
                                   ? CellKernel::QuadraticBSpline
                                   : CellKernel::Tent;
     m_transfer.depositToCells(m_state.particles, m_cellWeight, body, kernel);

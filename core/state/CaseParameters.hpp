@@ -188,6 +188,17 @@ struct PartitionConfig {
     bool operator==(const PartitionConfig&) const = default;
 };
 
+// Section solid_model: how the particles and the mesh exchange the solid.
+struct SolidModelConfig {
+    ParticleVelocity particleVelocity = ParticleVelocity::Face; // particle_velocity
+    // Numerical Kelvin-Voigt damping of the solids (artificial_viscosity):
+    // each body's viscosity gains alpha rho_s c_s h (c_s = sqrt(G / rho_s)), O(h).
+    double artificialViscosity = 0.1;
+    VolumeFractionKernel volumeFractionKernel = VolumeFractionKernel::Quadratic; // volume_fraction_kernel
+    StressTransfer stressTransfer = StressTransfer::Cells;                       // stress_transfer
+    bool operator==(const SolidModelConfig&) const = default;
+};
+
 struct CaseConfig {
     std::string name = "case";
     DomainConfig domain;
@@ -195,12 +206,7 @@ struct CaseConfig {
     FluidConfig fluid;
     BoundaryConfig boundary;
     std::vector<SolidConfig> solids;
-    ParticleVelocity particleVelocity = ParticleVelocity::Face; // key solid_model.particle_velocity
-    // Numerical Kelvin-Voigt damping of the solids, key solid_model.artificial_viscosity:
-    // each body's viscosity gains alpha rho_s c_s h (c_s = sqrt(G / rho_s)), O(h).
-    double artificialViscosity = 0.1;
-    VolumeFractionKernel volumeFractionKernel = VolumeFractionKernel::Quadratic;
-    StressTransfer stressTransfer = StressTransfer::Cells;
+    SolidModelConfig solidModel;
     InitialConfig initial;
     TimeConfig time;
     PoissonConfig poisson;

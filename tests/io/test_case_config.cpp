@@ -412,12 +412,12 @@ partition: {rebalance_every: 50, rebalance_threshold: 0.25}
 solid_model: {particle_velocity: cell, artificial_viscosity: 0.3, volume_fraction_kernel: tent, stress_transfer: cells}
 )";
     CaseConfig c = parseCase(text3d, "inline3d");
-    CHECK(c.particleVelocity == ParticleVelocity::Cell);
+    CHECK(c.solidModel.particleVelocity == ParticleVelocity::Cell);
     CHECK(c.partition.rebalanceEvery == 50);
     CHECK(c.partition.rebalanceThreshold == 0.25);
-    CHECK(c.artificialViscosity == 0.3);
-    CHECK(c.volumeFractionKernel == VolumeFractionKernel::Tent);
-    CHECK(c.stressTransfer == StressTransfer::Cells);
+    CHECK(c.solidModel.artificialViscosity == 0.3);
+    CHECK(c.solidModel.volumeFractionKernel == VolumeFractionKernel::Tent);
+    CHECK(c.solidModel.stressTransfer == StressTransfer::Cells);
     CHECK(c.name == "null");
     CHECK(c.solids.size() == 2);
     CHECK(c.solids[0].name == "solid0");
@@ -471,7 +471,7 @@ time: {end: 1, dt: 1e-3}
     CHECK(d.time.dt == 1e-3);
     CHECK(d.time.cfl == 0.5); // untouched default in fixed mode
     CHECK(d.output == OutputConfig{});
-    CHECK(d.stressTransfer == StressTransfer::Cells);
+    CHECK(d.solidModel.stressTransfer == StressTransfer::Cells);
     CHECK(roundTrip(d) == d);
 
     const std::string yaml2d = toYaml(d);
