@@ -4,13 +4,14 @@
 # self-convergence (max distance between successive resolutions at equal
 # times) and each run's largest clipped area change.
 #   scripts/s2_study.sh [NP] [SIZES...]     (default 2 ranks; 64 128 256)
+# The runs go to $CUBEFSI_STUDY_DIR (default output/s2_study).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 np=${1:-2}
 shift || true
 sizes=("$@")
 [ ${#sizes[@]} -eq 0 ] && sizes=(64 128 256)
-out=${CUBEFSI_S2_STUDY_DIR:-$CUBEFSI_ROOT/output/s2_study}
+out=${CUBEFSI_STUDY_DIR:-$CUBEFSI_ROOT/output/s2_study}
 mkdir -p "$out"
 for n in "${sizes[@]}"; do
   # Cubes of at most 64^2, at least 2 x 2 of them (enough for 4 ranks).

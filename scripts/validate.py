@@ -625,7 +625,7 @@ def markdown(rows, plots, header):
                                                             r["target"], verdict)) + " | " + command + " |")
     lines.append("")
     for p in plots:
-        lines += [f"![{p}]({p})", ""]
+        lines += [f"![plot: {p}]({p})", ""]
     return "\n".join(lines) + "\n"
 
 

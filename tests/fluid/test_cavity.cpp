@@ -97,7 +97,7 @@ CavityResult runCavity(int n, double end, const Comm& comm) {
 
 } // namespace
 
-TEST_CASE("Lid cavity Re 100 at 32^2 follows Ghia (regression)", "[fluid][mpi][cavity]") {
+TEST_CASE("Lid cavity Re 100 at 32^2 follows Ghia (regression)", "[fluid][mpi][lid_cavity]") {
     const CavityResult r = runCavity(8, 12.0, Comm());
     // Bounds of the largest deviation from Ghia's points at t = 12, measured
     // 0.0046 (u) and 0.0087 (v) at 1 and 3 ranks.
