@@ -1,6 +1,7 @@
 #include "cube/BoundaryFill.hpp"
 
 #include "core/base/Error.hpp"
+#include "cube/CellLoops.hpp"
 
 #include <algorithm>
 #include <vector>
@@ -79,34 +80,30 @@ void BoundaryFill::fillProfile(Field& u, int face, int layers, bool faceCentred)
         for (int c = 0; c < L.dim; ++c) {
             v[c] = u.view(local, c);
         }
-        for (int k = lo[2]; k < hi[2]; ++k) {
-            for (int j = lo[1]; j < hi[1]; ++j) {
-                for (int i = lo[0]; i < hi[0]; ++i) {
-                    int idx[3] = {i, j, k};
-                    Vec3 x = origin;
-                    for (int a = 0; a < L.dim; ++a) {
-                        x[a] += a == axis ? (faceSide(face) == 0 ? 0.0 : n * h) : (idx[a] + 0.5) * h;
-                    }
-                    for (int c = 0; c < L.dim; ++c) {
-                        if (faceCentred && c == axis) {
-                            continue; // the boundary face itself is a computed value
-                        }
-                        Vec3 xc = x;
-                        if (faceCentred) {
-                            xc[c] -= 0.5 * h; // component c lives on the low face of family c
-                        }
-                        const Real ub = profile(xc, m_time)[c];
-                        for (int m = 0; m < layers; ++m) {
-                            int gi[3] = {i, j, k};
-                            int ii[3] = {i, j, k};
-                            gi[axis] = faceSide(face) == 0 ? -1 - m : n + m;
-                            ii[axis] = faceSide(face) == 0 ? m : n - 1 - m;
-                            v[c](gi[0], gi[1], gi[2]) = 2.0 * ub - v[c](ii[0], ii[1], ii[2]);
-                        }
-                    }
+        forEachCellInBox(lo, hi, [&](int i, int j, int k) {
+            int idx[3] = {i, j, k};
+            Vec3 x = origin;
+            for (int a = 0; a < L.dim; ++a) {
+                x[a] += a == axis ? (faceSide(face) == 0 ? 0.0 : n * h) : (idx[a] + 0.5) * h;
+            }
+            for (int c = 0; c < L.dim; ++c) {
+                if (faceCentred && c == axis) {
+                    continue; // the boundary face itself is a computed value
+                }
+                Vec3 xc = x;
+                if (faceCentred) {
+                    xc[c] -= 0.5 * h; // component c lives on the low face of family c
+                }
+                const Real ub = profile(xc, m_time)[c];
+                for (int m = 0; m < layers; ++m) {
+                    int gi[3] = {i, j, k};
+                    int ii[3] = {i, j, k};
+                    gi[axis] = faceSide(face) == 0 ? -1 - m : n + m;
+                    ii[axis] = faceSide(face) == 0 ? m : n - 1 - m;
+                    v[c](gi[0], gi[1], gi[2]) = 2.0 * ub - v[c](ii[0], ii[1], ii[2]);
                 }
             }
-        }
+        });
     }
 }
 

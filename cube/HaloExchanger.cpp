@@ -2,6 +2,7 @@
 
 #include "core/base/CommCounters.hpp"
 #include "core/base/Error.hpp"
+#include "cube/CellLoops.hpp"
 
 #include <algorithm>
 #include <map>
@@ -60,17 +61,6 @@ bool itemLess(int recvA, int offA, int recvB, int offB) {
     return std::tie(recvA, offA) < std::tie(recvB, offB);
 }
 
-template <class Fn>
-void forBox(const int lo[3], const int hi[3], Fn&& fn) {
-    for (int k = lo[2]; k < hi[2]; ++k) {
-        for (int j = lo[1]; j < hi[1]; ++j) {
-            for (int i = lo[0]; i < hi[0]; ++i) {
-                fn(i, j, k);
-            }
-        }
-    }
-}
-
 } // namespace
 
 std::size_t HaloExchanger::Box::volume() const {
@@ -126,6 +116,7 @@ HaloExchanger::HaloExchanger(const CubeGrid& grid, const Partition& partition, c
     const int me = partition.myRank();
     const auto& offsets = grid.offsets();
     std::map<int, Peer> peers;
+    std::vector<Item> local;
     for (int recv : partition.myCubes()) {
         for (std::size_t o = 0; o < offsets.size(); ++o) {
             const int src = grid.neighbour(recv, offsets[o]);
@@ -134,7 +125,7 @@ HaloExchanger::HaloExchanger(const CubeGrid& grid, const Partition& partition, c
             }
             const Item item{recv, static_cast<int>(o), src};
             if (partition.owner(src) == me) {
-                m_local.push_back(item);
+                local.push_back(item);
             } else {
                 Peer& p = peers[partition.owner(src)];
                 p.rank = partition.owner(src);
@@ -157,11 +148,11 @@ HaloExchanger::HaloExchanger(const CubeGrid& grid, const Partition& partition, c
     }
     const std::ptrdiff_t sy = layout.sy();
     const std::ptrdiff_t sz = layout.sz();
-    for (const Item& it : m_local) {
+    for (const Item& it : local) {
         const Box& g = m_ghostBox[static_cast<std::size_t>(it.offset)];
         const Box& src = m_sourceBox[static_cast<std::size_t>(it.offset)];
-        m_localCopies.push_back(LocalCopy{partition.localIndex(it.recvCube), partition.localIndex(it.srcCube),
-                                          it.offset, g.lo[0] + sy * g.lo[1] + sz * g.lo[2],
+        m_localCopies.push_back(LocalCopy{it, partition.localIndex(it.recvCube), partition.localIndex(it.srcCube),
+                                          g.lo[0] + sy * g.lo[1] + sz * g.lo[2],
                                           (src.lo[0] - g.lo[0]) + sy * (src.lo[1] - g.lo[1]) +
                                               sz * (src.lo[2] - g.lo[2])});
     }
@@ -191,13 +182,101 @@ std::size_t HaloExchanger::valuesPerCell(const std::vector<Field*>& fields) cons
     return n;
 }
 
-void HaloExchanger::pack(const std::vector<Field*>& fields, const Item& item, const Box& box,
-                         bool fromGhost, Real*& out) const {
+void HaloExchanger::post(const std::vector<Field*>& fields, Direction dir) {
+    const std::size_t perCell = valuesPerCell(fields);
+    const int tag = dir == Direction::ToGhosts ? kExchangeTag : kAccumulateTag;
+    // A ghost box and its source box have the same shape, so an item carries
+    // the same number of values either way.
+    auto values = [&](const std::vector<Item>& items) {
+        std::size_t count = 0;
+        for (const Item& it : items) {
+            count += m_ghostBox[static_cast<std::size_t>(it.offset)].volume() * perCell;
+        }
+        return count;
+    };
+    for (Peer& p : m_peers) {
+        const std::vector<Item>& arriving = dir == Direction::ToGhosts ? p.recvs : p.sends;
+        const std::size_t count = values(arriving);
+        p.recvBuffer.resize(count);
+        m_requests.emplace_back();
+        MPI_Irecv(p.recvBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, tag, m_comm.raw(),
+                  &m_requests.back());
+    }
+    for (Peer& p : m_peers) {
+        const std::vector<Item>& leaving = dir == Direction::ToGhosts ? p.sends : p.recvs;
+        const std::size_t count = values(leaving);
+        p.sendBuffer.resize(count);
+        Real* out = p.sendBuffer.data();
+        for (const Item& it : leaving) {
+            pack(fields, it, dir, out);
+        }
+        m_requests.emplace_back();
+        countHaloMessage(count);
+        MPI_Isend(p.sendBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, tag, m_comm.raw(),
+                  &m_requests.back());
+    }
+}
+
+void HaloExchanger::pack(const std::vector<Field*>& fields, const Item& item, Direction dir, Real*& out) const {
+    const bool fromGhost = dir == Direction::FromGhosts;
     const int cube = m_partition.localIndex(fromGhost ? item.recvCube : item.srcCube);
+    const Box& box = (fromGhost ? m_ghostBox : m_sourceBox)[static_cast<std::size_t>(item.offset)];
     for (Field* f : fields) {
         for (int c = 0; c < f->numComponents(); ++c) {
             const ConstFieldView v = static_cast<const Field*>(f)->view(cube, c);
-            forBox(box.lo, box.hi, [&](int i, int j, int k) { *out++ = v(i, j, k); });
+            forEachCellInBox(box.lo, box.hi, [&](int i, int j, int k) { *out++ = v(i, j, k); });
+        }
+    }
+}
+
+template <HaloExchanger::Direction Dir>
+void HaloExchanger::unpack(const std::vector<Field*>& fields, const Item& item, const Real*& in) const {
+    constexpr bool toGhost = Dir == Direction::ToGhosts;
+    const int cube = m_partition.localIndex(toGhost ? item.recvCube : item.srcCube);
+    const Box& box = (toGhost ? m_ghostBox : m_sourceBox)[static_cast<std::size_t>(item.offset)];
+    for (Field* f : fields) {
+        for (int c = 0; c < f->numComponents(); ++c) {
+            const FieldView v = f->view(cube, c);
+            forEachCellInBox(box.lo, box.hi, [&](int i, int j, int k) {
+                if constexpr (toGhost) {
+                    v(i, j, k) = *in++;
+                } else {
+                    v(i, j, k) += *in++;
+                }
+            });
+        }
+    }
+}
+
+template <HaloExchanger::Direction Dir>
+void HaloExchanger::copyLocal(const std::vector<Field*>& fields, const LocalCopy& local) const {
+    constexpr bool toGhost = Dir == Direction::ToGhosts;
+    const Box& g = m_ghostBox[static_cast<std::size_t>(local.item.offset)];
+    const int nx = g.hi[0] - g.lo[0];
+    const int ny = g.hi[1] - g.lo[1];
+    const int nz = g.hi[2] - g.lo[2];
+    const std::ptrdiff_t sy = m_layout.sy();
+    const std::ptrdiff_t sz = m_layout.sz();
+    // Row copies within each field's storage, ghost rows paired with source rows.
+    for (Field* f : fields) {
+        for (int c = 0; c < f->numComponents(); ++c) {
+            Real* ghost = f->view(local.recv, c).origin + local.start;
+            Real* source = f->view(local.src, c).origin + local.start + local.shift;
+            Real* to = toGhost ? ghost : source;
+            const Real* from = toGhost ? source : ghost;
+            for (int k = 0; k < nz; ++k) {
+                for (int j = 0; j < ny; ++j) {
+                    Real* t = to + j * sy + k * sz;
+                    const Real* s = from + j * sy + k * sz;
+                    for (int i = 0; i < nx; ++i) {
+                        if constexpr (toGhost) {
+                            t[i] = s[i];
+                        } else {
+                            t[i] += s[i];
+                        }
+                    }
+                }
+            }
         }
     }
 }
@@ -209,73 +288,20 @@ void HaloExchanger::start(const std::vector<Field*>& fields) {
     }
     checkFields(fields);
     m_inFlight = fields;
-    const std::size_t perCell = valuesPerCell(fields);
     m_requests.clear();
-    for (Peer& p : m_peers) {
-        std::size_t count = 0;
-        for (const Item& it : p.recvs) {
-            count += m_ghostBox[static_cast<std::size_t>(it.offset)].volume() * perCell;
-        }
-        p.recvBuffer.resize(count);
-        m_requests.emplace_back();
-        MPI_Irecv(p.recvBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, kExchangeTag,
-                  m_comm.raw(), &m_requests.back());
-    }
-    for (Peer& p : m_peers) {
-        std::size_t count = 0;
-        for (const Item& it : p.sends) {
-            count += m_sourceBox[static_cast<std::size_t>(it.offset)].volume() * perCell;
-        }
-        p.sendBuffer.resize(count);
-        Real* out = p.sendBuffer.data();
-        for (const Item& it : p.sends) {
-            pack(fields, it, m_sourceBox[static_cast<std::size_t>(it.offset)], false, out);
-        }
-        m_requests.emplace_back();
-        countHaloMessage(count);
-        MPI_Isend(p.sendBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, kExchangeTag,
-                  m_comm.raw(), &m_requests.back());
-    }
-    // Same-rank neighbours: row copies within each field's storage.
-    const std::ptrdiff_t sy = m_layout.sy();
-    const std::ptrdiff_t sz = m_layout.sz();
-    for (Field* f : fields) {
-        for (int c = 0; c < f->numComponents(); ++c) {
-            for (const LocalCopy& lc : m_localCopies) {
-                const Box& g = m_ghostBox[static_cast<std::size_t>(lc.offset)];
-                const int nx = g.hi[0] - g.lo[0];
-                const int ny = g.hi[1] - g.lo[1];
-                const int nz = g.hi[2] - g.lo[2];
-                Real* to = f->view(lc.recv, c).origin + lc.start;
-                const Real* from = f->view(lc.src, c).origin + lc.start + lc.shift;
-                for (int k = 0; k < nz; ++k) {
-                    for (int j = 0; j < ny; ++j) {
-                        Real* t = to + j * sy + k * sz;
-                        const Real* s = from + j * sy + k * sz;
-                        for (int i = 0; i < nx; ++i) {
-                            t[i] = s[i];
-                        }
-                    }
-                }
-            }
-        }
+    post(fields, Direction::ToGhosts);
+    for (const LocalCopy& local : m_localCopies) {
+        copyLocal<Direction::ToGhosts>(fields, local);
     }
 }
 
 void HaloExchanger::finish() {
     const HaloTiming timed(m_counted, false);
     MPI_Waitall(static_cast<int>(m_requests.size()), m_requests.data(), MPI_STATUSES_IGNORE);
-    for (Peer& p : m_peers) {
+    for (const Peer& p : m_peers) {
         const Real* in = p.recvBuffer.data();
         for (const Item& it : p.recvs) {
-            const Box& g = m_ghostBox[static_cast<std::size_t>(it.offset)];
-            const int recv = m_partition.localIndex(it.recvCube);
-            for (Field* f : m_inFlight) {
-                for (int c = 0; c < f->numComponents(); ++c) {
-                    const FieldView v = f->view(recv, c);
-                    forBox(g.lo, g.hi, [&](int i, int j, int k) { v(i, j, k) = *in++; });
-                }
-            }
+            unpack<Direction::ToGhosts>(m_inFlight, it, in);
         }
     }
     m_requests.clear();
@@ -294,98 +320,59 @@ void HaloExchanger::accumulate(const std::vector<Field*>& fields) {
     }
     checkFields(fields);
     const std::size_t perCell = valuesPerCell(fields);
-    // Reverse traffic: my ghost regions (recv items) go to the source owners.
-    std::vector<MPI_Request> requests;
-    for (Peer& p : m_peers) {
-        std::size_t count = 0;
-        for (const Item& it : p.sends) {
-            count += m_sourceBox[static_cast<std::size_t>(it.offset)].volume() * perCell;
-        }
-        p.recvBuffer.resize(count);
-        requests.emplace_back();
-        MPI_Irecv(p.recvBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, kAccumulateTag,
-                  m_comm.raw(), &requests.back());
-    }
-    for (Peer& p : m_peers) {
-        std::size_t count = 0;
-        for (const Item& it : p.recvs) {
-            count += m_ghostBox[static_cast<std::size_t>(it.offset)].volume() * perCell;
-        }
-        p.sendBuffer.resize(count);
-        Real* out = p.sendBuffer.data();
-        for (const Item& it : p.recvs) {
-            pack(fields, it, m_ghostBox[static_cast<std::size_t>(it.offset)], true, out);
-        }
-        requests.emplace_back();
-        countHaloMessage(count);
-        MPI_Isend(p.sendBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, kAccumulateTag,
-                  m_comm.raw(), &requests.back());
-    }
-    MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+    m_requests.clear();
+    post(fields, Direction::FromGhosts);
+    MPI_Waitall(static_cast<int>(m_requests.size()), m_requests.data(), MPI_STATUSES_IGNORE);
+    m_requests.clear();
 
     // Every contribution to my interiors, local or received, applied in the
     // order of (source cube, receiving cube, offset): the same on any partition.
     struct Contribution {
-        Item item;
-        const Real* remote; // packed values, or null for a local ghost region
+        const Item* item;
+        const LocalCopy* local; // a same-rank ghost region, or
+        const Real* remote;     // its packed values from a peer
     };
     std::vector<Contribution> all;
-    for (const Item& it : m_local) {
-        all.push_back({it, nullptr});
+    for (const LocalCopy& local : m_localCopies) {
+        all.push_back({&local.item, &local, nullptr});
     }
     for (const Peer& p : m_peers) {
         const Real* in = p.recvBuffer.data();
         for (const Item& it : p.sends) {
-            all.push_back({it, in});
+            all.push_back({&it, nullptr, in});
             in += m_sourceBox[static_cast<std::size_t>(it.offset)].volume() * perCell;
         }
     }
     std::sort(all.begin(), all.end(), [](const Contribution& a, const Contribution& b) {
-        return std::tie(a.item.srcCube, a.item.recvCube, a.item.offset) <
-               std::tie(b.item.srcCube, b.item.recvCube, b.item.offset);
+        return std::tie(a.item->srcCube, a.item->recvCube, a.item->offset) <
+               std::tie(b.item->srcCube, b.item->recvCube, b.item->offset);
     });
     for (const Contribution& contribution : all) {
-        const Item& it = contribution.item;
-        const Box& g = m_ghostBox[static_cast<std::size_t>(it.offset)];
-        const Box& s = m_sourceBox[static_cast<std::size_t>(it.offset)];
-        const int src = m_partition.localIndex(it.srcCube);
-        const Real* in = contribution.remote;
-        if (in != nullptr) {
-            for (Field* f : fields) {
-                for (int c = 0; c < f->numComponents(); ++c) {
-                    const FieldView to = f->view(src, c);
-                    forBox(s.lo, s.hi, [&](int i, int j, int k) { to(i, j, k) += *in++; });
-                }
-            }
+        if (contribution.local != nullptr) {
+            copyLocal<Direction::FromGhosts>(fields, *contribution.local);
         } else {
-            const int recv = m_partition.localIndex(it.recvCube);
-            const int di = g.lo[0] - s.lo[0];
-            const int dj = g.lo[1] - s.lo[1];
-            const int dk = g.lo[2] - s.lo[2];
-            for (Field* f : fields) {
-                for (int c = 0; c < f->numComponents(); ++c) {
-                    const FieldView to = f->view(src, c);
-                    const FieldView from = f->view(recv, c);
-                    forBox(s.lo, s.hi, [&](int i, int j, int k) { to(i, j, k) += from(i + di, j + dj, k + dk); });
-                }
-            }
+            const Real* in = contribution.remote;
+            unpack<Direction::FromGhosts>(fields, *contribution.item, in);
         }
     }
     // The ghosts have been handed over: clear them so a second accumulate
-    // cannot count them twice.
-    for (int recv : m_partition.myCubes()) {
-        const int local = m_partition.localIndex(recv);
-        for (std::size_t o = 0; o < m_grid.offsets().size(); ++o) {
-            if (m_grid.neighbour(recv, m_grid.offsets()[o]) < 0) {
-                continue;
+    // cannot count them twice. They are the ghost ends of every item I receive.
+    auto clearGhosts = [&](const Item& it) {
+        const Box& g = m_ghostBox[static_cast<std::size_t>(it.offset)];
+        const int recv = m_partition.localIndex(it.recvCube);
+        for (Field* f : fields) {
+            for (int c = 0; c < f->numComponents(); ++c) {
+                const FieldView v = f->view(recv, c);
+                forEachCellInBox(g.lo, g.hi, [&](int i, int j, int k) { v(i, j, k) = 0.0; });
             }
-            const Box& g = m_ghostBox[o];
-            for (Field* f : fields) {
-                for (int c = 0; c < f->numComponents(); ++c) {
-                    const FieldView v = f->view(local, c);
-                    forBox(g.lo, g.hi, [&](int i, int j, int k) { v(i, j, k) = 0.0; });
-                }
-            }
+        }
+    };
+    for (const LocalCopy& local : m_localCopies) {
+        clearGhosts(local.item);
+    }
+    for (const Peer& p : m_peers) {
+        for (const Item& it : p.recvs) {
+            clearGhosts(it);
         }
     }
 }

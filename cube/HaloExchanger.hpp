@@ -73,10 +73,39 @@ private:
         std::vector<Real> recvBuffer;
     };
 
+    // The plan is walked in one of two directions: ToGhosts carries each
+    // source region into the ghost region that mirrors it (exchange),
+    // FromGhosts carries each ghost region back and adds it into its source
+    // region (accumulate). The items, boxes and messages are the same; only
+    // which end is read and which is written (and how) differ.
+    enum class Direction { ToGhosts, FromGhosts };
+
+    // A same-rank item with its local cube indices resolved once: the ghost
+    // box start (index from a block's origin) and the constant shift from a
+    // ghost cell to its source cell (the same layout on both sides).
+    struct LocalCopy {
+        Item item;
+        int recv;
+        int src;
+        std::ptrdiff_t start;
+        std::ptrdiff_t shift;
+    };
+
     void checkFields(const std::vector<Field*>& fields) const;
     std::size_t valuesPerCell(const std::vector<Field*>& fields) const;
-    void pack(const std::vector<Field*>& fields, const Item& item, const Box& box, bool fromGhost,
-              Real*& out) const;
+    // Posts the receives of the items arriving from each peer in direction
+    // dir, then packs and sends the items leaving for it (requests appended
+    // to m_requests).
+    void post(const std::vector<Field*>& fields, Direction dir);
+    // Packs the end an item leaves from in direction dir.
+    void pack(const std::vector<Field*>& fields, const Item& item, Direction dir, Real*& out) const;
+    // Writes packed values into the end an item arrives at: assigns them
+    // (ToGhosts) or adds them (FromGhosts).
+    template <Direction Dir>
+    void unpack(const std::vector<Field*>& fields, const Item& item, const Real*& in) const;
+    // The same for a same-rank item, read straight from the other cube.
+    template <Direction Dir>
+    void copyLocal(const std::vector<Field*>& fields, const LocalCopy& local) const;
 
     const CubeGrid& m_grid;
     const Partition& m_partition;
@@ -86,18 +115,7 @@ private:
     int m_width;
     std::vector<Box> m_ghostBox;  // per offset: ghost cells of the receiver
     std::vector<Box> m_sourceBox; // per offset: interior cells of the source
-    std::vector<Item> m_local;    // both cubes mine
-    // m_local as flat copies: ghost box start (index from a block's origin),
-    // and the constant shift from a ghost cell to its source cell (the same
-    // layout on both sides), local cube indices resolved once.
-    struct LocalCopy {
-        int recv;
-        int src;
-        int offset;
-        std::ptrdiff_t start;
-        std::ptrdiff_t shift;
-    };
-    std::vector<LocalCopy> m_localCopies;
+    std::vector<LocalCopy> m_localCopies; // items with both cubes mine
     std::vector<Peer> m_peers;    // sorted by rank
     std::vector<MPI_Request> m_requests;
     std::vector<Field*> m_inFlight;

@@ -1,6 +1,7 @@
 #include "particles/Transfer.hpp"
 
 #include "core/base/Error.hpp"
+#include "cube/CellLoops.hpp"
 #include "particles/TransferWeights.hpp"
 
 #include <algorithm>
@@ -237,13 +238,7 @@ void forPlane(const CubeLayout& layout, int axis, int at, bool ghosts, Fn&& fn) 
     }
     lo[axis] = at;
     hi[axis] = at + 1;
-    for (int k = lo[2]; k < hi[2]; ++k) {
-        for (int j = lo[1]; j < hi[1]; ++j) {
-            for (int i = lo[0]; i < hi[0]; ++i) {
-                fn(i, j, k);
-            }
-        }
-    }
+    forEachCellInBox(lo, hi, fn);
 }
 
 // (i, j, k) with index `axis` replaced by `value`.

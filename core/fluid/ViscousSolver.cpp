@@ -3,6 +3,7 @@
 #include "core/state/CellLocation.hpp"
 #include "core/base/Error.hpp"
 #include "cube/BoundaryFill.hpp"
+#include "cube/CellLoops.hpp"
 #include "cube/CubeGrid.hpp"
 #include "cube/Partition.hpp"
 
@@ -52,8 +53,7 @@ void ViscousSolver::setCoefficients(const Field& density, const Field& viscosity
     m_dt = dt;
     m_contraction.assign(static_cast<std::size_t>(m_grid.dimension()), 0.0);
     const int dim = m_grid.dimension();
-    const int n = m_grid.cellsPerCube();
-    const int nz = dim == 3 ? n : 1;
+    const CubeLayout& L = m_delta.layout();
     for (int m = 0; m < dim; ++m) {
         PoissonLevel& level = m_components[static_cast<std::size_t>(m)]->level;
         Field& coupling = level.rawCoupling();
@@ -65,23 +65,13 @@ void ViscousSolver::setCoefficients(const Field& density, const Field& viscosity
                 const Axis e(a);
                 const Real weight = (a == m ? 2.0 : 1.0) * 0.5 * m_theta;
                 const FieldView c = coupling.view(lc, a);
-                // Faces 0..n along a, boundary faces included (finalise folds them).
-                for (int k = 0; k < nz + (dim == 3 ? e.dk : 0); ++k) {
-                    for (int j = 0; j < n + e.dj; ++j) {
-                        for (int i = 0; i < n + e.di; ++i) {
-                            c(i, j, k) = weight * (mu(i, j, k) + mu(i - e.di, j - e.dj, k - e.dk));
-                        }
-                    }
-                }
+                // Boundary faces included (finalise folds them).
+                forEachFace(L, a, [&](int i, int j, int k) {
+                    c(i, j, k) = weight * (mu(i, j, k) + mu(i - e.di, j - e.dj, k - e.dk));
+                });
             }
             const FieldView al = alpha.view(lc);
-            for (int k = 0; k < nz; ++k) {
-                for (int j = 0; j < n; ++j) {
-                    for (int i = 0; i < n; ++i) {
-                        al(i, j, k) = rho(i, j, k) / dt;
-                    }
-                }
-            }
+            forEachCell(L, [&](int i, int j, int k) { al(i, j, k) = rho(i, j, k) / dt; });
         }
         m_components[static_cast<std::size_t>(m)]->multigrid.setOperatorFromRawFinest();
         m_contraction[static_cast<std::size_t>(m)] = m_comm.max(level.maxJacobiContraction());
@@ -90,8 +80,6 @@ void ViscousSolver::setCoefficients(const Field& density, const Field& viscosity
 
 std::vector<double> ViscousSolver::defect(int m, const Field& u, const Field& rhs) {
     const int dim = m_grid.dimension();
-    const int n = m_grid.cellsPerCube();
-    const int nz = dim == 3 ? n : 1;
     const Real invH2 = 1.0 / (m_grid.dx() * m_grid.dx());
     const Real invDt = 1.0 / m_dt;
     const Real theta = m_theta;
@@ -103,26 +91,22 @@ std::vector<double> ViscousSolver::defect(int m, const Field& u, const Field& rh
         const ConstFieldView rho = m_density->view(lc);
         const FieldView out = m_defect.view(lc);
         double squares = 0.0;
-        for (int k = 0; k < nz; ++k) {
-            for (int j = 0; j < n; ++j) {
-                for (int i = 0; i < n; ++i) {
-                    // theta D_m u at the cell, from the ghosts as they are
-                    // (the boundary values of the new time).
-                    Real diffusion = 0.0;
-                    for (int a = 0; a < dim; ++a) {
-                        const Axis e(a);
-                        const Real c = a == m ? 1.0 : 0.5;
-                        const int li = i - e.di, lj = j - e.dj, lk = k - e.dk;
-                        const int ri = i + e.di, rj = j + e.dj, rk = k + e.dk;
-                        diffusion += c * ((mu(i, j, k) + mu(ri, rj, rk)) * (um(ri, rj, rk) - um(i, j, k)) -
-                                          (mu(li, lj, lk) + mu(i, j, k)) * (um(i, j, k) - um(li, lj, lk)));
-                    }
-                    const Real hu = rho(i, j, k) * invDt * um(i, j, k) - theta * diffusion * invH2;
-                    out(i, j, k) = hu - b(i, j, k); // -(rhs - H u)
-                    squares += b(i, j, k) * b(i, j, k);
-                }
+        forEachCell(m_defect.layout(), [&](int i, int j, int k) {
+            // theta D_m u at the cell, from the ghosts as they are
+            // (the boundary values of the new time).
+            Real diffusion = 0.0;
+            for (int a = 0; a < dim; ++a) {
+                const Axis e(a);
+                const Real c = a == m ? 1.0 : 0.5;
+                const int li = i - e.di, lj = j - e.dj, lk = k - e.dk;
+                const int ri = i + e.di, rj = j + e.dj, rk = k + e.dk;
+                diffusion += c * ((mu(i, j, k) + mu(ri, rj, rk)) * (um(ri, rj, rk) - um(i, j, k)) -
+                                  (mu(li, lj, lk) + mu(i, j, k)) * (um(i, j, k) - um(li, lj, lk)));
             }
-        }
+            const Real hu = rho(i, j, k) * invDt * um(i, j, k) - theta * diffusion * invH2;
+            out(i, j, k) = hu - b(i, j, k); // -(rhs - H u)
+            squares += b(i, j, k) * b(i, j, k);
+        });
         rhsSquares[static_cast<std::size_t>(lc)] = squares;
     }
     return rhsSquares;
@@ -134,8 +118,6 @@ ViscousStats ViscousSolver::solve(Field& u, const Field& rhs) {
     }
     ViscousStats stats;
     const int dim = m_grid.dimension();
-    const int n = m_grid.cellsPerCube();
-    const int nz = dim == 3 ? n : 1;
     for (int m = 0; m < dim; ++m) {
         Component& c = *m_components[static_cast<std::size_t>(m)];
         const double rhsNorm = std::sqrt(c.level.globalSum(defect(m, u, rhs)));
@@ -182,15 +164,7 @@ ViscousStats ViscousSolver::solve(Field& u, const Field& rhs) {
             continue;
         }
         for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
-            const FieldView um = u.view(lc, m);
-            const ConstFieldView d = static_cast<const Field&>(m_delta).view(lc);
-            for (int k = 0; k < nz; ++k) {
-                for (int j = 0; j < n; ++j) {
-                    for (int i = 0; i < n; ++i) {
-                        um(i, j, k) += d(i, j, k);
-                    }
-                }
-            }
+            add(m_delta.layout(), u.view(lc, m), static_cast<const Field&>(m_delta).view(lc));
         }
     }
     return stats;

@@ -1,5 +1,6 @@
 #include "core/poisson/MgCg.hpp"
 
+#include "cube/CellLoops.hpp"
 #include "cube/Partition.hpp"
 
 #include <cmath>
@@ -7,38 +8,6 @@
 namespace cubefsi {
 
 namespace {
-
-// y = a * y + x on the interior (a = 0: copy).
-void scaleAdd(Field& y, Real a, const Field& x) {
-    const CubeLayout& L = y.layout();
-    for (int lc = 0; lc < y.numCubes(); ++lc) {
-        const FieldView yv = y.view(lc);
-        const ConstFieldView xv = x.view(lc);
-        for (int k = 0; k < L.nz(); ++k) {
-            for (int j = 0; j < L.n; ++j) {
-                for (int i = 0; i < L.n; ++i) {
-                    yv(i, j, k) = a * yv(i, j, k) + xv(i, j, k);
-                }
-            }
-        }
-    }
-}
-
-// y += a * x on the interior.
-void addScaled(Field& y, Real a, const Field& x) {
-    const CubeLayout& L = y.layout();
-    for (int lc = 0; lc < y.numCubes(); ++lc) {
-        const FieldView yv = y.view(lc);
-        const ConstFieldView xv = x.view(lc);
-        for (int k = 0; k < L.nz(); ++k) {
-            for (int j = 0; j < L.n; ++j) {
-                for (int i = 0; i < L.n; ++i) {
-                    yv(i, j, k) += a * xv(i, j, k);
-                }
-            }
-        }
-    }
-}
 
 // CG needs a symmetric preconditioner: restriction proportional to P^T.
 MultigridOptions symmetric(MultigridOptions options) {
@@ -89,8 +58,8 @@ PoissonStats MgCg::iterate(Field& p) {
         const double dq = m_fine.globalSum(m_fine.dots(m_d, m_q));
         // A and the V-cycle are both negative definite, so rz / dq > 0.
         const double alpha = rz / dq;
-        addScaled(p, alpha, m_d);
-        addScaled(m_r, -alpha, m_q);
+        axpy(p, alpha, m_d);
+        axpy(m_r, -alpha, m_q);
         stats.relativeResidual = residualRatio(m_r, stats.iterations);
         if (reached(stats.relativeResidual)) {
             m_fine.exchange(p);

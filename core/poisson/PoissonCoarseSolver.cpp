@@ -2,6 +2,7 @@
 
 #include "core/poisson/PoissonLevel.hpp"
 #include "core/base/Error.hpp"
+#include "cube/CellLoops.hpp"
 #include "cube/BoundaryFill.hpp"
 #include "cube/CubeGrid.hpp"
 #include "cube/Field.hpp"
@@ -53,16 +54,12 @@ void PoissonCoarseSolver::factorise(const PoissonLevel& level) {
         for (int a = 0; a < dim; ++a) {
             coupling[a] = level.coupling().view(lc, a);
         }
-        for (int k = 0; k < nz; ++k) {
-            for (int j = 0; j < n; ++j) {
-                for (int i = 0; i < n; ++i) {
-                    mine.push_back(diagonal(i, j, k));
-                    for (int a = 0; a < dim; ++a) {
-                        mine.push_back(coupling[a](i, j, k));
-                    }
-                }
+        forEachCell(level.layout(), [&](int i, int j, int k) {
+            mine.push_back(diagonal(i, j, k));
+            for (int a = 0; a < dim; ++a) {
+                mine.push_back(coupling[a](i, j, k));
             }
-        }
+        });
     }
     std::vector<double> all;
     m_gather.gather(mine, m_cells * perCell, all);
@@ -85,38 +82,34 @@ void PoissonCoarseSolver::factorise(const PoissonLevel& level) {
             low.d[a] = -1;
             lowNeighbour[a] = m_grid.neighbour(c, low);
         }
-        for (int k = 0; k < nz; ++k) {
-            for (int j = 0; j < n; ++j) {
-                for (int i = 0; i < n; ++i) {
-                    const int local = cellIndex(i, j, k, n);
-                    const int row = c * m_cells + local;
-                    const std::size_t base = static_cast<std::size_t>(row) * perCell;
-                    add(row, row, all[base]);
-                    const int ijk[3] = {i, j, k};
-                    for (int a = 0; a < dim; ++a) {
-                        // The low neighbour: inside the cube, or the last cell
-                        // of the neighbouring cube (none at a domain boundary,
-                        // already folded into the diagonal).
-                        int col = -1;
-                        if (ijk[a] > 0) {
-                            col = row - (a == 0 ? 1 : a == 1 ? n : n * n);
-                        } else {
-                            const int nb = lowNeighbour[a];
-                            if (nb >= 0) {
-                                int q[3] = {i, j, k};
-                                q[a] = n - 1;
-                                col = nb * m_cells + cellIndex(q[0], q[1], q[2], n);
-                            }
-                        }
-                        if (col >= 0) {
-                            const double beta = all[base + 1 + static_cast<std::size_t>(a)];
-                            add(row, col, -beta);
-                            add(col, row, -beta);
-                        }
+        forEachCell(level.layout(), [&](int i, int j, int k) {
+            const int local = cellIndex(i, j, k, n);
+            const int row = c * m_cells + local;
+            const std::size_t base = static_cast<std::size_t>(row) * perCell;
+            add(row, row, all[base]);
+            const int ijk[3] = {i, j, k};
+            for (int a = 0; a < dim; ++a) {
+                // The low neighbour: inside the cube, or the last cell
+                // of the neighbouring cube (none at a domain boundary,
+                // already folded into the diagonal).
+                int col = -1;
+                if (ijk[a] > 0) {
+                    col = row - (a == 0 ? 1 : a == 1 ? n : n * n);
+                } else {
+                    const int nb = lowNeighbour[a];
+                    if (nb >= 0) {
+                        int q[3] = {i, j, k};
+                        q[a] = n - 1;
+                        col = nb * m_cells + cellIndex(q[0], q[1], q[2], n);
                     }
                 }
+                if (col >= 0) {
+                    const double beta = all[base + 1 + static_cast<std::size_t>(a)];
+                    add(row, col, -beta);
+                    add(col, row, -beta);
+                }
             }
-        }
+        });
     }
     if (m_singular) {
         entries.emplace_back(0, 0, 1.0);
@@ -139,18 +132,13 @@ void PoissonCoarseSolver::factorise(const PoissonLevel& level) {
 void PoissonCoarseSolver::solve(const Field& b, Field& x) const {
     const int dim = m_grid.dimension();
     const int n = m_n;
-    const int nz = dim == 3 ? n : 1;
     std::vector<double> mine;
     mine.reserve(static_cast<std::size_t>(m_partition.numMyCubes() * m_cells));
     for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
         const ConstFieldView v = b.view(lc);
-        for (int k = 0; k < nz; ++k) {
-            for (int j = 0; j < n; ++j) {
-                for (int i = 0; i < n; ++i) {
-                    mine.push_back(v(i, j, k));
-                }
-            }
-        }
+        forEachCell(b.layout(), [&](int i, int j, int k) {
+            mine.push_back(v(i, j, k));
+        });
     }
     std::vector<double> all;
     m_gather.gather(mine, m_cells, all);

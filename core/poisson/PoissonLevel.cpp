@@ -2,6 +2,7 @@
 
 #include "core/base/Error.hpp"
 #include "cube/BoundaryFill.hpp"
+#include "cube/CellLoops.hpp"
 #include "cube/CubeGrid.hpp"
 #include "cube/Partition.hpp"
 
@@ -59,17 +60,11 @@ void relaxCube(const FieldView& x, const ConstFieldView& b, const ConstFieldView
 
 // Calls out(i, j, k, (A x)_ijk) for every interior cell, in k, j, i order.
 template <int D, class Out>
-void applyCube(const ConstFieldView& x, const ConstFieldView& cx, const ConstFieldView& cy,
-               const ConstFieldView& cz, const ConstFieldView& diag, int n, Real invH2, Out&& out) {
-    const int nz = D == 3 ? n : 1;
-    for (int k = 0; k < nz; ++k) {
-        for (int j = 0; j < n; ++j) {
-            for (int i = 0; i < n; ++i) {
-                out(i, j, k,
-                    (neighbourSum<D>(x, cx, cy, cz, i, j, k) - diag(i, j, k) * x(i, j, k)) * invH2);
-            }
-        }
-    }
+void applyCube(const CubeLayout& L, const ConstFieldView& x, const ConstFieldView& cx, const ConstFieldView& cy,
+               const ConstFieldView& cz, const ConstFieldView& diag, Real invH2, Out&& out) {
+    forEachCell(L, [&](int i, int j, int k) {
+        out(i, j, k, (neighbourSum<D>(x, cx, cy, cz, i, j, k) - diag(i, j, k) * x(i, j, k)) * invH2);
+    });
 }
 
 // Sum of the couplings of cell (i, j, k)'s 2*D faces.
@@ -116,24 +111,15 @@ void PoissonLevel::setRawFromDensity(const Field& density) {
         throw InternalError("PoissonLevel: density field '" + density.name() +
                             "' does not match the level");
     }
-    const int n = m_layout.n;
     for (int lc = 0; lc < m_numCubes; ++lc) {
         const ConstFieldView rho = density.view(lc);
         for (int a = 0; a < dim(); ++a) {
             const FieldView c = m_coupling.view(lc, a);
-            int hi[3] = {n, n, m_layout.nz()};
-            hi[a] += 1;
-            const int di = a == 0 ? 1 : 0;
-            const int dj = a == 1 ? 1 : 0;
-            const int dk = a == 2 ? 1 : 0;
-            for (int k = 0; k < hi[2]; ++k) {
-                for (int j = 0; j < hi[1]; ++j) {
-                    for (int i = 0; i < hi[0]; ++i) {
-                        // b_f = 1 / rho_f with rho_f the arithmetic mean of the two cells.
-                        c(i, j, k) = 2.0 / (rho(i, j, k) + rho(i - di, j - dj, k - dk));
-                    }
-                }
-            }
+            const Axis e(a);
+            forEachFace(m_layout, a, [&](int i, int j, int k) {
+                // b_f = 1 / rho_f with rho_f the arithmetic mean of the two cells.
+                c(i, j, k) = 2.0 / (rho(i, j, k) + rho(i - e.di, j - e.dj, k - e.dk));
+            });
         }
     }
 }
@@ -149,7 +135,6 @@ void PoissonLevel::setRawFromFiner(const PoissonLevel& finer) {
     if (finer.n() != 2 * n() || finer.dim() != dim()) {
         throw InternalError("PoissonLevel::setRawFromFiner: the finer level must have 2n cells");
     }
-    const int n = m_layout.n;
     const int d = dim();
     if (finer.hasCellTerm()) {
         Field& alpha = rawCellTerm();
@@ -157,17 +142,13 @@ void PoissonLevel::setRawFromFiner(const PoissonLevel& finer) {
         for (int lc = 0; lc < m_numCubes; ++lc) {
             const FieldView ac = alpha.view(lc);
             const ConstFieldView af = finer.m_cellTerm.view(lc);
-            for (int k = 0; k < m_layout.nz(); ++k) {
-                for (int j = 0; j < n; ++j) {
-                    for (int i = 0; i < n; ++i) {
-                        Real s = 0.0;
-                        for (int c = 0; c < (1 << d); ++c) {
-                            s += af(2 * i + (c & 1), 2 * j + ((c >> 1) & 1), d == 3 ? 2 * k + (c >> 2) : 0);
-                        }
-                        ac(i, j, k) = s * childWeight;
-                    }
+            forEachCell(m_layout, [&](int i, int j, int k) {
+                Real s = 0.0;
+                for (int c = 0; c < (1 << d); ++c) {
+                    s += af(2 * i + (c & 1), 2 * j + ((c >> 1) & 1), d == 3 ? 2 * k + (c >> 2) : 0);
                 }
-            }
+                ac(i, j, k) = s * childWeight;
+            });
         }
     }
     const Real weight = d == 3 ? 0.25 : 0.5;
@@ -182,24 +163,18 @@ void PoissonLevel::setRawFromFiner(const PoissonLevel& finer) {
                     tangential[nt++] = t;
                 }
             }
-            int hi[3] = {n, n, m_layout.nz()};
-            hi[a] += 1;
-            for (int k = 0; k < hi[2]; ++k) {
-                for (int j = 0; j < hi[1]; ++j) {
-                    for (int i = 0; i < hi[0]; ++i) {
-                        // The coarse face covers the 2^(d-1) fine faces on the same plane.
-                        Real s = 0.0;
-                        for (int m = 0; m < (1 << nt); ++m) {
-                            int f[3] = {2 * i, 2 * j, d == 3 ? 2 * k : 0};
-                            for (int t = 0; t < nt; ++t) {
-                                f[tangential[t]] += (m >> t) & 1;
-                            }
-                            s += cf(f[0], f[1], f[2]);
-                        }
-                        cc(i, j, k) = s * weight;
+            forEachFace(m_layout, a, [&](int i, int j, int k) {
+                // The coarse face covers the 2^(d-1) fine faces on the same plane.
+                Real s = 0.0;
+                for (int m = 0; m < (1 << nt); ++m) {
+                    int f[3] = {2 * i, 2 * j, d == 3 ? 2 * k : 0};
+                    for (int t = 0; t < nt; ++t) {
+                        f[tangential[t]] += (m >> t) & 1;
                     }
+                    s += cf(f[0], f[1], f[2]);
                 }
-            }
+                cc(i, j, k) = s * weight;
+            });
         }
     }
 }
@@ -224,20 +199,16 @@ void PoissonLevel::finalise() {
             lo[a] = faceSide(face) == 0 ? 0 : n - 1; // the boundary cells
             hi[a] = lo[a] + 1;
             const int faceOffset = faceSide(face) == 0 ? 0 : 1; // their face on the boundary
-            for (int k = lo[2]; k < hi[2]; ++k) {
-                for (int j = lo[1]; j < hi[1]; ++j) {
-                    for (int i = lo[0]; i < hi[0]; ++i) {
-                        int f[3] = {i, j, k};
-                        f[a] += faceOffset;
-                        Real& beta = c(f[0], f[1], f[2]);
-                        // Odd mirror: b (x_ghost - x_c) = -2 b x_c. Even mirror: no flux.
-                        if (dirichlet) {
-                            diag(i, j, k) += 2.0 * beta;
-                        }
-                        beta = 0.0;
-                    }
+            forEachCellInBox(lo, hi, [&](int i, int j, int k) {
+                int f[3] = {i, j, k};
+                f[a] += faceOffset;
+                Real& beta = c(f[0], f[1], f[2]);
+                // Odd mirror: b (x_ghost - x_c) = -2 b x_c. Even mirror: no flux.
+                if (dirichlet) {
+                    diag(i, j, k) += 2.0 * beta;
                 }
-            }
+                beta = 0.0;
+            });
         }
         const ConstFieldView cx = m_coupling.view(lc, 0);
         const ConstFieldView cy = m_coupling.view(lc, 1);
@@ -246,19 +217,15 @@ void PoissonLevel::finalise() {
         const bool helmholtz = hasCellTerm();
         const ConstFieldView alpha = helmholtz ? static_cast<const Field&>(m_cellTerm).view(lc) : ConstFieldView{};
         const Real h2 = m_h * m_h;
-        for (int k = 0; k < nz; ++k) {
-            for (int j = 0; j < n; ++j) {
-                for (int i = 0; i < n; ++i) {
-                    diag(i, j, k) += couplingSum(d, cx, cy, cz, i, j, k);
-                    if (helmholtz) {
-                        diag(i, j, k) += alpha(i, j, k) * h2;
-                    }
-                    // A cell with no coupling at all only occurs on a one-cell
-                    // all-Neumann lattice, which is never relaxed.
-                    inv(i, j, k) = diag(i, j, k) > 0.0 ? 1.0 / diag(i, j, k) : 0.0;
-                }
+        forEachCell(m_layout, [&](int i, int j, int k) {
+            diag(i, j, k) += couplingSum(d, cx, cy, cz, i, j, k);
+            if (helmholtz) {
+                diag(i, j, k) += alpha(i, j, k) * h2;
             }
-        }
+            // A cell with no coupling at all only occurs on a one-cell
+            // all-Neumann lattice, which is never relaxed.
+            inv(i, j, k) = diag(i, j, k) > 0.0 ? 1.0 / diag(i, j, k) : 0.0;
+        });
     }
 }
 
@@ -270,15 +237,11 @@ double PoissonLevel::maxJacobiContraction() const {
         const ConstFieldView cy = m_coupling.view(lc, 1);
         const ConstFieldView cz = m_coupling.view(lc, d == 3 ? 2 : 1);
         const ConstFieldView diag = m_diagonal.view(lc);
-        for (int k = 0; k < m_layout.nz(); ++k) {
-            for (int j = 0; j < n(); ++j) {
-                for (int i = 0; i < n(); ++i) {
-                    if (diag(i, j, k) > 0.0) {
-                        worst = std::max(worst, couplingSum(d, cx, cy, cz, i, j, k) / diag(i, j, k));
-                    }
-                }
+        forEachCell(m_layout, [&](int i, int j, int k) {
+            if (diag(i, j, k) > 0.0) {
+                worst = std::max(worst, couplingSum(d, cx, cy, cz, i, j, k) / diag(i, j, k));
             }
-        }
+        });
     }
     return worst;
 }
@@ -306,17 +269,16 @@ namespace {
 
 // Runs applyCube<D> on every local cube with a per-cube output functor maker.
 template <class MakeOut>
-void forEachApplied(int dim, int numCubes, int n, Real invH2, const Field& x, const Field& coupling,
+void forEachApplied(const CubeLayout& L, int numCubes, Real invH2, const Field& x, const Field& coupling,
                     const Field& diagonal, MakeOut&& makeOut) {
     for (int lc = 0; lc < numCubes; ++lc) {
         const ConstFieldView cx = coupling.view(lc, 0);
         const ConstFieldView cy = coupling.view(lc, 1);
         auto out = makeOut(lc);
-        if (dim == 3) {
-            applyCube<3>(x.view(lc), cx, cy, coupling.view(lc, 2), diagonal.view(lc), n, invH2,
-                         out);
+        if (L.dim == 3) {
+            applyCube<3>(L, x.view(lc), cx, cy, coupling.view(lc, 2), diagonal.view(lc), invH2, out);
         } else {
-            applyCube<2>(x.view(lc), cx, cy, cy, diagonal.view(lc), n, invH2, out);
+            applyCube<2>(L, x.view(lc), cx, cy, cy, diagonal.view(lc), invH2, out);
         }
     }
 }
@@ -329,7 +291,7 @@ void PoissonLevel::residual(const Field& x, const Field& b, Field& r) const {
         throw InternalError("PoissonLevel::residual: b and r must share a layout with n cells");
     }
     forEachApplied(
-        dim(), m_numCubes, n(), 1.0 / (m_h * m_h), x, m_coupling, m_diagonal, [&](int lc) {
+        m_layout, m_numCubes, 1.0 / (m_h * m_h), x, m_coupling, m_diagonal, [&](int lc) {
             const ConstFieldView bv = b.view(lc);
             const FieldView rv = r.view(lc);
             return [bv, rv](int i, int j, int k, Real ax) { rv(i, j, k) = bv(i, j, k) - ax; };
@@ -341,7 +303,7 @@ void PoissonLevel::apply(const Field& x, Field& q) const {
     if (q.layout().n != n() || q.layout().dim != dim()) {
         throw InternalError("PoissonLevel::apply: q must have n cells");
     }
-    forEachApplied(dim(), m_numCubes, n(), 1.0 / (m_h * m_h), x, m_coupling, m_diagonal,
+    forEachApplied(m_layout, m_numCubes, 1.0 / (m_h * m_h), x, m_coupling, m_diagonal,
                    [&](int lc) {
                        const FieldView qv = q.view(lc);
                        return [qv](int i, int j, int k, Real ax) { qv(i, j, k) = ax; };
@@ -355,7 +317,7 @@ std::vector<double> PoissonLevel::residualSquares(const Field& x, const Field& b
         throw InternalError("PoissonLevel::residualSquares: b must have n cells");
     }
     std::vector<double> out(static_cast<std::size_t>(m_numCubes), 0.0);
-    forEachApplied(dim(), m_numCubes, n(), 1.0 / (m_h * m_h), x, m_coupling, m_diagonal,
+    forEachApplied(m_layout, m_numCubes, 1.0 / (m_h * m_h), x, m_coupling, m_diagonal,
                    [&](int lc) {
                        const ConstFieldView bv = b.view(lc);
                        double* acc = &out[static_cast<std::size_t>(lc)];
@@ -367,32 +329,8 @@ std::vector<double> PoissonLevel::residualSquares(const Field& x, const Field& b
     return out;
 }
 
-namespace {
-
-// Per-cube sums of cell(i, j, k) over the interior; makeCell(lc) returns the
-// cell functor of one cube (views taken once per cube, not per cell).
-template <class MakeCell>
-std::vector<double> perCube(const CubeLayout& L, int numCubes, MakeCell&& makeCell) {
-    std::vector<double> out(static_cast<std::size_t>(numCubes), 0.0);
-    for (int lc = 0; lc < numCubes; ++lc) {
-        const auto cell = makeCell(lc);
-        double s = 0.0;
-        for (int k = 0; k < L.nz(); ++k) {
-            for (int j = 0; j < L.n; ++j) {
-                for (int i = 0; i < L.n; ++i) {
-                    s += cell(i, j, k);
-                }
-            }
-        }
-        out[static_cast<std::size_t>(lc)] = s;
-    }
-    return out;
-}
-
-} // namespace
-
 std::vector<double> PoissonLevel::squares(const Field& f, Real shift) const {
-    return perCube(f.layout(), m_numCubes, [&](int lc) {
+    return perCubeSums(f.layout(), m_numCubes, [&](int lc) {
         const ConstFieldView v = f.view(lc);
         return [v, shift](int i, int j, int k) {
             const Real d = v(i, j, k) - shift;
@@ -402,7 +340,7 @@ std::vector<double> PoissonLevel::squares(const Field& f, Real shift) const {
 }
 
 std::vector<double> PoissonLevel::sums(const Field& f) const {
-    return perCube(f.layout(), m_numCubes, [&](int lc) {
+    return perCubeSums(f.layout(), m_numCubes, [&](int lc) {
         const ConstFieldView v = f.view(lc);
         return [v](int i, int j, int k) { return v(i, j, k); };
     });
@@ -412,11 +350,7 @@ std::vector<double> PoissonLevel::dots(const Field& a, const Field& b) const {
     if (a.layout().n != b.layout().n) {
         throw InternalError("PoissonLevel::dots: fields differ in size");
     }
-    return perCube(a.layout(), m_numCubes, [&](int lc) {
-        const ConstFieldView av = a.view(lc);
-        const ConstFieldView bv = b.view(lc);
-        return [av, bv](int i, int j, int k) { return av(i, j, k) * bv(i, j, k); };
-    });
+    return perCubeDots(a, b);
 }
 
 double PoissonLevel::globalSum(const std::vector<double>& perCubeSums) const {

@@ -3,6 +3,7 @@
 #include "core/state/CellLocation.hpp"
 #include "core/base/Error.hpp"
 #include "cube/BoundaryFill.hpp"
+#include "cube/CellLoops.hpp"
 #include "cube/CubeGrid.hpp"
 #include "cube/HaloExchanger.hpp"
 #include "cube/Partition.hpp"
@@ -52,17 +53,7 @@ double PoissonSolverBase::loadRhs(const Field& rhs) {
     // functions (all cells have the same volume).
     const double before = std::sqrt(m_fine.globalSum(m_fine.squares(m_b, 0.0)));
     const double mean = m_fine.globalSum(m_fine.sums(m_b)) / static_cast<double>(m_grid.numCells());
-    const CubeLayout& L = m_b.layout();
-    for (int lc = 0; lc < m_b.numCubes(); ++lc) {
-        const FieldView v = m_b.view(lc);
-        for (int k = 0; k < L.nz(); ++k) {
-            for (int j = 0; j < L.n; ++j) {
-                for (int i = 0; i < L.n; ++i) {
-                    v(i, j, k) -= mean;
-                }
-            }
-        }
-    }
+    subtract(m_b, mean);
     const double after = std::sqrt(m_fine.globalSum(m_fine.squares(m_b, 0.0)));
     // A constant rhs projects to rounding noise, which no solver can reduce by
     // the tolerance: that is the zero right-hand side.
@@ -130,17 +121,7 @@ PoissonStats PoissonSolverBase::solve(Field& p, const Field& rhs) {
         // Only differences of p are defined: return the zero-mean solution.
         const double mean =
             m_fine.globalSum(m_fine.sums(p)) / static_cast<double>(m_grid.numCells());
-        const CubeLayout& L = p.layout();
-        for (int lc = 0; lc < p.numCubes(); ++lc) {
-            const FieldView v = p.view(lc);
-            for (int k = 0; k < L.nz(); ++k) {
-                for (int j = 0; j < L.n; ++j) {
-                    for (int i = 0; i < L.n; ++i) {
-                        v(i, j, k) -= mean;
-                    }
-                }
-            }
-        }
+        subtract(p, mean);
     }
     m_halo.exchange(p);
     m_fill.fillScalar(p, ScalarBoundary::Pressure);

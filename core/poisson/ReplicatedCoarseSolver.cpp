@@ -1,6 +1,7 @@
 #include "core/poisson/ReplicatedCoarseSolver.hpp"
 
 #include "core/base/Error.hpp"
+#include "cube/CellLoops.hpp"
 
 #include <array>
 #include <mpi.h>
@@ -209,15 +210,9 @@ void ReplicatedCoarseSolver::setOperator(const PoissonLevel& level) {
     for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
         for (int a = 0; a < dim; ++a) {
             const ConstFieldView c = level.coupling().view(lc, a);
-            int hi[3] = {n, n, m_layout.nz()};
-            hi[a] += 1;
-            for (int k = 0; k < hi[2]; ++k) {
-                for (int j = 0; j < hi[1]; ++j) {
-                    for (int i = 0; i < hi[0]; ++i) {
-                        m_mine.push_back(c(i, j, k));
-                    }
-                }
-            }
+            forEachFace(m_layout, a, [&](int i, int j, int k) {
+                m_mine.push_back(c(i, j, k));
+            });
         }
     }
     const int perCube = dim * (n + 1) * n * (dim == 3 ? n : 1);
@@ -238,13 +233,9 @@ void ReplicatedCoarseSolver::gatherCells(const Field& f, Field& copy) {
     m_mine.clear();
     for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
         const ConstFieldView v = f.view(lc);
-        for (int k = 0; k < m_layout.nz(); ++k) {
-            for (int j = 0; j < n; ++j) {
-                for (int i = 0; i < n; ++i) {
-                    m_mine.push_back(v(i, j, k));
-                }
-            }
-        }
+        forEachCell(m_layout, [&](int i, int j, int k) {
+            m_mine.push_back(v(i, j, k));
+        });
     }
     m_gather.gather(m_mine, n * n * m_layout.nz(), m_all);
     std::vector<Real>& out = copy.data();

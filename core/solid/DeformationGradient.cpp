@@ -1,5 +1,6 @@
 #include "core/solid/DeformationGradient.hpp"
 
+#include "cube/CellLoops.hpp"
 #include "cube/Field.hpp"
 
 #include <Eigen/Dense>
@@ -43,18 +44,17 @@ void DeformationGradient::depositBody(int body, Field& weight, Field& moments) {
     m_transfer.depositToCells(particles, columns, weight, moments, body);
     // sum w V x_local - x_c sum w V = sum w V (x_p - x_c), in the depositing
     // cube's frame, for every cell it wrote (interior and ghost layer 1).
+    const int kRing = d == 3 ? 1 : 0;
+    const int ringLo[3] = {-1, -1, -kRing};
+    const int ringHi[3] = {L.n + 1, L.n + 1, L.nz() + kRing};
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
         const ConstFieldView w = static_cast<const Field&>(weight).view(cube);
         for (int a = 0; a < d; ++a) {
             const FieldView m = moments.view(cube, d + a);
-            for (int k = d == 3 ? -1 : 0; k < L.nz() + (d == 3 ? 1 : 0); ++k) {
-                for (int j = -1; j < L.n + 1; ++j) {
-                    for (int i = -1; i < L.n + 1; ++i) {
-                        const int idx[3] = {i, j, k};
-                        m(i, j, k) -= (idx[a] + 0.5) * h * w(i, j, k);
-                    }
-                }
-            }
+            forEachCellInBox(ringLo, ringHi, [&](int i, int j, int k) {
+                const int idx[3] = {i, j, k};
+                m(i, j, k) -= (idx[a] + 0.5) * h * w(i, j, k);
+            });
         }
     }
     // Deposits beyond walls belong to no particle average: accumulate drops them.
@@ -72,20 +72,16 @@ void DeformationGradient::keepHeaviestBody(int body, const Field& bodyWeight,
         const ConstFieldView from = bodyMoments.view(cube, 0);
         const FieldView to = m_moments.view(cube, 0);
         const FieldView owner = m_owner.view(cube);
-        for (int k = 0; k < L.nz(); ++k) {
-            for (int j = 0; j < L.n; ++j) {
-                for (int i = 0; i < L.n; ++i) {
-                    if (wb(i, j, k) <= w(i, j, k)) {
-                        continue;
-                    }
-                    w(i, j, k) = wb(i, j, k);
-                    owner(i, j, k) = body;
-                    for (int c = 0; c < ncomp; ++c) {
-                        (&to(i, j, k))[c * stride] = (&from(i, j, k))[c * stride];
-                    }
-                }
+        forEachCell(L, [&](int i, int j, int k) {
+            if (wb(i, j, k) <= w(i, j, k)) {
+                return;
             }
-        }
+            w(i, j, k) = wb(i, j, k);
+            owner(i, j, k) = body;
+            for (int c = 0; c < ncomp; ++c) {
+                (&to(i, j, k))[c * stride] = (&from(i, j, k))[c * stride];
+            }
+        });
     }
 }
 
@@ -134,16 +130,12 @@ void DeformationGradient::depositDisplacements() {
         const FieldView valid = m_mask.view(cube);
         for (int c = 0; c < 2 * d; ++c) {
             const FieldView m = m_moments.view(cube, c);
-            for (int k = 0; k < L.nz(); ++k) {
-                for (int j = 0; j < L.n; ++j) {
-                    for (int i = 0; i < L.n; ++i) {
-                        m(i, j, k) = w(i, j, k) > 0.0 ? m(i, j, k) / w(i, j, k) : 0.0;
-                        if (c == 0) {
-                            valid(i, j, k) = w(i, j, k) >= 0.5 * fullCell ? 1.0 : 0.0;
-                        }
-                    }
+            forEachCell(L, [&](int i, int j, int k) {
+                m(i, j, k) = w(i, j, k) > 0.0 ? m(i, j, k) / w(i, j, k) : 0.0;
+                if (c == 0) {
+                    valid(i, j, k) = w(i, j, k) >= 0.5 * fullCell ? 1.0 : 0.0;
                 }
-            }
+            });
         }
     }
     if (m_bodies > 1) {
@@ -185,63 +177,59 @@ void DeformationGradient::differenceCells(Field& nextMask) {
         for (int c = 0; c < m_dim * m_dim; ++c) {
             F[c] = m_defGrad.view(cube, c);
         }
-        for (int k = 0; k < L.nz(); ++k) {
-            for (int j = 0; j < L.n; ++j) {
-                for (int i = 0; i < L.n; ++i) {
-                    bool ok = mask(i, j, k) > 0.5;
-                    Eigen::Matrix3d Mx = Eigen::Matrix3d::Identity();
-                    Eigen::Matrix3d MD = Eigen::Matrix3d::Zero();
-                    for (int b = 0; b < d && ok; ++b) {
-                        const Axis e(b);
-                        // A neighbour counts when it is valid and holds the same
-                        // body's reference map (bodies are not differenced across).
-                        auto sameBody = [&](int ii, int jj, int kk) {
-                            return !severalBodies || owner(ii, jj, kk) == owner(i, j, k);
-                        };
-                        const bool plus = mask(i + e.di, j + e.dj, k + e.dk) > 0.5 &&
-                                          sameBody(i + e.di, j + e.dj, k + e.dk);
-                        const bool minus = mask(i - e.di, j - e.dj, k - e.dk) > 0.5 &&
-                                           sameBody(i - e.di, j - e.dj, k - e.dk);
-                        if (!plus && !minus) {
-                            ok = false;
-                            break;
-                        }
-                        // Central where both neighbours are valid, else one-sided.
-                        const int ip = plus ? 1 : 0;
-                        const int im = minus ? 1 : 0;
-                        for (int a = 0; a < d; ++a) {
-                            const Real dOffset =
-                                offset[a](i + ip * e.di, j + ip * e.dj, k + ip * e.dk) -
-                                offset[a](i - im * e.di, j - im * e.dj, k - im * e.dk);
-                            Mx(a, b) = (a == b ? (ip + im) * h : 0.0) + dOffset;
-                            MD(a, b) = disp[a](i + ip * e.di, j + ip * e.dj, k + ip * e.dk) -
-                                       disp[a](i - im * e.di, j - im * e.dj, k - im * e.dk);
-                        }
-                    }
-                    Eigen::Matrix3d cellF = Eigen::Matrix3d::Identity();
-                    if (ok) {
-                        // X = x - D, so the differences of X are M_X = M_x - M_D,
-                        // F^-1 = M_X M_x^-1 and F = M_x M_X^-1.
-                        const Eigen::Matrix3d MX = Mx - MD;
-                        const double det = leadingDeterminant(MX, d);
-                        ok = std::abs(det) > 1e-12 * std::pow(h, d);
-                        if (ok) {
-                            cellF = Mx * MX.inverse();
-                            // The mixture is incompressible: a volume change
-                            // this large is a failed reconstruction, not a strain.
-                            const double J = leadingDeterminant(cellF, d);
-                            ok = J > 1.0 / kMaxCellVolumeChange && J < kMaxCellVolumeChange;
-                        }
-                    }
-                    next(i, j, k) = ok ? 1.0 : 0.0;
-                    for (int r = 0; r < d; ++r) {
-                        for (int c = 0; c < d; ++c) {
-                            F[r * d + c](i, j, k) = ok ? cellF(r, c) : 0.0;
-                        }
-                    }
+        forEachCell(L, [&](int i, int j, int k) {
+            bool ok = mask(i, j, k) > 0.5;
+            Eigen::Matrix3d Mx = Eigen::Matrix3d::Identity();
+            Eigen::Matrix3d MD = Eigen::Matrix3d::Zero();
+            for (int b = 0; b < d && ok; ++b) {
+                const Axis e(b);
+                // A neighbour counts when it is valid and holds the same
+                // body's reference map (bodies are not differenced across).
+                auto sameBody = [&](int ii, int jj, int kk) {
+                    return !severalBodies || owner(ii, jj, kk) == owner(i, j, k);
+                };
+                const bool plus = mask(i + e.di, j + e.dj, k + e.dk) > 0.5 &&
+                                  sameBody(i + e.di, j + e.dj, k + e.dk);
+                const bool minus = mask(i - e.di, j - e.dj, k - e.dk) > 0.5 &&
+                                   sameBody(i - e.di, j - e.dj, k - e.dk);
+                if (!plus && !minus) {
+                    ok = false;
+                    break;
+                }
+                // Central where both neighbours are valid, else one-sided.
+                const int ip = plus ? 1 : 0;
+                const int im = minus ? 1 : 0;
+                for (int a = 0; a < d; ++a) {
+                    const Real dOffset =
+                        offset[a](i + ip * e.di, j + ip * e.dj, k + ip * e.dk) -
+                        offset[a](i - im * e.di, j - im * e.dj, k - im * e.dk);
+                    Mx(a, b) = (a == b ? (ip + im) * h : 0.0) + dOffset;
+                    MD(a, b) = disp[a](i + ip * e.di, j + ip * e.dj, k + ip * e.dk) -
+                               disp[a](i - im * e.di, j - im * e.dj, k - im * e.dk);
                 }
             }
-        }
+            Eigen::Matrix3d cellF = Eigen::Matrix3d::Identity();
+            if (ok) {
+                // X = x - D, so the differences of X are M_X = M_x - M_D,
+                // F^-1 = M_X M_x^-1 and F = M_x M_X^-1.
+                const Eigen::Matrix3d MX = Mx - MD;
+                const double det = leadingDeterminant(MX, d);
+                ok = std::abs(det) > 1e-12 * std::pow(h, d);
+                if (ok) {
+                    cellF = Mx * MX.inverse();
+                    // The mixture is incompressible: a volume change
+                    // this large is a failed reconstruction, not a strain.
+                    const double J = leadingDeterminant(cellF, d);
+                    ok = J > 1.0 / kMaxCellVolumeChange && J < kMaxCellVolumeChange;
+                }
+            }
+            next(i, j, k) = ok ? 1.0 : 0.0;
+            for (int r = 0; r < d; ++r) {
+                for (int c = 0; c < d; ++c) {
+                    F[r * d + c](i, j, k) = ok ? cellF(r, c) : 0.0;
+                }
+            }
+        });
     }
     std::swap(m_mask.data(), nextMask.data());
 }
@@ -333,16 +321,12 @@ void DeformationGradient::referenceMapAtCells(Field& out) const {
             const ConstFieldView disp = m_moments.view(cube, a);
             const ConstFieldView offset = m_moments.view(cube, m_dim + a);
             const FieldView X = out.view(cube, a);
-            for (int k = 0; k < L.nz(); ++k) {
-                for (int j = 0; j < L.n; ++j) {
-                    for (int i = 0; i < L.n; ++i) {
-                        const int idx[3] = {i, j, k};
-                        const Real centre = lo[a] + (idx[a] + 0.5) * h;
-                        X(i, j, k) =
-                            w(i, j, k) > 0.0 ? centre + offset(i, j, k) - disp(i, j, k) : 0.0;
-                    }
-                }
-            }
+            forEachCell(L, [&](int i, int j, int k) {
+                const int idx[3] = {i, j, k};
+                const Real centre = lo[a] + (idx[a] + 0.5) * h;
+                X(i, j, k) =
+                    w(i, j, k) > 0.0 ? centre + offset(i, j, k) - disp(i, j, k) : 0.0;
+            });
         }
     }
 }

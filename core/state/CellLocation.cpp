@@ -1,5 +1,7 @@
 #include "core/state/CellLocation.hpp"
 
+#include "cube/CellLoops.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -37,17 +39,9 @@ std::string describeWorstValue(const CubeGrid& grid, const Partition& partition,
     const bool finite = !where.found();
     double largest = 0.0;
     if (finite) {
-        const int n = grid.cellsPerCube();
-        const int nz = grid.dimension() == 3 ? n : 1;
-        for (int lc = 0; lc < partition.numMyCubes(); ++lc) {
-            for (int k = 0; k < nz; ++k) {
-                for (int j = 0; j < n; ++j) {
-                    for (int i = 0; i < n; ++i) {
-                        largest = std::max(largest, std::abs(value(lc, i, j, k)));
-                    }
-                }
-            }
-        }
+        forEachCubeCell(partition.numMyCubes(), f.layout(), [&](int lc, int i, int j, int k) {
+            largest = std::max(largest, std::abs(value(lc, i, j, k)));
+        });
         largest = comm.max(largest);
         where = findFirstCell(grid, partition, comm,
                               [&](int lc, int i, int j, int k) { return std::abs(value(lc, i, j, k)) == largest; });

@@ -3,3 +3,4 @@ cubefsi_add_mpi_test(test_halo_exchange SOURCES test_halo_exchange.cpp LIBS cube
 cubefsi_add_mpi_test(test_accumulate SOURCES test_accumulate.cpp LIBS cubefsi_cube)
 cubefsi_add_mpi_test(test_partition SOURCES test_partition.cpp LIBS cubefsi_cube)
 cubefsi_add_mpi_test(test_boundary_fill SOURCES test_boundary_fill.cpp LIBS cubefsi_cube)
+cubefsi_add_mpi_test(test_cell_loops SOURCES test_cell_loops.cpp LIBS cubefsi_cube)
