@@ -52,6 +52,8 @@ std::vector<double> perCubeDots(const Field& a, const Field& b) {
     });
 }
 
-double dot(const Comm& comm, const Field& a, const Field& b) { return comm.sumReproducible(perCubeDots(a, b)); }
+double dot(const Comm& comm, const Field& a, const Field& b) {
+    return comm.sumReproducible(perCubeDots(a, b));
+}
 
 } // namespace cubefsi

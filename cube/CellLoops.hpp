@@ -34,8 +34,7 @@ CUBEFSI_ALWAYS_INLINE void forEachCellInBox(const int lo[3], const int hi[3], Fn
 }
 
 // fn(i, j, k) for the interior cells of one cube: [0, n)^2 x [0, nz()).
-template <class Fn>
-CUBEFSI_ALWAYS_INLINE void forEachCell(const CubeLayout& L, Fn&& fn) {
+template <class Fn> CUBEFSI_ALWAYS_INLINE void forEachCell(const CubeLayout& L, Fn&& fn) {
     const int lo[3] = {0, 0, 0};
     const int hi[3] = {L.n, L.n, L.nz()};
     forEachCellInBox(lo, hi, fn);
@@ -55,8 +54,7 @@ CUBEFSI_ALWAYS_INLINE void forEachCubeCell(int numCubes, const CubeLayout& L, Fn
 // (i, j, k) lies between cells (i, j, k) - e_axis and (i, j, k), so there are
 // n + 1 faces along `axis` (both boundary faces of the cube included) and n
 // (nz() in z) across it.
-template <class Fn>
-CUBEFSI_ALWAYS_INLINE void forEachFace(const CubeLayout& L, int axis, Fn&& fn) {
+template <class Fn> CUBEFSI_ALWAYS_INLINE void forEachFace(const CubeLayout& L, int axis, Fn&& fn) {
     const Axis e(axis);
     const int lo[3] = {0, 0, 0};
     const int hi[3] = {L.n + e.di, L.n + e.dj, L.nz() + e.dk};
@@ -67,12 +65,14 @@ CUBEFSI_ALWAYS_INLINE void forEachFace(const CubeLayout& L, int axis, Fn&& fn) {
 // fields with different ghost widths; only the interior is touched).
 
 // y += a * x.
-CUBEFSI_ALWAYS_INLINE void axpy(const CubeLayout& L, const FieldView& y, Real a, const ConstFieldView& x) {
+CUBEFSI_ALWAYS_INLINE void axpy(const CubeLayout& L, const FieldView& y, Real a,
+                                const ConstFieldView& x) {
     forEachCell(L, [&](int i, int j, int k) { y(i, j, k) += a * x(i, j, k); });
 }
 
 // y = a * y + x (a = 0 copies x, except that a non-finite y stays non-finite).
-CUBEFSI_ALWAYS_INLINE void scaleAdd(const CubeLayout& L, const FieldView& y, Real a, const ConstFieldView& x) {
+CUBEFSI_ALWAYS_INLINE void scaleAdd(const CubeLayout& L, const FieldView& y, Real a,
+                                    const ConstFieldView& x) {
     forEachCell(L, [&](int i, int j, int k) { y(i, j, k) = a * y(i, j, k) + x(i, j, k); });
 }
 

@@ -18,7 +18,8 @@ namespace {
 // not communication, and is not counted.
 class HaloTiming {
 public:
-    HaloTiming(bool counted, bool isCall) : m_counted(counted), m_start(counted ? MPI_Wtime() : 0.0) {
+    HaloTiming(bool counted, bool isCall)
+        : m_counted(counted), m_start(counted ? MPI_Wtime() : 0.0) {
         if (counted && isCall) {
             ++commCounters().haloCalls;
         }
@@ -151,10 +152,10 @@ HaloExchanger::HaloExchanger(const CubeGrid& grid, const Partition& partition, c
     for (const Item& it : local) {
         const Box& g = m_ghostBox[static_cast<std::size_t>(it.offset)];
         const Box& src = m_sourceBox[static_cast<std::size_t>(it.offset)];
-        m_localCopies.push_back(LocalCopy{it, partition.localIndex(it.recvCube), partition.localIndex(it.srcCube),
-                                          g.lo[0] + sy * g.lo[1] + sz * g.lo[2],
-                                          (src.lo[0] - g.lo[0]) + sy * (src.lo[1] - g.lo[1]) +
-                                              sz * (src.lo[2] - g.lo[2])});
+        m_localCopies.push_back(LocalCopy{
+            it, partition.localIndex(it.recvCube), partition.localIndex(it.srcCube),
+            g.lo[0] + sy * g.lo[1] + sz * g.lo[2],
+            (src.lo[0] - g.lo[0]) + sy * (src.lo[1] - g.lo[1]) + sz * (src.lo[2] - g.lo[2])});
     }
     for (auto& [rank, peer] : peers) {
         auto byKey = [](const Item& a, const Item& b) {
@@ -199,8 +200,8 @@ void HaloExchanger::post(const std::vector<Field*>& fields, Direction dir) {
         const std::size_t count = values(arriving);
         p.recvBuffer.resize(count);
         m_requests.emplace_back();
-        MPI_Irecv(p.recvBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, tag, m_comm.raw(),
-                  &m_requests.back());
+        MPI_Irecv(p.recvBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, tag,
+                  m_comm.raw(), &m_requests.back());
     }
     for (Peer& p : m_peers) {
         const std::vector<Item>& leaving = dir == Direction::ToGhosts ? p.sends : p.recvs;
@@ -212,12 +213,13 @@ void HaloExchanger::post(const std::vector<Field*>& fields, Direction dir) {
         }
         m_requests.emplace_back();
         countHaloMessage(count);
-        MPI_Isend(p.sendBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, tag, m_comm.raw(),
-                  &m_requests.back());
+        MPI_Isend(p.sendBuffer.data(), static_cast<int>(count), MPI_DOUBLE, p.rank, tag,
+                  m_comm.raw(), &m_requests.back());
     }
 }
 
-void HaloExchanger::pack(const std::vector<Field*>& fields, const Item& item, Direction dir, Real*& out) const {
+void HaloExchanger::pack(const std::vector<Field*>& fields, const Item& item, Direction dir,
+                         Real*& out) const {
     const bool fromGhost = dir == Direction::FromGhosts;
     const int cube = m_partition.localIndex(fromGhost ? item.recvCube : item.srcCube);
     const Box& box = (fromGhost ? m_ghostBox : m_sourceBox)[static_cast<std::size_t>(item.offset)];
@@ -230,7 +232,8 @@ void HaloExchanger::pack(const std::vector<Field*>& fields, const Item& item, Di
 }
 
 template <HaloExchanger::Direction Dir>
-void HaloExchanger::unpack(const std::vector<Field*>& fields, const Item& item, const Real*& in) const {
+void HaloExchanger::unpack(const std::vector<Field*>& fields, const Item& item,
+                           const Real*& in) const {
     constexpr bool toGhost = Dir == Direction::ToGhosts;
     const int cube = m_partition.localIndex(toGhost ? item.recvCube : item.srcCube);
     const Box& box = (toGhost ? m_ghostBox : m_sourceBox)[static_cast<std::size_t>(item.offset)];
@@ -249,7 +252,7 @@ void HaloExchanger::unpack(const std::vector<Field*>& fields, const Item& item, 
 }
 
 template <HaloExchanger::Direction Dir>
-void HaloExchanger::copyLocal(const std::vector<Field*>& fields, const LocalCopy& local) const {
+void HaloExchanger::copyLocal(Field& f, int comp, const LocalCopy& local) const {
     constexpr bool toGhost = Dir == Direction::ToGhosts;
     const Box& g = m_ghostBox[static_cast<std::size_t>(local.item.offset)];
     const int nx = g.hi[0] - g.lo[0];
@@ -257,24 +260,20 @@ void HaloExchanger::copyLocal(const std::vector<Field*>& fields, const LocalCopy
     const int nz = g.hi[2] - g.lo[2];
     const std::ptrdiff_t sy = m_layout.sy();
     const std::ptrdiff_t sz = m_layout.sz();
-    // Row copies within each field's storage, ghost rows paired with source rows.
-    for (Field* f : fields) {
-        for (int c = 0; c < f->numComponents(); ++c) {
-            Real* ghost = f->view(local.recv, c).origin + local.start;
-            Real* source = f->view(local.src, c).origin + local.start + local.shift;
-            Real* to = toGhost ? ghost : source;
-            const Real* from = toGhost ? source : ghost;
-            for (int k = 0; k < nz; ++k) {
-                for (int j = 0; j < ny; ++j) {
-                    Real* t = to + j * sy + k * sz;
-                    const Real* s = from + j * sy + k * sz;
-                    for (int i = 0; i < nx; ++i) {
-                        if constexpr (toGhost) {
-                            t[i] = s[i];
-                        } else {
-                            t[i] += s[i];
-                        }
-                    }
+    // Row copies within the field's storage, ghost rows paired with source rows.
+    Real* ghost = f.view(local.recv, comp).origin + local.start;
+    Real* source = f.view(local.src, comp).origin + local.start + local.shift;
+    Real* to = toGhost ? ghost : source;
+    const Real* from = toGhost ? source : ghost;
+    for (int k = 0; k < nz; ++k) {
+        for (int j = 0; j < ny; ++j) {
+            Real* t = to + j * sy + k * sz;
+            const Real* s = from + j * sy + k * sz;
+            for (int i = 0; i < nx; ++i) {
+                if constexpr (toGhost) {
+                    t[i] = s[i];
+                } else {
+                    t[i] += s[i];
                 }
             }
         }
@@ -290,8 +289,12 @@ void HaloExchanger::start(const std::vector<Field*>& fields) {
     m_inFlight = fields;
     m_requests.clear();
     post(fields, Direction::ToGhosts);
-    for (const LocalCopy& local : m_localCopies) {
-        copyLocal<Direction::ToGhosts>(fields, local);
+    for (Field* f : fields) {
+        for (int c = 0; c < f->numComponents(); ++c) {
+            for (const LocalCopy& local : m_localCopies) {
+                copyLocal<Direction::ToGhosts>(*f, c, local);
+            }
+        }
     }
 }
 
@@ -349,7 +352,11 @@ void HaloExchanger::accumulate(const std::vector<Field*>& fields) {
     });
     for (const Contribution& contribution : all) {
         if (contribution.local != nullptr) {
-            copyLocal<Direction::FromGhosts>(fields, *contribution.local);
+            for (Field* f : fields) {
+                for (int c = 0; c < f->numComponents(); ++c) {
+                    copyLocal<Direction::FromGhosts>(*f, c, *contribution.local);
+                }
+            }
         } else {
             const Real* in = contribution.remote;
             unpack<Direction::FromGhosts>(fields, *contribution.item, in);

@@ -12,7 +12,6 @@
 // exchanger's layout.
 #pragma once
 
-
 #include "core/base/Comm.hpp"
 #include "cube/CubeGrid.hpp"
 #include "cube/Field.hpp"
@@ -61,9 +60,9 @@ private:
     };
     // One ghost region of one receiving cube, filled from one source cube.
     struct Item {
-        int recvCube;  // global id of the cube whose ghosts are filled
-        int offset;    // index into grid.offsets(): direction from recvCube to srcCube
-        int srcCube;   // global id
+        int recvCube; // global id of the cube whose ghosts are filled
+        int offset;   // index into grid.offsets(): direction from recvCube to srcCube
+        int srcCube;  // global id
     };
     struct Peer {
         int rank;
@@ -103,20 +102,20 @@ private:
     // (ToGhosts) or adds them (FromGhosts).
     template <Direction Dir>
     void unpack(const std::vector<Field*>& fields, const Item& item, const Real*& in) const;
-    // The same for a same-rank item, read straight from the other cube.
-    template <Direction Dir>
-    void copyLocal(const std::vector<Field*>& fields, const LocalCopy& local) const;
+    // The same for one component of a same-rank item, read straight from the
+    // other cube.
+    template <Direction Dir> void copyLocal(Field& f, int comp, const LocalCopy& local) const;
 
     const CubeGrid& m_grid;
     const Partition& m_partition;
-    Comm m_comm; // a duplicate owned by this plan
+    Comm m_comm;    // a duplicate owned by this plan
     bool m_counted; // in commCounters(): not for a private (MPI_COMM_SELF) plan
     CubeLayout m_layout;
     int m_width;
-    std::vector<Box> m_ghostBox;  // per offset: ghost cells of the receiver
-    std::vector<Box> m_sourceBox; // per offset: interior cells of the source
+    std::vector<Box> m_ghostBox;          // per offset: ghost cells of the receiver
+    std::vector<Box> m_sourceBox;         // per offset: interior cells of the source
     std::vector<LocalCopy> m_localCopies; // items with both cubes mine
-    std::vector<Peer> m_peers;    // sorted by rank
+    std::vector<Peer> m_peers;            // sorted by rank
     std::vector<MPI_Request> m_requests;
     std::vector<Field*> m_inFlight;
 };

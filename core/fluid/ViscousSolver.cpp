@@ -1,7 +1,7 @@
 #include "core/fluid/ViscousSolver.hpp"
 
-#include "core/state/CellLocation.hpp"
 #include "core/base/Error.hpp"
+#include "core/state/CellLocation.hpp"
 #include "cube/BoundaryFill.hpp"
 #include "cube/CellLoops.hpp"
 #include "cube/CubeGrid.hpp"

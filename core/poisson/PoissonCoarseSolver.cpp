@@ -1,9 +1,9 @@
 #include "core/poisson/PoissonCoarseSolver.hpp"
 
-#include "core/poisson/PoissonLevel.hpp"
 #include "core/base/Error.hpp"
-#include "cube/CellLoops.hpp"
+#include "core/poisson/PoissonLevel.hpp"
 #include "cube/BoundaryFill.hpp"
+#include "cube/CellLoops.hpp"
 #include "cube/CubeGrid.hpp"
 #include "cube/Field.hpp"
 #include "cube/Partition.hpp"
@@ -136,9 +136,7 @@ void PoissonCoarseSolver::solve(const Field& b, Field& x) const {
     mine.reserve(static_cast<std::size_t>(m_partition.numMyCubes() * m_cells));
     for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
         const ConstFieldView v = b.view(lc);
-        forEachCell(b.layout(), [&](int i, int j, int k) {
-            mine.push_back(v(i, j, k));
-        });
+        forEachCell(b.layout(), [&](int i, int j, int k) { mine.push_back(v(i, j, k)); });
     }
     std::vector<double> all;
     m_gather.gather(mine, m_cells, all);

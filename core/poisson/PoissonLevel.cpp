@@ -60,10 +60,12 @@ void relaxCube(const FieldView& x, const ConstFieldView& b, const ConstFieldView
 
 // Calls out(i, j, k, (A x)_ijk) for every interior cell, in k, j, i order.
 template <int D, class Out>
-void applyCube(const CubeLayout& L, const ConstFieldView& x, const ConstFieldView& cx, const ConstFieldView& cy,
-               const ConstFieldView& cz, const ConstFieldView& diag, Real invH2, Out&& out) {
+void applyCube(const CubeLayout& L, const ConstFieldView& x, const ConstFieldView& cx,
+               const ConstFieldView& cy, const ConstFieldView& cz, const ConstFieldView& diag,
+               Real invH2, Out&& out) {
     forEachCell(L, [&](int i, int j, int k) {
-        out(i, j, k, (neighbourSum<D>(x, cx, cy, cz, i, j, k) - diag(i, j, k) * x(i, j, k)) * invH2);
+        out(i, j, k,
+            (neighbourSum<D>(x, cx, cy, cz, i, j, k) - diag(i, j, k) * x(i, j, k)) * invH2);
     });
 }
 
@@ -269,14 +271,15 @@ namespace {
 
 // Runs applyCube<D> on every local cube with a per-cube output functor maker.
 template <class MakeOut>
-void forEachApplied(const CubeLayout& L, int numCubes, Real invH2, const Field& x, const Field& coupling,
-                    const Field& diagonal, MakeOut&& makeOut) {
+void forEachApplied(const CubeLayout& L, int numCubes, Real invH2, const Field& x,
+                    const Field& coupling, const Field& diagonal, MakeOut&& makeOut) {
     for (int lc = 0; lc < numCubes; ++lc) {
         const ConstFieldView cx = coupling.view(lc, 0);
         const ConstFieldView cy = coupling.view(lc, 1);
         auto out = makeOut(lc);
         if (L.dim == 3) {
-            applyCube<3>(L, x.view(lc), cx, cy, coupling.view(lc, 2), diagonal.view(lc), invH2, out);
+            applyCube<3>(L, x.view(lc), cx, cy, coupling.view(lc, 2), diagonal.view(lc), invH2,
+                         out);
         } else {
             applyCube<2>(L, x.view(lc), cx, cy, cy, diagonal.view(lc), invH2, out);
         }
@@ -290,12 +293,11 @@ void PoissonLevel::residual(const Field& x, const Field& b, Field& r) const {
     if (!(b.layout() == r.layout()) || b.layout().n != n()) {
         throw InternalError("PoissonLevel::residual: b and r must share a layout with n cells");
     }
-    forEachApplied(
-        m_layout, m_numCubes, 1.0 / (m_h * m_h), x, m_coupling, m_diagonal, [&](int lc) {
-            const ConstFieldView bv = b.view(lc);
-            const FieldView rv = r.view(lc);
-            return [bv, rv](int i, int j, int k, Real ax) { rv(i, j, k) = bv(i, j, k) - ax; };
-        });
+    forEachApplied(m_layout, m_numCubes, 1.0 / (m_h * m_h), x, m_coupling, m_diagonal, [&](int lc) {
+        const ConstFieldView bv = b.view(lc);
+        const FieldView rv = r.view(lc);
+        return [bv, rv](int i, int j, int k, Real ax) { rv(i, j, k) = bv(i, j, k) - ax; };
+    });
 }
 
 void PoissonLevel::apply(const Field& x, Field& q) const {
@@ -303,11 +305,10 @@ void PoissonLevel::apply(const Field& x, Field& q) const {
     if (q.layout().n != n() || q.layout().dim != dim()) {
         throw InternalError("PoissonLevel::apply: q must have n cells");
     }
-    forEachApplied(m_layout, m_numCubes, 1.0 / (m_h * m_h), x, m_coupling, m_diagonal,
-                   [&](int lc) {
-                       const FieldView qv = q.view(lc);
-                       return [qv](int i, int j, int k, Real ax) { qv(i, j, k) = ax; };
-                   });
+    forEachApplied(m_layout, m_numCubes, 1.0 / (m_h * m_h), x, m_coupling, m_diagonal, [&](int lc) {
+        const FieldView qv = q.view(lc);
+        return [qv](int i, int j, int k, Real ax) { qv(i, j, k) = ax; };
+    });
 }
 
 std::vector<double> PoissonLevel::residualSquares(const Field& x, const Field& b,
@@ -317,15 +318,14 @@ std::vector<double> PoissonLevel::residualSquares(const Field& x, const Field& b
         throw InternalError("PoissonLevel::residualSquares: b must have n cells");
     }
     std::vector<double> out(static_cast<std::size_t>(m_numCubes), 0.0);
-    forEachApplied(m_layout, m_numCubes, 1.0 / (m_h * m_h), x, m_coupling, m_diagonal,
-                   [&](int lc) {
-                       const ConstFieldView bv = b.view(lc);
-                       double* acc = &out[static_cast<std::size_t>(lc)];
-                       return [bv, acc, shift](int i, int j, int k, Real ax) {
-                           const Real r = bv(i, j, k) - shift - ax;
-                           *acc += r * r;
-                       };
-                   });
+    forEachApplied(m_layout, m_numCubes, 1.0 / (m_h * m_h), x, m_coupling, m_diagonal, [&](int lc) {
+        const ConstFieldView bv = b.view(lc);
+        double* acc = &out[static_cast<std::size_t>(lc)];
+        return [bv, acc, shift](int i, int j, int k, Real ax) {
+            const Real r = bv(i, j, k) - shift - ax;
+            *acc += r * r;
+        };
+    });
     return out;
 }
 

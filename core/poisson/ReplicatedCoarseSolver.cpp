@@ -210,9 +210,7 @@ void ReplicatedCoarseSolver::setOperator(const PoissonLevel& level) {
     for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
         for (int a = 0; a < dim; ++a) {
             const ConstFieldView c = level.coupling().view(lc, a);
-            forEachFace(m_layout, a, [&](int i, int j, int k) {
-                m_mine.push_back(c(i, j, k));
-            });
+            forEachFace(m_layout, a, [&](int i, int j, int k) { m_mine.push_back(c(i, j, k)); });
         }
     }
     const int perCube = dim * (n + 1) * n * (dim == 3 ? n : 1);
@@ -233,9 +231,7 @@ void ReplicatedCoarseSolver::gatherCells(const Field& f, Field& copy) {
     m_mine.clear();
     for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
         const ConstFieldView v = f.view(lc);
-        forEachCell(m_layout, [&](int i, int j, int k) {
-            m_mine.push_back(v(i, j, k));
-        });
+        forEachCell(m_layout, [&](int i, int j, int k) { m_mine.push_back(v(i, j, k)); });
     }
     m_gather.gather(m_mine, n * n * m_layout.nz(), m_all);
     std::vector<Real>& out = copy.data();

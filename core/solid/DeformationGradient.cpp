@@ -200,9 +200,8 @@ void DeformationGradient::differenceCells(Field& nextMask) {
                 const int ip = plus ? 1 : 0;
                 const int im = minus ? 1 : 0;
                 for (int a = 0; a < d; ++a) {
-                    const Real dOffset =
-                        offset[a](i + ip * e.di, j + ip * e.dj, k + ip * e.dk) -
-                        offset[a](i - im * e.di, j - im * e.dj, k - im * e.dk);
+                    const Real dOffset = offset[a](i + ip * e.di, j + ip * e.dj, k + ip * e.dk) -
+                                         offset[a](i - im * e.di, j - im * e.dj, k - im * e.dk);
                     Mx(a, b) = (a == b ? (ip + im) * h : 0.0) + dOffset;
                     MD(a, b) = disp[a](i + ip * e.di, j + ip * e.dj, k + ip * e.dk) -
                                disp[a](i - im * e.di, j - im * e.dj, k - im * e.dk);
@@ -324,8 +323,7 @@ void DeformationGradient::referenceMapAtCells(Field& out) const {
             forEachCell(L, [&](int i, int j, int k) {
                 const int idx[3] = {i, j, k};
                 const Real centre = lo[a] + (idx[a] + 0.5) * h;
-                X(i, j, k) =
-                    w(i, j, k) > 0.0 ? centre + offset(i, j, k) - disp(i, j, k) : 0.0;
+                X(i, j, k) = w(i, j, k) > 0.0 ? centre + offset(i, j, k) - disp(i, j, k) : 0.0;
             });
         }
     }

@@ -43,7 +43,8 @@ Real sample(int cube, int i, int j, int k, int salt) {
 
 } // namespace
 
-TEST_CASE("forEachCell visits every interior cell once, k outermost, i innermost and contiguous", "[cube]") {
+TEST_CASE("forEachCell visits every interior cell once, k outermost, i innermost and contiguous",
+          "[cube]") {
     for (const CubeLayout L : {CubeLayout{2, 5, 2}, CubeLayout{3, 4, 1}, CubeLayout{3, 3, 2}}) {
         INFO("dim " << L.dim << " n " << L.n << " ghost " << L.ghost);
         std::vector<Index> seen;
@@ -72,8 +73,9 @@ TEST_CASE("forEachCell visits every interior cell once, k outermost, i innermost
     }
 }
 
-TEST_CASE("forEachFace visits the n+1 faces along the axis and n across it, once each, in k/j/i order",
-          "[cube]") {
+TEST_CASE(
+    "forEachFace visits the n+1 faces along the axis and n across it, once each, in k/j/i order",
+    "[cube]") {
     for (const CubeLayout L : {CubeLayout{2, 4, 1}, CubeLayout{3, 3, 2}}) {
         for (int axis = 0; axis < L.dim; ++axis) {
             INFO("dim " << L.dim << " axis " << axis);
@@ -83,7 +85,8 @@ TEST_CASE("forEachFace visits the n+1 faces along the axis and n across it, once
             hi[axis] += 1;
             CHECK(seen == nestOrder(hi));
             CHECK(std::set<Index>(seen.begin(), seen.end()).size() == seen.size());
-            const std::size_t across = L.dim == 3 ? static_cast<std::size_t>(L.n * L.n) : static_cast<std::size_t>(L.n);
+            const std::size_t across =
+                L.dim == 3 ? static_cast<std::size_t>(L.n * L.n) : static_cast<std::size_t>(L.n);
             CHECK(seen.size() == static_cast<std::size_t>(L.n + 1) * across);
         }
     }
@@ -114,8 +117,9 @@ TEST_CASE("forEachCellInBox and forEachCubeCell follow the same order", "[cube]"
     CHECK(cells[9] == std::array<int, 4>{1, 0, 0, 0});
 }
 
-TEST_CASE("axpy, scaleAdd, subtract and dot match the formulas on the interior and leave ghosts alone",
-          "[cube]") {
+TEST_CASE(
+    "axpy, scaleAdd, subtract and dot match the formulas on the interior and leave ghosts alone",
+    "[cube]") {
     for (const int dim : {2, 3}) {
         INFO("dim " << dim);
         const CubeLayout Ly{dim, 4, 2};
@@ -160,7 +164,8 @@ TEST_CASE("axpy, scaleAdd, subtract and dot match the formulas on the interior a
             const int lo[3] = {-Ly.ghost, -Ly.ghost, -Ly.gz()};
             const int hi[3] = {Ly.n + Ly.ghost, Ly.n + Ly.ghost, Ly.nz() + Ly.gz()};
             forEachCellInBox(lo, hi, [&](int i, int j, int k) {
-                const bool interior = i >= 0 && i < Ly.n && j >= 0 && j < Ly.n && k >= 0 && k < Ly.nz();
+                const bool interior =
+                    i >= 0 && i < Ly.n && j >= 0 && j < Ly.n && k >= 0 && k < Ly.nz();
                 if (!interior) {
                     ghostsChanged += y.view(lc)(i, j, k) != y0.view(lc)(i, j, k) ? 1 : 0;
                 }
@@ -220,7 +225,8 @@ TEST_CASE("dot has the same bits on any number of ranks", "[cube][mpi]") {
             double partial = 0.0;
             forEachCell(L, [&](int i, int j, int k) {
                 partial += sample(cube, i, j, k, 0) * sample(cube, i, j, k, 5);
-                hand += static_cast<long double>(sample(cube, i, j, k, 0)) * sample(cube, i, j, k, 5);
+                hand +=
+                    static_cast<long double>(sample(cube, i, j, k, 0)) * sample(cube, i, j, k, 5);
             });
             exact.add(partial);
         }
