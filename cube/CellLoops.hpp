@@ -86,7 +86,7 @@ CUBEFSI_ALWAYS_INLINE void subtract(const CubeLayout& L, const FieldView& y, Rea
     forEachCell(L, [&](int i, int j, int k) { y(i, j, k) -= c; });
 }
 
-// Whole-field forms over a rank's cubes (component 0 unless given). The two
+// Whole-field forms over a rank's cubes, on component 0. The two
 // fields must have the same dim, n and number of cubes; ghosts may differ.
 void axpy(Field& y, Real a, const Field& x);
 void scaleAdd(Field& y, Real a, const Field& x);

@@ -347,9 +347,6 @@ std::vector<double> PoissonLevel::sums(const Field& f) const {
 }
 
 std::vector<double> PoissonLevel::dots(const Field& a, const Field& b) const {
-    if (a.layout().n != b.layout().n) {
-        throw InternalError("PoissonLevel::dots: fields differ in size");
-    }
     return perCubeDots(a, b);
 }
 
