@@ -1,11 +1,11 @@
 #include "core/Simulation.hpp"
 
-#include "core/poisson/PoissonFactory.hpp"
-
-#include "core/fluid/ExactSolutions.hpp"
-#include "core/state/MeshSetup.hpp"
 #include "core/TimeStepControl.hpp"
 #include "core/base/Error.hpp"
+#include "core/fluid/ExactSolutions.hpp"
+#include "core/poisson/PoissonFactory.hpp"
+#include "core/state/MeshSetup.hpp"
+#include "cube/CellLoops.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -137,17 +137,12 @@ void Simulation::fillVelocity(const std::function<Vec3(const Vec3&)>& f) {
     const Real h = s.grid().dx();
     for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
         const Vec3 lo = s.grid().cubeLo(s.partition().myCubes()[static_cast<std::size_t>(cube)]);
-        for (int k = 0; k < L.nz(); ++k) {
-            for (int j = 0; j < L.n; ++j) {
-                for (int i = 0; i < L.n; ++i) {
-                    const Vec3 x = lo + h * Vec3(i + 0.5, j + 0.5, L.dim == 3 ? k + 0.5 : 0.0);
-                    const Vec3 u = f(x);
-                    for (int a = 0; a < L.dim; ++a) {
-                        s.velocity.view(cube, a)(i, j, k) = u[a];
-                    }
-                }
+        forEachCell(L, [&](int i, int j, int k) {
+            const Vec3 u = f(lo + h * Vec3(i + 0.5, j + 0.5, L.dim == 3 ? k + 0.5 : 0.0));
+            for (int a = 0; a < L.dim; ++a) {
+                s.velocity.view(cube, a)(i, j, k) = u[a];
             }
-        }
+        });
     }
 }
 
@@ -346,13 +341,7 @@ double Simulation::kineticEnergy() const {
         double e = 0.0;
         for (int a = 0; a < L.dim; ++a) {
             const ConstFieldView u = s.velocity.view(cube, a);
-            for (int k = 0; k < L.nz(); ++k) {
-                for (int j = 0; j < L.n; ++j) {
-                    for (int i = 0; i < L.n; ++i) {
-                        e += 0.5 * rho(i, j, k) * u(i, j, k) * u(i, j, k);
-                    }
-                }
-            }
+            forEachCell(L, [&](int i, int j, int k) { e += 0.5 * rho(i, j, k) * u(i, j, k) * u(i, j, k); });
         }
         perCube[static_cast<std::size_t>(cube)] = e * cell;
     }

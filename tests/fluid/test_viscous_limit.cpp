@@ -139,7 +139,7 @@ TEST_CASE("Crank-Nicolson viscosity: constant mu has no viscous time-step bound"
         // The bounds of the amplitude after 200 steps, twice the larger of the
         // 2D and 3D measurements (1.9e-15 / 5.9e-15, 2.1e-11 / 2.1e-13,
         // 8.5e-8 / 9.9e-8).
-        for (const auto [factor, bound] : {std::pair{1.0, 1.2e-14}, std::pair{8.0, 5e-11}, std::pair{128.0, 2e-7}}) {
+        for (const auto& [factor, bound] : {std::pair{1.0, 1.2e-14}, std::pair{8.0, 5e-11}, std::pair{128.0, 2e-7}}) {
             INFO("factor " << factor);
             const double amplitude = noiseAmplitude(dim, factor, 200, comm);
             if (comm.isRoot()) {
