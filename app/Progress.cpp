@@ -29,9 +29,6 @@ ProgressPrinter::ProgressPrinter(std::ostream& out, const Simulation& simulation
       m_firstTime(simulation.state().time) {}
 
 void ProgressPrinter::afterStep(const StepReport& r, double wall, bool force) {
-    if (m_quiet) {
-        return;
-    }
     const SimulationState& s = m_simulation.state();
     const CaseConfig& config = m_simulation.config();
     if (r.rebalance) {
@@ -42,6 +39,9 @@ void ProgressPrinter::afterStep(const StepReport& r, double wall, bool force) {
              << b.cellImbalanceBefore << " -> " << b.cellImbalanceAfter << ", " << b.cubesMoved
              << " cubes moved, " << b.seconds << " s\n";
         m_out << line.str() << std::flush;
+    }
+    if (m_quiet) {
+        return; // a rebalance is reported even then: it changes what the run costs
     }
     const long long every = std::max(1LL, config.monitors.progressEvery);
     if (!force && s.step % every != 0) {

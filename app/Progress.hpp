@@ -19,8 +19,8 @@ void printStages(std::ostream& out, const Simulation& simulation);
 
 class ProgressPrinter {
 public:
-    // quiet: print nothing. The ETA comes from whichever limit (t_end or
-    // time.max_steps) ends the run first, counted from the simulation's state now.
+    // quiet: no progress lines (rebalances are still reported). The ETA comes from whichever limit
+    // (t_end or time.max_steps) ends the run first, counted from the simulation's state now.
     ProgressPrinter(std::ostream& out, const Simulation& simulation, bool quiet);
 
     // After each step, with run()'s wall seconds. Collective (max |div| and
