@@ -7,13 +7,8 @@
 #   - a few keys of each kind appear with their type, default and range.
 #   test_case_reference.sh path/to/cubefsi
 set -uo pipefail
-exe=$1
-source "$(dirname "${BASH_SOURCE[0]}")/../../scripts/env.sh"
-doc="$CUBEFSI_ROOT/docs/case-reference.md"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "${BASH_SOURCE[0]}")/../support/test_lib.sh" "$1"
+doc="$root/docs/case-reference.md"
 
 # shellcheck disable=SC2046
 mpirun $(cubefsi_mpirun_flags 1) "$exe" --case-reference >"$work/generated.md" 2>"$work/stderr"
@@ -46,5 +41,4 @@ out=$(mpirun $(cubefsi_mpirun_flags 2) "$exe" --case-reference 2>&1)
 n=$(grep -c '^# Case file reference' <<<"$out")
 [ "$n" -eq 1 ] || fail "at 2 ranks the reference was printed $n times"
 
-[ "$failures" -eq 0 ] && echo "case_reference: all checks passed"
-exit $((failures > 0))
+finish "case_reference: all checks passed"

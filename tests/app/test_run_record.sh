@@ -4,24 +4,7 @@
 # signal stop, read back with python3's json module.
 #   test_run_record.sh path/to/cubefsi
 set -uo pipefail
-exe=$1
-source "$(dirname "${BASH_SOURCE[0]}")/../../scripts/env.sh"
-cases="$CUBEFSI_ROOT/cases"
-py=${CUBEFSI_PYTHON:-python3}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work" || exit 1
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-
-# run NP ARGS... -> output in $out, status in $rc
-run() {
-  local np=$1
-  shift
-  # shellcheck disable=SC2046
-  out=$(mpirun $(cubefsi_mpirun_flags "$np") "$exe" "$@" 2>&1)
-  rc=$?
-}
+source "$(dirname "${BASH_SOURCE[0]}")/../support/test_lib.sh" "$1"
 
 # check DIR NP STATUS: the records' fields, ranks, status and the timing sums.
 check() {
@@ -109,8 +92,4 @@ run 2 "$cases/cavity2d_re100.yaml" --quiet --set mesh.cells_per_cube=8 --set out
 "$py" -c 'import json, sys; r = json.load(open("sig/run.json")); sys.exit(r["status"] != "finished" or r["start_step"] <= 0 or "checkpoint_" not in (r["restart_from"] or ""))' ||
   fail "restart: run.json: $(head -14 sig/run.json 2>&1)"
 
-if [ "$failures" -gt 0 ]; then
-  echo "$failures failure(s)"
-  exit 1
-fi
-echo "run records: all checks passed"
+finish "run records: all checks passed"

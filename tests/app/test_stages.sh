@@ -5,14 +5,7 @@
 # stage, in the same order, whose seconds add up to no more than the loop.
 #   test_stages.sh path/to/cubefsi
 set -uo pipefail
-exe=$1
-source "$(dirname "${BASH_SOURCE[0]}")/../../scripts/env.sh"
-cases="$CUBEFSI_ROOT/cases"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work" || exit 1
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "${BASH_SOURCE[0]}")/../support/test_lib.sh" "$1"
 
 solid_stages="particle velocity (v^n at x^n) -> predictor (u*, Rhie-Chow U*_f) -> pressure Poisson -> velocity correction -> particle move (AB2) -> particle migration -> X to cells -> F^-1 = dX/dx, F -> sigma on particles -> stress and phi to the mesh"
 fluid_stages="predictor (u*, Rhie-Chow U*_f) -> pressure Poisson -> velocity correction"
@@ -34,10 +27,8 @@ assert sum(seconds[s] for s in stages) <= 0.002 * len(stages) + 1.01 * seconds["
 check() {
   local np=$1 case=$2 stages=$3
   shift 3
-  local out
-  # shellcheck disable=SC2046
-  out=$(mpirun $(cubefsi_mpirun_flags "$np") "$exe" "$cases/$case" --set output.directory="$work/$case-$np" "$@" 2>&1) ||
-    { fail "$case at $np ranks: exit $?"; echo "$out" | tail -5; return; }
+  run "$np" "$cases/$case" --set output.directory="$work/$case-$np" "$@"
+  [ "$rc" -eq 0 ] || { fail "$case at $np ranks: exit $rc"; echo "$out" | tail -5; return; }
   local printed
   printed=$(grep '^step stages: ' <<<"$out" | sed 's/^step stages: //')
   [ "$printed" = "$stages" ] || fail "$case at $np ranks: stages printed as '$printed', expected '$stages'"
@@ -51,8 +42,4 @@ for np in 1 3; do
   check "$np" cavity2d_re100.yaml "$fluid_stages" --set mesh.cubes="[4,4]" --set mesh.cells_per_cube=8 --set time.max_steps=10
 done
 
-if [ "$failures" -gt 0 ]; then
-  echo "$failures failure(s)"
-  exit 1
-fi
-echo "stages: all checks passed"
+finish "stages: all checks passed"
