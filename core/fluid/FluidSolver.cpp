@@ -2,6 +2,7 @@
 
 #include "core/base/Ab2.hpp"
 #include "core/base/Error.hpp"
+#include "cube/CellLoops.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -245,30 +246,22 @@ void FluidSolver::predictCells(double dt, ViscousStats& viscous) {
             const ConstFieldView af = static_cast<const Field&>(m_faceAccel).view(cube, m);
             const FieldView us = m_predicted.view(cube, m);
             if (!implicit) {
-                for (int k = 0; k < L.nz(); ++k) {
-                    for (int j = 0; j < L.n; ++j) {
-                        for (int i = 0; i < L.n; ++i) {
-                            const Real cellAccel = 0.5 * (af(i, j, k) + af(i + e.di, j + e.dj, k + e.dk));
-                            us(i, j, k) = u(i, j, k) + dt / rho(i, j, k) * (b0 * r(i, j, k) - b1 * rPrev(i, j, k)) +
-                                          dt * cellAccel;
-                        }
-                    }
-                }
+                forEachCell(L, [&](int i, int j, int k) {
+                    const Real cellAccel = 0.5 * (af(i, j, k) + af(i + e.di, j + e.dj, k + e.dk));
+                    us(i, j, k) = u(i, j, k) + dt / rho(i, j, k) * (b0 * r(i, j, k) - b1 * rPrev(i, j, k)) +
+                                  dt * cellAccel;
+                });
                 continue;
             }
             // Crank-Nicolson: (rho/dt) u* - theta D u* = (rho/dt) u^n + AB2(R) + (1 - theta) D u^n
             // + rho a_c(p^n), overwriting D u^n with that right-hand side.
             const FieldView rhs = m_viscousWork.view(cube, m);
-            for (int k = 0; k < L.nz(); ++k) {
-                for (int j = 0; j < L.n; ++j) {
-                    for (int i = 0; i < L.n; ++i) {
-                        const Real cellAccel = 0.5 * (af(i, j, k) + af(i + e.di, j + e.dj, k + e.dk));
-                        const Real advance = b0 * r(i, j, k) - b1 * rPrev(i, j, k) + rho(i, j, k) * cellAccel;
-                        us(i, j, k) = u(i, j, k) + dt / rho(i, j, k) * (advance + guessViscous * rhs(i, j, k));
-                        rhs(i, j, k) = rho(i, j, k) / dt * u(i, j, k) + advance + explicitViscous * rhs(i, j, k);
-                    }
-                }
-            }
+            forEachCell(L, [&](int i, int j, int k) {
+                const Real cellAccel = 0.5 * (af(i, j, k) + af(i + e.di, j + e.dj, k + e.dk));
+                const Real advance = b0 * r(i, j, k) - b1 * rPrev(i, j, k) + rho(i, j, k) * cellAccel;
+                us(i, j, k) = u(i, j, k) + dt / rho(i, j, k) * (advance + guessViscous * rhs(i, j, k));
+                rhs(i, j, k) = rho(i, j, k) / dt * u(i, j, k) + advance + explicitViscous * rhs(i, j, k);
+            });
         }
     }
     std::swap(m_rhs.data(), m_state.momentumRhsPrev.data());
@@ -365,19 +358,15 @@ void FluidSolver::faceDivergence(const Field& faces, Real scale, Field& out) con
     const CubeLayout& L = m_state.layout();
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
         const FieldView rhs = out.view(cube);
-        for (int k = 0; k < L.nz(); ++k) {
-            for (int j = 0; j < L.n; ++j) {
-                for (int i = 0; i < L.n; ++i) {
-                    Real div = 0.0;
-                    for (int a = 0; a < L.dim; ++a) {
-                        const Axis e(a);
-                        const ConstFieldView uf = faces.view(cube, a);
-                        div += uf(i + e.di, j + e.dj, k + e.dk) - uf(i, j, k);
-                    }
-                    rhs(i, j, k) = div * scale;
-                }
+        forEachCell(L, [&](int i, int j, int k) {
+            Real div = 0.0;
+            for (int a = 0; a < L.dim; ++a) {
+                const Axis e(a);
+                const ConstFieldView uf = faces.view(cube, a);
+                div += uf(i + e.di, j + e.dj, k + e.dk) - uf(i, j, k);
             }
-        }
+            rhs(i, j, k) = div * scale;
+        });
     }
 }
 
@@ -442,15 +431,11 @@ void FluidSolver::correct(double dt, const Vec3& gravity) {
             const ConstFieldView oldA = static_cast<const Field&>(m_faceAccel).view(cube, a);
             const ConstFieldView newA = static_cast<const Field&>(m_faceAccelNew).view(cube, a);
             const FieldView u = m_state.velocity.view(cube, a);
-            for (int k = 0; k < L.nz(); ++k) {
-                for (int j = 0; j < L.n; ++j) {
-                    for (int i = 0; i < L.n; ++i) {
-                        const int ri = i + e.di, rj = j + e.dj, rk = k + e.dk;
-                        u(i, j, k) = us(i, j, k) + 0.5 * dt * (newA(i, j, k) + newA(ri, rj, rk) - oldA(i, j, k) -
-                                                               oldA(ri, rj, rk));
-                    }
-                }
-            }
+            forEachCell(L, [&](int i, int j, int k) {
+                const int ri = i + e.di, rj = j + e.dj, rk = k + e.dk;
+                u(i, j, k) = us(i, j, k) + 0.5 * dt * (newA(i, j, k) + newA(ri, rj, rk) - oldA(i, j, k) -
+                                                       oldA(ri, rj, rk));
+            });
         }
     }
     m_halo.exchange(m_state.velocity);
@@ -462,19 +447,15 @@ double FluidSolver::maxFaceDivergence() const {
     const Real invH = 1.0 / m_state.grid().dx();
     Real worst = 0.0;
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        for (int k = 0; k < L.nz(); ++k) {
-            for (int j = 0; j < L.n; ++j) {
-                for (int i = 0; i < L.n; ++i) {
-                    Real div = 0.0;
-                    for (int a = 0; a < L.dim; ++a) {
-                        const Axis e(a);
-                        const ConstFieldView uf = m_state.faceVelocity.view(cube, a);
-                        div += uf(i + e.di, j + e.dj, k + e.dk) - uf(i, j, k);
-                    }
-                    worst = std::max(worst, std::abs(div * invH));
-                }
+        forEachCell(L, [&](int i, int j, int k) {
+            Real div = 0.0;
+            for (int a = 0; a < L.dim; ++a) {
+                const Axis e(a);
+                const ConstFieldView uf = m_state.faceVelocity.view(cube, a);
+                div += uf(i + e.di, j + e.dj, k + e.dk) - uf(i, j, k);
             }
-        }
+            worst = std::max(worst, std::abs(div * invH));
+        });
     }
     return m_comm.max(worst);
 }

@@ -4,6 +4,7 @@
 #include "core/base/ExactSum.hpp"
 #include "core/base/Error.hpp"
 #include "core/state/SolidSeeding.hpp"
+#include "cube/CellLoops.hpp"
 
 #include <Eigen/Dense>
 
@@ -259,13 +260,9 @@ void SolidModel::cellStressToFaces() {
         const ConstFieldView w = static_cast<const Field&>(m_cellWeight).view(cube);
         for (int c = 0; c < unique; ++c) {
             const FieldView q = m_cellStress.view(cube, c);
-            for (int k = 0; k < L.nz(); ++k) {
-                for (int j = 0; j < L.n; ++j) {
-                    for (int i = 0; i < L.n; ++i) {
-                        q(i, j, k) = normalisedInSolid(q(i, j, k), w(i, j, k), fullCell);
-                    }
-                }
-            }
+            forEachCell(L, [&](int i, int j, int k) {
+                q(i, j, k) = normalisedInSolid(q(i, j, k), w(i, j, k), fullCell);
+            });
         }
     }
     // Beyond a wall the stress mirrors evenly: a wall face carries the stress
@@ -317,17 +314,13 @@ void SolidModel::volumeFractionAndMixture() {
             const FieldView rho = m_state.density.view(cube);
             const FieldView mu = m_state.viscosity.view(cube);
             double clipped = 0.0;
-            for (int k = 0; k < L.nz(); ++k) {
-                for (int j = 0; j < L.n; ++j) {
-                    for (int i = 0; i < L.n; ++i) {
-                        const Real phiB = w(i, j, k) / fullCell;
-                        phi(i, j, k) += phiB;
-                        rho(i, j, k) += phiB * mat.density;
-                        mu(i, j, k) += phiB * mat.viscosity;
-                        clipped += std::min(phiB, 1.0) * fullCell;
-                    }
-                }
-            }
+            forEachCell(L, [&](int i, int j, int k) {
+                const Real phiB = w(i, j, k) / fullCell;
+                phi(i, j, k) += phiB;
+                rho(i, j, k) += phiB * mat.density;
+                mu(i, j, k) += phiB * mat.viscosity;
+                clipped += std::min(phiB, 1.0) * fullCell;
+            });
             m_bodyClippedVolume[b][static_cast<std::size_t>(cube)] = clipped;
         }
     }
@@ -336,16 +329,12 @@ void SolidModel::volumeFractionAndMixture() {
         const ConstFieldView phi = static_cast<const Field&>(m_state.volumeFraction).view(cube);
         const FieldView rho = m_state.density.view(cube);
         const FieldView mu = m_state.viscosity.view(cube);
-        for (int k = 0; k < L.nz(); ++k) {
-            for (int j = 0; j < L.n; ++j) {
-                for (int i = 0; i < L.n; ++i) {
-                    const Real total = phi(i, j, k);
-                    const Real scale = total > 1.0 ? 1.0 / total : 1.0;
-                    rho(i, j, k) = (1.0 - total * scale) * rhoF + scale * rho(i, j, k);
-                    mu(i, j, k) = (1.0 - total * scale) * muF + scale * mu(i, j, k);
-                }
-            }
-        }
+        forEachCell(L, [&](int i, int j, int k) {
+            const Real total = phi(i, j, k);
+            const Real scale = total > 1.0 ? 1.0 / total : 1.0;
+            rho(i, j, k) = (1.0 - total * scale) * rhoF + scale * rho(i, j, k);
+            mu(i, j, k) = (1.0 - total * scale) * muF + scale * mu(i, j, k);
+        });
     }
     m_halo.exchange({&m_state.volumeFraction, &m_state.density, &m_state.viscosity});
     m_boundary.fillScalar(m_state.volumeFraction, ScalarBoundary::ZeroGradient);
@@ -374,13 +363,9 @@ void SolidModel::imposeBodyVelocities(Field& velocity) {
         const ConstFieldView rho = static_cast<const Field&>(m_state.density).view(cube);
         for (int a = 0; a < m_dim; ++a) {
             const FieldView u = velocity.view(cube, a);
-            for (int k = 0; k < L.nz(); ++k) {
-                for (int j = 0; j < L.n; ++j) {
-                    for (int i = 0; i < L.n; ++i) {
-                        u(i, j, k) *= (1.0 - std::min(phi(i, j, k), 1.0)) * rhoF / rho(i, j, k);
-                    }
-                }
-            }
+            forEachCell(L, [&](int i, int j, int k) {
+                u(i, j, k) *= (1.0 - std::min(phi(i, j, k), 1.0)) * rhoF / rho(i, j, k);
+            });
         }
     }
     for (std::size_t b = 0; b < m_config.solids.size(); ++b) {
@@ -396,16 +381,12 @@ void SolidModel::imposeBodyVelocities(Field& velocity) {
             const ConstFieldView rho = static_cast<const Field&>(m_state.density).view(cube);
             for (int a = 0; a < m_dim; ++a) {
                 const FieldView u = velocity.view(cube, a);
-                for (int k = 0; k < L.nz(); ++k) {
-                    for (int j = 0; j < L.n; ++j) {
-                        for (int i = 0; i < L.n; ++i) {
-                            const Real total = phi(i, j, k);
-                            const Real scale = total > 1.0 ? 1.0 / total : 1.0;
-                            const Real phiB = scale * w(i, j, k) / fullCell;
-                            u(i, j, k) += phiB * rhoB / rho(i, j, k) * ub[static_cast<std::size_t>(a)];
-                        }
-                    }
-                }
+                forEachCell(L, [&](int i, int j, int k) {
+                    const Real total = phi(i, j, k);
+                    const Real scale = total > 1.0 ? 1.0 / total : 1.0;
+                    const Real phiB = scale * w(i, j, k) / fullCell;
+                    u(i, j, k) += phiB * rhoB / rho(i, j, k) * ub[static_cast<std::size_t>(a)];
+                });
             }
         }
     }
@@ -502,19 +483,15 @@ SolidDiagnostics SolidModel::diagnostics() const {
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
         const ConstFieldView phi = m_state.volumeFraction.view(cube);
         double mesh = 0.0, clipped = 0.0;
-        for (int k = 0; k < L.nz(); ++k) {
-            for (int j = 0; j < L.n; ++j) {
-                for (int i = 0; i < L.n; ++i) {
-                    const double f = phi(i, j, k);
-                    mesh += f * cell;
-                    clipped += std::min(f, 1.0) * cell;
-                    if (f > 0.5) {
-                        solid += 1.0;
-                        overfull += f > 1.05 ? 1.0 : 0.0;
-                    }
-                }
+        forEachCell(L, [&](int i, int j, int k) {
+            const double f = phi(i, j, k);
+            mesh += f * cell;
+            clipped += std::min(f, 1.0) * cell;
+            if (f > 0.5) {
+                solid += 1.0;
+                overfull += f > 1.05 ? 1.0 : 0.0;
             }
-        }
+        });
         meshPerCube[static_cast<std::size_t>(cube)] = mesh;
         clippedPerCube[static_cast<std::size_t>(cube)] = clipped;
     }
