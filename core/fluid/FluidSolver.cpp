@@ -323,22 +323,15 @@ void FluidSolver::faceVelocitiesFrom(const Field& cellVelocity, double dt) {
             const ConstFieldView af = static_cast<const Field&>(m_faceAccel).view(cube, a);
             const FieldView uf = m_state.faceVelocity.view(cube, a);
             // Faces 0..n along a: the cube's own low faces and its last high face.
-            const int ni = L.n + e.di;
-            const int nj = L.n + e.dj;
-            const int nk = L.nz() + (L.dim == 3 ? e.dk : 0);
-            for (int k = 0; k < nk; ++k) {
-                for (int j = 0; j < nj; ++j) {
-                    for (int i = 0; i < ni; ++i) {
-                        const int li = i - e.di, lj = j - e.dj, lk = k - e.dk;
-                        // Rhie-Chow: take the cells' (face-averaged) acceleration
-                        // out of u* and put the face's own back in.
-                        const Real accelL = 0.5 * (af(li, lj, lk) + af(i, j, k));
-                        const Real accelR = 0.5 * (af(i, j, k) + af(i + e.di, j + e.dj, k + e.dk));
-                        uf(i, j, k) = 0.5 * (us(li, lj, lk) + us(i, j, k)) +
-                                      dt * (af(i, j, k) - 0.5 * (accelL + accelR));
-                    }
-                }
-            }
+            forEachFace(L, a, [&](int i, int j, int k) {
+                const int li = i - e.di, lj = j - e.dj, lk = k - e.dk;
+                // Rhie-Chow: take the cells' (face-averaged) acceleration
+                // out of u* and put the face's own back in.
+                const Real accelL = 0.5 * (af(li, lj, lk) + af(i, j, k));
+                const Real accelR = 0.5 * (af(i, j, k) + af(i + e.di, j + e.dj, k + e.dk));
+                uf(i, j, k) = 0.5 * (us(li, lj, lk) + us(i, j, k)) +
+                              dt * (af(i, j, k) - 0.5 * (accelL + accelR));
+            });
         }
     }
     // Where the boundary prescribes the normal velocity, U*_f is the face
@@ -401,18 +394,11 @@ void FluidSolver::correct(double dt, const Vec3& gravity) {
         for (int a = 0; a < L.dim; ++a) {
             const Axis e(a);
             const FieldView uf = m_state.faceVelocity.view(cube, a);
-            const int ni = L.n + e.di;
-            const int nj = L.n + e.dj;
-            const int nk = L.nz() + (L.dim == 3 ? e.dk : 0);
-            for (int k = 0; k < nk; ++k) {
-                for (int j = 0; j < nj; ++j) {
-                    for (int i = 0; i < ni; ++i) {
-                        const int li = i - e.di, lj = j - e.dj, lk = k - e.dk;
-                        const Real rhoF = 0.5 * (rho(li, lj, lk) + rho(i, j, k));
-                        uf(i, j, k) -= dt * invH / rhoF * (dp(i, j, k) - dp(li, lj, lk));
-                    }
-                }
-            }
+            forEachFace(L, a, [&](int i, int j, int k) {
+                const int li = i - e.di, lj = j - e.dj, lk = k - e.dk;
+                const Real rhoF = 0.5 * (rho(li, lj, lk) + rho(i, j, k));
+                uf(i, j, k) -= dt * invH / rhoF * (dp(i, j, k) - dp(li, lj, lk));
+            });
         }
     }
     // p^{n+1} = p^n + dp, ghosts included (dp's are valid after the solve).

@@ -216,23 +216,16 @@ void SolidModel::faceStress() {
             const ConstFieldView w = static_cast<const Field&>(m_faceWeight).view(cube);
             // Faces 0..n along a (face n: the high wall's, or filled from the
             // neighbour by the exchange below).
-            const int ni = L.n + e.di;
-            const int nj = L.n + e.dj;
-            const int nk = L.nz() + (d == 3 ? e.dk : 0);
             for (int m = 0; m < d; ++m) {
                 const ConstFieldView q = static_cast<const Field&>(m_faceValues).view(cube, m);
                 const FieldView out = m_state.solidStress.view(cube, a * d + m);
-                for (int k = 0; k < nk; ++k) {
-                    for (int j = 0; j < nj; ++j) {
-                        for (int i = 0; i < ni; ++i) {
-                            const int along = e.di * i + e.dj * j + e.dk * k;
-                            // A wall face has half a control volume in the domain.
-                            const bool wallFace = (along == 0 && lowWall) || (along == L.n && highWall);
-                            out(i, j, k) = normalisedInSolid(q(i, j, k), w(i, j, k),
-                                                             wallFace ? 0.5 * fullCell : fullCell);
-                        }
-                    }
-                }
+                forEachFace(L, a, [&](int i, int j, int k) {
+                    const int along = e.di * i + e.dj * j + e.dk * k;
+                    // A wall face has half a control volume in the domain.
+                    const bool wallFace = (along == 0 && lowWall) || (along == L.n && highWall);
+                    out(i, j, k) = normalisedInSolid(q(i, j, k), w(i, j, k),
+                                                     wallFace ? 0.5 * fullCell : fullCell);
+                });
             }
         }
     }
@@ -275,19 +268,12 @@ void SolidModel::cellStressToFaces() {
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
         for (int a = 0; a < d; ++a) {
             const Axis e(a);
-            const int ni = L.n + e.di;
-            const int nj = L.n + e.dj;
-            const int nk = L.nz() + (d == 3 ? e.dk : 0);
             for (int m = 0; m < d; ++m) {
                 const ConstFieldView q = static_cast<const Field&>(m_cellStress).view(cube, slot[a][m]);
                 const FieldView out = m_state.solidStress.view(cube, a * d + m);
-                for (int k = 0; k < nk; ++k) {
-                    for (int j = 0; j < nj; ++j) {
-                        for (int i = 0; i < ni; ++i) {
-                            out(i, j, k) = 0.5 * (q(i, j, k) + q(i - e.di, j - e.dj, k - e.dk));
-                        }
-                    }
-                }
+                forEachFace(L, a, [&](int i, int j, int k) {
+                    out(i, j, k) = 0.5 * (q(i, j, k) + q(i - e.di, j - e.dj, k - e.dk));
+                });
             }
         }
     }
