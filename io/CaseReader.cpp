@@ -389,24 +389,21 @@ void SchemaRecorder::add(SchemaKey key) {
     m_keys.push_back(std::move(key));
 }
 
-void SchemaRecorder::setAllowed(const std::string& path, const std::string& allowed) {
+SchemaKey& SchemaRecorder::recorded(const std::string& path) {
     for (SchemaKey& known : m_keys) {
         if (known.path == path) {
-            known.allowed = allowed;
-            return;
+            return known;
         }
     }
-    throw InternalError("SchemaRecorder::setAllowed: no key " + path + " was recorded");
+    throw InternalError("SchemaRecorder: no key " + path + " was recorded");
+}
+
+void SchemaRecorder::setAllowed(const std::string& path, const std::string& allowed) {
+    recorded(path).allowed = allowed;
 }
 
 void SchemaRecorder::setDefault(const std::string& path, const std::string& defaultValue) {
-    for (SchemaKey& known : m_keys) {
-        if (known.path == path) {
-            known.defaultValue = defaultValue;
-            return;
-        }
-    }
-    throw InternalError("SchemaRecorder::setDefault: no key " + path + " was recorded");
+    recorded(path).defaultValue = defaultValue;
 }
 
 // ---- NodeReader -------------------------------------------------------------

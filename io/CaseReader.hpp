@@ -137,6 +137,7 @@ public:
     const std::vector<SchemaKey>& keys() const { return m_keys; }
 
 private:
+    SchemaKey& recorded(const std::string& path); // InternalError if not recorded
     std::vector<SchemaKey> m_keys;
 };
 
