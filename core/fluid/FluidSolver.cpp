@@ -351,12 +351,13 @@ void FluidSolver::faceDivergence(const Field& faces, Real scale, Field& out) con
     const CubeLayout& L = m_state.layout();
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
         const FieldView rhs = out.view(cube);
+        // The views once per cube, not per cell (the third is unused in 2D).
+        const ConstFieldView uf[3] = {faces.view(cube, 0), faces.view(cube, 1), faces.view(cube, L.dim - 1)};
         forEachCell(L, [&](int i, int j, int k) {
             Real div = 0.0;
             for (int a = 0; a < L.dim; ++a) {
                 const Axis e(a);
-                const ConstFieldView uf = faces.view(cube, a);
-                div += uf(i + e.di, j + e.dj, k + e.dk) - uf(i, j, k);
+                div += uf[a](i + e.di, j + e.dj, k + e.dk) - uf[a](i, j, k);
             }
             rhs(i, j, k) = div * scale;
         });
