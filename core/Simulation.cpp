@@ -27,18 +27,19 @@ NumericalError atStep(const NumericalError& e, long long step, double time, doub
     return NumericalError(s.str());
 }
 
-std::vector<std::string> stageNames() {
+std::vector<std::string> stageNames(DeformationModel deformation) {
     std::vector<std::string> names(static_cast<std::size_t>(Stage::Count));
     const auto set = [&](Stage stage, const char* name) { names[static_cast<std::size_t>(stage)] = name; };
-    set(Stage::ParticleVelocity, "particle velocity (v^n at x^n)");
+    const bool gradient = deformation == DeformationModel::VelocityGradient;
+    set(Stage::ParticleVelocity, gradient ? "particle velocity and L (v^n, L^n at x^n)" : "particle velocity (v^n at x^n)");
     set(Stage::Predictor, "predictor (u*, Rhie-Chow U*_f)");
     set(Stage::Poisson, "pressure Poisson");
     set(Stage::Correction, "velocity correction");
-    set(Stage::ParticleMove, "particle move (AB2)");
+    set(Stage::ParticleMove, gradient ? "particle move and B (AB2)" : "particle move (AB2)");
     set(Stage::Migration, "particle migration");
     set(Stage::ReferenceMapToCells, "X to cells");
     set(Stage::DeformationGradient, "F^-1 = dX/dx, F");
-    set(Stage::ParticleStress, "sigma on particles");
+    set(Stage::ParticleStress, gradient ? "sigma = G (B - I) on particles" : "sigma on particles");
     set(Stage::SolidToMesh, "stress and phi to the mesh");
     set(Stage::Rebalance, "rebalance (check, partition, move)");
     return names;
@@ -50,7 +51,7 @@ Simulation::Simulation(const CaseConfig& config, const Comm& comm, Start start)
     : Simulation(config, comm, buildPartition(config, makeGrid(config), comm), start) {}
 
 Simulation::Simulation(const CaseConfig& config, const Comm& comm, Partition partition, Start start)
-    : m_config(config), m_comm(comm), m_stages(stageNames()) {
+    : m_config(config), m_comm(comm), m_stages(stageNames(config.solidModel.deformation)) {
     CubeGrid grid = makeGrid(config);
     m_state = std::make_unique<SimulationState>(std::move(grid), std::move(partition));
     SimulationState& s = *m_state;
@@ -192,8 +193,10 @@ StepReport Simulation::step(double dt) {
         if (solid) {
             m_stages.run(Stage::ParticleMove, [&] { solid->moveParticles(dt); });
             m_stages.run(Stage::Migration, [&] { solid->migrateParticles(); });
-            m_stages.run(Stage::ReferenceMapToCells, [&] { solid->referenceMapToCells(); });
-            m_stages.run(Stage::DeformationGradient, [&] { solid->deformationGradientAtCells(); });
+            if (solid->usesReferenceMap()) {
+                m_stages.run(Stage::ReferenceMapToCells, [&] { solid->referenceMapToCells(); });
+                m_stages.run(Stage::DeformationGradient, [&] { solid->deformationGradientAtCells(); });
+            }
             m_stages.run(Stage::ParticleStress, [&] { solid->particleStress(); });
             m_stages.run(Stage::SolidToMesh, [&] {
                 solid->solidToMesh();
@@ -219,7 +222,8 @@ std::vector<Stage> Simulation::stages() const {
     for (int i = 0; i < static_cast<int>(Stage::Rebalance); ++i) {
         const auto stage = static_cast<Stage>(i);
         const bool particleStage = stage == Stage::ParticleVelocity || stage >= Stage::ParticleMove;
-        if (!particleStage || m_solid) {
+        const bool referenceMapStage = stage == Stage::ReferenceMapToCells || stage == Stage::DeformationGradient;
+        if (!particleStage || (m_solid && (!referenceMapStage || m_solid->usesReferenceMap()))) {
             list.push_back(stage);
         }
     }

@@ -555,6 +555,9 @@ void readCase(NodeReader& r, CaseConfig& c) {
                    {{"quadratic", VolumeFractionKernel::Quadratic}, {"tent", VolumeFractionKernel::Tent}});
         s->getEnum("stress_transfer", c.solidModel.stressTransfer,
                    {{"cells", StressTransfer::Cells}, {"faces", StressTransfer::Faces}});
+        s->getEnum("deformation", c.solidModel.deformation,
+                   {{"reference_map", DeformationModel::ReferenceMap},
+                    {"velocity_gradient", DeformationModel::VelocityGradient}});
         s->finish();
     }
     if (std::optional<NodeReader> s = r.section("initial")) {
@@ -990,6 +993,8 @@ std::string toYaml(const CaseConfig& c) {
       << (c.solidModel.volumeFractionKernel == VolumeFractionKernel::Quadratic ? "quadratic" : "tent");
     e << YAML::Key << "stress_transfer" << YAML::Value
       << (c.solidModel.stressTransfer == StressTransfer::Cells ? "cells" : "faces");
+    e << YAML::Key << "deformation" << YAML::Value
+      << (c.solidModel.deformation == DeformationModel::ReferenceMap ? "reference_map" : "velocity_gradient");
     e << YAML::EndMap;
 
     e << YAML::Key << "initial" << YAML::Value << YAML::BeginMap;

@@ -102,6 +102,11 @@ const std::vector<std::pair<std::string, std::string>>& caseKeyMeanings() {
          "`cells`: the particle stress deposited at cell centres, the force its central divergence "
          "(conserves "
          "energy far better); `faces`: deposited at each face family directly."},
+        {"solid_model.deformation",
+         "`reference_map`: F from the particles' reference map, F^-1 = dX/dx at the cells "
+         "(the method); `velocity_gradient`: each particle carries B and advances "
+         "dB/dt = L B + B L^T with the mesh's velocity gradient L (the earlier "
+         "marker-particle model, for comparison; docs/method.md)."},
 
         {"initial", "The fluid's initial velocity."},
         {"initial.velocity",

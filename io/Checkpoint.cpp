@@ -45,7 +45,14 @@ struct FileHeader {
     std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0};
     double dtPrev = 0.0, particleDtPrev = 0.0;
     int hasRhsHistory = 0;
+    // solid_model.deformation of the run that wrote it (absent in files of
+    // before the velocity-gradient model: those are reference_map).
+    std::string deformation = "reference_map";
 };
+
+const char* deformationName(DeformationModel model) {
+    return model == DeformationModel::VelocityGradient ? "velocity_gradient" : "reference_map";
+}
 
 // Reads the header of an open file; returns an error text ("" when fine).
 std::string readHeader(hid_t file, const std::string& path, FileHeader& h) {
@@ -69,6 +76,9 @@ std::string readHeader(hid_t file, const std::string& path, FileHeader& h) {
               readAttribute(file, "has_rhs_history", &h.hasRhsHistory, 1);
     if (!ok) {
         return "'" + path + "' lacks a header attribute (a damaged or incomplete checkpoint)";
+    }
+    if (H5Aexists(file, "deformation_model") > 0 && !readStringAttribute(file, "deformation_model", h.deformation)) {
+        return "'" + path + "' has an unreadable deformation_model attribute";
     }
     return "";
 }
@@ -96,6 +106,11 @@ std::string checkMatchesCase(const FileHeader& h, const CaseConfig& c, const std
     if (h.bodies != static_cast<int>(c.solids.size())) {
         return "'" + path + "' is from another case: it holds " + std::to_string(h.bodies) +
                " solid bodies, the case has " + std::to_string(c.solids.size());
+    }
+    if (h.bodies > 0 && h.deformation != deformationName(c.solidModel.deformation)) {
+        return "'" + path + "' was written by the " + h.deformation +
+               " solid model; the case's solid_model.deformation is " + deformationName(c.solidModel.deformation) +
+               " (the particles' state differs; restart with the same model)";
     }
     return "";
 }
@@ -127,6 +142,7 @@ void writeHeader(hid_t root, const SimulationState& state, const CaseConfig& con
     writeAttribute(root, "dt_prev", state.dtPrev);
     writeAttribute(root, "particle_dt_prev", state.particleDtPrev);
     writeAttribute(root, "has_rhs_history", state.hasRhsHistory ? 1 : 0);
+    writeStringAttribute(root, "deformation_model", deformationName(config.solidModel.deformation));
     writeAttribute(root, "ranks", comm.size());
     writeAttribute(root, "dimension", config.domain.dimension);
     writeAttribute(root, "cells_per_cube", config.mesh.cellsPerCube);
@@ -164,7 +180,11 @@ void writeCheckpoint(const std::string& path, const SimulationState& state, cons
     const hsize_t numCubes = static_cast<hsize_t>(state.grid().numCubes());
     const ParticleContainer& particles = state.particles;
     const ParticleRows layout = particleRows(particles, state.grid().numCubes(), comm);
-    double bytes = static_cast<double>(layout.total()) * 15.0 * sizeof(double) + 8.0 * (numCubes + 1);
+    // The velocity-gradient model's B and its rate are state; the reference
+    // map's B is recomputed from X and is not written.
+    const bool carriesB = config.solidModel.deformation == DeformationModel::VelocityGradient;
+    const double particleWords = carriesB ? 27.0 : 15.0;
+    double bytes = static_cast<double>(layout.total()) * particleWords * sizeof(double) + 8.0 * (numCubes + 1);
     for (const Field* field : state.cellFields()) {
         bytes += static_cast<double>(numCubes) * field->numComponents() * field->layout().blockSize() * sizeof(double);
     }
@@ -191,10 +211,14 @@ void writeCheckpoint(const std::string& path, const SimulationState& state, cons
         const RowBlocks& particleRows = layout.rows;
         std::vector<long long> ids;
         std::vector<int> bodies;
-        std::vector<double> x, X, volume, vPrev, wrap;
+        std::vector<double> x, X, volume, vPrev, wrap, B, BRate;
         for (int l = 0; l < particles.numSets(); ++l) {
             const ParticleSet& set = particles.set(l);
             for (std::size_t p = 0; p < set.size(); ++p) {
+                for (int c = 0; carriesB && c < ParticleSet::kCauchyGreenComponents; ++c) {
+                    B.push_back(set.leftCauchyGreen(c)[p]);
+                    BRate.push_back(set.cauchyGreenRatePrev(c)[p]);
+                }
                 ids.push_back(static_cast<long long>(set.ids()[p]));
                 bodies.push_back(set.bodies()[p]);
                 volume.push_back(set.volume()[p]);
@@ -221,6 +245,10 @@ void writeCheckpoint(const std::string& path, const SimulationState& state, cons
         writeRows(file, group.get(), "volume", total, 1, particleRows, volume);
         writeRows(file, group.get(), "v_prev", total, 3, particleRows, vPrev);
         writeRows(file, group.get(), "wrap_shift", total, 3, particleRows, wrap);
+        if (carriesB) {
+            writeRows(file, group.get(), "left_cauchy_green", total, 6, particleRows, B);
+            writeRows(file, group.get(), "cauchy_green_rate_prev", total, 6, particleRows, BRate);
+        }
     }
     // Test hook: widen the window in which a kill leaves a partial .tmp.
     if (const char* delay = std::getenv("CUBEFSI_TEST_CHECKPOINT_DELAY")) {
@@ -331,6 +359,13 @@ CheckpointHeader readCheckpoint(const std::string& path, SimulationState& state,
     verdict(readRows(group.get(), "volume", total, 1, particleRows, volume), "/particles/volume");
     verdict(readRows(group.get(), "v_prev", total, 3, particleRows, vPrev), "/particles/v_prev");
     verdict(readRows(group.get(), "wrap_shift", total, 3, particleRows, wrap), "/particles/wrap_shift");
+    const bool carriesB = config.solidModel.deformation == DeformationModel::VelocityGradient;
+    std::vector<double> B, BRate;
+    if (carriesB) {
+        verdict(readRows(group.get(), "left_cauchy_green", total, 6, particleRows, B), "/particles/left_cauchy_green");
+        verdict(readRows(group.get(), "cauchy_green_rate_prev", total, 6, particleRows, BRate),
+                "/particles/cauchy_green_rate_prev");
+    }
     if (!missing.empty()) {
         throw damaged(path, missing);
     }
@@ -347,6 +382,10 @@ CheckpointHeader readCheckpoint(const std::string& path, SimulationState& state,
             p.X = Vec3(X[3 * at], X[3 * at + 1], X[3 * at + 2]);
             p.vPrev = Vec3(vPrev[3 * at], vPrev[3 * at + 1], vPrev[3 * at + 2]);
             p.wrapShift = Vec3(wrap[3 * at], wrap[3 * at + 1], wrap[3 * at + 2]);
+            for (std::size_t c = 0; carriesB && c < 6; ++c) {
+                p.leftCauchyGreen[c] = B[6 * at + c];
+                p.cauchyGreenRatePrev[c] = BRate[6 * at + c];
+            }
             set.push(p);
         }
     }

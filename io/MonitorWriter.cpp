@@ -176,7 +176,9 @@ std::string MonitorWriter::open(const CaseConfig& config, long long resumeStep) 
         m_out << "," << s.name << "_volume_particles";
     }
     if (m_bodies > 0) {
-        m_out << ",solid_volume_mesh,solid_volume_mesh_clipped,detF_min,detF_max,detF_p01,detF_p99,max_stress";
+        m_out << ",solid_volume_mesh,solid_volume_mesh_clipped,detF_min,detF_max,detF_p01,detF_p99,max_stress"
+                 ",detB_minus_1_p01,detB_minus_1_p50,detB_minus_1_p99,stress_roughness_interface,"
+                 "stress_roughness_interior";
     }
     m_out << ",wall_seconds\n";
     m_out << std::setprecision(12);
@@ -218,7 +220,9 @@ void MonitorWriter::writeRow(const SimulationState& s, const StepReport& report,
     }
     if (m_bodies > 0) {
         m_out << "," << d.meshVolume << "," << d.clippedMeshVolume << "," << d.detFMin << "," << d.detFMax << ","
-              << d.detFP01 << "," << d.detFP99 << "," << d.maxStress;
+              << d.detFP01 << "," << d.detFP99 << "," << d.maxStress << "," << d.detBMinus1P01 << ","
+              << d.detBMinus1P50 << "," << d.detBMinus1P99 << "," << d.stress.interfaceRoughness << ","
+              << d.stress.interiorRoughness;
     }
     m_out << "," << wallSeconds << "\n";
     m_out.flush();

@@ -54,6 +54,12 @@ template <class Fn> void ParticleSet::forEachArray(Fn&& fn) {
     for (auto& a : m_wrapShift) {
         fn(a);
     }
+    for (auto& a : m_cauchyGreen) {
+        fn(a);
+    }
+    for (auto& a : m_cauchyGreenRate) {
+        fn(a);
+    }
     for (auto& a : m_defGrad) {
         fn(a);
     }
@@ -90,6 +96,10 @@ void ParticleSet::push(const Particle& particle) {
         m_wrapShift[idx(a)].push_back(particle.wrapShift[a]);
     }
     m_volume.push_back(particle.volume);
+    for (std::size_t c = 0; c < kCauchyGreenComponents; ++c) {
+        m_cauchyGreen[c].push_back(particle.leftCauchyGreen[c]);
+        m_cauchyGreenRate[c].push_back(particle.cauchyGreenRatePrev[c]);
+    }
     pushWorkDefaults();
 }
 
@@ -103,6 +113,10 @@ void ParticleSet::append(const ParticleSet& from, std::size_t p) {
         m_wrapShift[a].push_back(from.m_wrapShift[a][p]);
     }
     m_volume.push_back(from.m_volume[p]);
+    for (std::size_t c = 0; c < kCauchyGreenComponents; ++c) {
+        m_cauchyGreen[c].push_back(from.m_cauchyGreen[c][p]);
+        m_cauchyGreenRate[c].push_back(from.m_cauchyGreenRate[c][p]);
+    }
     pushWorkDefaults();
 }
 
@@ -117,6 +131,10 @@ Particle ParticleSet::particle(std::size_t p) const {
         q.wrapShift[static_cast<int>(a)] = m_wrapShift[a][p];
     }
     q.volume = m_volume[p];
+    for (std::size_t c = 0; c < kCauchyGreenComponents; ++c) {
+        q.leftCauchyGreen[c] = m_cauchyGreen[c][p];
+        q.cauchyGreenRatePrev[c] = m_cauchyGreenRate[c][p];
+    }
     return q;
 }
 
@@ -168,6 +186,12 @@ void ParticleSet::pack(std::size_t begin, std::size_t end, std::int64_t* out) co
         for (std::size_t a = 0; a < 3; ++a) {
             *out++ = word(m_wrapShift[a][p]);
         }
+        for (std::size_t c = 0; c < kCauchyGreenComponents; ++c) {
+            *out++ = word(m_cauchyGreen[c][p]);
+        }
+        for (std::size_t c = 0; c < kCauchyGreenComponents; ++c) {
+            *out++ = word(m_cauchyGreenRate[c][p]);
+        }
     }
 }
 
@@ -192,6 +216,12 @@ void ParticleSet::unpack(const std::int64_t* in, std::size_t count) {
         }
         for (std::size_t a = 0; a < 3; ++a) {
             m_wrapShift[a].push_back(real(*in++));
+        }
+        for (std::size_t c = 0; c < kCauchyGreenComponents; ++c) {
+            m_cauchyGreen[c].push_back(real(*in++));
+        }
+        for (std::size_t c = 0; c < kCauchyGreenComponents; ++c) {
+            m_cauchyGreenRate[c].push_back(real(*in++));
         }
         pushWorkDefaults();
     }

@@ -6,8 +6,11 @@
 // previous velocity vPrev (AB2 history) and wrapShift, the sum of the periodic
 // translations applied to x so far (x = unwrapped position + wrapShift, so
 // X + wrapShift is the reference map seen from the wrapped x, continuous
-// across periodic faces): that is the state a restart needs and what
-// migration moves. The deformation gradient F (9, row-major) and stress
+// across periodic faces), and the left Cauchy-Green tensor B (6 symmetric
+// components, the stress order below) with the previous rate dB/dt (AB2
+// history), which the velocity-gradient model advances (the reference-map
+// model recomputes B every step; a new particle has B = I, rate 0): that is
+// the state a restart needs and what migration moves. The deformation gradient F (9, row-major) and stress
 // sigma (6: xx yy zz xy yz zx) are work arrays recomputed every step: they stay
 // the same length as the set and are permuted and compacted with it, but they
 // are never sent; a particle pushed or received starts with F = I, sigma = 0.
@@ -35,6 +38,8 @@ struct Particle {
     Real volume = 0.0;
     Vec3 vPrev = Vec3::Zero();
     Vec3 wrapShift = Vec3::Zero();
+    std::array<Real, 6> leftCauchyGreen = {1.0, 1.0, 1.0, 0.0, 0.0, 0.0}; // B, StressComponent order
+    std::array<Real, 6> cauchyGreenRatePrev = {};                         // dB/dt of the last move
 };
 
 // Index of each component in the stress work array (symmetric tensor).
@@ -52,9 +57,10 @@ constexpr int stressIndex(int a, int b) {
 class ParticleSet {
 public:
     // 8-byte words one particle takes in a message: id, body, x[3], X[3],
-    // volume, vPrev[3], wrapShift[3]. Doubles travel as their bit patterns in int64 words,
-    // so one integer message carries everything and copies are bit-exact.
-    static constexpr std::size_t kPackedWords = 15;
+    // volume, vPrev[3], wrapShift[3], B[6], dB/dt[6]. Doubles travel as their bit patterns in
+    // int64 words, so one integer message carries everything and copies are bit-exact.
+    static constexpr std::size_t kPackedWords = 27;
+    static constexpr int kCauchyGreenComponents = 6;
     static constexpr int kDefGradComponents = 9;
     static constexpr int kStressComponents = 6;
     static constexpr int defGradIndex(int row, int col) { return 3 * row + col; }
@@ -100,6 +106,11 @@ public:
     std::span<const Real> vPrev(int axis) const { return m_vPrev[idx(axis)]; }
     std::span<Real> wrapShift(int axis) { return m_wrapShift[idx(axis)]; }
     std::span<const Real> wrapShift(int axis) const { return m_wrapShift[idx(axis)]; }
+    // B component c (StressComponent order) and its rate of the last move.
+    std::span<Real> leftCauchyGreen(int component) { return m_cauchyGreen[idx(component)]; }
+    std::span<const Real> leftCauchyGreen(int component) const { return m_cauchyGreen[idx(component)]; }
+    std::span<Real> cauchyGreenRatePrev(int component) { return m_cauchyGreenRate[idx(component)]; }
+    std::span<const Real> cauchyGreenRatePrev(int component) const { return m_cauchyGreenRate[idx(component)]; }
     // Work arrays: F component defGradIndex(row, col), sigma component c.
     std::span<Real> defGrad(int component) { return m_defGrad[idx(component)]; }
     std::span<const Real> defGrad(int component) const { return m_defGrad[idx(component)]; }
@@ -123,6 +134,8 @@ private:
     std::vector<Real> m_volume;
     std::array<std::vector<Real>, 3> m_vPrev;
     std::array<std::vector<Real>, 3> m_wrapShift;
+    std::array<std::vector<Real>, kCauchyGreenComponents> m_cauchyGreen;
+    std::array<std::vector<Real>, kCauchyGreenComponents> m_cauchyGreenRate;
     std::array<std::vector<Real>, kDefGradComponents> m_defGrad;
     std::array<std::vector<Real>, kStressComponents> m_sigma;
 };

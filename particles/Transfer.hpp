@@ -163,7 +163,7 @@ public:
 
     // --- Interpolation: local; reads ghost layer 1 (must be valid). ---
 
-    // Particle velocity from the face-normal velocities (DESIGN §5.1):
+    // Particle velocity from the face-normal velocities (docs/method.md):
     // component a from faceVelocity component a at the family-a faces.
     // out gets dimension components.
     void interpolateFaceVelocity(const Field& faceVelocity, const ParticleContainer& particles,

@@ -4,6 +4,10 @@
 #include "Error.hpp"
 #include "ExactSum.hpp"
 
+#include <algorithm>
+#include <cstdint>
+#include <tuple>
+
 namespace cubefsi {
 
 MpiSession::MpiSession(int* argc, char*** argv) {
@@ -98,6 +102,26 @@ double Comm::sumReproducible(const std::vector<double>& values) const {
     MPI_Allreduce(sum.limbs().data(), total.limbs().data(), static_cast<int>(sum.limbs().size()), MPI_INT64_T,
                   MPI_SUM, m_comm);
     return total.toDouble();
+}
+
+std::vector<double> Comm::sumExactly(std::vector<ExactSum>& partials) const {
+    // Normalised limbs add as integers over ranks without overflow.
+    constexpr std::size_t kWords = std::tuple_size_v<ExactSum::Limbs>;
+    std::vector<std::int64_t> limbs(partials.size() * kWords);
+    for (std::size_t q = 0; q < partials.size(); ++q) {
+        partials[q].normalise();
+        std::copy(partials[q].limbs().begin(), partials[q].limbs().end(), limbs.begin() + static_cast<long>(q * kWords));
+    }
+    countCollective(8.0 * static_cast<double>(limbs.size()));
+    MPI_Allreduce(MPI_IN_PLACE, limbs.data(), static_cast<int>(limbs.size()), MPI_INT64_T, MPI_SUM, m_comm);
+    std::vector<double> totals(partials.size());
+    for (std::size_t q = 0; q < partials.size(); ++q) {
+        ExactSum total;
+        std::copy(limbs.begin() + static_cast<long>(q * kWords), limbs.begin() + static_cast<long>((q + 1) * kWords),
+                  total.limbs().begin());
+        totals[q] = total.toDouble();
+    }
+    return totals;
 }
 
 void Comm::broadcast(std::string& text, int root) const {

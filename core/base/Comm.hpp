@@ -12,6 +12,8 @@
 
 namespace cubefsi {
 
+class ExactSum;
+
 class MpiSession {
 public:
     MpiSession(int* argc, char*** argv);
@@ -44,6 +46,9 @@ public:
     // allreduce of ExactSum::kLimbs + 1 integers). Callers pass per-cube
     // partial sums, each computed in the cube's own fixed order.
     double sumReproducible(const std::vector<double>& values) const;
+    // The same for several sums at once (one allreduce): each rank passes its
+    // accumulators, the same number everywhere; they are normalised in place.
+    std::vector<double> sumExactly(std::vector<ExactSum>& partials) const;
     void broadcast(std::string& text, int root = 0) const;
     std::vector<long long> allGather(long long local) const;
 

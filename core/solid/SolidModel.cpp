@@ -56,7 +56,8 @@ SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const C
                    state.dimension()),
       // Only the cell transfer needs it (6 components in 3D: ~58 B per cell).
       m_cellStress("cell_stress", m_workLayout, cubesFor(StressTransfer::Cells, config, state),
-                   state.dimension() * (state.dimension() + 1) / 2) {
+                   state.dimension() * (state.dimension() + 1) / 2),
+      m_roughness(config, state, m_workLayout, m_workHalo, boundary, m_transfer) {
     // The marker particles sample the mesh at offsets that change as the solid
     // moves; the transfers are then not adjoint to each other and a purely
     // elastic solid (mu_s = 0) has grid modes that grow from round-off
@@ -65,6 +66,9 @@ SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const C
     // particle quadrature). A Kelvin-Voigt damping alpha rho_s c_s h removes
     // them; it vanishes as O(h) and, relative to the elastic stress, is
     // alpha (omega h / c_s) for a motion of frequency omega.
+    if (config.solidModel.deformation == DeformationModel::VelocityGradient) {
+        m_gradientModel = std::make_unique<VelocityGradientModel>(state, m_workLayout, m_workHalo, boundary, m_transfer);
+    }
     const double h = state.grid().dx();
     for (const SolidConfig& s : config.solids) {
         m_materials.push_back(Material{s.material.density, s.material.shearModulus,
@@ -100,6 +104,12 @@ void SolidModel::sampleVelocity() {
     } else {
         m_transfer.interpolateCells(m_state.velocity, particles, m_velocity);
     }
+    if (m_gradientModel) {
+        if (m_config.solidModel.particleVelocity != ParticleVelocity::Face) {
+            m_halo.exchange(m_state.faceVelocity); // L's normal derivatives read the faces
+        }
+        m_gradientModel->sampleGradient();
+    }
 }
 
 void SolidModel::moveParticles(double dt) {
@@ -128,16 +138,27 @@ void SolidModel::moveParticles(double dt) {
             }
         }
     }
+    if (m_gradientModel) {
+        m_gradientModel->advance(dt, ab2);
+    }
     m_state.particleDtPrev = dt;
 }
 
 void SolidModel::migrateParticles() { migrate(m_state.particles, m_migration); }
 
-void SolidModel::referenceMapToCells() { m_deformation.referenceMapToCells(); }
+void SolidModel::referenceMapToCells() {
+    if (usesReferenceMap()) {
+        m_deformation.referenceMapToCells();
+    }
+}
 
 // m_cellWeight is scratch here and in cellStressToFaces(); the volume fraction
 // refills it last (solidToMesh).
-void SolidModel::deformationGradientAtCells() { m_deformation.differentiate(m_cellWeight); }
+void SolidModel::deformationGradientAtCells() {
+    if (usesReferenceMap()) {
+        m_deformation.differentiate(m_cellWeight);
+    }
+}
 
 void SolidModel::solidToMesh() {
     if (m_config.solidModel.stressTransfer == StressTransfer::Cells) {
@@ -156,6 +177,28 @@ void SolidModel::update() {
 }
 
 void SolidModel::particleStress() {
+    if (usesReferenceMap()) {
+        stressFromReferenceMap();
+    } else {
+        stressFromCauchyGreen();
+    }
+}
+
+namespace {
+
+// sigma = G (B - I) into the particle's stress work array.
+void storeStress(ParticleSet& set, std::size_t p, double G, const Eigen::Matrix3d& B) {
+    set.sigma(SigmaXX)[p] = G * (B(0, 0) - 1.0);
+    set.sigma(SigmaYY)[p] = G * (B(1, 1) - 1.0);
+    set.sigma(SigmaZZ)[p] = G * (B(2, 2) - 1.0);
+    set.sigma(SigmaXY)[p] = G * B(0, 1);
+    set.sigma(SigmaYZ)[p] = G * B(1, 2);
+    set.sigma(SigmaZX)[p] = G * B(2, 0);
+}
+
+} // namespace
+
+void SolidModel::stressFromReferenceMap() {
     ParticleContainer& particles = m_state.particles;
     const int d = m_dim;
     // F straight into the particles' work arrays (row-major d x d components).
@@ -179,19 +222,45 @@ void SolidModel::particleStress() {
             if (!known) {
                 F = Eigen::Matrix3d::Identity(); // no valid cell near: unstressed
             }
-            const double G = m_materials[static_cast<std::size_t>(body[p])].shearModulus;
-            const Eigen::Matrix3d sigma = G * (F * F.transpose() - Eigen::Matrix3d::Identity());
+            const Eigen::Matrix3d B = F * F.transpose();
+            for (int r = 0; r < 3; ++r) {
+                for (int c = 0; c < 3; ++c) {
+                    set.defGrad(ParticleSet::defGradIndex(r, c))[p] = F(r, c);
+                }
+                for (int c = r; c < 3; ++c) {
+                    set.leftCauchyGreen(stressIndex(r, c))[p] = B(r, c);
+                }
+            }
+            storeStress(set, p, m_materials[static_cast<std::size_t>(body[p])].shearModulus, B);
+        }
+    }
+}
+
+void SolidModel::stressFromCauchyGreen() {
+    ParticleContainer& particles = m_state.particles;
+    m_unsupported = 0; // every particle has its own B
+    for (int l = 0; l < particles.numSets(); ++l) {
+        ParticleSet& set = particles.set(l);
+        const std::span<const int> body = set.bodies();
+        for (std::size_t p = 0; p < set.size(); ++p) {
+            Eigen::Matrix3d B;
+            for (int r = 0; r < 3; ++r) {
+                for (int c = r; c < 3; ++c) {
+                    B(r, c) = B(c, r) = set.leftCauchyGreen(stressIndex(r, c))[p];
+                }
+            }
+            // F with F F^T = B: the lower Cholesky factor (B is symmetric
+            // positive definite while the motion is); zero otherwise, so
+            // det F = 0 in the diagnostics flags the particle.
+            const Eigen::LLT<Eigen::Matrix3d> factor(B);
+            const Eigen::Matrix3d F =
+                factor.info() == Eigen::Success ? Eigen::Matrix3d(factor.matrixL()) : Eigen::Matrix3d::Zero();
             for (int r = 0; r < 3; ++r) {
                 for (int c = 0; c < 3; ++c) {
                     set.defGrad(ParticleSet::defGradIndex(r, c))[p] = F(r, c);
                 }
             }
-            set.sigma(SigmaXX)[p] = sigma(0, 0);
-            set.sigma(SigmaYY)[p] = sigma(1, 1);
-            set.sigma(SigmaZZ)[p] = sigma(2, 2);
-            set.sigma(SigmaXY)[p] = sigma(0, 1);
-            set.sigma(SigmaYZ)[p] = sigma(1, 2);
-            set.sigma(SigmaZX)[p] = sigma(2, 0);
+            storeStress(set, p, m_materials[static_cast<std::size_t>(body[p])].shearModulus, B);
         }
     }
 }
@@ -426,23 +495,9 @@ SolidDiagnostics SolidModel::diagnostics() const {
     }
     MPI_Allreduce(MPI_IN_PLACE, bodyExtremes.data(), static_cast<int>(bodyExtremes.size()), MPI_DOUBLE, MPI_MAX,
                   m_comm.raw());
-    // Normalised limbs add as integers over ranks without overflow (ExactSum).
-    constexpr std::size_t kWords = std::tuple_size_v<ExactSum::Limbs>;
-    std::vector<std::int64_t> limbs(sums.size() * kWords);
-    for (std::size_t q = 0; q < sums.size(); ++q) {
-        sums[q].normalise();
-        std::copy(sums[q].limbs().begin(), sums[q].limbs().end(), limbs.begin() + static_cast<long>(q * kWords));
-    }
-    MPI_Allreduce(MPI_IN_PLACE, limbs.data(), static_cast<int>(limbs.size()), MPI_INT64_T, MPI_SUM, m_comm.raw());
     MPI_Allreduce(MPI_IN_PLACE, bodyCounts.data(), static_cast<int>(bodyCounts.size()), MPI_LONG_LONG, MPI_SUM,
                   m_comm.raw());
-    std::vector<double> global(sums.size());
-    for (std::size_t q = 0; q < sums.size(); ++q) {
-        ExactSum total;
-        std::copy(limbs.begin() + static_cast<long>(q * kWords), limbs.begin() + static_cast<long>((q + 1) * kWords),
-                  total.limbs().begin());
-        global[q] = total.toDouble();
-    }
+    const std::vector<double> global = m_comm.sumExactly(sums);
     for (std::size_t b = 0; b < nb; ++b) {
         SolidBodyDiagnostics d;
         d.particleVolume = global[b * kSums];
@@ -504,7 +559,16 @@ SolidDiagnostics SolidModel::diagnostics() const {
         out.detFP01 = all[static_cast<std::size_t>(0.01 * static_cast<double>(all.size() - 1))];
         out.detFP99 = all[static_cast<std::size_t>(0.99 * static_cast<double>(all.size() - 1))];
         out.detFOutside = std::count_if(all.begin(), all.end(), [](double v) { return v < 0.5 || v > 2.0; });
+        // (det F)^2 - 1 increases with det F >= 0: its percentiles are those of det F.
+        const auto detBMinus1 = [&](double q) {
+            const double detF = all[static_cast<std::size_t>(q * static_cast<double>(all.size() - 1))];
+            return detF * detF - 1.0;
+        };
+        out.detBMinus1P01 = detBMinus1(0.01);
+        out.detBMinus1P50 = detBMinus1(0.5);
+        out.detBMinus1P99 = detBMinus1(0.99);
     }
+    out.stress = m_roughness.measure(m_comm);
     return out;
 }
 

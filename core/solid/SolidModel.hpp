@@ -20,6 +20,15 @@
 // F at cells comes from core/solid/DeformationGradient (differences of the
 // particles' mean maps, exact for affine maps, extended two cells).
 //
+// With solid_model.deformation: velocity_gradient the particles carry B
+// instead (core/solid/VelocityGradientModel): sampleVelocity() also samples
+// L = grad u, moveParticles() advances B with it, the two cell stages do
+// nothing (usesReferenceMap() is false), and particleStress() takes
+// sigma_p = G (B - I) from the particle's B; its F work array then holds the
+// Cholesky factor of B, a deformation gradient with that B (the model does
+// not know the rotation), so det F = sqrt(det B) as in the other model.
+// Either way the particle's B is left in ParticleSet::leftCauchyGreen.
+//
 // The solid stress reaches the fluid through state.solidStress on faces.
 // Default (solid_model.stress_transfer: cells): sigma_c = (sum w sigma_p /
 // sum w) min(phi_c, 1) at the cells (tent weights, phi_c = sum w V_p / V)
@@ -35,6 +44,8 @@
 
 #include "core/state/CaseParameters.hpp"
 #include "core/solid/DeformationGradient.hpp"
+#include "core/solid/StressRoughness.hpp"
+#include "core/solid/VelocityGradientModel.hpp"
 #include "core/state/SimulationState.hpp"
 #include "core/base/Comm.hpp"
 #include "cube/BoundaryFill.hpp"
@@ -42,6 +53,7 @@
 #include "particles/Migration.hpp"
 #include "particles/Transfer.hpp"
 
+#include <memory>
 #include <vector>
 
 namespace cubefsi {
@@ -71,6 +83,10 @@ struct SolidDiagnostics {
     double detFP01 = 0.0, detFP99 = 0.0; // 1st and 99th percentiles over particles
     long long detFOutside = 0;           // particles with det F outside [0.5, 2]
     double maxStress = 0.0;              // max |sigma_p| (Frobenius)
+    // det B - 1 = (det F)^2 - 1 (zero for an incompressible solid): 1st, 50th
+    // and 99th percentiles over particles.
+    double detBMinus1P01 = 0.0, detBMinus1P50 = 0.0, detBMinus1P99 = 0.0;
+    StressQuality stress; // roughness near the boundary and inside
 };
 
 class SolidModel {
@@ -79,6 +95,9 @@ public:
                BoundaryFill& boundary);
 
     bool empty() const { return m_materials.empty(); }
+    // False for the velocity-gradient model, whose stress needs neither X at
+    // the cells nor F^-1 = dX/dx (those two stages are then not run).
+    bool usesReferenceMap() const { return m_gradientModel == nullptr; }
 
     // Seeds every body (deterministic, rank-independent) and computes F, sigma,
     // phi, rho and mu of the initial state.
@@ -123,6 +142,8 @@ public:
     long long unsupportedParticles() const { return m_unsupported; }
 
 private:
+    void stressFromReferenceMap();
+    void stressFromCauchyGreen();
     void faceStress();
     void cellStressToFaces();
     void volumeFractionAndMixture();
@@ -155,6 +176,9 @@ private:
     Field m_faceValues; // face transfer: sum w V sigma per face family
     Field m_cellStress; // the unique stress components at cells (cellStressToFaces)
     ParticleValues m_velocity;
+    std::unique_ptr<VelocityGradientModel> m_gradientModel; // velocity_gradient only
+    // Scratch of diagnostics(), which only reads the particles' state.
+    mutable StressRoughness m_roughness;
     long long m_unsupported = 0;
     // Per body, per local cube: sum min(phi_b, 1) V_cell of the last update.
     std::vector<std::vector<double>> m_bodyClippedVolume;

@@ -95,6 +95,14 @@ enum class VolumeFractionKernel { Quadratic, Tent };
 // order and S3 a run with the default damping (docs/method.md, "The solid").
 enum class StressTransfer { Cells, Faces };
 
+// What the particles' stress is computed from (key solid_model.deformation):
+// `reference_map` (default, the method of docs/method.md) differentiates the
+// reference map X at the cells, F^-1 = dX/dx, and takes B = F F^T at the
+// particles; `velocity_gradient` (the earlier marker-particle model the
+// method improves on) carries B on each particle and advances
+// dB/dt = L B + B L^T with L = grad u interpolated from the mesh.
+enum class DeformationModel { ReferenceMap, VelocityGradient };
+
 struct SolidConfig {
     std::string name;                             // default "solid<index>"
     ShapeConfig shape;
@@ -196,6 +204,7 @@ struct SolidModelConfig {
     double artificialViscosity = 0.1;
     VolumeFractionKernel volumeFractionKernel = VolumeFractionKernel::Quadratic; // volume_fraction_kernel
     StressTransfer stressTransfer = StressTransfer::Cells;                       // stress_transfer
+    DeformationModel deformation = DeformationModel::ReferenceMap;               // deformation
     bool operator==(const SolidModelConfig&) const = default;
 };
 
