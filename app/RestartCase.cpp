@@ -9,9 +9,10 @@ namespace {
 bool startsWith(const std::string& text, const std::string& prefix) { return text.rfind(prefix, 0) == 0; }
 
 // Keys that fix the state's layout: the mesh, the domain, the bodies (their
-// shape and particles); a body's material may change.
+// shape and particles) and what the particles carry (the deformation model);
+// a body's material may change.
 bool fixedByCheckpoint(const std::string& key) {
-    if (startsWith(key, "domain") || startsWith(key, "mesh")) {
+    if (startsWith(key, "domain") || startsWith(key, "mesh") || key == "solid_model.deformation") {
         return true;
     }
     if (!startsWith(key, "solids")) {
@@ -44,7 +45,7 @@ CaseConfig restartCase(const CaseConfig& fromFile, const CheckpointHeader& heade
     }
     if (!fixed.empty()) {
         throw InputError("--set " + joined(fixed) + ": cannot change on a restart from '" + checkpoint +
-                         "' (the checkpoint's state is laid out for its mesh, domain and bodies); only other keys, "
+                         "' (the checkpoint's state is laid out for its mesh, domain, bodies and deformation model); only other keys, "
                          "e.g. time.end, may change");
     }
     // The name says which case this is; its mesh may differ from the case

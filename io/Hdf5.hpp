@@ -112,7 +112,9 @@ inline bool readStringAttribute(hid_t where, const char* name, std::string& out)
     if (H5Tget_class(type.get()) != H5T_STRING) {
         return false;
     }
-    const std::size_t size = H5Tget_size(type.get());
+    // One byte more than stored: a null-padded string that fills its size
+    // (as h5py writes them) keeps its last character.
+    const std::size_t size = H5Tget_size(type.get()) + 1;
     std::string buffer(size, '\0');
     H5Id memType(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(memType.get(), size);

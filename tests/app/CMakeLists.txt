@@ -22,3 +22,5 @@ add_test(NAME doc_links_refuses_broken COMMAND /usr/bin/python3 ${CMAKE_CURRENT_
 set_tests_properties(doc_links_refuses_broken PROPERTIES LABELS "app;faults;docs")
 add_test(NAME run_record COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_run_record.sh $<TARGET_FILE:cubefsi>)
 set_tests_properties(run_record PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app;faults")
+add_test(NAME deformation_models COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_deformation_models.sh $<TARGET_FILE:cubefsi>)
+set_tests_properties(deformation_models PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app;io")

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The step as the method's flowchart, seen from outside: a run prints the
 # stages of its step in the method's order at start-up (all ten with a solid,
+# eight with the velocity-gradient model, which has no reference-map stages,
 # the three fluid stages without), and its timing summary has one row per
 # stage, in the same order, whose seconds add up to no more than the loop.
 #   test_stages.sh path/to/cubefsi
@@ -8,6 +9,7 @@ set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../support/test_lib.sh" "$1"
 
 solid_stages="particle velocity (v^n at x^n) -> predictor (u*, Rhie-Chow U*_f) -> pressure Poisson -> velocity correction -> particle move (AB2) -> particle migration -> X to cells -> F^-1 = dX/dx, F -> sigma on particles -> stress and phi to the mesh"
+gradient_stages="particle velocity and L (v^n, L^n at x^n) -> predictor (u*, Rhie-Chow U*_f) -> pressure Poisson -> velocity correction -> particle move and B (AB2) -> particle migration -> sigma = G (B - I) on particles -> stress and phi to the mesh"
 fluid_stages="predictor (u*, Rhie-Chow U*_f) -> pressure Poisson -> velocity correction"
 
 # The timing rows: the stages, in the same order, then the run loop's total;
@@ -24,10 +26,12 @@ assert sum(seconds[s] for s in stages) <= 0.002 * len(stages) + 1.01 * seconds["
 '
 
 # check NP CASE EXPECTED_STAGES overrides...
+runs=0
 check() {
   local np=$1 case=$2 stages=$3
   shift 3
-  run "$np" "$cases/$case" --set output.directory="$work/$case-$np" "$@"
+  runs=$((runs + 1))
+  run "$np" "$cases/$case" --set output.directory="$work/run$runs" "$@"
   [ "$rc" -eq 0 ] || { fail "$case at $np ranks: exit $rc"; echo "$out" | tail -5; return; }
   local printed
   printed=$(grep '^step stages: ' <<<"$out" | sed 's/^step stages: //')
@@ -39,6 +43,8 @@ check() {
 
 for np in 1 3; do
   check "$np" soft_disc_cavity.yaml "$solid_stages" --set mesh.cubes="[4,4]" --set mesh.cells_per_cube=8 --set time.max_steps=10
+  check "$np" soft_disc_cavity.yaml "$gradient_stages" --set mesh.cubes="[4,4]" --set mesh.cells_per_cube=8 \
+    --set time.max_steps=10 --set solid_model.deformation=velocity_gradient
   check "$np" cavity2d_re100.yaml "$fluid_stages" --set mesh.cubes="[4,4]" --set mesh.cells_per_cube=8 --set time.max_steps=10
 done
 
