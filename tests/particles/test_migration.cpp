@@ -2,7 +2,7 @@
 // lattices with periodic and wall directions (a periodic direction one cube
 // wide included) each take 100 random steps of up to 0.45 cube widths per
 // direction (a hash of id and step, reflected at walls), migrating after each
-// step; the global count, the id set, the payload (X, body, volume, vPrev as
+// step; the global count, the id set, the payload (X, body, volume, vPrev, B and its rate as
 // functions of the id), the cube of every particle and the id order of every
 // set must hold throughout, also after migrateGlobal() to a round-robin
 // partition and to "everything on rank 0" and while walking there. The same

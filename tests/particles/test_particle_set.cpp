@@ -1,6 +1,6 @@
 // ParticleSet and ParticleContainer, serially: push/particle round trip, work
 // array defaults, compact and sortById move every array together (work arrays
-// included), pack/unpack is bit-exact (also for -0.0, NaN payloads and
+// and B included), pack/unpack is bit-exact (also for -0.0, NaN payloads and
 // subnormals), and the container mirrors the partition's cube order.
 #include "core/base/Comm.hpp"
 #include "core/base/Error.hpp"
@@ -10,6 +10,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <bit>
 #include <cstdint>
 #include <limits>
@@ -29,6 +30,10 @@ Particle makeParticle(GlobalId id) {
     p.volume = 0.125 * v;
     p.vPrev = Vec3(2.0 * v, 3.0 * v, 4.0 * v);
     p.wrapShift = Vec3(-v, 0.0, 5.0 * v);
+    for (std::size_t c = 0; c < 6; ++c) {
+        p.leftCauchyGreen[c] = 1.0 + 0.01 * v + static_cast<Real>(c);
+        p.cauchyGreenRatePrev[c] = -0.5 * v - static_cast<Real>(c);
+    }
     return p;
 }
 
@@ -51,7 +56,8 @@ bool consistent(const ParticleSet& s) {
         const Particle q = s.particle(p);
         const Particle e = makeParticle(id);
         if (q.body != e.body || q.x != e.x || q.X != e.X || q.volume != e.volume ||
-            q.vPrev != e.vPrev || q.wrapShift != e.wrapShift) {
+            q.vPrev != e.vPrev || q.wrapShift != e.wrapShift || q.leftCauchyGreen != e.leftCauchyGreen ||
+            q.cauchyGreenRatePrev != e.cauchyGreenRatePrev) {
             return false;
         }
         const Real v = static_cast<Real>(id);
@@ -99,6 +105,9 @@ TEST_CASE("ParticleSet push, particle() and work-array defaults") {
     t.append(s, 1);
     CHECK(t.size() == 1);
     CHECK(t.particle(0).X == makeParticle(3).X);
+    CHECK(t.particle(0).leftCauchyGreen == makeParticle(3).leftCauchyGreen);
+    CHECK(t.particle(0).cauchyGreenRatePrev == makeParticle(3).cauchyGreenRatePrev);
+    CHECK(Particle{}.leftCauchyGreen == std::array<Real, 6>{1.0, 1.0, 1.0, 0.0, 0.0, 0.0}); // B = I
     s.clear();
     CHECK(s.empty());
     CHECK(s.defGrad(0).empty());
@@ -157,6 +166,10 @@ TEST_CASE("ParticleSet pack/unpack is bit-exact") {
             CHECK(bits(t.x(a)[p + 1]) == bits(s.x(a)[p]));
             CHECK(bits(t.refMap(a)[p + 1]) == bits(s.refMap(a)[p]));
             CHECK(bits(t.vPrev(a)[p + 1]) == bits(s.vPrev(a)[p]));
+        }
+        for (int c = 0; c < ParticleSet::kCauchyGreenComponents; ++c) {
+            CHECK(bits(t.leftCauchyGreen(c)[p + 1]) == bits(s.leftCauchyGreen(c)[p]));
+            CHECK(bits(t.cauchyGreenRatePrev(c)[p + 1]) == bits(s.cauchyGreenRatePrev(c)[p]));
         }
         CHECK(t.defGrad(0)[p + 1] == 1.0);
     }

@@ -45,6 +45,13 @@ inline Vec3 payloadV(GlobalId id) {
 inline Real payloadVolume(GlobalId id) {
     return 1.0 + 0.5 * symmetricRandom(id, -3, 0);
 }
+// B and its rate (component c of 6), the velocity-gradient model's state.
+inline Real payloadCauchyGreen(GlobalId id, int c) {
+    return symmetricRandom(id, -4, c);
+}
+inline Real payloadCauchyGreenRate(GlobalId id, int c) {
+    return symmetricRandom(id, -5, c);
+}
 
 inline void writePayloadTo(ParticleSet& s) {
     for (std::size_t p = 0; p < s.size(); ++p) {
@@ -54,6 +61,10 @@ inline void writePayloadTo(ParticleSet& s) {
             s.vPrev(a)[p] = payloadV(id)[a];
         }
         s.volume()[p] = payloadVolume(id);
+        for (int c = 0; c < ParticleSet::kCauchyGreenComponents; ++c) {
+            s.leftCauchyGreen(c)[p] = payloadCauchyGreen(id, c);
+            s.cauchyGreenRatePrev(c)[p] = payloadCauchyGreenRate(id, c);
+        }
     }
 }
 
@@ -108,6 +119,12 @@ inline long long countViolations(const ParticleContainer& particles, const CubeG
                 if (s.particle(p).X != payloadX(id) || s.particle(p).vPrev != payloadV(id) ||
                     s.volume()[p] != payloadVolume(id)) {
                     ++bad;
+                }
+                for (int c = 0; c < ParticleSet::kCauchyGreenComponents; ++c) {
+                    if (s.leftCauchyGreen(c)[p] != payloadCauchyGreen(id, c) ||
+                        s.cauchyGreenRatePrev(c)[p] != payloadCauchyGreenRate(id, c)) {
+                        ++bad;
+                    }
                 }
             }
         }

@@ -1,0 +1,344 @@
+#!/usr/bin/python3
+"""The two deformation models side by side: the reference map (the method)
+and the velocity-gradient model (B advanced on the particles with the mesh's
+velocity gradient, the earlier marker-particle model), on the same solid
+benchmarks with the same settings. Writes docs/verification/models.md (tables
+and figures, with the commands) from the runs' monitors and snapshots.
+
+    scripts/compare_deformation_models.py [--quick] [--only s1,s2,s3] [--np N] [--jobs J]
+                                          [--work DIR] [--out DIR]
+
+  s1  oscillating Couette sandwich (mu_s = 0), h = 1/32 and 1/64, to t = 16.8:
+      velocity error and the solid's shear stress at the particles against
+      the exact periodic solution, at phases 0 and 0.8 of the period 2
+  s2  soft disc in the lid cavity, 64^2 and 128^2 to t = 8: centroid paths
+      (between the models, and to the reference map at 128^2), clipped area,
+      stress roughness near the interface over time, |sigma| at t = 2, 4, 8
+  s3  soft sphere in the lid cube, 32^3 to t = 8: the same measures
+
+--quick: coarse and short (a few minutes; for checking the script). Every
+run is `cubefsi cases/X.yaml --set ... --set solid_model.deformation=M`;
+--jobs runs that many at once (default 2, each with --np ranks).
+"""
+import argparse
+import concurrent.futures
+import math
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import validate as V  # noqa: E402  (the runner and readers of the benchmarks)
+from script_support import read_monitors  # noqa: E402
+
+np, h5py, plt = V.np, V.h5py, V.plt
+MODELS = ["reference_map", "velocity_gradient"]
+LABEL = {"reference_map": "reference map", "velocity_gradient": "velocity gradient"}
+STYLE = {"reference_map": "-", "velocity_gradient": "--"}
+
+
+def run_all(runner, jobs, specs):
+    """Runs [(tag, case, sets)] with `jobs` at once; {tag: (directory, command, error or None)}.
+    A failed run keeps what it wrote (monitors up to the failure)."""
+    def one(spec):
+        tag, case, sets = spec
+        try:
+            directory, command = runner.run(tag, case, sets)
+            return tag, (directory, command, None)
+        except V.Failed as e:
+            print(f"    FAILED: {e}", flush=True)
+            return tag, (os.path.join(runner.work, tag), runner.command_text(case, sets), str(e))
+    with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
+        return dict(pool.map(one, specs))
+
+
+def table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(str(c).replace("|", "\\|") for c in r) + " |" for r in rows]
+    return lines
+
+
+def monitors_of(directory):
+    path = os.path.join(directory, "monitors.csv")
+    return read_monitors(path) if os.path.exists(path) else None
+
+
+def ended(m, error):
+    return f"failed at t = {m['t'][-1]:.3g}" if error and m else ("failed" if error else "")
+
+
+def stress_norm(sigma):
+    """Frobenius norm of the (n, 9) stress rows of a snapshot."""
+    return np.sqrt(np.sum(sigma ** 2, axis=1))
+
+
+# ---------------------------------------------------------------- S1
+
+
+def exact_couette_shear(y, t):
+    """The solid's shear stress sigma_xy(y, t) of the periodic Couette
+    sandwich (G = 5, omega = pi, mu_f = 1, slab |y| <= 1/2): in the solid
+    u = Im(c sinh(k_s y) e^{i omega t}), so sigma_xy = G d(disp)/dy =
+    Im(mu* c k_s cosh(k_s y) e^{i omega t}), mu* = G / (i omega)."""
+    omega, G, mu_f, ls, lf = math.pi, 5.0, 1.0, 0.5, 0.5
+    mu_star = G / (1j * omega)
+    kf = np.sqrt(1j * omega / mu_f)
+    ks = np.sqrt(1j * omega / mu_star)
+    c = 1.0 / (np.sinh(ks * ls) * np.cosh(kf * lf) + (mu_star * ks / (mu_f * kf)) * np.cosh(ks * ls) * np.sinh(kf * lf))
+    return np.imag(mu_star * c * ks * np.cosh(ks * y) * np.exp(1j * omega * t))
+
+
+def s1(runner, jobs, quick, out):
+    sizes = [4, 8] if quick else [8, 16]  # cells per cube: h = 1 / (4 n)
+    t0 = 4.0 if quick else 16.0
+    specs = []
+    for n in sizes:
+        for model in MODELS:
+            sets = [f"mesh.cells_per_cube={n}", f"time.end={t0 + 0.8:g}", "output.every_time=0.4",
+                    "output.fields=[velocity,particles]", f"solid_model.deformation={model}"]
+            specs.append((f"s1_{4 * n}_{model}", "couette_sandwich.yaml", sets))
+    runs = run_all(runner, jobs, specs)
+    rows, commands = [], []
+    fig, axes = plt.subplots(1, 2, figsize=(11, 5))
+    fine = np.linspace(-0.5, 0.5, 200)
+    for n in sizes:
+        for model in MODELS:
+            directory, command, error = runs[f"s1_{4 * n}_{model}"]
+            commands.append(command)
+            m = monitors_of(directory)
+            if error:
+                rows.append([f"1/{4 * n}", LABEL[model], ended(m, error), "", "", "", ""])
+                continue
+            u_err, s_max, s_rms, scale = 0.0, 0.0, 0.0, 0.0
+            for phase in (0.0, 0.8):
+                _, path = min(V.snapshots(directory), key=lambda s: abs(s[0] - (t0 + phase)))
+                velocity, t = V.read_cells(path, "velocity")
+                u = velocity[..., 0].mean(axis=1)
+                y = V.cell_centres(len(u), -1.0, 1.0)
+                u_err = max(u_err, float(np.max(np.abs(u - V.exact_couette(y, t)))))
+                with h5py.File(path, "r") as f:
+                    xp = np.array(f["particles"]["x"])
+                    sxy = np.array(f["particles"]["sigma"])[:, 1]
+                exact = exact_couette_shear(xp[:, 1], t)
+                scale = max(scale, float(np.max(np.abs(exact_couette_shear(fine, t)))))
+                s_max = max(s_max, float(np.max(np.abs(sxy - exact))))
+                s_rms = max(s_rms, float(np.sqrt(np.mean((sxy - exact) ** 2))))
+                if n == sizes[-1] and phase == 0.0:
+                    axes[0].plot(xp[:, 1], sxy, ".", ms=2, label=f"{LABEL[model]}, h = 1/{4 * n}")
+                    if model == MODELS[0]:
+                        axes[0].plot(fine, exact_couette_shear(fine, t), "k-", lw=1, label="exact")
+            rough = (m["stress_roughness_interface"][-1], m["stress_roughness_interior"][-1])
+            rows.append([f"1/{4 * n}", LABEL[model], f"{u_err:.4f}", f"{s_max / scale:.3f}", f"{s_rms / scale:.4f}",
+                         f"{rough[0]:.2e} / {rough[1]:.2e}",
+                         f"{max(abs(min(m['detB_minus_1_p01'])), abs(max(m['detB_minus_1_p99']))):.1e}"])
+            axes[1].semilogy(m["t"], m["stress_roughness_interface"], STYLE[model],
+                             label=f"{LABEL[model]}, h = 1/{4 * n}")
+    axes[0].set_xlabel("y")
+    axes[0].set_ylabel(r"$\sigma_{xy}$ at the particles")
+    axes[0].set_title(f"S1: solid shear stress at phase 0 (t = {t0:g})")
+    axes[1].set_xlabel("t")
+    axes[1].set_ylabel("stress roughness within 2h of the interface")
+    axes[1].set_title("S1: roughness near the interface")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    lines = ["## S1: oscillating Couette sandwich (μ_s = 0)", "",
+             f"Errors against the exact periodic solution at phases 0 and 0.8 after t = {t0:g} (the larger of "
+             "the two): the velocity as in docs/verification.md (max over y of |mean_x u − exact|), the solid's "
+             "shear stress σ_xy at the particles (max and RMS, relative to the exact amplitude max |σ_xy|). "
+             "Roughness: the monitors' `stress_roughness_interface / _interior` at the end; det B − 1: the "
+             "largest |1st or 99th percentile| over the run.", ""]
+    lines += table(["h", "model", "max \\|u − exact\\|", "σ_xy max error / amplitude",
+                    "σ_xy RMS error / amplitude", "roughness interface / interior", "\\|det B − 1\\|"], rows)
+    lines += ["", "![S1: shear stress and roughness](models_s1.png)", "", "Commands:", ""]
+    lines += [f"    {c}" for c in commands]
+    return lines, [V.save(fig, out, "models_s1.png")]
+
+
+# ---------------------------------------------------------------- S2 and S3
+
+
+def body_runs(runner, jobs, quick, case, body, dim, sizes, end, extra):
+    specs = []
+    for cells in sizes:
+        for model in MODELS:
+            sets = [f"mesh.cells_per_cube={cells // 4}", f"time.end={end:g}", "monitors.every_steps=5",
+                    f"solid_model.deformation={model}"] + extra(cells)
+            specs.append((f"{case.split('.')[0]}_{cells}_{model}", case, sets))
+    runs = run_all(runner, jobs, specs)
+    results = {}
+    for cells in sizes:
+        for model in MODELS:
+            directory, command, error = runs[f"{case.split('.')[0]}_{cells}_{model}"]
+            m = monitors_of(directory)
+            results[(cells, model)] = {"dir": directory, "command": command, "error": error, "m": m,
+                                       "path": V.body_path(m, body, dim) if m else None}
+    return results
+
+
+def body_table(results, sizes, dim):
+    finest = results[(sizes[-1], MODELS[0])]
+    rows = []
+    for cells in sizes:
+        for model in MODELS:
+            r = results[(cells, model)]
+            m = r["m"]
+            if m is None:
+                rows.append([f"{cells}^{dim}", LABEL[model], "no output", "", "", "", "", ""])
+                continue
+            other = results[(cells, MODELS[0])]
+            between = "—" if model == MODELS[0] or other["m"] is None else \
+                "%.3g" % V.path_distance(r["path"], other["path"])[0]
+            to_finest = "—" if (cells, model) == (sizes[-1], MODELS[0]) or finest["m"] is None else \
+                "%.3g" % V.path_distance(r["path"], finest["path"])[0]
+            change = V.solid_change(m)
+            rows.append([f"{cells}^{dim}" + (f" ({ended(m, r['error'])})" if r["error"] else ""), LABEL[model],
+                         between, to_finest, f"{100 * float(np.max(np.abs(change))):.2f} %",
+                         "%.2e / %.2e" % (np.mean(m["stress_roughness_interface"]),
+                                          np.mean(m["stress_roughness_interior"])),
+                         "%.1e" % max(abs(min(m["detB_minus_1_p01"])), abs(max(m["detB_minus_1_p99"]))),
+                         "%.3f" % max(m["max_stress"])])
+    header = ["mesh", "model", "centroid distance to the reference map (same mesh)",
+              f"to the reference map at {sizes[-1]}^{dim}", "max clipped area/volume change",
+              "roughness interface / interior (mean over the run)", "\\|det B − 1\\| (1st/99th pct)", "max \\|σ\\|"]
+    return table(header, rows)
+
+
+def roughness_plot(ax, results, sizes, dim, title):
+    for cells in sizes:
+        for model in MODELS:
+            m = results[(cells, model)]["m"]
+            if m is None:
+                continue
+            line, = ax.semilogy(m["t"], m["stress_roughness_interface"], STYLE[model],
+                                label=f"{LABEL[model]}, {cells}^{dim}, interface")
+            ax.semilogy(m["t"], m["stress_roughness_interior"], STYLE[model], color=line.get_color(), alpha=0.35,
+                        lw=0.8)
+    ax.set_xlabel("t")
+    ax.set_ylabel(r"RMS $|\sigma_p - \bar\sigma_p|$ (faint: interior)")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+
+
+def s2(runner, jobs, quick, out):
+    sizes = [32, 64] if quick else [64, 128]
+    end = 1.0 if quick else 8.0
+    times = [0.5, 1.0] if quick else [2.0, 4.0, 8.0]
+    every = times[0]
+    results = body_runs(runner, jobs, quick, "soft_disc_cavity.yaml", "disc", 2, sizes, end,
+                        lambda cells: [f"output.every_time={every:g}", "output.fields=[particles]"])
+    fig, axes = plt.subplots(1, 2, figsize=(11, 5))
+    for cells in sizes:
+        for model in MODELS:
+            p = results[(cells, model)]["path"]
+            if p is not None:
+                axes[0].plot(p[1][:, 0], p[1][:, 1], STYLE[model], lw=1, label=f"{LABEL[model]}, {cells}²")
+    axes[0].set_xlim(0.3, 0.8)
+    axes[0].set_ylim(0.3, 0.8)
+    axes[0].set_aspect("equal")
+    axes[0].set_title("S2: centroid paths")
+    axes[0].grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    roughness_plot(axes[1], results, sizes, 2, "S2: stress roughness")
+    plots = [V.save(fig, out, "models_s2.png")]
+    # |sigma| with the particles at the snapshot times, finest mesh, both models.
+    fig, axes = plt.subplots(2, len(times), figsize=(4 * len(times), 8), squeeze=False)
+    for row_index, model in enumerate(MODELS):
+        r = results[(sizes[-1], model)]
+        shots = V.snapshots(r["dir"]) if os.path.exists(os.path.join(r["dir"], "snapshots.csv")) else []
+        for col, t_want in enumerate(times):
+            ax = axes[row_index][col]
+            near = [s for s in shots if abs(s[0] - t_want) < 1e-6 * max(1.0, t_want) + 1e-9]
+            if near:
+                with h5py.File(near[0][1], "r") as f:
+                    x = np.array(f["particles"]["x"])
+                    s = stress_norm(np.array(f["particles"]["sigma"]))
+                sc = ax.scatter(x[:, 0], x[:, 1], c=s, s=1, cmap="viridis", vmin=0.0, vmax=0.25)
+                fig.colorbar(sc, ax=ax, shrink=0.8)
+            ax.set_title(f"{LABEL[model]}, t = {t_want:g}")
+            ax.set_aspect("equal")
+            ax.set_xlim(0.2, 0.9)
+            ax.set_ylim(0.2, 0.9)
+    fig.suptitle(rf"S2 at {sizes[-1]}²: $|\sigma_p|$ on the particles")
+    plots.append(V.save(fig, out, "models_s2_stress.png"))
+    lines = ["## S2: soft disc in the lid-driven cavity", "",
+             f"To t = {end:g}. Centroid distance: the largest distance between two centroid paths at the same "
+             "times. Roughness and det B from the monitors (every 5 steps).", ""]
+    lines += body_table(results, sizes, 2)
+    lines += ["", "![S2: paths and roughness](models_s2.png)", "",
+              "![S2: stress on the particles](models_s2_stress.png)", "", "Commands:", ""]
+    lines += [f"    {results[(c, m)]['command']}" for c in sizes for m in MODELS]
+    return lines, plots
+
+
+def s3(runner, jobs, quick, out):
+    sizes = [16] if quick else [32]
+    end = 0.25 if quick else 8.0
+    results = body_runs(runner, jobs, quick, "soft_sphere_cube.yaml", "sphere", 3, sizes, end,
+                        lambda cells: ["output.every_time=0", "output.every_steps=0"])
+    fig, axes = plt.subplots(1, 2, figsize=(11, 5))
+    for model in MODELS:
+        p = results[(sizes[-1], model)]["path"]
+        if p is not None:
+            axes[0].plot(p[1][:, 0], p[1][:, 2], STYLE[model], lw=1, label=f"{LABEL[model]}, {sizes[-1]}³")
+    axes[0].set_xlabel("$x_c$")
+    axes[0].set_ylabel("$z_c$")
+    axes[0].set_title("S3: centroid path (x, z)")
+    axes[0].grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    roughness_plot(axes[1], results, sizes, 3, "S3: stress roughness")
+    lines = ["## S3: soft sphere in the lid-driven cube", "", f"To t = {end:g}, as S2.", ""]
+    lines += body_table(results, sizes, 3)
+    lines += ["", "![S3: path and roughness](models_s3.png)", "", "Commands:", ""]
+    lines += [f"    {results[(c, m)]['command']}" for c in sizes for m in MODELS]
+    return lines, [V.save(fig, out, "models_s3.png")]
+
+
+CASES = {"s1": s1, "s2": s2, "s3": s3}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
+    parser.add_argument("--quick", action="store_true", help="coarse and short (minutes)")
+    parser.add_argument("--only", default="s1,s2,s3", help="comma-separated: s1, s2, s3")
+    parser.add_argument("--np", type=int, default=1, help="MPI ranks per run (default 1)")
+    parser.add_argument("--jobs", type=int, default=2, help="runs at once (default 2)")
+    parser.add_argument("--work", default=os.path.join(V.ROOT, "output", "models"), help="the runs' output")
+    parser.add_argument("--out", default=os.path.join(V.ROOT, "docs", "verification"), help="models.md and plots")
+    parser.add_argument("--exe", default=os.path.join(V.BUILD, "app", "cubefsi"))
+    args = parser.parse_args()
+    only = [c for c in args.only.split(",") if c]
+    for c in only:
+        if c not in CASES:
+            parser.error(f"unknown case '{c}'; known: s1, s2, s3")
+    if not os.access(args.exe, os.X_OK):
+        parser.error(f"no cubefsi executable at {args.exe} (build it, or give --exe)")
+    os.makedirs(args.out, exist_ok=True)
+    os.makedirs(args.work, exist_ok=True)
+    runner = V.Runner(args.np, args.work, args.exe)
+    start = time.time()
+    body, plots = [], []
+    for name in only:
+        print(f"== {name}", flush=True)
+        lines, p = CASES[name](runner, args.jobs, args.quick, args.out)
+        body += lines + [""]
+        plots += p
+    command = "scripts/compare_deformation_models.py" + (" --quick" if args.quick else "") + \
+        (f" --only {args.only}" if set(only) != set(CASES) else "") + f" --np {args.np} --jobs {args.jobs}"
+    header = ["# The two deformation models side by side", "",
+              ("Quick run (coarse, short: checks the script, not the comparison)" if args.quick else
+               "Full run") + f", produced by `{command}` on {time.strftime('%Y-%m-%d %H:%M')}, "
+              f"{time.time() - start:.0f} s in total. What the measures are: docs/method.md "
+              "(\"Stress quality\"); what the tables show: docs/verification.md (\"Reference map against "
+              "velocity gradient\").", ""]
+    name = "models.md" if set(only) == set(CASES) else f"models_{'_'.join(only)}.md"
+    with open(os.path.join(args.out, name), "w") as f:
+        f.write("\n".join(header + body) + "\n")
+    print(f"results in {os.path.join(args.out, name)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
