@@ -524,6 +524,7 @@ void readCheckpoint(NodeReader& r, CheckpointConfig& c) {
 void readMonitors(NodeReader& r, MonitorsConfig& m) {
     r.get("every_steps", m.everySteps, Range::atLeast(1));
     r.get("progress_every", m.progressEvery, Range::atLeast(1));
+    r.get("stress_roughness", m.stressRoughness);
     r.finish();
 }
 
@@ -1042,6 +1043,7 @@ std::string toYaml(const CaseConfig& c) {
     e << YAML::Key << "monitors" << YAML::Value << YAML::BeginMap;
     e << YAML::Key << "every_steps" << YAML::Value << c.monitors.everySteps;
     e << YAML::Key << "progress_every" << YAML::Value << c.monitors.progressEvery;
+    e << YAML::Key << "stress_roughness" << YAML::Value << c.monitors.stressRoughness;
     e << YAML::EndMap;
 
     e << YAML::Key << "partition" << YAML::Value << YAML::BeginMap;

@@ -159,6 +159,10 @@ const std::vector<std::pair<std::string, std::string>>& caseKeyMeanings() {
         {"monitors", "monitors.csv and the progress lines (docs/output.md)."},
         {"monitors.every_steps", "A row of monitors.csv every this many steps."},
         {"monitors.progress_every", "A progress line every this many steps (none with --quiet)."},
+        {"monitors.stress_roughness",
+         "Adds the columns stress_roughness_interface and stress_roughness_interior (the particle "
+         "stress against its local mean, near the bodies' boundaries and inside; docs/method.md, "
+         "\"Stress quality\"); costs a deposit and an interpolation per row."},
 
         {"partition", "Moving whole cubes between ranks as the bodies move."},
         {"partition.rebalance_every",

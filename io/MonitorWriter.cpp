@@ -132,7 +132,8 @@ void prepareOutputDirectory(const CaseConfig& config, const Comm& comm, bool res
 
 MonitorWriter::MonitorWriter(const CaseConfig& config, const Comm& comm, long long resumeStep)
     : m_comm(comm), m_path((std::filesystem::path(config.output.directory) / "monitors.csv").string()),
-      m_bodies(static_cast<int>(config.solids.size())), m_dim(config.domain.dimension) {
+      m_bodies(static_cast<int>(config.solids.size())), m_dim(config.domain.dimension),
+      m_stressRoughness(config.monitors.stressRoughness) {
     std::string problem = comm.isRoot() ? open(config, resumeStep) : "";
     comm.broadcast(problem);
     if (!problem.empty()) {
@@ -177,8 +178,10 @@ std::string MonitorWriter::open(const CaseConfig& config, long long resumeStep) 
     }
     if (m_bodies > 0) {
         m_out << ",solid_volume_mesh,solid_volume_mesh_clipped,detF_min,detF_max,detF_p01,detF_p99,max_stress"
-                 ",detB_minus_1_p01,detB_minus_1_p50,detB_minus_1_p99,stress_roughness_interface,"
-                 "stress_roughness_interior";
+                 ",detB_minus_1_p01,detB_minus_1_p50,detB_minus_1_p99";
+        if (m_stressRoughness) {
+            m_out << ",stress_roughness_interface,stress_roughness_interior";
+        }
     }
     m_out << ",wall_seconds\n";
     m_out << std::setprecision(12);
@@ -190,12 +193,16 @@ void MonitorWriter::write(const Simulation& simulation, const StepReport& report
     const double energy = simulation.kineticEnergy();
     const double divergence = simulation.maxDivergence();
     SolidDiagnostics d;
+    StressQuality quality;
     if (simulation.solid() != nullptr) {
         d = simulation.solid()->diagnostics();
+        if (m_stressRoughness) {
+            quality = simulation.solid()->stressQuality();
+        }
     }
     int ok = 1;
     if (m_comm.isRoot()) {
-        writeRow(s, report, d, energy, divergence, wallSeconds);
+        writeRow(s, report, d, quality, energy, divergence, wallSeconds);
         ok = m_out.good() ? 1 : 0;
     }
     // Rank 0 writes; every rank learns whether it could (a full disk).
@@ -206,7 +213,7 @@ void MonitorWriter::write(const Simulation& simulation, const StepReport& report
 }
 
 void MonitorWriter::writeRow(const SimulationState& s, const StepReport& report, const SolidDiagnostics& d,
-                             double energy, double divergence, double wallSeconds) {
+                             const StressQuality& quality, double energy, double divergence, double wallSeconds) {
     m_out << s.time << "," << s.step << "," << report.dt << "," << energy << "," << divergence << ","
           << report.fluid.poisson.iterations;
     for (const SolidBodyDiagnostics& b : d.bodies) {
@@ -221,8 +228,10 @@ void MonitorWriter::writeRow(const SimulationState& s, const StepReport& report,
     if (m_bodies > 0) {
         m_out << "," << d.meshVolume << "," << d.clippedMeshVolume << "," << d.detFMin << "," << d.detFMax << ","
               << d.detFP01 << "," << d.detFP99 << "," << d.maxStress << "," << d.detBMinus1P01 << ","
-              << d.detBMinus1P50 << "," << d.detBMinus1P99 << "," << d.stress.interfaceRoughness << ","
-              << d.stress.interiorRoughness;
+              << d.detBMinus1P50 << "," << d.detBMinus1P99;
+        if (m_stressRoughness) {
+            m_out << "," << quality.interfaceRoughness << "," << quality.interiorRoughness;
+        }
     }
     m_out << "," << wallSeconds << "\n";
     m_out.flush();

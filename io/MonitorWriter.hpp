@@ -28,7 +28,8 @@ public:
 private:
     // Rank 0: opens the file (see the constructor); "" or what went wrong.
     std::string open(const CaseConfig& config, long long resumeStep);
-    void writeRow(const SimulationState& s, const StepReport& report, const SolidDiagnostics& d, double energy,
+    void writeRow(const SimulationState& s, const StepReport& report, const SolidDiagnostics& d,
+                  const StressQuality& quality, double energy,
                   double divergence, double wallSeconds);
 
     Comm m_comm;
@@ -36,6 +37,7 @@ private:
     std::ofstream m_out;
     int m_bodies;
     int m_dim;
+    bool m_stressRoughness; // monitors.stress_roughness
 };
 
 // Creates the output directory (rank 0) after refusing to overwrite a previous

@@ -5,7 +5,7 @@ velocity gradient, the earlier marker-particle model), on the same solid
 benchmarks with the same settings. Writes docs/verification/models.md (tables
 and figures, with the commands) from the runs' monitors and snapshots.
 
-    scripts/compare_deformation_models.py [--quick] [--only s1,s2,s3] [--np N] [--jobs J]
+    scripts/compare_deformation_models.py [--quick] [--only s1,s2,s3,s4s5] [--np N] [--jobs J]
                                           [--work DIR] [--out DIR]
 
   s1  oscillating Couette sandwich (mu_s = 0), h = 1/32 and 1/64, to t = 16.8:
@@ -15,6 +15,8 @@ and figures, with the commands) from the runs' monitors and snapshots.
       (between the models, and to the reference map at 128^2), clipped area,
       stress roughness near the interface over time, |sigma| at t = 2, 4, 8
   s3  soft sphere in the lid cube, 32^3 to t = 8: the same measures
+  s4s5  the disc in the Taylor-Green vortex (to t = 1) and the heavy disc
+      settling (to t = 24) on their case files' meshes: both models run them
 
 --quick: coarse and short (a few minutes; for checking the script). Every
 run is `cubefsi cases/X.yaml --set ... --set solid_model.deformation=M`;
@@ -95,7 +97,8 @@ def s1(runner, jobs, quick, out):
     for n in sizes:
         for model in MODELS:
             sets = [f"mesh.cells_per_cube={n}", f"time.end={t0 + 0.8:g}", "output.every_time=0.4",
-                    "output.fields=[velocity,particles]", f"solid_model.deformation={model}"]
+                    "output.fields=[velocity,particles]", f"solid_model.deformation={model}",
+                    "monitors.stress_roughness=true"]
             specs.append((f"s1_{4 * n}_{model}", "couette_sandwich.yaml", sets))
     runs = run_all(runner, jobs, specs)
     rows, commands = [], []
@@ -163,7 +166,7 @@ def body_runs(runner, jobs, quick, case, body, dim, sizes, end, extra):
     for cells in sizes:
         for model in MODELS:
             sets = [f"mesh.cells_per_cube={cells // 4}", f"time.end={end:g}", "monitors.every_steps=5",
-                    f"solid_model.deformation={model}"] + extra(cells)
+                    "monitors.stress_roughness=true", f"solid_model.deformation={model}"] + extra(cells)
             specs.append((f"{case.split('.')[0]}_{cells}_{model}", case, sets))
     runs = run_all(runner, jobs, specs)
     results = {}
@@ -295,14 +298,48 @@ def s3(runner, jobs, quick, out):
     return lines, [V.save(fig, out, "models_s3.png")]
 
 
-CASES = {"s1": s1, "s2": s2, "s3": s3}
+def s4s5(runner, jobs, quick, out):
+    """S4 and S5 on their case files' meshes: both models run them; the end
+    state and the measures of the other cases."""
+    cases = [("S4 disc in a Taylor-Green vortex", "disc_taylor_green.yaml", 0.2 if quick else 1.0),
+             ("S5 heavy disc settling", "heavy_disc_settling.yaml", 0.5 if quick else 24.0)]
+    specs = [(f"{case.split('.')[0]}_{model}", case,
+              [f"time.end={end:g}", "monitors.every_steps=5", "monitors.stress_roughness=true", "output.every_time=0",
+               "output.every_steps=0", f"solid_model.deformation={model}"])
+             for _, case, end in cases for model in MODELS]
+    runs = run_all(runner, jobs, specs)
+    rows, commands = [], []
+    for title, case, end in cases:
+        for model in MODELS:
+            directory, command, error = runs[f"{case.split('.')[0]}_{model}"]
+            commands.append(command)
+            m = monitors_of(directory)
+            if m is None:
+                rows.append([title, LABEL[model], "no output", "", "", "", ""])
+                continue
+            speed = np.hypot(m["disc_velocity_x"][-1], m["disc_velocity_y"][-1])
+            rows.append([title, LABEL[model], ended(m, error) or f"to t = {m['t'][-1]:g}",
+                         f"{100 * float(np.max(np.abs(V.solid_change(m)))):.2f} %",
+                         "%.2e / %.2e" % (np.mean(m["stress_roughness_interface"]),
+                                          np.mean(m["stress_roughness_interior"])),
+                         "%.1e" % max(abs(min(m["detB_minus_1_p01"])), abs(max(m["detB_minus_1_p99"]))),
+                         f"{speed:.2e}"])
+    lines = ["## S4 and S5: both models run them", "",
+             "On the meshes of their case files (S4 128², S5 64 × 128 with its artificial viscosity 0.5).", ""]
+    lines += table(["case", "model", "run", "max clipped area change", "roughness interface / interior (mean)",
+                    "\\|det B − 1\\|", "body speed at the end"], rows)
+    lines += ["", "Commands:", ""] + [f"    {c}" for c in commands]
+    return lines, []
+
+
+CASES = {"s1": s1, "s2": s2, "s3": s3, "s4s5": s4s5}
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                      formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
     parser.add_argument("--quick", action="store_true", help="coarse and short (minutes)")
-    parser.add_argument("--only", default="s1,s2,s3", help="comma-separated: s1, s2, s3")
+    parser.add_argument("--only", default=",".join(CASES), help="comma-separated: " + ", ".join(CASES))
     parser.add_argument("--np", type=int, default=1, help="MPI ranks per run (default 1)")
     parser.add_argument("--jobs", type=int, default=2, help="runs at once (default 2)")
     parser.add_argument("--work", default=os.path.join(V.ROOT, "output", "models"), help="the runs' output")
@@ -312,7 +349,7 @@ def main():
     only = [c for c in args.only.split(",") if c]
     for c in only:
         if c not in CASES:
-            parser.error(f"unknown case '{c}'; known: s1, s2, s3")
+            parser.error(f"unknown case '{c}'; known: {', '.join(CASES)}")
     if not os.access(args.exe, os.X_OK):
         parser.error(f"no cubefsi executable at {args.exe} (build it, or give --exe)")
     os.makedirs(args.out, exist_ok=True)

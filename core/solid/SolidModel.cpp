@@ -449,6 +449,8 @@ void SolidModel::imposeBodyVelocities(Field& velocity) {
 
 void SolidModel::referenceMapAtCells(Field& out) const { m_deformation.referenceMapAtCells(out); }
 
+StressQuality SolidModel::stressQuality() const { return m_roughness.measure(m_comm); }
+
 SolidDiagnostics SolidModel::diagnostics() const {
     SolidDiagnostics out;
     const ParticleContainer& particles = m_state.particles;
@@ -568,7 +570,7 @@ SolidDiagnostics SolidModel::diagnostics() const {
         out.detBMinus1P50 = detBMinus1(0.5);
         out.detBMinus1P99 = detBMinus1(0.99);
     }
-    out.stress = m_roughness.measure(m_comm);
+
     return out;
 }
 

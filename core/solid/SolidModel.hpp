@@ -86,7 +86,6 @@ struct SolidDiagnostics {
     // det B - 1 = (det F)^2 - 1 (zero for an incompressible solid): 1st, 50th
     // and 99th percentiles over particles.
     double detBMinus1P01 = 0.0, detBMinus1P50 = 0.0, detBMinus1P99 = 0.0;
-    StressQuality stress; // roughness near the boundary and inside
 };
 
 class SolidModel {
@@ -130,6 +129,9 @@ public:
     double maxWaveSpeed() const;
 
     SolidDiagnostics diagnostics() const;
+    // The roughness of the particles' stress near the bodies' boundaries and
+    // inside (core/solid/StressRoughness).
+    StressQuality stressQuality() const;
 
     // Output hooks (cell fields of the last update; particles are in
     // state.particles with x, X, sigma and F). F at cells, row-major dim x dim,

@@ -170,6 +170,9 @@ struct CheckpointConfig {
 struct MonitorsConfig {
     long long everySteps = 1;  // >= 1
     long long progressEvery = 10; // progress line every k steps, >= 1
+    // The solid stress roughness columns (stress_roughness): a deposit and an
+    // interpolation per row, so off unless asked for.
+    bool stressRoughness = false;
     bool operator==(const MonitorsConfig&) const = default;
 };
 

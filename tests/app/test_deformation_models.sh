@@ -6,7 +6,11 @@
 #   (b) written at 2 ranks, restarted at 3: the same to <= 1e-12;
 #   (c) a restart that changes solid_model.deformation is refused (exit 2,
 #       naming the key), and so is a checkpoint whose model differs from
-#       its case (exit 4), with nothing written.
+#       its case (exit 4), with nothing written;
+#   (d) monitors.stress_roughness adds its two columns (and only then), and
+#       on the disc in the cavity (64^2, t = 1) the velocity-gradient model's
+#       stress is rougher near the interface than the reference map's
+#       (measured 5x; the check asks for 2x), not inside.
 #   test_deformation_models.sh path/to/cubefsi
 set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../support/test_lib.sh" "$1"
@@ -68,5 +72,24 @@ PY
 expect 2 4 "was written by the reference_map solid model" "$cases/soft_disc_cavity.yaml" "${disc[@]}" \
   --set output.directory="$wrong" --set time.max_steps=40 --restart "$wrong/edited.h5"
 [ -z "$(ls "$wrong/checkpoints" | grep -v checkpoint_000000020.h5)" ] || fail "(c) a refused restart wrote a checkpoint"
+
+# ---- (d) the roughness columns, and the difference they show
+for model in reference_map velocity_gradient; do
+  run 2 "$cases/soft_disc_cavity.yaml" --set output.directory="$work/d-$model" --set time.end=1 \
+    --set monitors.every_steps=5 --set monitors.stress_roughness=true --set solid_model.deformation=$model -q
+  [ "$rc" -eq 0 ] || fail "(d) $model: exit $rc: $(tail -2 <<<"$out")"
+done
+"$py" - "$work/d-reference_map/monitors.csv" "$work/d-velocity_gradient/monitors.csv" "$work/a1-full/monitors.csv" <<'PY' ||
+import csv, sys
+rows = [list(csv.DictReader(open(p))) for p in sys.argv[1:3]]
+reference, gradient = (r[-1] for r in rows)
+assert float(gradient["stress_roughness_interface"]) > 2 * float(reference["stress_roughness_interface"]), \
+    (gradient["stress_roughness_interface"], reference["stress_roughness_interface"])
+assert float(gradient["stress_roughness_interior"]) < 3 * float(reference["stress_roughness_interior"]), \
+    (gradient["stress_roughness_interior"], reference["stress_roughness_interior"])
+header = open(sys.argv[3]).readline()
+assert "stress_roughness" not in header and "detB_minus_1_p50" in header, header
+PY
+  fail "(d) roughness columns or their values"
 
 finish "deformation models: all checks passed"

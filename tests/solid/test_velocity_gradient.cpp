@@ -175,6 +175,7 @@ TEST_CASE("The velocity-gradient model does not depend on the rank count", "[sol
     struct Result {
         std::vector<double> u, phi, B;
         SolidDiagnostics diagnostics;
+        StressQuality quality;
     };
     const auto [parallel, serial] = test::parallelAndSerial(Comm(), [&](const Comm& comm) {
         Simulation sim(c, comm);
@@ -183,7 +184,8 @@ TEST_CASE("The velocity-gradient model does not depend on the rank count", "[sol
         }
         return Result{test::gatherCells(sim, sim.state().velocity, 0, comm),
                       test::gatherCells(sim, sim.state().volumeFraction, 0, comm),
-                      gatherCauchyGreen(sim.state().particles, comm), sim.solid()->diagnostics()};
+                      gatherCauchyGreen(sim.state().particles, comm), sim.solid()->diagnostics(),
+                      sim.solid()->stressQuality()};
     });
     REQUIRE(serial.B.size() == parallel.B.size());
     CHECK(test::maxAbs(serial.u) > 0.0);
@@ -192,7 +194,13 @@ TEST_CASE("The velocity-gradient model does not depend on the rank count", "[sol
     CHECK(test::maxAbsDifference(parallel.B, serial.B) == 0.0);
     // The disc has been sheared: B is not I any more.
     CHECK(serial.diagnostics.maxStress > 1e-3);
-    CHECK(parallel.diagnostics.stress.interfaceRoughness == serial.diagnostics.stress.interfaceRoughness);
-    CHECK(parallel.diagnostics.stress.interiorRoughness == serial.diagnostics.stress.interiorRoughness);
+    // The groups by reference position: the annulus r - 2h < |X - c| < r
+    // and the disc inside it, 4 particles per cell (r = 0.2, h = 1/32).
+    const double perArea = 4.0 * 32.0 * 32.0, r = 0.2, inner = 0.2 - 2.0 / 32.0;
+    CHECK(static_cast<double>(serial.quality.interfaceParticles) ==
+          Approx(M_PI * (r * r - inner * inner) * perArea).epsilon(0.05));
+    CHECK(static_cast<double>(serial.quality.interiorParticles) == Approx(M_PI * inner * inner * perArea).epsilon(0.05));
+    CHECK(parallel.quality.interfaceRoughness == serial.quality.interfaceRoughness);
+    CHECK(parallel.quality.interiorRoughness == serial.quality.interiorRoughness);
     CHECK(parallel.diagnostics.detBMinus1P50 == serial.diagnostics.detBMinus1P50);
 }
