@@ -105,10 +105,7 @@ void SolidModel::sampleVelocity() {
         m_transfer.interpolateCells(m_state.velocity, particles, m_velocity);
     }
     if (m_gradientModel) {
-        if (m_config.solidModel.particleVelocity != ParticleVelocity::Face) {
-            m_halo.exchange(m_state.faceVelocity); // L's normal derivatives read the faces
-        }
-        m_gradientModel->sampleGradient();
+        m_gradientModel->sampleGradient(); // a cube's own faces 0..n are valid after the correction
     }
 }
 
