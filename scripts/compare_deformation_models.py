@@ -20,7 +20,10 @@ and figures, with the commands) from the runs' monitors and snapshots.
 
 --quick: coarse and short (a few minutes; for checking the script). Every
 run is `cubefsi cases/X.yaml --set ... --set solid_model.deformation=M`;
---jobs runs that many at once (default 2, each with --np ranks).
+--jobs runs that many at once (default 2, each with --np ranks). --reuse
+takes a run whose directory holds a finished run.json (from an earlier
+call with the same options) instead of running it again. Each case writes
+its own page, models_<case>.md; models.md lists the pages there are.
 """
 import argparse
 import concurrent.futures
@@ -31,7 +34,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import validate as V  # noqa: E402  (the runner and readers of the benchmarks)
-from script_support import read_monitors  # noqa: E402
+from script_support import read_monitors, read_run_record  # noqa: E402
 
 np, h5py, plt = V.np, V.h5py, V.plt
 MODELS = ["reference_map", "velocity_gradient"]
@@ -39,11 +42,26 @@ LABEL = {"reference_map": "reference map", "velocity_gradient": "velocity gradie
 STYLE = {"reference_map": "-", "velocity_gradient": "--"}
 
 
+REUSE = False  # --reuse
+RUN_SECONDS = []  # wall seconds of every run of the current case (their run.json)
+
+
+def finished_before(directory):
+    try:
+        return read_run_record(directory)[0]["status"] == "finished"
+    except (RuntimeError, KeyError):
+        return False
+
+
 def run_all(runner, jobs, specs):
     """Runs [(tag, case, sets)] with `jobs` at once; {tag: (directory, command, error or None)}.
     A failed run keeps what it wrote (monitors up to the failure)."""
     def one(spec):
         tag, case, sets = spec
+        directory = os.path.join(runner.work, tag)
+        if REUSE and finished_before(directory):
+            print(f"  reuse {tag}", flush=True)
+            return tag, (directory, runner.command_text(case, sets), None)
         try:
             directory, command = runner.run(tag, case, sets)
             return tag, (directory, command, None)
@@ -51,7 +69,13 @@ def run_all(runner, jobs, specs):
             print(f"    FAILED: {e}", flush=True)
             return tag, (os.path.join(runner.work, tag), runner.command_text(case, sets), str(e))
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
-        return dict(pool.map(one, specs))
+        runs = dict(pool.map(one, specs))
+    for directory, _, _ in runs.values():
+        try:
+            RUN_SECONDS.append(float(read_run_record(directory)[0]["wall_seconds"]))
+        except (RuntimeError, KeyError, ValueError):
+            pass
+    return runs
 
 
 def table(header, rows):
@@ -91,6 +115,7 @@ def exact_couette_shear(y, t):
 
 
 def s1(runner, jobs, quick, out):
+    """S1: oscillating Couette sandwich, h = 1/32 and 1/64."""
     sizes = [4, 8] if quick else [8, 16]  # cells per cube: h = 1 / (4 n)
     t0 = 4.0 if quick else 16.0
     specs = []
@@ -145,7 +170,7 @@ def s1(runner, jobs, quick, out):
     for ax in axes:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
-    lines = ["## S1: oscillating Couette sandwich (μ_s = 0)", "",
+    lines = ["# S1: oscillating Couette sandwich (μ_s = 0)", "",
              f"Errors against the exact periodic solution at phases 0 and 0.8 after t = {t0:g} (the larger of "
              "the two): the velocity as in docs/verification.md (max over y of |mean_x u − exact|), the solid's "
              "shear stress σ_xy at the particles (max and RMS, relative to the exact amplitude max |σ_xy|). "
@@ -224,7 +249,18 @@ def roughness_plot(ax, results, sizes, dim, title):
     ax.legend(fontsize=7)
 
 
+def det_b_split(directory, centre, radius, h):
+    """det B - 1 = (det F)^2 - 1 at the last snapshot's particles: (1st, 99th
+    percentile) within 2h of the reference circle's edge and inside it."""
+    with h5py.File(V.last_snapshot(directory), "r") as f:
+        X = np.array(f["particles"]["reference_map"])
+        det_b = np.array(f["particles"]["det_F"]).ravel() ** 2 - 1.0
+    near = np.hypot(X[:, 0] - centre[0], X[:, 1] - centre[1]) > radius - 2.0 * h
+    return np.percentile(det_b[near], [1, 99]), np.percentile(det_b[~near], [1, 99])
+
+
 def s2(runner, jobs, quick, out):
+    """S2: soft disc in the lid-driven cavity, 64² and 128²."""
     sizes = [32, 64] if quick else [64, 128]
     end = 1.0 if quick else 8.0
     times = [0.5, 1.0] if quick else [2.0, 4.0, 8.0]
@@ -265,10 +301,21 @@ def s2(runner, jobs, quick, out):
             ax.set_ylim(0.2, 0.9)
     fig.suptitle(rf"S2 at {sizes[-1]}²: $|\sigma_p|$ on the particles")
     plots.append(V.save(fig, out, "models_s2_stress.png"))
-    lines = ["## S2: soft disc in the lid-driven cavity", "",
+    lines = ["# S2: soft disc in the lid-driven cavity", "",
              f"To t = {end:g}. Centroid distance: the largest distance between two centroid paths at the same "
              "times. Roughness and det B from the monitors (every 5 steps).", ""]
     lines += body_table(results, sizes, 2)
+    split = []
+    for cells in sizes:
+        for model in MODELS:
+            r = results[(cells, model)]
+            if r["m"] is None or r["error"]:
+                continue
+            near, inside = det_b_split(r["dir"], (0.6, 0.5), 0.2, 1.0 / cells)
+            split.append([f"{cells}²", LABEL[model], "%.3g / %.3g" % tuple(near), "%.3g / %.3g" % tuple(inside)])
+    lines += ["", f"det B − 1 at t = {end:g} (last snapshot), 1st / 99th percentile over the particles whose "
+              "reference position is within 2h of the disc's edge, and over the others:", ""]
+    lines += table(["mesh", "model", "within 2h of the edge", "inside"], split)
     lines += ["", "![S2: paths and roughness](models_s2.png)", "",
               "![S2: stress on the particles](models_s2_stress.png)", "", "Commands:", ""]
     lines += [f"    {results[(c, m)]['command']}" for c in sizes for m in MODELS]
@@ -276,6 +323,7 @@ def s2(runner, jobs, quick, out):
 
 
 def s3(runner, jobs, quick, out):
+    """S3: soft sphere in the lid-driven cube, 32³."""
     sizes = [16] if quick else [32]
     end = 0.25 if quick else 8.0
     results = body_runs(runner, jobs, quick, "soft_sphere_cube.yaml", "sphere", 3, sizes, end,
@@ -291,7 +339,7 @@ def s3(runner, jobs, quick, out):
     axes[0].grid(alpha=0.3)
     axes[0].legend(fontsize=7)
     roughness_plot(axes[1], results, sizes, 3, "S3: stress roughness")
-    lines = ["## S3: soft sphere in the lid-driven cube", "", f"To t = {end:g}, as S2.", ""]
+    lines = ["# S3: soft sphere in the lid-driven cube", "", f"To t = {end:g}, as S2.", ""]
     lines += body_table(results, sizes, 3)
     lines += ["", "![S3: path and roughness](models_s3.png)", "", "Commands:", ""]
     lines += [f"    {results[(c, m)]['command']}" for c in sizes for m in MODELS]
@@ -299,8 +347,7 @@ def s3(runner, jobs, quick, out):
 
 
 def s4s5(runner, jobs, quick, out):
-    """S4 and S5 on their case files' meshes: both models run them; the end
-    state and the measures of the other cases."""
+    """S4 and S5: both models run them (the case files' meshes)."""
     cases = [("S4 disc in a Taylor-Green vortex", "disc_taylor_green.yaml", 0.2 if quick else 1.0),
              ("S5 heavy disc settling", "heavy_disc_settling.yaml", 0.5 if quick else 24.0)]
     specs = [(f"{case.split('.')[0]}_{model}", case,
@@ -324,7 +371,7 @@ def s4s5(runner, jobs, quick, out):
                                           np.mean(m["stress_roughness_interior"])),
                          "%.1e" % max(abs(min(m["detB_minus_1_p01"])), abs(max(m["detB_minus_1_p99"]))),
                          f"{speed:.2e}"])
-    lines = ["## S4 and S5: both models run them", "",
+    lines = ["# S4 and S5: both models run them", "",
              "On the meshes of their case files (S4 128², S5 64 × 128 with its artificial viscosity 0.5).", ""]
     lines += table(["case", "model", "run", "max clipped area change", "roughness interface / interior (mean)",
                     "\\|det B − 1\\|", "body speed at the end"], rows)
@@ -345,6 +392,7 @@ def main():
     parser.add_argument("--work", default=os.path.join(V.ROOT, "output", "models"), help="the runs' output")
     parser.add_argument("--out", default=os.path.join(V.ROOT, "docs", "verification"), help="models.md and plots")
     parser.add_argument("--exe", default=os.path.join(V.BUILD, "app", "cubefsi"))
+    parser.add_argument("--reuse", action="store_true", help="take finished runs from --work instead of rerunning")
     args = parser.parse_args()
     only = [c for c in args.only.split(",") if c]
     for c in only:
@@ -355,25 +403,31 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     os.makedirs(args.work, exist_ok=True)
     runner = V.Runner(args.np, args.work, args.exe)
-    start = time.time()
-    body, plots = [], []
+    global REUSE
+    REUSE = args.reuse
     for name in only:
         print(f"== {name}", flush=True)
-        lines, p = CASES[name](runner, args.jobs, args.quick, args.out)
-        body += lines + [""]
-        plots += p
-    command = "scripts/compare_deformation_models.py" + (" --quick" if args.quick else "") + \
-        (f" --only {args.only}" if set(only) != set(CASES) else "") + f" --np {args.np} --jobs {args.jobs}"
-    header = ["# The two deformation models side by side", "",
-              ("Quick run (coarse, short: checks the script, not the comparison)" if args.quick else
-               "Full run") + f", produced by `{command}` on {time.strftime('%Y-%m-%d %H:%M')}, "
-              f"{time.time() - start:.0f} s in total. What the measures are: docs/method.md "
-              "(\"Stress quality\"); what the tables show: docs/verification.md (\"Reference map against "
-              "velocity gradient\").", ""]
-    name = "models.md" if set(only) == set(CASES) else f"models_{'_'.join(only)}.md"
-    with open(os.path.join(args.out, name), "w") as f:
-        f.write("\n".join(header + body) + "\n")
-    print(f"results in {os.path.join(args.out, name)}")
+        RUN_SECONDS.clear()
+        lines, _ = CASES[name](runner, args.jobs, args.quick, args.out)
+        command = f"scripts/compare_deformation_models.py{' --quick' if args.quick else ''} --only {name} " \
+                  f"--np {args.np} --jobs {args.jobs}"
+        header = [("Quick run (coarse, short: checks the script, not the comparison)" if args.quick else
+                   "Full run") + f", produced by `{command}` on {time.strftime('%Y-%m-%d %H:%M')}, "
+                  f"{len(RUN_SECONDS)} runs of {sum(RUN_SECONDS):.0f} wall seconds in all (their run.json), "
+                  f"{args.np} rank(s) each.", ""]
+        with open(os.path.join(args.out, f"models_{name}.md"), "w") as f:
+            f.write("\n".join(lines[:2] + header + lines[2:]) + "\n")
+    pages = [n for n in CASES if os.path.exists(os.path.join(args.out, f"models_{n}.md"))]
+    index = ["# The two deformation models side by side", "",
+             "`solid_model.deformation: reference_map` (the method) against `velocity_gradient` (B advanced "
+             "on the particles with the mesh's velocity gradient), on the same benchmarks with the same "
+             "settings, made by `scripts/compare_deformation_models.py` (each page says how and when). What the "
+             "measures are: docs/method.md (\"Stress quality\"); what the tables show: docs/verification.md "
+             "(\"Reference map against velocity gradient\").", ""]
+    index += [f"- [{CASES[n].__doc__.strip().splitlines()[0]}](models_{n}.md)" for n in pages]
+    with open(os.path.join(args.out, "models.md"), "w") as f:
+        f.write("\n".join(index) + "\n")
+    print(f"results in {os.path.join(args.out, 'models.md')}")
     return 0
 
 

@@ -39,12 +39,14 @@ def read_run_record(directory):
 
 
 # The benchmark tables group the step's stages (timing.json names them one by
-# one, in step order) into the columns they have always had.
+# one, in step order) into the columns they have always had; the
+# velocity-gradient model's stages (solid_model.deformation) fall into the same.
 STAGE_GROUPS = {
     "fluid predictor + correction": ["predictor (u*, Rhie-Chow U*_f)", "velocity correction"],
-    "particles (velocity, AB2)": ["particle velocity (v^n at x^n)", "particle move (AB2)"],
+    "particles (velocity, AB2)": ["particle velocity (v^n at x^n)", "particle move (AB2)",
+                                  "particle velocity and L (v^n, L^n at x^n)", "particle move and B (AB2)"],
     "solid update (X, F, sigma, phi)": ["X to cells", "F^-1 = dX/dx, F", "sigma on particles",
-                                        "stress and phi to the mesh"],
+                                        "sigma = G (B - I) on particles", "stress and phi to the mesh"],
 }
 
 
