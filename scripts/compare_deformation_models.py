@@ -167,6 +167,7 @@ def s1(runner, jobs, quick, out):
     axes[1].set_xlabel("t")
     axes[1].set_ylabel("stress roughness within 2h of the interface")
     axes[1].set_title("S1: roughness near the interface")
+    axes[1].set_ylim(bottom=1e-4)  # the first rows start from the unstressed slab
     for ax in axes:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
