@@ -561,6 +561,12 @@ void readCase(NodeReader& r, CaseConfig& c) {
                     {"velocity_gradient", DeformationModel::VelocityGradient}});
         s->finish();
     }
+    if (std::optional<NodeReader> s = r.section("contact")) {
+        c.contact.enabled = true;
+        s->get("range", c.contact.range, Range::greaterThan(0.0));
+        s->get("stiffness", c.contact.stiffness, Range::greaterThan(0.0));
+        s->finish();
+    }
     if (std::optional<NodeReader> s = r.section("initial")) {
         readInitial(*s, c.initial);
     }
@@ -997,6 +1003,15 @@ std::string toYaml(const CaseConfig& c) {
     e << YAML::Key << "deformation" << YAML::Value
       << (c.solidModel.deformation == DeformationModel::ReferenceMap ? "reference_map" : "velocity_gradient");
     e << YAML::EndMap;
+
+    if (c.contact.enabled) {
+        e << YAML::Key << "contact" << YAML::Value << YAML::BeginMap;
+        e << YAML::Key << "range" << YAML::Value;
+        emitNumber(e, c.contact.range);
+        e << YAML::Key << "stiffness" << YAML::Value;
+        emitNumber(e, c.contact.stiffness);
+        e << YAML::EndMap;
+    }
 
     e << YAML::Key << "initial" << YAML::Value << YAML::BeginMap;
     e << YAML::Key << "velocity" << YAML::Value << initialVelocityName(c.initial.velocity);

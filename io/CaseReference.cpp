@@ -102,6 +102,11 @@ const std::vector<std::pair<std::string, std::string>>& caseKeyMeanings() {
          "`cells`: the particle stress deposited at cell centres, the force its central divergence "
          "(conserves "
          "energy far better); `faces`: deposited at each face family directly."},
+        {"contact", "Short-range repulsion between bodies and between a body and a wall; off when "
+                    "absent (docs/method.md, \"Contact\")."},
+        {"contact.range", "Distance, in cells, from surface to surface within which particles repel."},
+        {"contact.stiffness", "Strength of the repulsion relative to the bodies' shear modulus: a particle "
+                              "pair at zero gap pushes with stiffness G s^(d-1), s the particle spacing."},
         {"solid_model.deformation",
          "`reference_map`: F from the particles' reference map, F^-1 = dX/dx at the cells "
          "(the method); `velocity_gradient`: each particle carries B and advances "

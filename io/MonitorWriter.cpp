@@ -133,7 +133,7 @@ void prepareOutputDirectory(const CaseConfig& config, const Comm& comm, bool res
 MonitorWriter::MonitorWriter(const CaseConfig& config, const Comm& comm, long long resumeStep)
     : m_comm(comm), m_path((std::filesystem::path(config.output.directory) / "monitors.csv").string()),
       m_bodies(static_cast<int>(config.solids.size())), m_dim(config.domain.dimension),
-      m_stressRoughness(config.monitors.stressRoughness) {
+      m_stressRoughness(config.monitors.stressRoughness), m_contact(config.contact.enabled) {
     std::string problem = comm.isRoot() ? open(config, resumeStep) : "";
     comm.broadcast(problem);
     if (!problem.empty()) {
@@ -174,7 +174,16 @@ std::string MonitorWriter::open(const CaseConfig& config, long long resumeStep) 
         for (int a = 0; a < m_dim; ++a) {
             m_out << "," << s.name << "_velocity_" << axes[a];
         }
-        m_out << "," << s.name << "_volume_particles";
+        m_out << "," << s.name << "_volume_particles," << s.name << "_volume_mesh," << s.name << "_detF_min,"
+              << s.name << "_detF_max," << s.name << "_max_stress," << s.name << "_gap_wall";
+        if (m_bodies > 1) {
+            m_out << "," << s.name << "_gap_bodies";
+        }
+        if (m_contact) {
+            for (int a = 0; a < m_dim; ++a) {
+                m_out << "," << s.name << "_contact_force_" << axes[a];
+            }
+        }
     }
     if (m_bodies > 0) {
         m_out << ",solid_volume_mesh,solid_volume_mesh_clipped,detF_min,detF_max,detF_p01,detF_p99,max_stress"
@@ -223,7 +232,16 @@ void MonitorWriter::writeRow(const SimulationState& s, const StepReport& report,
         for (int a = 0; a < m_dim; ++a) {
             m_out << "," << b.meanVelocity[a];
         }
-        m_out << "," << b.particleVolume;
+        m_out << "," << b.particleVolume << "," << b.clippedMeshVolume << "," << b.detFMin << "," << b.detFMax << ","
+              << b.maxStress << "," << b.wallGap;
+        if (m_bodies > 1) {
+            m_out << "," << b.bodyGap;
+        }
+        if (m_contact) {
+            for (int a = 0; a < m_dim; ++a) {
+                m_out << "," << b.contactForce[a];
+            }
+        }
     }
     if (m_bodies > 0) {
         m_out << "," << d.meshVolume << "," << d.clippedMeshVolume << "," << d.detFMin << "," << d.detFMax << ","

@@ -38,6 +38,7 @@ private:
     int m_bodies;
     int m_dim;
     bool m_stressRoughness; // monitors.stress_roughness
+    bool m_contact;         // contact on: per-body force columns
 };
 
 // Creates the output directory (rank 0) after refusing to overwrite a previous

@@ -211,6 +211,13 @@ void FluidSolver::momentumRhs(Field& out, Field* compact) const {
             compact ? momentumRhsCube<2, true>(v, L.n, invH, row2, plane2)
                     : momentumRhsCube<2, false>(v, L.n, invH, row2, plane2);
         }
+        if (m_state.bodyForce.numCubes() > 0) { // the solids' contact force, explicit like their stress
+            for (int a = 0; a < dim; ++a) {
+                const ConstFieldView f = static_cast<const Field&>(m_state.bodyForce).view(cube, a);
+                const FieldView r = out.view(cube, a);
+                forEachCell(L, [&](int i, int j, int k) { r(i, j, k) += f(i, j, k); });
+            }
+        }
     }
 }
 

@@ -57,7 +57,12 @@ SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const C
       // Only the cell transfer needs it (6 components in 3D: ~58 B per cell).
       m_cellStress("cell_stress", m_workLayout, cubesFor(StressTransfer::Cells, config, state),
                    state.dimension() * (state.dimension() + 1) / 2),
-      m_roughness(config, state, m_workLayout, m_workHalo, boundary, m_transfer) {
+      m_roughness(config, state, m_workLayout, m_workHalo, boundary, m_transfer), m_contact(config, state),
+      m_contactValues("contact_values", m_workLayout, config.contact.enabled ? state.partition().numMyCubes() : 0,
+                      state.dimension()) {
+    if (config.contact.enabled) {
+        m_state.bodyForce = Field("body_force", state.layout(), state.partition().numMyCubes(), state.dimension());
+    }
     // The marker particles sample the mesh at offsets that change as the solid
     // moves; the transfers are then not adjoint to each other and a purely
     // elastic solid (mu_s = 0) has grid modes that grow from round-off
@@ -139,6 +144,7 @@ void SolidModel::moveParticles(double dt) {
         m_gradientModel->advance(dt, ab2);
     }
     m_state.particleDtPrev = dt;
+    ++m_moves;
 }
 
 void SolidModel::migrateParticles() { migrate(m_state.particles, m_migration); }
@@ -163,10 +169,14 @@ void SolidModel::solidToMesh() {
     } else {
         faceStress();        // sigma_f = (sum w sigma / sum w) min(phi_f, 1)
     }
+    if (m_config.contact.enabled) {
+        contactForceToMesh();
+    }
     volumeFractionAndMixture(); // phi, rho, mu (ghosts valid)
 }
 
 void SolidModel::update() {
+    m_contactMoves = -1; // the particles may have been changed without a move
     referenceMapToCells();
     deformationGradientAtCells();
     particleStress();
@@ -402,6 +412,55 @@ void SolidModel::depositBodyVolume(int body) {
     m_transfer.completeDeposit(m_workHalo, DepositFields{&m_cellWeight, nullptr, kCellCentred});
 }
 
+void SolidModel::evaluateContact() const {
+    if (m_contactMoves != m_moves) {
+        m_contact.evaluate(m_comm);
+        m_contactMoves = m_moves;
+    }
+}
+
+void SolidModel::contactForceToMesh() {
+    evaluateContact();
+    ParticleContainer& particles = m_state.particles;
+    // Each body's volume, summed exactly: the same on every partition.
+    std::vector<ExactSum> sums(m_materials.size());
+    for (int l = 0; l < particles.numSets(); ++l) {
+        const ParticleSet& set = particles.set(l);
+        for (std::size_t p = 0; p < set.size(); ++p) {
+            sums[static_cast<std::size_t>(set.bodies()[p])].add(set.volume()[p]);
+        }
+    }
+    const std::vector<double> volume = m_comm.sumExactly(sums);
+    // The force per unit volume of each body on its particles: deposited
+    // with the weights w V_p, a body's particles carry F_b in all.
+    m_contactAccel.resize(particles, m_dim);
+    for (int l = 0; l < particles.numSets(); ++l) {
+        const ParticleSet& set = particles.set(l);
+        for (int a = 0; a < m_dim; ++a) {
+            const std::span<Real> q = m_contactAccel.values(l, a);
+            for (std::size_t p = 0; p < set.size(); ++p) {
+                const auto b = static_cast<std::size_t>(set.bodies()[p]);
+                q[p] = volume[b] > 0.0 ? m_contact.forces()[b][a] / volume[b] : 0.0;
+            }
+        }
+    }
+    ParticleColumns columns(particles);
+    for (int a = 0; a < m_dim; ++a) {
+        columns.addValues(m_contactAccel, a);
+    }
+    m_transfer.depositToCells(particles, columns, m_cellWeight, m_contactValues);
+    m_transfer.completeDeposit(m_workHalo, DepositFields{&m_cellWeight, &m_contactValues, kCellCentred});
+    const CubeLayout& L = m_state.layout();
+    const Real invCell = 1.0 / std::pow(m_state.grid().dx(), m_dim);
+    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+        for (int a = 0; a < m_dim; ++a) {
+            const ConstFieldView q = static_cast<const Field&>(m_contactValues).view(cube, a);
+            const FieldView f = m_state.bodyForce.view(cube, a);
+            forEachCell(L, [&](int i, int j, int k) { f(i, j, k) = invCell * q(i, j, k); });
+        }
+    }
+}
+
 void SolidModel::imposeBodyVelocities(Field& velocity) {
     const CubeLayout& L = m_state.layout();
     const Real fullCell = std::pow(m_state.grid().dx(), m_dim);
@@ -497,8 +556,12 @@ SolidDiagnostics SolidModel::diagnostics() const {
     MPI_Allreduce(MPI_IN_PLACE, bodyCounts.data(), static_cast<int>(bodyCounts.size()), MPI_LONG_LONG, MPI_SUM,
                   m_comm.raw());
     const std::vector<double> global = m_comm.sumExactly(sums);
+    evaluateContact();
     for (std::size_t b = 0; b < nb; ++b) {
         SolidBodyDiagnostics d;
+        d.wallGap = m_contact.wallGaps()[b];
+        d.bodyGap = m_contact.bodyGaps()[b];
+        d.contactForce = m_contact.forces()[b];
         d.particleVolume = global[b * kSums];
         d.particles = bodyCounts[b];
         if (d.particleVolume > 0.0) {

@@ -43,6 +43,7 @@
 #pragma once
 
 #include "core/state/CaseParameters.hpp"
+#include "core/solid/BodyContact.hpp"
 #include "core/solid/DeformationGradient.hpp"
 #include "core/solid/StressRoughness.hpp"
 #include "core/solid/VelocityGradientModel.hpp"
@@ -72,6 +73,10 @@ struct SolidBodyDiagnostics {
     double clippedMeshVolume = 0.0;    // sum min(phi_body, 1) V_cell of the last update
     double detFMin = 0.0, detFMax = 0.0; // over the body's particles
     double maxStress = 0.0;            // max |sigma_p| (Frobenius) over them
+    // Smallest surface gap to a wall and to another body (BodyContact;
+    // infinity when none is within reach), and the contact force on it.
+    double wallGap = BodyContact::kNone, bodyGap = BodyContact::kNone;
+    Vec3 contactForce = Vec3::Zero();
 };
 
 struct SolidDiagnostics {
@@ -151,6 +156,11 @@ private:
     void volumeFractionAndMixture();
     // m_cellWeight = phi_b V_cell of body b, folded and complete (collective).
     void depositBodyVolume(int body);
+    // The contact force of every body, spread over its particles by volume,
+    // deposited to state.bodyForce (contact on only).
+    void contactForceToMesh();
+    // m_contact as of the current particles (collective).
+    void evaluateContact() const;
 
     struct Material {
         double density, shearModulus, viscosity;
@@ -181,6 +191,11 @@ private:
     std::unique_ptr<VelocityGradientModel> m_gradientModel; // velocity_gradient only
     // Scratch of diagnostics(), which only reads the particles' state.
     mutable StressRoughness m_roughness;
+    mutable BodyContact m_contact;
+    long long m_moves = 0;                 // particle moves so far (this object's)
+    mutable long long m_contactMoves = -1; // m_moves when m_contact was evaluated
+    Field m_contactValues;                 // deposit of the contact force per unit volume
+    ParticleValues m_contactAccel;
     long long m_unsupported = 0;
     // Per body, per local cube: sum min(phi_b, 1) V_cell of the last update.
     std::vector<std::vector<double>> m_bodyClippedVolume;

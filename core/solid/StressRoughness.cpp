@@ -1,7 +1,6 @@
 #include "core/solid/StressRoughness.hpp"
 
 #include "core/base/ExactSum.hpp"
-#include "core/state/SolidSeeding.hpp"
 #include "cube/CellLoops.hpp"
 
 #include <cmath>
@@ -11,40 +10,16 @@ namespace cubefsi {
 StressRoughness::StressRoughness(const CaseConfig& config, const SimulationState& state, const CubeLayout& layout,
                                  HaloExchanger& halo, BoundaryFill& boundary, ParticleTransfer& transfer)
     : m_state(state), m_halo(halo), m_boundary(boundary), m_transfer(transfer), m_dim(state.dimension()),
+      m_boundaryParticles(config, 2.0 * state.grid().dx()),
       m_weight("roughness_weight", layout, state.partition().numMyCubes(), 1),
       m_mean("roughness_mean", layout, state.partition().numMyCubes(),
              state.dimension() * (state.dimension() + 1) / 2),
       m_mask("roughness_mask", layout, state.partition().numMyCubes(), 1) {
-    for (const SolidConfig& s : config.solids) {
-        m_shapes.push_back(shapeFromConfig(s.shape));
-    }
-    const double reach = 2.0 * state.grid().dx();
-    for (int k = m_dim == 3 ? -1 : 0; k <= (m_dim == 3 ? 1 : 0); ++k) {
-        for (int j = -1; j <= 1; ++j) {
-            for (int i = -1; i <= 1; ++i) {
-                const Vec3 n(i, j, k);
-                if (n.squaredNorm() > 0.0) {
-                    m_probes.push_back(reach * n.normalized());
-                }
-            }
-        }
-    }
     for (int a = 0; a < m_dim; ++a) {
         for (int b = a; b < m_dim; ++b) {
             m_components.push_back(stressIndex(a, b));
         }
     }
-}
-
-bool StressRoughness::nearBoundary(const ParticleSet& set, std::size_t p) const {
-    const Shape& shape = m_shapes[static_cast<std::size_t>(set.bodies()[p])];
-    const Vec3 X(set.refMap(0)[p], set.refMap(1)[p], set.refMap(2)[p]);
-    for (const Vec3& probe : m_probes) {
-        if (!shape.contains(X + probe)) {
-            return true;
-        }
-    }
-    return false;
 }
 
 StressQuality StressRoughness::measure(const Comm& comm) {
@@ -85,7 +60,7 @@ StressQuality StressRoughness::measure(const Comm& comm) {
                 const double difference = set.sigma(component)[p] - m_smooth.values(l, c)[p];
                 squared += (component < 3 ? 1.0 : 2.0) * difference * difference; // off-diagonals twice
             }
-            const int group = nearBoundary(set, p) ? 0 : 1;
+            const int group = m_boundaryParticles.near(set, p) ? 0 : 1;
             sums[static_cast<std::size_t>(group)].add(squared);
             ++counts[group];
         }

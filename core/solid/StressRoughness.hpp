@@ -13,20 +13,19 @@
 // separately over the particles near the boundary and the rest.
 //
 // A particle is near the boundary when its reference position X lies within
-// 2h of the outside of its body's shape (one of the 3^d - 1 points X + 2h n,
-// n the unit vectors to the neighbours of a lattice point, is outside the
-// shape): a property of the reference configuration, so the two groups are
-// the same particles all run long and in both models. The means mix bodies
+// 2h of the outside of its body's shape (ReferenceBoundary): a property of
+// the reference configuration, so the two groups are the same particles all
+// run long and in both models. The means mix bodies
 // that share cells (contact); sums are exact, so the result does not depend
 // on the partition.
 #pragma once
 
 #include "core/base/Comm.hpp"
+#include "core/solid/ReferenceBoundary.hpp"
 #include "core/state/CaseParameters.hpp"
 #include "core/state/SimulationState.hpp"
 #include "cube/BoundaryFill.hpp"
 #include "cube/HaloExchanger.hpp"
-#include "particles/Shape.hpp"
 #include "particles/Transfer.hpp"
 
 #include <vector>
@@ -49,16 +48,12 @@ public:
     StressQuality measure(const Comm& comm);
 
 private:
-    // True when particle p of set is within 2h of its body's boundary.
-    bool nearBoundary(const ParticleSet& set, std::size_t p) const;
-
     const SimulationState& m_state;
     HaloExchanger& m_halo;
     BoundaryFill& m_boundary;
     ParticleTransfer& m_transfer;
     int m_dim;
-    std::vector<Shape> m_shapes;      // per body, reference configuration
-    std::vector<Vec3> m_probes;       // 2h n for the 3^d - 1 directions n
+    ReferenceBoundary m_boundaryParticles; // within 2h of the reference boundary
     std::vector<int> m_components;    // the stress components compared (StressComponent)
     Field m_weight, m_mean, m_mask;
     ParticleValues m_smooth;

@@ -211,6 +211,19 @@ struct SolidModelConfig {
     bool operator==(const SolidModelConfig&) const = default;
 };
 
+// Short-range repulsion between bodies and between a body and a wall (key
+// contact; off when the section is absent): particle pairs of two bodies, or
+// a particle and a wall, closer than `range` cells (surface to surface)
+// repel with stiffness * G * s^(d-1) (1 - gap / range)^2, s the particle
+// spacing; each body's total is spread over its particles by volume
+// (docs/method.md, "Contact").
+struct ContactConfig {
+    bool enabled = false;
+    double range = 1.0;     // cells, > 0
+    double stiffness = 1.0; // > 0, relative to the shear modulus
+    bool operator==(const ContactConfig&) const = default;
+};
+
 struct CaseConfig {
     std::string name = "case";
     DomainConfig domain;
@@ -219,6 +232,7 @@ struct CaseConfig {
     BoundaryConfig boundary;
     std::vector<SolidConfig> solids;
     SolidModelConfig solidModel;
+    ContactConfig contact;
     InitialConfig initial;
     TimeConfig time;
     PoissonConfig poisson;

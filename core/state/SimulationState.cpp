@@ -21,6 +21,7 @@ SimulationState::SimulationState(CubeGrid grid, Partition partition)
       momentumRhsPrev("momentum_rhs_prev", layoutFor(grid), partition.numMyCubes(), grid.dimension()),
       pressureIncrement("pressure_increment", layoutFor(grid), partition.numMyCubes(), 1),
       solidStress("solid_stress", layoutFor(grid), partition.numMyCubes(), grid.dimension() * grid.dimension()),
+      bodyForce("body_force", layoutFor(grid), 0, grid.dimension()),
       particles(partition),
       m_grid(std::move(grid)), m_partition(std::move(partition)), m_layout(layoutFor(m_grid)) {}
 

@@ -46,6 +46,11 @@ public:
     // Solid stress on faces: component a * dim + m at the low face of family a
     // is sigma_{a m} (the traction components a face of family a transmits).
     Field solidStress;
+    // A body force density of the solids at cells (dimension components):
+    // the contact force. Not state: the solid model allocates it (none
+    // without contact) and recomputes it from the particles, also after a
+    // restart or a rebalance; the fluid adds it to the momentum balance.
+    Field bodyForce;
     ParticleContainer particles;
 
     long long step = 0;

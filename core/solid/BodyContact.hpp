@@ -1,0 +1,80 @@
+// BodyContact: the gaps between the bodies and to the walls, and the
+// short-range repulsion that keeps them apart (key contact; docs/method.md,
+// "Contact").
+//
+// It works on the bodies' boundary particles (ReferenceBoundary, within 2h
+// of the reference boundary), gathered to every rank in id order, so every
+// rank evaluates the same pairs in the same order: the result does not
+// depend on the partition. The surface of a body lies half a particle
+// spacing s outside its outermost particles, so the gap of a particle pair
+// of bodies a and b is |x_p - x_q| - (s_a + s_b) / 2, and that of a particle
+// and a wall its distance to the wall minus s_a / 2 (Wall and Slip faces;
+// periodic axes use the nearest image).
+//
+// Force: a pair closer than r = contact.range h repels along x_p - x_q with
+// k (1 - gap / r)^2, k = contact.stiffness (G_a + G_b) / 2 s^(d-1), s the
+// mean spacing of the two (and a particle and a wall with G_a, s_a); the
+// force grows further at negative gap (overlap). A body's total F_a is then
+// spread over its particles by volume, F_a V_p / V_a: the contact moves the
+// body as a whole and does not tear at the particles that touch. A pair
+// adds +f to one body and -f to the other, so the forces between bodies sum
+// to zero to round-off; the wall force is the wall's reaction.
+#pragma once
+
+#include "core/base/Comm.hpp"
+#include "core/solid/ReferenceBoundary.hpp"
+#include "core/state/CaseParameters.hpp"
+#include "core/state/SimulationState.hpp"
+
+#include <array>
+#include <limits>
+#include <vector>
+
+namespace cubefsi {
+
+class BodyContact {
+public:
+    BodyContact(const CaseConfig& config, const SimulationState& state);
+
+    // Gathers the boundary particles and evaluates gaps and forces (collective).
+    void evaluate(const Comm& comm);
+
+    // Per body, after evaluate(): the smallest gap to a wall and to another
+    // body (infinity when there is none within the search reach, 4h + range).
+    const std::vector<double>& wallGaps() const { return m_wallGap; }
+    const std::vector<double>& bodyGaps() const { return m_bodyGap; }
+    // Per body, after evaluate(): the total contact force (zero with contact off).
+    const std::vector<Vec3>& forces() const { return m_force; }
+
+    static constexpr double kNone = std::numeric_limits<double>::infinity();
+
+private:
+    struct Point {
+        Vec3 x;
+        int body;
+    };
+    std::vector<Point> gather(const Comm& comm) const;
+    void wallTerms(const std::vector<Point>& points);
+    void pairTerms(const std::vector<Point>& points);
+    // The repulsion of a gap (0 beyond the range).
+    double push(double gap, double stiffness) const;
+    // x_p - x_q, the nearest image across periodic axes.
+    Vec3 separation(const Vec3& p, const Vec3& q) const;
+
+    const SimulationState& m_state;
+    ReferenceBoundary m_boundaryParticles;
+    bool m_forcesOn;
+    int m_dim;
+    double m_range;                  // r, length
+    double m_reach;                  // search reach of the gaps
+    double m_stiffness;              // contact.stiffness
+    std::vector<double> m_spacing;   // per body: mean particle spacing s_b
+    std::vector<double> m_shear;     // per body: G_b
+    std::array<bool, 3> m_periodic{};
+    std::array<bool, kNumFaces> m_wall{};
+    Vec3 m_lo, m_hi;
+    std::vector<double> m_wallGap, m_bodyGap;
+    std::vector<Vec3> m_force;
+};
+
+} // namespace cubefsi

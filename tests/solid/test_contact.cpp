@@ -1,0 +1,131 @@
+// Contact (key contact) and the gaps of the per-body monitors: two discs
+// closer than the contact range push each other with opposite forces, and
+// the force they put on the mesh sums to zero to round-off (momentum is
+// conserved); the gaps are the surface distances (to a wall, to the other
+// body); forces and gaps are the same bits at every rank count; a disc
+// pressed onto the floor is pushed up, and none acts beyond the range.
+#include "tests/support/CaseFiles.hpp"
+#include "tests/support/CellFields.hpp"
+#include "tests/support/SerialReference.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+using namespace cubefsi;
+
+namespace {
+
+std::string disc(const std::string& name, double x, double y, double r) {
+    return "{name: " + name + ", shape: {type: circle, center: [" + test::exactText(x) + ", " + test::exactText(y) +
+           "], radius: " + test::exactText(r) + "}, material: {density: 1, shear_modulus: 0.1, viscosity: 0.01}, "
+           "particles_per_cell: 2}";
+}
+
+// The cavity (64^2 cells, lid at rest) with the given bodies and contact range (cells).
+CaseConfig withBodies(const std::vector<std::string>& bodies, double range) {
+    std::string list = "solids=[";
+    for (std::size_t n = 0; n < bodies.size(); ++n) {
+        list += (n ? ", " : "") + bodies[n];
+    }
+    return test::loadCaseFile("soft_disc_cavity.yaml", {"mesh.cells_per_cube=16", "time.end=1",
+                                                        "boundary.y_hi.velocity=[0,0]", list + "]",
+                                                        "contact.range=" + test::exactText(range)});
+}
+
+// Sum over the cells of the body force times the cell volume, per component.
+Vec3 meshForce(const Simulation& sim, const Comm& comm) {
+    Vec3 total = Vec3::Zero();
+    const double cell = std::pow(sim.state().grid().dx(), 2);
+    for (int a = 0; a < 2; ++a) {
+        for (double f : test::gatherCells(sim, sim.state().bodyForce, a, comm)) {
+            total[a] += f * cell;
+        }
+    }
+    return total;
+}
+
+} // namespace
+
+TEST_CASE("Two discs in contact push each other apart; the mesh force sums to zero", "[solid][mpi]") {
+    const Comm comm;
+    const double h = 1.0 / 64.0, r = 0.15;
+    // Surfaces half a cell apart, the range 1.5 cells.
+    const double gapWanted = 0.5 * h;
+    const CaseConfig c = withBodies({disc("left", 0.5 - r - 0.5 * gapWanted, 0.5, r),
+                                     disc("right", 0.5 + r + 0.5 * gapWanted, 0.5, r)},
+                                    1.5);
+    Simulation sim(c, comm);
+    const SolidDiagnostics d = sim.solid()->diagnostics();
+    const Vec3 left = d.bodies[0].contactForce, right = d.bodies[1].contactForce;
+    INFO("forces " << left.transpose() << " / " << right.transpose() << ", gaps " << d.bodies[0].bodyGap << ", "
+                   << d.bodies[1].bodyGap);
+    CHECK(left[0] < 0.0);             // pushed to the left
+    CHECK(right[0] == -left[0]);      // exactly opposite
+    CHECK(right[1] == -left[1]);
+    CHECK(std::abs(left[1]) < 1e-12 * std::abs(left[0])); // symmetric about y = 0.5
+    // The outermost particles lie 0 to s = h/2 inside the surface, so the
+    // particles' gap is the set-up's to within s.
+    CHECK(d.bodies[0].bodyGap == d.bodies[1].bodyGap);
+    CHECK(std::abs(d.bodies[0].bodyGap - gapWanted) <= 0.5 * h + 1e-12);
+    const Vec3 total = meshForce(sim, comm);
+    INFO("mesh force " << total.transpose());
+    CHECK(total.norm() < 1e-12 * std::abs(left[0]));
+    // The wall gaps: left disc's lowest surface at y = 0.35, leftmost at x = 0.5 - 2r - gap/2.
+    CHECK(d.bodies[0].wallGap == Approx(0.5 - 2 * r - 0.5 * gapWanted).margin(0.5 * h));
+}
+
+TEST_CASE("No contact force beyond the range; a disc pressed on the floor is pushed up", "[solid][mpi]") {
+    const Comm comm;
+    const double h = 1.0 / 64.0;
+    {
+        Simulation sim(withBodies({disc("a", 0.3, 0.5, 0.1), disc("b", 0.6, 0.5, 0.1)}, 1.0), comm);
+        const SolidDiagnostics d = sim.solid()->diagnostics();
+        CHECK(d.bodies[0].contactForce.norm() == 0.0);
+        CHECK(d.bodies[1].contactForce.norm() == 0.0);
+        CHECK(std::isinf(d.bodies[0].bodyGap)); // 0.1 apart: beyond the search reach of 4h + range
+        CHECK(meshForce(sim, comm).norm() == 0.0);
+    }
+    {
+        Simulation sim(withBodies({disc("a", 0.5, 0.1 + 0.3 * h, 0.1)}, 1.0), comm);
+        const SolidDiagnostics d = sim.solid()->diagnostics();
+        INFO("force " << d.bodies[0].contactForce.transpose() << ", wall gap " << d.bodies[0].wallGap);
+        CHECK(d.bodies[0].contactForce[1] > 0.0);
+        CHECK(std::abs(d.bodies[0].contactForce[0]) < 1e-12 * d.bodies[0].contactForce[1]);
+        CHECK(d.bodies[0].wallGap < h);
+        // All of it reaches the mesh (the wall takes the reaction).
+        CHECK(meshForce(sim, comm)[1] == Approx(d.bodies[0].contactForce[1]).epsilon(1e-12));
+    }
+}
+
+TEST_CASE("Contact forces, gaps and the run with them do not depend on the rank count", "[solid][mpi]") {
+    const double h = 1.0 / 64.0, r = 0.12;
+    // Surfaces about 0.7 h apart, off centre: the contact has a tangential part.
+    CaseConfig c = withBodies({disc("left", 0.5 - r - 0.25 * h, 0.48, r), disc("right", 0.5 + r + 0.25 * h, 0.52, r)},
+                              1.5);
+    c.time.maxSteps = 20;
+    struct Result {
+        std::vector<double> u, force;
+        std::vector<SolidBodyDiagnostics> bodies;
+    };
+    const auto [parallel, serial] = test::parallelAndSerial(Comm(), [&](const Comm& comm) {
+        Simulation sim(c, comm);
+        while (!sim.finished()) {
+            sim.step();
+        }
+        return Result{test::gatherCells(sim, sim.state().velocity, 0, comm),
+                      test::gatherCells(sim, sim.state().bodyForce, 1, comm), sim.solid()->diagnostics().bodies};
+    });
+    CHECK(test::maxAbs(serial.u) > 0.0);
+    CHECK(test::maxAbs(serial.force) > 0.0);
+    CHECK(test::maxAbsDifference(parallel.u, serial.u) == 0.0);
+    CHECK(test::maxAbsDifference(parallel.force, serial.force) == 0.0);
+    for (std::size_t b = 0; b < 2; ++b) {
+        CHECK(parallel.bodies[b].contactForce == serial.bodies[b].contactForce);
+        CHECK(parallel.bodies[b].bodyGap == serial.bodies[b].bodyGap);
+        CHECK(parallel.bodies[b].wallGap == serial.bodies[b].wallGap);
+        CHECK(parallel.bodies[b].centroid == serial.bodies[b].centroid);
+    }
+}
