@@ -1,5 +1,7 @@
 #include "io/CaseConfig.hpp"
 
+#include "core/state/BodyPacking.hpp"
+
 #include "core/base/Error.hpp"
 #include "io/CaseChecks.hpp"
 #include "io/CaseReader.hpp"
@@ -327,6 +329,64 @@ void readMaterial(NodeReader& r, MaterialConfig& m) {
     r.finish();
 }
 
+// solids[].pack: the body is repeated `count` times (or as many as give
+// `volume_fraction` of the region), its centre replaced by packCentres().
+std::optional<PackRequest> readPack(NodeReader& solid, const SolidConfig& s, const CaseConfig& c) {
+    std::optional<NodeReader> pack = solid.section("pack");
+    if (!pack) {
+        return std::nullopt;
+    }
+    const int dim = c.domain.dimension;
+    PackRequest q;
+    q.dimension = dim;
+    pack->getEnum("arrangement", q.arrangement,
+                  {{"lattice", PackArrangement::Lattice}, {"random", PackArrangement::Random}});
+    std::array<double, 3> lo = c.domain.lo, hi = c.domain.hi;
+    if (std::optional<NodeReader> region = pack->section("region")) {
+        region->requireVector("lo", lo, dim, 0.0);
+        region->requireVector("hi", hi, dim, 0.0);
+        region->finish();
+    }
+    const bool byCount = pack->get("count", q.count, Range::closed(1, 100000));
+    double fraction = 0.0;
+    const bool byFraction = pack->get("volume_fraction", fraction, Range::openClosed(0.0, 0.9));
+    double gapCells = 2.0; // the smallest gap the case checks call resolved
+    pack->get("min_gap", gapCells, Range::atLeast(0.0));
+    long long seed = 1;
+    pack->get("seed", seed, Range::atLeast(0));
+    if (pack->recording()) {
+        pack->finish();
+        return std::nullopt;
+    }
+    if (s.shape.kind != ShapeKind::Circle && s.shape.kind != ShapeKind::Sphere) {
+        solid.fail("pack", "packs circles (2D) or spheres (3D) only; the shape is a " +
+                               std::string(shapeKindName(s.shape.kind)));
+    }
+    if (byCount == byFraction) {
+        pack->fail(byCount ? "volume_fraction" : "count", "give exactly one of count and volume_fraction");
+    }
+    for (int a = 0; a < dim; ++a) {
+        q.lo[a] = lo[static_cast<std::size_t>(a)];
+        q.hi[a] = hi[static_cast<std::size_t>(a)];
+        if (!(q.lo[a] < q.hi[a])) {
+            pack->fail("region", "lo must be below hi in every direction");
+        }
+    }
+    q.radius = s.shape.radius;
+    q.minGap = gapCells * c.dx();
+    q.seed = static_cast<std::uint64_t>(seed);
+    if (byFraction) {
+        double region = 1.0;
+        for (int a = 0; a < dim; ++a) {
+            region *= q.hi[a] - q.lo[a];
+        }
+        const double body = dim == 2 ? M_PI * q.radius * q.radius : 4.0 / 3.0 * M_PI * std::pow(q.radius, 3);
+        q.count = std::max(1, static_cast<int>(std::lround(fraction * region / body)));
+    }
+    pack->finish();
+    return q;
+}
+
 void readSolid(NodeReader& r, SolidConfig& s, int dim) {
     r.get("name", s.name);
     NodeReader shape = r.requireSection("shape");
@@ -344,7 +404,6 @@ void readSolid(NodeReader& r, SolidConfig& s, int dim) {
         r.getVector("particles_per_cell", s.particlesPerCell, dim, 1, ppcRange);
     }
     r.getVector("velocity", s.velocity, dim, 0.0);
-    r.finish();
 }
 
 SolidConfig defaultSolid(int index, int dim) {
@@ -361,6 +420,8 @@ void readSolids(NodeReader& root, CaseConfig& c) {
         SolidConfig s = defaultSolid(0, c.domain.dimension);
         s.name = "solid<index>";
         readSolid(r, s, c.domain.dimension);
+        readPack(r, s, c);
+        r.finish();
         return;
     }
     const YAML::Node list = root.value("solids");
@@ -376,15 +437,37 @@ void readSolids(NodeReader& root, CaseConfig& c) {
         NodeReader r(root.source(), item, "solids." + std::to_string(i), item.Mark());
         SolidConfig s = defaultSolid(static_cast<int>(i), c.domain.dimension);
         readSolid(r, s, c.domain.dimension);
-        for (std::size_t j = 0; j < c.solids.size(); ++j) {
-            if (c.solids[j].name == s.name) {
-                // Names label output and monitors, so two solids must not share one.
-                std::string key = r.has("name") ? "name" : "shape";
-                r.fail(key, "duplicate solid name '" + s.name + "' (also solids." + std::to_string(j) +
-                                "); give every solid a unique name");
+        std::vector<SolidConfig> bodies;
+        if (const std::optional<PackRequest> pack = readPack(r, s, c)) {
+            std::vector<Vec3> centres;
+            try {
+                centres = packCentres(*pack);
+            } catch (const InputError& e) {
+                r.fail("pack", e.what());
             }
+            for (std::size_t n = 0; n < centres.size(); ++n) {
+                SolidConfig body = s;
+                body.name = s.name + std::to_string(n);
+                for (int a = 0; a < c.domain.dimension; ++a) {
+                    body.shape.center[static_cast<std::size_t>(a)] = centres[n][a];
+                }
+                bodies.push_back(std::move(body));
+            }
+        } else {
+            bodies.push_back(std::move(s));
         }
-        c.solids.push_back(std::move(s));
+        r.finish();
+        for (SolidConfig& body : bodies) {
+            for (std::size_t j = 0; j < c.solids.size(); ++j) {
+                if (c.solids[j].name == body.name) {
+                    // Names label output and monitors, so two solids must not share one.
+                    std::string key = r.has("name") ? "name" : "shape";
+                    r.fail(key, "duplicate solid name '" + body.name + "' (also solids." + std::to_string(j) +
+                                    "); give every solid a unique name");
+                }
+            }
+            c.solids.push_back(std::move(body));
+        }
         ++i;
     }
 }

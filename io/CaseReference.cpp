@@ -87,6 +87,19 @@ const std::vector<std::pair<std::string, std::string>>& caseKeyMeanings() {
                                         "single integer sets every direction (z is 1 in "
                                         "2D)."},
         {"solids[].velocity", "Initial velocity of the body."},
+        {"solids[].pack", "Repeats the body (a circle or sphere) as many equal bodies, named <name>0, "
+                          "<name>1, ..., at the centres of a lattice or a random packing in a region; the "
+                          "shape's center is replaced (docs/running.md, \"Many bodies\")."},
+        {"solids[].pack.arrangement", "`lattice`: evenly spread lattice points; `random`: random sequential "
+                                      "addition (reproducible from the seed)."},
+        {"solids[].pack.count", "How many bodies (give this or volume_fraction)."},
+        {"solids[].pack.volume_fraction", "The bodies' share of the region's volume: sets the count."},
+        {"solids[].pack.region", "The box the bodies are placed in (default: the domain)."},
+        {"solids[].pack.region.lo", "Low corner of the region."},
+        {"solids[].pack.region.hi", "High corner of the region."},
+        {"solids[].pack.min_gap", "Smallest surface gap, in cells, between two bodies and to the region's faces "
+                                  "(half of it there)."},
+        {"solids[].pack.seed", "Seed of the random packing."},
 
         {"solid_model", "How the solids are coupled to the mesh (the same for every body)."},
         {"solid_model.particle_velocity",

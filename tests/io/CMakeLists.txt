@@ -18,3 +18,4 @@ add_test(NAME paraview COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_paraview.sh
 set_tests_properties(paraview PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "io;paraview")
 cubefsi_add_test(test_yaml_text SOURCES test_yaml_text.cpp LIBS cubefsi_io LABELS io faults)
 cubefsi_add_test(test_case_reference SOURCES test_case_reference.cpp LIBS cubefsi_io LABELS io docs)
+cubefsi_add_test(test_body_packing SOURCES test_body_packing.cpp LIBS cubefsi_io LABELS io)
