@@ -24,3 +24,5 @@ add_test(NAME run_record COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_run_recor
 set_tests_properties(run_record PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app;faults")
 add_test(NAME deformation_models COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_deformation_models.sh $<TARGET_FILE:cubefsi>)
 set_tests_properties(deformation_models PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app;io")
+add_test(NAME many_bodies COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_many_bodies.sh $<TARGET_FILE:cubefsi>)
+set_tests_properties(many_bodies PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "app;solid")
