@@ -1,5 +1,7 @@
 #include "core/solid/BodyContact.hpp"
 
+#include "core/base/ExactSum.hpp"
+
 #include <mpi.h>
 
 #include <algorithm>
@@ -104,19 +106,38 @@ Vec3 BodyContact::separation(const Vec3& p, const Vec3& q) const {
     return d;
 }
 
-void BodyContact::wallTerms(const std::vector<Point>& points) {
-    for (const Point& q : points) {
-        const auto b = static_cast<std::size_t>(q.body);
-        const double k = m_stiffness * m_shear[b] * std::pow(m_spacing[b], m_dim - 1);
-        for (int f = 0; f < 2 * m_dim; ++f) {
-            if (!m_wall[static_cast<std::size_t>(f)]) {
-                continue;
+void BodyContact::wallTerms(const Comm& comm) {
+    // Every particle, on its own rank: the nearest particle to a wall is a
+    // boundary one anyway, and no gather is needed. The forces are summed
+    // exactly, so their total does not depend on the partition.
+    const std::size_t bodies = m_wallGap.size();
+    std::vector<ExactSum> sums(m_forcesOn ? 3 * bodies : 0);
+    const ParticleContainer& particles = m_state.particles;
+    for (int l = 0; l < particles.numSets(); ++l) {
+        const ParticleSet& set = particles.set(l);
+        for (std::size_t p = 0; p < set.size(); ++p) {
+            const auto b = static_cast<std::size_t>(set.bodies()[p]);
+            const double k = m_stiffness * m_shear[b] * std::pow(m_spacing[b], m_dim - 1);
+            for (int f = 0; f < 2 * m_dim; ++f) {
+                if (!m_wall[static_cast<std::size_t>(f)]) {
+                    continue;
+                }
+                const int a = faceAxis(f);
+                const bool low = faceSide(f) == 0;
+                const double x = set.x(a)[p];
+                const double gap = (low ? x - m_lo[a] : m_hi[a] - x) - 0.5 * m_spacing[b];
+                m_wallGap[b] = std::min(m_wallGap[b], gap);
+                if (m_forcesOn && gap < m_range) {
+                    sums[3 * b + static_cast<std::size_t>(a)].add((low ? 1.0 : -1.0) * push(gap, k));
+                }
             }
-            const int a = faceAxis(f);
-            const bool low = faceSide(f) == 0;
-            const double gap = (low ? q.x[a] - m_lo[a] : m_hi[a] - q.x[a]) - 0.5 * m_spacing[b];
-            m_wallGap[b] = std::min(m_wallGap[b], gap);
-            m_force[b][a] += (low ? 1.0 : -1.0) * push(gap, k);
+        }
+    }
+    MPI_Allreduce(MPI_IN_PLACE, m_wallGap.data(), static_cast<int>(bodies), MPI_DOUBLE, MPI_MIN, comm.raw());
+    if (m_forcesOn) {
+        const std::vector<double> total = comm.sumExactly(sums);
+        for (std::size_t b = 0; b < bodies; ++b) {
+            m_force[b] = Vec3(total[3 * b], total[3 * b + 1], total[3 * b + 2]);
         }
     }
 }
@@ -203,10 +224,9 @@ void BodyContact::evaluate(const Comm& comm) {
     std::fill(m_wallGap.begin(), m_wallGap.end(), kNone);
     std::fill(m_bodyGap.begin(), m_bodyGap.end(), kNone);
     std::fill(m_force.begin(), m_force.end(), Vec3::Zero());
-    const std::vector<Point> points = gather(comm);
-    wallTerms(points);
+    wallTerms(comm);
     if (m_bodyGap.size() > 1) {
-        pairTerms(points);
+        pairTerms(gather(comm)); // the pairs need every body's boundary particles
     }
     for (double& gap : m_bodyGap) {
         gap = gap < m_reach ? gap : kNone; // beyond the reach the hash saw only some pairs

@@ -2,10 +2,11 @@
 // short-range repulsion that keeps them apart (key contact; docs/method.md,
 // "Contact").
 //
-// It works on the bodies' boundary particles (ReferenceBoundary, within 2h
-// of the reference boundary), gathered to every rank in id order, so every
-// rank evaluates the same pairs in the same order: the result does not
-// depend on the partition. The surface of a body lies half a particle
+// Walls: every particle on its own rank, the forces summed exactly. Pairs
+// of bodies (several bodies only): the bodies' boundary particles
+// (ReferenceBoundary, within 2h of the reference boundary), gathered to every
+// rank in id order, so every rank evaluates the same pairs in the same
+// order. Either way the result does not depend on the partition. The surface of a body lies half a particle
 // spacing s outside its outermost particles, so the gap of a particle pair
 // of bodies a and b is |x_p - x_q| - (s_a + s_b) / 2, and that of a particle
 // and a wall its distance to the wall minus s_a / 2 (Wall and Slip faces;
@@ -54,7 +55,7 @@ private:
         int body;
     };
     std::vector<Point> gather(const Comm& comm) const;
-    void wallTerms(const std::vector<Point>& points);
+    void wallTerms(const Comm& comm);
     void pairTerms(const std::vector<Point>& points);
     // The repulsion of a gap (0 beyond the range).
     double push(double gap, double stiffness) const;
