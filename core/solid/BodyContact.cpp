@@ -15,7 +15,7 @@ namespace cubefsi {
 BodyContact::BodyContact(const CaseConfig& config, const SimulationState& state)
     : m_state(state), m_boundaryParticles(config, 2.0 * state.grid().dx()), m_forcesOn(config.contact.enabled),
       m_dim(state.dimension()), m_range(config.contact.range * state.grid().dx()),
-      m_reach(4.0 * state.grid().dx() + config.contact.range * state.grid().dx()),
+      m_reach((2.0 + config.contact.range) * state.grid().dx()),
       m_stiffness(config.contact.stiffness), m_lo(state.grid().lo()), m_hi(state.grid().hi()) {
     const double h = state.grid().dx();
     for (const SolidConfig& s : config.solids) {
@@ -143,77 +143,70 @@ void BodyContact::wallTerms(const Comm& comm) {
 }
 
 void BodyContact::pairTerms(const std::vector<Point>& points) {
-    // A hash of cells at least the search reach wide: every pair within the
-    // reach lies in neighbouring cells.
-    std::array<int, 3> cells{1, 1, 1};
-    Vec3 width = Vec3::Ones();
-    for (int a = 0; a < m_dim; ++a) {
-        const double length = m_hi[a] - m_lo[a];
-        cells[static_cast<std::size_t>(a)] = std::max(1, static_cast<int>(std::floor(length / m_reach)));
-        width[a] = length / cells[static_cast<std::size_t>(a)];
-    }
-    const auto cellOf = [&](const Vec3& x, int a) {
-        const int c = static_cast<int>(std::floor((x[a] - m_lo[a]) / width[a]));
-        return std::clamp(c, 0, cells[static_cast<std::size_t>(a)] - 1);
-    };
-    const auto keyOf = [&](int i, int j, int k) {
-        return static_cast<long long>(i) + cells[0] * (static_cast<long long>(j) + cells[1] * static_cast<long long>(k));
-    };
-    std::vector<std::pair<long long, std::size_t>> byCell(points.size());
+    // Bodies whose boundary boxes, widened by the reach, overlap are the only
+    // candidates; of those, only the points of each that lie in the other's
+    // widened box are paired (the facing caps). Points stay in id order and
+    // pairs of bodies in index order, so the sums run in one fixed order.
+    const std::size_t bodies = m_bodyGap.size();
+    std::vector<Vec3> boxLo(bodies, Vec3::Constant(std::numeric_limits<double>::infinity()));
+    std::vector<Vec3> boxHi(bodies, Vec3::Constant(-std::numeric_limits<double>::infinity()));
+    std::vector<std::vector<std::size_t>> members(bodies);
     for (std::size_t n = 0; n < points.size(); ++n) {
-        const Vec3& x = points[n].x;
-        byCell[n] = {keyOf(cellOf(x, 0), cellOf(x, 1), m_dim == 3 ? cellOf(x, 2) : 0), n};
+        const auto b = static_cast<std::size_t>(points[n].body);
+        boxLo[b] = boxLo[b].cwiseMin(points[n].x);
+        boxHi[b] = boxHi[b].cwiseMax(points[n].x);
+        members[b].push_back(n);
     }
-    std::sort(byCell.begin(), byCell.end());
-    std::vector<long long> neighbours;
-    for (std::size_t n = 0; n < points.size(); ++n) {
-        const Point& p = points[n];
-        const int ci[3] = {cellOf(p.x, 0), cellOf(p.x, 1), m_dim == 3 ? cellOf(p.x, 2) : 0};
-        neighbours.clear();
-        for (int dk = m_dim == 3 ? -1 : 0; dk <= (m_dim == 3 ? 1 : 0); ++dk) {
-            for (int dj = -1; dj <= 1; ++dj) {
-                for (int di = -1; di <= 1; ++di) {
-                    int c[3] = {ci[0] + di, ci[1] + dj, ci[2] + dk};
-                    bool inside = true;
-                    for (int a = 0; a < m_dim; ++a) {
-                        const int count = cells[static_cast<std::size_t>(a)];
-                        if (m_periodic[static_cast<std::size_t>(a)]) {
-                            c[a] = (c[a] % count + count) % count;
-                        } else {
-                            inside = inside && c[a] >= 0 && c[a] < count;
-                        }
-                    }
-                    if (inside) {
-                        neighbours.push_back(keyOf(c[0], c[1], c[2]));
-                    }
-                }
+    // Along a periodic axis every box may meet every other through an image.
+    const auto near = [&](const Vec3& x, std::size_t b) {
+        for (int a = 0; a < m_dim; ++a) {
+            if (!m_periodic[static_cast<std::size_t>(a)] && (x[a] < boxLo[b][a] - m_reach || x[a] > boxHi[b][a] + m_reach)) {
+                return false;
             }
         }
-        // A periodic axis of fewer than three cells wraps onto the same cell.
-        std::sort(neighbours.begin(), neighbours.end());
-        neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
-        const auto a = static_cast<std::size_t>(p.body);
-        for (const long long key : neighbours) {
-            auto it = std::lower_bound(byCell.begin(), byCell.end(), std::pair<long long, std::size_t>{key, 0});
-            for (; it != byCell.end() && it->first == key; ++it) {
-                const std::size_t m = it->second;
-                const Point& q = points[m];
-                if (m <= n || q.body == p.body) {
-                    continue; // each pair once (the later point finds the earlier one)
+        return true;
+    };
+    std::vector<std::size_t> capA, capB;
+    for (std::size_t a = 0; a < bodies; ++a) {
+        for (std::size_t b = a + 1; b < bodies; ++b) {
+            if (members[a].empty() || members[b].empty()) {
+                continue;
+            }
+            bool overlap = true;
+            for (int e = 0; e < m_dim; ++e) {
+                overlap = overlap && (m_periodic[static_cast<std::size_t>(e)] ||
+                                      (boxLo[a][e] <= boxHi[b][e] + m_reach && boxLo[b][e] <= boxHi[a][e] + m_reach));
+            }
+            if (!overlap) {
+                continue;
+            }
+            capA.clear();
+            capB.clear();
+            for (const std::size_t n : members[a]) {
+                if (near(points[n].x, b)) {
+                    capA.push_back(n);
                 }
-                const auto b = static_cast<std::size_t>(q.body);
-                const Vec3 d = separation(p.x, q.x);
-                const double distance = d.norm();
-                const double spacing = 0.5 * (m_spacing[a] + m_spacing[b]);
-                const double gap = distance - spacing;
-                m_bodyGap[a] = std::min(m_bodyGap[a], gap);
-                m_bodyGap[b] = std::min(m_bodyGap[b], gap);
-                const double k = m_stiffness * 0.5 * (m_shear[a] + m_shear[b]) * std::pow(spacing, m_dim - 1);
-                const double f = distance > 0.0 ? push(gap, k) : 0.0;
-                if (f > 0.0) {
-                    const Vec3 force = f / distance * d;
-                    m_force[a] += force;
-                    m_force[b] -= force;
+            }
+            for (const std::size_t n : members[b]) {
+                if (near(points[n].x, a)) {
+                    capB.push_back(n);
+                }
+            }
+            const double spacing = 0.5 * (m_spacing[a] + m_spacing[b]);
+            const double k = m_stiffness * 0.5 * (m_shear[a] + m_shear[b]) * std::pow(spacing, m_dim - 1);
+            for (const std::size_t n : capA) {
+                for (const std::size_t m : capB) {
+                    const Vec3 d = separation(points[n].x, points[m].x);
+                    const double distance = d.norm();
+                    const double gap = distance - spacing;
+                    m_bodyGap[a] = std::min(m_bodyGap[a], gap);
+                    m_bodyGap[b] = std::min(m_bodyGap[b], gap);
+                    const double f = distance > 0.0 ? push(gap, k) : 0.0;
+                    if (f > 0.0) {
+                        const Vec3 force = f / distance * d;
+                        m_force[a] += force;
+                        m_force[b] -= force;
+                    }
                 }
             }
         }
@@ -229,7 +222,7 @@ void BodyContact::evaluate(const Comm& comm) {
         pairTerms(gather(comm)); // the pairs need every body's boundary particles
     }
     for (double& gap : m_bodyGap) {
-        gap = gap < m_reach ? gap : kNone; // beyond the reach the hash saw only some pairs
+        gap = gap < m_reach ? gap : kNone; // beyond the reach only some pairs were seen
     }
 }
 

@@ -41,7 +41,8 @@ public:
     void evaluate(const Comm& comm);
 
     // Per body, after evaluate(): the smallest gap to a wall and to another
-    // body (infinity when there is none within the search reach, 4h + range).
+    // body (infinity when there is none within the search reach, (2 +
+    // contact.range) h).
     const std::vector<double>& wallGaps() const { return m_wallGap; }
     const std::vector<double>& bodyGaps() const { return m_bodyGap; }
     // Per body, after evaluate(): the total contact force (zero with contact off).
@@ -67,7 +68,7 @@ private:
     bool m_forcesOn;
     int m_dim;
     double m_range;                  // r, length
-    double m_reach;                  // search reach of the gaps
+    double m_reach;                  // search reach of the body gaps
     double m_stiffness;              // contact.stiffness
     std::vector<double> m_spacing;   // per body: mean particle spacing s_b
     std::vector<double> m_shear;     // per body: G_b

@@ -85,7 +85,7 @@ TEST_CASE("No contact force beyond the range; a disc pressed on the floor is pus
         const SolidDiagnostics d = sim.solid()->diagnostics();
         CHECK(d.bodies[0].contactForce.norm() == 0.0);
         CHECK(d.bodies[1].contactForce.norm() == 0.0);
-        CHECK(std::isinf(d.bodies[0].bodyGap)); // 0.1 apart: beyond the search reach of 4h + range
+        CHECK(std::isinf(d.bodies[0].bodyGap)); // 0.1 apart: beyond the search reach (2 + range) h
         CHECK(meshForce(sim, comm).norm() == 0.0);
     }
     {
