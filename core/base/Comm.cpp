@@ -133,6 +133,34 @@ void Comm::broadcast(std::string& text, int root) const {
     }
 }
 
+namespace {
+
+template <class T>
+std::vector<T> gatherAll(const std::vector<T>& local, MPI_Datatype type, MPI_Comm comm, int size) {
+    const int n = static_cast<int>(local.size());
+    std::vector<int> counts(static_cast<std::size_t>(size));
+    MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+    std::vector<int> displs(counts.size(), 0);
+    for (std::size_t r = 1; r < counts.size(); ++r) {
+        displs[r] = displs[r - 1] + counts[r - 1];
+    }
+    std::vector<T> all(static_cast<std::size_t>(displs.back() + counts.back()));
+    MPI_Allgatherv(local.data(), n, type, all.data(), counts.data(), displs.data(), type, comm);
+    return all;
+}
+
+} // namespace
+
+std::vector<double> Comm::allGatherv(const std::vector<double>& local) const {
+    countCollective(8.0 * static_cast<double>(local.size()));
+    return gatherAll(local, MPI_DOUBLE, m_comm, m_size);
+}
+
+std::vector<std::int64_t> Comm::allGatherv(const std::vector<std::int64_t>& local) const {
+    countCollective(8.0 * static_cast<double>(local.size()));
+    return gatherAll(local, MPI_INT64_T, m_comm, m_size);
+}
+
 std::vector<long long> Comm::allGather(long long local) const {
     std::vector<long long> all(static_cast<std::size_t>(m_size));
     MPI_Allgather(&local, 1, MPI_LONG_LONG, all.data(), 1, MPI_LONG_LONG, m_comm);

@@ -7,6 +7,7 @@
 
 #include <mpi.h>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,10 @@ public:
     std::vector<double> sumExactly(std::vector<ExactSum>& partials) const;
     void broadcast(std::string& text, int root = 0) const;
     std::vector<long long> allGather(long long local) const;
+    // Every rank's values, concatenated in rank order, on every rank (one
+    // MPI_Allgatherv; lengths may differ between ranks).
+    std::vector<double> allGatherv(const std::vector<double>& local) const;
+    std::vector<std::int64_t> allGatherv(const std::vector<std::int64_t>& local) const;
 
 private:
     MPI_Comm m_comm;

@@ -59,15 +59,7 @@ std::vector<BodyContact::Point> BodyContact::gather(const Comm& comm) const {
             }
         }
     }
-    const int n = static_cast<int>(mine.size());
-    std::vector<int> counts(static_cast<std::size_t>(comm.size()));
-    MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm.raw());
-    std::vector<int> displs(counts.size(), 0);
-    for (std::size_t r = 1; r < counts.size(); ++r) {
-        displs[r] = displs[r - 1] + counts[r - 1];
-    }
-    std::vector<std::int64_t> all(static_cast<std::size_t>(displs.back() + counts.back()));
-    MPI_Allgatherv(mine.data(), n, MPI_INT64_T, all.data(), counts.data(), displs.data(), MPI_INT64_T, comm.raw());
+    const std::vector<std::int64_t> all = comm.allGatherv(mine);
     const std::size_t count = all.size() / 5;
     std::vector<std::size_t> order(count);
     std::iota(order.begin(), order.end(), std::size_t{0});

@@ -604,16 +604,7 @@ SolidDiagnostics SolidModel::diagnostics() const {
     out.overfullFraction = solidCells > 0.0 ? m_comm.sum(overfull) / solidCells : 0.0;
     out.maxStress = m_comm.max(maxStress);
     // det F percentiles over all particles (gathered: diagnostics are occasional).
-    int mine = static_cast<int>(detF.size());
-    std::vector<int> counts(static_cast<std::size_t>(m_comm.size()));
-    MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, m_comm.raw());
-    std::vector<int> displs(counts.size(), 0);
-    for (std::size_t r = 1; r < counts.size(); ++r) {
-        displs[r] = displs[r - 1] + counts[r - 1];
-    }
-    std::vector<double> all(static_cast<std::size_t>(displs.back() + counts.back()));
-    MPI_Allgatherv(detF.data(), mine, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
-                   m_comm.raw());
+    std::vector<double> all = m_comm.allGatherv(detF);
     if (!all.empty()) {
         std::sort(all.begin(), all.end());
         out.detFMin = all.front();
