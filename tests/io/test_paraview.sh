@@ -29,18 +29,29 @@ for tool in pvpython Xvfb; do
   fi
 done
 
-# Our own X server, on a display number it picks and reports once it
-# accepts connections (xvfb-run -a races with other servers starting).
-Xvfb -displayfd 3 -screen 0 1024x768x24 -nolisten tcp 3>"$work/display" 2>"$work/xvfb.log" &
-xvfb_pid=$!
-for _ in $(seq 100); do
-  [ -s "$work/display" ] && break
-  sleep 0.1
-done
-if [ ! -s "$work/display" ]; then
-  echo "FAIL: Xvfb did not start"; cat "$work/xvfb.log"; exit 1
-fi
-export DISPLAY=":$(head -n1 "$work/display")"
+# Our own X server for each ParaView check, on a display number it picks
+# and reports once it accepts connections (xvfb-run -a races with other
+# servers starting). One server per check: a server that a check's renderer
+# left unusable (seen once on a loaded machine: "bad X server connection"
+# for the second check) cannot fail the next one.
+start_x() {
+  rm -f "$work/display"
+  Xvfb -displayfd 3 -screen 0 1024x768x24 -nolisten tcp 3>"$work/display" 2>"$work/xvfb.log" &
+  xvfb_pid=$!
+  for _ in $(seq 100); do
+    [ -s "$work/display" ] && break
+    sleep 0.1
+  done
+  if [ ! -s "$work/display" ]; then
+    echo "FAIL: Xvfb did not start"; cat "$work/xvfb.log"; exit 1
+  fi
+  export DISPLAY=":$(head -n1 "$work/display")"
+}
+stop_x() {
+  kill "$xvfb_pid" 2>/dev/null
+  wait "$xvfb_pid" 2>/dev/null
+  xvfb_pid=""
+}
 
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
@@ -61,11 +72,13 @@ run 3 out3d "$cases/soft_sphere_cube.yaml" --set mesh.cells_per_cube=8 --set tim
 
 check() { # check NAME DIM LO HI PNG
   local name=$1
+  start_x
   if ! pvpython "$here/paraview_check.py" "$work/$name" "$2" "$3" "$4" "$pictures/$5" >"$work/$name.pv.log" 2>&1; then
     fail "$name: ParaView check"; grep -v '^ *[0-9]* *0x' "$work/$name.pv.log" | tail -20
   else
     tail -1 "$work/$name.pv.log"
   fi
+  stop_x
 }
 check out2d 2 0,0 1,2 fields2d.png
 check out3d 3 0,0,0 1,1,1 fields3d.png
