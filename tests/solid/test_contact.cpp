@@ -3,7 +3,8 @@
 // the force they put on the mesh sums to zero to round-off (momentum is
 // conserved); the gaps are the surface distances (to a wall, to the other
 // body); forces and gaps are the same bits at every rank count; a disc
-// pressed onto the floor is pushed up, and none acts beyond the range.
+// pressed onto the floor is pushed up, and none acts beyond the range; a heavy
+// disc put down just above the floor stays at rest there (default damping).
 #include "tests/support/CaseFiles.hpp"
 #include "tests/support/CellFields.hpp"
 #include "tests/support/SerialReference.hpp"
@@ -128,4 +129,29 @@ TEST_CASE("Contact forces, gaps and the run with them do not depend on the rank 
         CHECK(parallel.bodies[b].wallGap == serial.bodies[b].wallGap);
         CHECK(parallel.bodies[b].centroid == serial.bodies[b].centroid);
     }
+}
+
+TEST_CASE("A heavy disc put down just above the floor stays at rest there with contact", "[solid][mpi]") {
+    // cases/heavy_disc_settling.yaml at 32 x 64 with the default damping (its
+    // case file sets 0.5), the disc's surface 0.015 above the floor, inside
+    // the contact range of one cell (h = 1/32), at rest.
+    const Comm comm;
+    CaseConfig c = test::loadCaseFile("heavy_disc_settling.yaml",
+                                      {"mesh.cells_per_cube=16", "solids.0.shape.center=[0.5, 0.14]",
+                                       "solid_model.artificial_viscosity=0.1", "contact.range=1", "time.end=4"});
+    Simulation sim(c, comm);
+    double fastest = 0.0, lowestGap = 1.0;
+    while (!sim.finished()) {
+        sim.step();
+        if (sim.state().time >= 2.0) {
+            const SolidBodyDiagnostics d = sim.solid()->diagnostics().bodies[0];
+            fastest = std::max(fastest, d.meanVelocity.norm());
+            lowestGap = std::min(lowestGap, d.wallGap);
+        }
+    }
+    INFO("largest mean speed over 2 <= t <= 4: " << fastest << ", smallest gap to the floor " << lowestGap);
+    // Measured 1.5e-4 and 0.024 (0.77 h): the contact carries the disc's
+    // weight. Without contact the disc also rests here, but sinks to 0.42 h.
+    CHECK(fastest < 5e-4);
+    CHECK(lowestGap > 0.6 / 32.0);
 }
