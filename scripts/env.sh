@@ -1,7 +1,17 @@
 # Sourced by the other scripts: paths, MPI launch settings, Python.
 # shellcheck shell=bash
 CUBEFSI_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-CUBEFSI_BUILD=${CUBEFSI_BUILD:-$CUBEFSI_ROOT/build}
+# A build directory the user exported is kept; one this file chose for
+# another checkout (a shell that sourced that checkout's env.sh) is not, or
+# a clone's scripts would build and test the other tree.
+if [ -n "${CUBEFSI_BUILD_CHOSEN_FOR:-}" ] && [ "$CUBEFSI_BUILD_CHOSEN_FOR" != "$CUBEFSI_ROOT" ]; then
+  unset CUBEFSI_BUILD
+fi
+if [ -z "${CUBEFSI_BUILD:-}" ]; then
+  CUBEFSI_BUILD=$CUBEFSI_ROOT/build
+  CUBEFSI_BUILD_CHOSEN_FOR=$CUBEFSI_ROOT
+  export CUBEFSI_BUILD_CHOSEN_FOR
+fi
 export CUBEFSI_ROOT CUBEFSI_BUILD
 
 # Open MPI refuses to run as root unless told; only then do we tell it.
