@@ -160,7 +160,7 @@ long long interpolateMaskedSet(const ParticleSet& set, const CubeGeometry& g, co
 // Adds V_p w (and V_p w q_p per component) of every particle of the set.
 template <int Dim>
 void depositSet(const ParticleSet& set, const CubeGeometry& g, const std::array<Real, 3>& shift,
-                int body, Real* weight, int sy, int sz, std::span<const Real* const> q,
+                const BodySelection& select, Real* weight, int sy, int sz, std::span<const Real* const> q,
                 std::span<Real* const> values) {
     constexpr int kCorners = 1 << Dim;
     const std::array<const Real*, 3> x = positionArrays(set);
@@ -170,7 +170,7 @@ void depositSet(const ParticleSet& set, const CubeGeometry& g, const std::array<
     const std::size_t ncomp = q.size();
     const std::size_t count = set.size();
     for (std::size_t p = 0; p < count; ++p) {
-        if (body != kAllBodies && bodies[p] != body) {
+        if (!select.takes(bodies[p])) {
             continue;
         }
         const ParticleStencil<Dim> st = stencilOf<Dim>(x.data(), p, g, shift, sy, sz);
@@ -192,14 +192,14 @@ void depositSet(const ParticleSet& set, const CubeGeometry& g, const std::array<
 // Adds V_p w of every particle of the set with quadratic B-spline weights
 // (3^Dim cells, inside ghost layer 1).
 template <int Dim>
-void depositQuadraticSet(const ParticleSet& set, const CubeGeometry& g, int body, Real* weight,
+void depositQuadraticSet(const ParticleSet& set, const CubeGeometry& g, const BodySelection& select, Real* weight,
                          std::ptrdiff_t sy, std::ptrdiff_t sz) {
     const std::array<const Real*, 3> x = positionArrays(set);
     const Real* volume = set.volume().data();
     const int* bodies = set.bodies().data();
     const std::size_t count = set.size();
     for (std::size_t p = 0; p < count; ++p) {
-        if (body != kAllBodies && bodies[p] != body) {
+        if (!select.takes(bodies[p])) {
             continue;
         }
         QuadraticAxisStencil st[3];
@@ -429,7 +429,7 @@ long long ParticleTransfer::interpolateCellsMasked(
 
 void ParticleTransfer::deposit(int faceAxis, const ParticleContainer& particles,
                                const ParticleColumns* columns, Field& weight, Field* values,
-                               int body) const {
+                               BodySelection select) const {
     const char* what = faceAxis == kCellCentred ? "depositToCells" : "depositToFaces";
     if (faceAxis < kCellCentred || faceAxis >= m_grid.dimension()) {
         throw InternalError(std::string("ParticleTransfer::") + what + ": face axis out of range");
@@ -466,23 +466,23 @@ void ParticleTransfer::deposit(int faceAxis, const ParticleContainer& particles,
         const CubeGeometry g = geometryOf(m_grid, particles.cube(l));
         Real* w = weight.view(l, 0).origin;
         if (m_grid.dimension() == 2) {
-            depositSet<2>(set, g, shift, body, w, layout.sy(), layout.sz(), q, out);
+            depositSet<2>(set, g, shift, select, w, layout.sy(), layout.sz(), q, out);
         } else {
-            depositSet<3>(set, g, shift, body, w, layout.sy(), layout.sz(), q, out);
+            depositSet<3>(set, g, shift, select, w, layout.sy(), layout.sz(), q, out);
         }
     }
 }
 
 void ParticleTransfer::depositToCells(const ParticleContainer& particles,
                                       const ParticleColumns& columns, Field& weight, Field& values,
-                                      int body) const {
-    deposit(kCellCentred, particles, &columns, weight, &values, body);
+                                      BodySelection select) const {
+    deposit(kCellCentred, particles, &columns, weight, &values, select);
 }
 
-void ParticleTransfer::depositToCells(const ParticleContainer& particles, Field& weight, int body,
+void ParticleTransfer::depositToCells(const ParticleContainer& particles, Field& weight, BodySelection select,
                                       CellKernel kernel) const {
     if (kernel == CellKernel::Tent) {
-        deposit(kCellCentred, particles, nullptr, weight, nullptr, body);
+        deposit(kCellCentred, particles, nullptr, weight, nullptr, select);
         return;
     }
     checkField(weight, "depositToCells", 1);
@@ -493,28 +493,28 @@ void ParticleTransfer::depositToCells(const ParticleContainer& particles, Field&
         const CubeGeometry g = geometryOf(m_grid, particles.cube(l));
         Real* w = weight.view(l, 0).origin;
         if (m_grid.dimension() == 2) {
-            depositQuadraticSet<2>(particles.set(l), g, body, w, layout.sy(), layout.sz());
+            depositQuadraticSet<2>(particles.set(l), g, select, w, layout.sy(), layout.sz());
         } else {
-            depositQuadraticSet<3>(particles.set(l), g, body, w, layout.sy(), layout.sz());
+            depositQuadraticSet<3>(particles.set(l), g, select, w, layout.sy(), layout.sz());
         }
     }
 }
 
 void ParticleTransfer::depositToFaces(int axis, const ParticleContainer& particles,
                                       const ParticleColumns& columns, Field& weight, Field& values,
-                                      int body) const {
+                                      BodySelection select) const {
     if (axis < 0) {
         throw InternalError("ParticleTransfer::depositToFaces: face axis out of range");
     }
-    deposit(axis, particles, &columns, weight, &values, body);
+    deposit(axis, particles, &columns, weight, &values, select);
 }
 
 void ParticleTransfer::depositToFaces(int axis, const ParticleContainer& particles, Field& weight,
-                                      int body) const {
+                                      BodySelection select) const {
     if (axis < 0) {
         throw InternalError("ParticleTransfer::depositToFaces: face axis out of range");
     }
-    deposit(axis, particles, nullptr, weight, nullptr, body);
+    deposit(axis, particles, nullptr, weight, nullptr, select);
 }
 
 void ParticleTransfer::foldWallGhosts(Field& field, int faceAxis) const {

@@ -81,6 +81,18 @@ constexpr int kCellCentred = -1;
 // Deposit every particle, whatever its body.
 constexpr int kAllBodies = -1;
 
+// The particles a deposit takes: every one (kAllBodies), one body's, or those
+// of the bodies of one group (groupOfBody[b] == group, as BodyGroups forms).
+struct BodySelection {
+    BodySelection(int body = kAllBodies) : id(body) {} // implicit: a body index or kAllBodies
+    BodySelection(std::span<const int> groupOfBody, int group) : id(group), groupOf(groupOfBody) {}
+    bool takes(int body) const {
+        return id == kAllBodies || (groupOf.empty() ? body : groupOf[static_cast<std::size_t>(body)]) == id;
+    }
+    int id;
+    std::span<const int> groupOf;
+};
+
 // Weights of a cell-centred weight-only deposit. The tent is the kernel of
 // every other transfer; the quadratic B-spline (3 cells per axis) is for the
 // volume fraction: on a stretched particle lattice the tent's phi ripples
@@ -191,19 +203,18 @@ public:
     //     ghost layer 1 (see the header paragraph). ---
 
     // weight = sum_p w V_p, values(c) = sum_p w V_p q_p(c); values must have
-    // columns.numComponents() components. Only particles of `body` unless
-    // body = kAllBodies.
+    // columns.numComponents() components. Only the particles `select` takes.
     void depositToCells(const ParticleContainer& particles, const ParticleColumns& columns,
-                        Field& weight, Field& values, int body = kAllBodies) const;
+                        Field& weight, Field& values, BodySelection select = kAllBodies) const;
     void depositToCells(const ParticleContainer& particles, Field& weight,
-                        int body = kAllBodies, CellKernel kernel = CellKernel::Tent) const;
+                        BodySelection select = kAllBodies, CellKernel kernel = CellKernel::Tent) const;
     // The same at the faces normal to `axis` (< dimension), nodes at the face
     // positions of that family.
     void depositToFaces(int axis, const ParticleContainer& particles,
                         const ParticleColumns& columns, Field& weight, Field& values,
-                        int body = kAllBodies) const;
+                        BodySelection select = kAllBodies) const;
     void depositToFaces(int axis, const ParticleContainer& particles, Field& weight,
-                        int body = kAllBodies) const;
+                        BodySelection select = kAllBodies) const;
 
     // Local: moves every ghost value beyond a non-periodic face into its
     // mirror cell inside (ghost layer m -> interior layer m) and zeroes the
@@ -224,7 +235,7 @@ private:
     void checkField(const Field& field, const char* what, int minComponents) const;
     void checkParticles(const ParticleContainer& particles, const char* what) const;
     void deposit(int faceAxis, const ParticleContainer& particles, const ParticleColumns* columns,
-                 Field& weight, Field* values, int body) const;
+                 Field& weight, Field* values, BodySelection select) const;
 
     const CubeGrid& m_grid;
     const Partition& m_partition;

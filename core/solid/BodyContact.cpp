@@ -1,6 +1,7 @@
 #include "core/solid/BodyContact.hpp"
 
 #include "core/base/ExactSum.hpp"
+#include "core/solid/BodyGroups.hpp"
 
 #include <mpi.h>
 
@@ -159,14 +160,7 @@ void BodyContact::pairTerms(const std::vector<Point>& points) {
     // a: through the nearest image along a periodic axis (a body straddling
     // the seam has a box as long as the domain, and meets everything there).
     const auto apart = [&](int a, double lo1, double hi1, double lo2, double hi2) {
-        const double length = m_hi[a] - m_lo[a];
-        double gap = std::max({0.0, lo2 - hi1, lo1 - hi2});
-        if (m_periodic[static_cast<std::size_t>(a)]) {
-            for (const double shift : {-length, length}) {
-                gap = std::min(gap, std::max({0.0, lo2 + shift - hi1, lo1 - hi2 - shift}));
-            }
-        }
-        return gap;
+        return intervalGap(lo1, hi1, lo2, hi2, m_hi[a] - m_lo[a], m_periodic[static_cast<std::size_t>(a)]);
     };
     const auto near = [&](const Vec3& x, std::size_t b) {
         for (int a = 0; a < m_dim; ++a) {

@@ -31,7 +31,7 @@ void DeformationGradient::differentiate(Field& scratch) {
     extend(scratch);          // two cells beyond the valid set
 }
 
-void DeformationGradient::depositBody(int body, Field& weight, Field& moments) {
+void DeformationGradient::depositBodies(BodySelection select, Field& weight, Field& moments) {
     ParticleContainer& particles = m_state.particles;
     const int d = m_dim;
     ParticleColumns columns(particles);
@@ -40,7 +40,7 @@ void DeformationGradient::depositBody(int body, Field& weight, Field& moments) {
     for (int c = 0; c < 2 * d; ++c) {
         columns.addValues(m_displacement, c);
     }
-    m_transfer.depositToCells(particles, columns, weight, moments, body);
+    m_transfer.depositToCells(particles, columns, weight, moments, select);
     // sum w V x_local - x_c sum w V = sum w V (x_p - x_c), in the depositing
     // cube's frame, for every cell it wrote (interior and ghost layer 1).
     const int kRing = d == 3 ? 1 : 0;
@@ -60,19 +60,31 @@ void DeformationGradient::depositBody(int body, Field& weight, Field& moments) {
     m_halo.accumulate({&weight, &moments});
 }
 
-void DeformationGradient::keepHeaviestBody(int body, const Field& bodyWeight,
-                                           const Field& bodyMoments) {
+void DeformationGradient::keepHeaviestBody(const BodyGroups& groups, int group, const Field& groupWeight,
+                                           const Field& groupMoments) {
     const CubeLayout& L = m_state.layout();
+    const Real h = m_state.grid().dx();
     const int ncomp = m_moments.numComponents();
     const auto stride = static_cast<std::ptrdiff_t>(m_moments.layout().blockSize());
+    const std::span<const int> members = groups.members(group);
     for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const ConstFieldView wb = bodyWeight.view(cube);
+        const Vec3 lo = m_state.grid().cubeLo(m_state.partition().myCubes()[static_cast<std::size_t>(cube)]);
+        const ConstFieldView wb = groupWeight.view(cube);
         const FieldView w = m_weight.view(cube);
-        const ConstFieldView from = bodyMoments.view(cube, 0);
+        const ConstFieldView from = groupMoments.view(cube, 0);
         const FieldView to = m_moments.view(cube, 0);
         const FieldView owner = m_owner.view(cube);
+        int body = members.front();
         forEachCell(L, [&](int i, int j, int k) {
-            if (wb(i, j, k) <= w(i, j, k)) {
+            if (wb(i, j, k) <= 0.0 || wb(i, j, k) < w(i, j, k)) {
+                return;
+            }
+            if (members.size() > 1) {
+                const Vec3 centre = lo + Vec3(i + 0.5, j + 0.5, k + 0.5) * h;
+                body = groups.bodyAt(group, centre, body);
+            }
+            // On a tie the lower body index keeps the cell.
+            if (wb(i, j, k) == w(i, j, k) && body > owner(i, j, k)) {
                 return;
             }
             w(i, j, k) = wb(i, j, k);
@@ -84,7 +96,7 @@ void DeformationGradient::keepHeaviestBody(int body, const Field& bodyWeight,
     }
 }
 
-void DeformationGradient::referenceMapToCells() {
+void DeformationGradient::referenceMapToCells(const BodyGroups& groups) {
     ParticleContainer& particles = m_state.particles;
     const CubeLayout& L = m_state.layout();
     const Real h = m_state.grid().dx();
@@ -110,16 +122,16 @@ void DeformationGradient::referenceMapToCells() {
         }
     }
     if (m_bodies == 1) {
-        depositBody(kAllBodies, m_weight, m_moments);
+        depositBodies(kAllBodies, m_weight, m_moments);
     } else {
         // Bodies do not mix their reference maps: a cell takes the moments of
         // the body with the largest weight in it (the lowest index on a tie).
         m_owner.fill(0.0);
         m_weight.fill(0.0);
         m_moments.fill(0.0);
-        for (int b = 0; b < m_bodies; ++b) {
-            depositBody(b, m_bodyWeight, m_bodyMoments);
-            keepHeaviestBody(b, m_bodyWeight, m_bodyMoments);
+        for (int g = 0; g < groups.numGroups(); ++g) {
+            depositBodies(BodySelection(groups.groupOfBody(), g), m_bodyWeight, m_bodyMoments);
+            keepHeaviestBody(groups, g, m_bodyWeight, m_bodyMoments);
         }
     }
     // Means per cell and the valid cells, ghosts included.

@@ -26,9 +26,12 @@
 // X + wrapShift is used throughout, so periodic seams do not show. With
 // several bodies a cell holds the moments of the body with the largest W
 // there, and differences are taken only between cells of one body, so bodies
-// in contact do not mix reference maps.
+// in contact do not mix reference maps. The bodies are deposited a group at a
+// time (BodyGroups: bodies whose deposits cannot share a cell), which gives
+// the per-body deposits at the cost of one per group.
 #pragma once
 
+#include "core/solid/BodyGroups.hpp"
 #include "core/state/CaseParameters.hpp"
 #include "core/state/SimulationState.hpp"
 #include "cube/BoundaryFill.hpp"
@@ -51,7 +54,8 @@ public:
     // Rebuilding F and its mask from the particles takes two calls, the two
     // stages of the method (both collective):
     // the particles' mean displacement and offset per cell (X at cells) ...
-    void referenceMapToCells();
+    // groups: current for the particles' positions (several bodies only).
+    void referenceMapToCells(const BodyGroups& groups);
     // ... then F^-1 from their differences, F, and the extension. scratch: a
     // one-component field of the work layout whose contents may be destroyed.
     void differentiate(Field& scratch);
@@ -66,8 +70,8 @@ public:
     void referenceMapAtCells(Field& out) const;
 
 private:
-    void depositBody(int body, Field& weight, Field& moments);
-    void keepHeaviestBody(int body, const Field& bodyWeight, const Field& bodyMoments);
+    void depositBodies(BodySelection select, Field& weight, Field& moments);
+    void keepHeaviestBody(const BodyGroups& groups, int group, const Field& groupWeight, const Field& groupMoments);
     void differenceCells(Field& nextMask);
     void extend(Field& scratch);
 
@@ -81,7 +85,7 @@ private:
     Field m_weight;                    // sum w V
     Field m_moments;                   // D_c (dim components), then d_c (dim)
     Field m_owner;                     // body whose map a cell holds (several bodies only)
-    Field m_bodyWeight, m_bodyMoments; // one body's deposits (several bodies only)
+    Field m_bodyWeight, m_bodyMoments; // one group's deposits (several bodies only)
     Field m_mask;
     Field m_defGrad;
     ParticleValues m_displacement; // per particle: D, then x - cubeLo

@@ -58,6 +58,8 @@ SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const C
       m_cellStress("cell_stress", m_workLayout, cubesFor(StressTransfer::Cells, config, state),
                    state.dimension() * (state.dimension() + 1) / 2),
       m_roughness(config, state, m_workLayout, m_workHalo, boundary, m_transfer), m_contact(config, state),
+      // Two cells: beyond the quadratic B-spline's 1.5 (BodyGroups' contract).
+      m_groups(state.grid(), static_cast<int>(config.solids.size()), 2.0 * state.grid().dx()),
       m_contactFraction("contact_fraction", m_workLayout, state.partition().numMyCubes(), 1) {
     if (config.contact.enabled) {
         m_state.bodyForce = Field("body_force", state.layout(), state.partition().numMyCubes(), state.dimension());
@@ -150,8 +152,16 @@ void SolidModel::migrateParticles() { migrate(m_state.particles, m_migration); }
 
 void SolidModel::referenceMapToCells() {
     if (usesReferenceMap()) {
-        m_deformation.referenceMapToCells();
+        m_deformation.referenceMapToCells(bodyGroups());
     }
+}
+
+const BodyGroups& SolidModel::bodyGroups() {
+    if (m_groupsMoves != m_moves && m_materials.size() > 1) {
+        m_groups.update(m_state.particles, m_comm);
+        m_groupsMoves = m_moves;
+    }
+    return m_groups;
 }
 
 // m_cellWeight is scratch here and in cellStressToFaces(); the volume fraction
@@ -176,6 +186,7 @@ void SolidModel::solidToMesh() {
 
 void SolidModel::update() {
     m_contactMoves = -1; // the particles may have been changed without a move
+    m_groupsMoves = -1;
     referenceMapToCells();
     deformationGradientAtCells();
     particleStress();
@@ -367,33 +378,45 @@ void SolidModel::volumeFractionAndMixture() {
     m_state.viscosity.fill(0.0); // sum_b phi_b mu_b, then the mixture
     const auto numCubes = static_cast<std::size_t>(m_state.partition().numMyCubes());
     m_bodyClippedVolume.assign(m_materials.size(), std::vector<double>(numCubes, 0.0));
-    for (std::size_t b = 0; b < m_materials.size(); ++b) {
-        depositBodyVolume(static_cast<int>(b));
-        const Material& mat = m_materials[b];
+    const bool severalBodies = m_materials.size() > 1;
+    const BodyGroups& groups = bodyGroups();
+    const Real h = m_state.grid().dx();
+    const int numGroups = severalBodies ? groups.numGroups() : 1;
+    for (int g = 0; g < numGroups; ++g) {
+        depositBodyVolume(severalBodies ? BodySelection(groups.groupOfBody(), g) : BodySelection(kAllBodies));
         for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+            const Vec3 lo = m_state.grid().cubeLo(m_state.partition().myCubes()[static_cast<std::size_t>(cube)]);
             const ConstFieldView w = static_cast<const Field&>(m_cellWeight).view(cube);
             const FieldView phi = m_state.volumeFraction.view(cube);
             const FieldView rho = m_state.density.view(cube);
             const FieldView mu = m_state.viscosity.view(cube);
-            double clipped = 0.0;
+            FieldView force[3];
+            for (int a = 0; a < (contact ? m_dim : 0); ++a) {
+                force[a] = m_state.bodyForce.view(cube, a);
+            }
+            int body = severalBodies ? groups.members(g).front() : 0;
+            const bool oneBody = !severalBodies || groups.members(g).size() == 1;
             forEachCell(L, [&](int i, int j, int k) {
+                if (w(i, j, k) <= 0.0) {
+                    return;
+                }
+                if (!oneBody) {
+                    body = groups.bodyAt(g, lo + Vec3(i + 0.5, j + 0.5, k + 0.5) * h, body);
+                }
+                const auto b = static_cast<std::size_t>(body);
+                const Material& mat = m_materials[b];
                 const Real phiB = w(i, j, k) / fullCell;
                 phi(i, j, k) += phiB;
                 rho(i, j, k) += phiB * mat.density;
                 mu(i, j, k) += phiB * mat.viscosity;
-                clipped += std::min(phiB, 1.0) * fullCell;
-            });
-            m_bodyClippedVolume[b][static_cast<std::size_t>(cube)] = clipped;
-            if (contact) {
+                m_bodyClippedVolume[b][static_cast<std::size_t>(cube)] += std::min(phiB, 1.0) * fullCell;
                 // The body's contact force with the shape of its excess
                 // weight (rho - rho_f = phi_b (rho_b - rho_f)): a body held
                 // up by it is in hydrostatic balance cell by cell.
-                const Vec3& perVolume = m_contactPerVolume[b];
-                for (int a = 0; a < m_dim; ++a) {
-                    const FieldView f = m_state.bodyForce.view(cube, a);
-                    forEachCell(L, [&](int i, int j, int k) { f(i, j, k) += perVolume[a] * w(i, j, k) / fullCell; });
+                for (int a = 0; a < (contact ? m_dim : 0); ++a) {
+                    force[a](i, j, k) += m_contactPerVolume[b][a] * w(i, j, k) / fullCell;
                 }
-            }
+            });
         }
     }
     // Mixture with the solid fraction clipped at 1 (an over-full cell is solid).
@@ -423,8 +446,8 @@ CellKernel SolidModel::volumeFractionKernel() const {
                                                                                        : CellKernel::Tent;
 }
 
-void SolidModel::depositBodyVolume(int body) {
-    m_transfer.depositToCells(m_state.particles, m_cellWeight, body, volumeFractionKernel());
+void SolidModel::depositBodyVolume(BodySelection select) {
+    m_transfer.depositToCells(m_state.particles, m_cellWeight, select, volumeFractionKernel());
     m_transfer.completeDeposit(m_workHalo, DepositFields{&m_cellWeight, nullptr, kCellCentred});
 }
 

@@ -44,6 +44,7 @@
 
 #include "core/state/CaseParameters.hpp"
 #include "core/solid/BodyContact.hpp"
+#include "core/solid/BodyGroups.hpp"
 #include "core/solid/DeformationGradient.hpp"
 #include "core/solid/StressRoughness.hpp"
 #include "core/solid/VelocityGradientModel.hpp"
@@ -154,8 +155,11 @@ private:
     void faceStress();
     void cellStressToFaces();
     void volumeFractionAndMixture();
-    // m_cellWeight = phi_b V_cell of body b, folded and complete (collective).
-    void depositBodyVolume(int body);
+    // m_cellWeight = sum of phi_b V_cell over the selected bodies, folded and
+    // complete (collective).
+    void depositBodyVolume(BodySelection select);
+    // The bodies' deposit groups as of the current particles (collective).
+    const BodyGroups& bodyGroups();
     // The kernel of solid_model.volume_fraction_kernel.
     CellKernel volumeFractionKernel() const;
     // The contact force of every body per unit of its volume (contact on
@@ -196,6 +200,8 @@ private:
     mutable StressRoughness m_roughness;
     mutable BodyContact m_contact;
     long long m_moves = 0;                 // particle moves so far (this object's)
+    BodyGroups m_groups;
+    long long m_groupsMoves = -1;          // m_moves when m_groups was formed
     mutable long long m_contactMoves = -1; // m_moves when m_contact was evaluated
     std::vector<Vec3> m_contactPerVolume;  // F_b / V_b of every body
     mutable Field m_contactFraction;       // phi of all bodies, for the contact's particles

@@ -3,3 +3,4 @@ cubefsi_add_mpi_test(test_solid_model SOURCES test_solid_model.cpp LIBS cubefsi_
 cubefsi_add_mpi_test(test_benchmarks SOURCES test_benchmarks.cpp LIBS cubefsi_io TIMEOUT 300 LABELS solid)
 cubefsi_add_mpi_test(test_velocity_gradient SOURCES test_velocity_gradient.cpp LIBS cubefsi_io TIMEOUT 300 LABELS solid)
 cubefsi_add_mpi_test(test_contact SOURCES test_contact.cpp LIBS cubefsi_io TIMEOUT 300 LABELS solid)
+cubefsi_add_mpi_test(test_body_groups SOURCES test_body_groups.cpp LIBS cubefsi_io TIMEOUT 300 LABELS solid)
