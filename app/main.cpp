@@ -268,13 +268,18 @@ int main(int argc, char** argv) {
         return run(comm, argc, argv);
     } catch (const Error& e) {
         // Input errors are found identically on every rank: rank 0 speaks.
+        // One write per line (std::cerr is unbuffered, and mpirun forwards
+        // stdout and stderr separately): a line written in pieces can be
+        // split by the other stream's output where the two are merged.
         if (comm.isRoot()) {
-            std::cerr << "cubefsi: error: " << e.what() << std::endl;
+            std::cout << std::flush;
+            std::cerr << (std::string("cubefsi: error: ") + e.what() + "\n") << std::flush;
         }
         return e.code();
     } catch (const std::exception& e) {
-        std::cerr << "cubefsi: internal error on rank " << comm.rank() << ": " << e.what()
-                  << std::endl;
+        std::cout << std::flush;
+        std::cerr << ("cubefsi: internal error on rank " + std::to_string(comm.rank()) + ": " + e.what() + "\n")
+                  << std::flush;
         MPI_Abort(comm.raw(), ExitInternal);
     }
     return ExitInternal;

@@ -58,7 +58,8 @@
 // every cell.
 //
 // Typical use (solid model): weight = phi_c V_cell; values / weight = X_c
-// (reference map), x_bar_c (mean position), stress; per body with `body`.
+// (reference map), x_bar_c (mean position), stress; per body or group of bodies
+// with a BodySelection.
 #pragma once
 
 #include "core/base/Types.hpp"
