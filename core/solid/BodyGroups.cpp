@@ -1,9 +1,12 @@
 #include "core/solid/BodyGroups.hpp"
 
+#include "core/base/Error.hpp"
+
 #include <mpi.h>
 
 #include <algorithm>
 #include <limits>
+#include <string>
 
 namespace cubefsi {
 
@@ -97,6 +100,16 @@ int BodyGroups::bodyAt(int group, const Vec3& x, int hint) const {
         }
     }
     return -1;
+}
+
+int BodyGroups::depositingBody(int group, const Vec3& x, int hint) const {
+    const int body = bodyAt(group, x, hint);
+    if (body < 0) {
+        throw InternalError("BodyGroups: a deposit of group " + std::to_string(group) + " at (" + std::to_string(x[0]) +
+                            ", " + std::to_string(x[1]) + ", " + std::to_string(x[2]) +
+                            ") lies outside its bodies' widened boxes (the reach is below a kernel's)");
+    }
+    return body;
 }
 
 } // namespace cubefsi

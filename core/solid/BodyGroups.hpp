@@ -48,6 +48,9 @@ public:
     // The body of group g whose widened box holds x, or -1 (see above);
     // `hint` (a body, e.g. the last answer) is tried first.
     int bodyAt(int group, const Vec3& x, int hint = -1) const;
+    // The same for a cell holding a deposit of the group, which lies in one
+    // box by the contract; InternalError when it does not.
+    int depositingBody(int group, const Vec3& x, int hint = -1) const;
 
 private:
     bool withinWidened(int body, const Vec3& x) const;

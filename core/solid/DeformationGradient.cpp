@@ -81,7 +81,7 @@ void DeformationGradient::keepHeaviestBody(const BodyGroups& groups, int group, 
             }
             if (members.size() > 1) {
                 const Vec3 centre = lo + Vec3(i + 0.5, j + 0.5, k + 0.5) * h;
-                body = groups.bodyAt(group, centre, body);
+                body = groups.depositingBody(group, centre, body);
             }
             // On a tie the lower body index keeps the cell.
             if (wb(i, j, k) == w(i, j, k) && body > owner(i, j, k)) {

@@ -401,7 +401,7 @@ void SolidModel::volumeFractionAndMixture() {
                     return;
                 }
                 if (!oneBody) {
-                    body = groups.bodyAt(g, lo + Vec3(i + 0.5, j + 0.5, k + 0.5) * h, body);
+                    body = groups.depositingBody(g, lo + Vec3(i + 0.5, j + 0.5, k + 0.5) * h, body);
                 }
                 const auto b = static_cast<std::size_t>(body);
                 const Material& mat = m_materials[b];

@@ -5,7 +5,8 @@
 // body); forces and gaps are the same bits at every rank count; a disc
 // pressed onto the floor is pushed up, and none acts beyond the range; a
 // marker left behind by its body neither touches nor sets the gap; a heavy
-// disc put down just above the floor stays at rest there (default damping).
+// disc put down just above the floor stays at rest there (default damping);
+// the outermost markers of a sphere stretched up to 2.5 times still touch.
 #include "tests/support/CaseFiles.hpp"
 #include "tests/support/CellFields.hpp"
 #include "tests/support/SerialReference.hpp"
@@ -238,4 +239,42 @@ TEST_CASE("A heavy disc put down just above the floor stays at rest there with c
     // weight. Without contact the disc also rests here, but sinks to 0.42 h.
     CHECK(fastest < 5e-4);
     CHECK(lowestGap > 0.6 / 32.0);
+}
+
+TEST_CASE("A stretched sphere's outermost markers still touch", "[solid][mpi]") {
+    // A sphere near the x_lo wall, stretched along x by lambda (and by
+    // lambda^(-1/2) across, volume kept): the markers at its thin x-ends are
+    // the sparsest and have the least solid fraction around them. The wall
+    // gap is set by the outermost attached marker, so it equals the smallest
+    // x of all markers minus s/2 exactly as long as those still count.
+    const Comm comm;
+    const double h = 1.0 / 32.0, r = 0.15, s = 0.5 * h;
+    const double lambda = GENERATE(1.25, 1.5, 2.0, 2.5);
+    const CaseConfig c = test::loadCaseFile(
+        "soft_sphere_cube.yaml",
+        {"boundary.z_hi.velocity=[0,0,0]", "contact.range=1.5",
+         "solids.0.shape.center=[" + test::exactText(0.1 + lambda * r) + ", 0.5, 0.5]",
+         "solids.0.shape.radius=" + test::exactText(r)});
+    Simulation sim(c, comm);
+    ParticleContainer& particles = sim.state().particles;
+    const Vec3 centre(0.1 + lambda * r, 0.5, 0.5);
+    const Vec3 stretch(lambda, 1.0 / std::sqrt(lambda), 1.0 / std::sqrt(lambda));
+    double lowest = 1.0;
+    for (int l = 0; l < particles.numSets(); ++l) {
+        ParticleSet& set = particles.set(l);
+        for (int a = 0; a < 3; ++a) {
+            for (Real& x : set.x(a)) {
+                x = centre[a] + stretch[a] * (x - centre[a]);
+            }
+        }
+        for (const Real x : set.x(0)) {
+            lowest = std::min(lowest, x);
+        }
+    }
+    sim.solid()->migrateParticles();
+    sim.solid()->update();
+    lowest = comm.min(lowest);
+    const SolidDiagnostics d = sim.solid()->diagnostics();
+    INFO("stretch " << lambda << ": wall gap " << d.bodies[0].wallGap << ", outermost marker at " << lowest);
+    CHECK(d.bodies[0].wallGap == lowest - 0.5 * s);
 }
