@@ -633,7 +633,9 @@ void readCase(NodeReader& r, CaseConfig& c) {
     readSolids(r, c);
     if (std::optional<NodeReader> s = r.section("solid_model")) {
         s->getEnum("particle_velocity", c.solidModel.particleVelocity,
-                   {{"face", ParticleVelocity::Face}, {"cell", ParticleVelocity::Cell}});
+                   {{"face", ParticleVelocity::Face},
+                    {"cell", ParticleVelocity::Cell},
+                    {"solid_face", ParticleVelocity::SolidFace}});
         s->get("artificial_viscosity", c.solidModel.artificialViscosity, Range::atLeast(0.0));
         s->getEnum("volume_fraction_kernel", c.solidModel.volumeFractionKernel,
                    {{"quadratic", VolumeFractionKernel::Quadratic}, {"tent", VolumeFractionKernel::Tent}});
@@ -642,12 +644,15 @@ void readCase(NodeReader& r, CaseConfig& c) {
         s->getEnum("deformation", c.solidModel.deformation,
                    {{"reference_map", DeformationModel::ReferenceMap},
                     {"velocity_gradient", DeformationModel::VelocityGradient}});
+        s->getEnum("edge_differences", c.solidModel.edgeDifferences,
+                   {{"one_sided", EdgeDifferences::OneSided}, {"extend", EdgeDifferences::Extend}});
         s->finish();
     }
     if (std::optional<NodeReader> s = r.section("contact")) {
         c.contact.enabled = true;
         s->get("range", c.contact.range, Range::greaterThan(0.0));
         s->get("stiffness", c.contact.stiffness, Range::greaterThan(0.0));
+        s->getEnum("walls", c.contact.walls, {{"particles", WallContact::Particles}, {"cells", WallContact::Cells}});
         s->finish();
     }
     if (std::optional<NodeReader> s = r.section("initial")) {
@@ -1076,7 +1081,9 @@ std::string toYaml(const CaseConfig& c) {
 
     e << YAML::Key << "solid_model" << YAML::Value << YAML::BeginMap;
     e << YAML::Key << "particle_velocity" << YAML::Value
-      << (c.solidModel.particleVelocity == ParticleVelocity::Face ? "face" : "cell");
+      << (c.solidModel.particleVelocity == ParticleVelocity::Face
+              ? "face"
+              : (c.solidModel.particleVelocity == ParticleVelocity::Cell ? "cell" : "solid_face"));
     e << YAML::Key << "artificial_viscosity" << YAML::Value;
     emitNumber(e, c.solidModel.artificialViscosity);
     e << YAML::Key << "volume_fraction_kernel" << YAML::Value
@@ -1085,6 +1092,8 @@ std::string toYaml(const CaseConfig& c) {
       << (c.solidModel.stressTransfer == StressTransfer::Cells ? "cells" : "faces");
     e << YAML::Key << "deformation" << YAML::Value
       << (c.solidModel.deformation == DeformationModel::ReferenceMap ? "reference_map" : "velocity_gradient");
+    e << YAML::Key << "edge_differences" << YAML::Value
+      << (c.solidModel.edgeDifferences == EdgeDifferences::OneSided ? "one_sided" : "extend");
     e << YAML::EndMap;
 
     if (c.contact.enabled) {
@@ -1093,6 +1102,7 @@ std::string toYaml(const CaseConfig& c) {
         emitNumber(e, c.contact.range);
         e << YAML::Key << "stiffness" << YAML::Value;
         emitNumber(e, c.contact.stiffness);
+        e << YAML::Key << "walls" << YAML::Value << (c.contact.walls == WallContact::Particles ? "particles" : "cells");
         e << YAML::EndMap;
     }
 

@@ -105,7 +105,8 @@ const std::vector<std::pair<std::string, std::string>>& caseKeyMeanings() {
         {"solid_model.particle_velocity",
          "`face`: each particle velocity component interpolated from the divergence-free face "
          "velocities; "
-         "`cell`: from the cell-centred velocity (docs/method.md)."},
+         "`cell`: from the cell-centred velocity; `solid_face`: as `face`, each face's weight scaled by "
+         "its solid fraction (a surface particle moves with the solid side of its stencil; docs/method.md)."},
         {"solid_model.artificial_viscosity",
          "alpha of the numerical damping: each body's viscosity gains alpha rho_s c_s h, c_s = "
          "sqrt(G / rho_s)."},
@@ -120,11 +121,19 @@ const std::vector<std::pair<std::string, std::string>>& caseKeyMeanings() {
         {"contact.range", "Distance, in cells, from surface to surface within which particles repel."},
         {"contact.stiffness", "Strength of the repulsion relative to the bodies' shear modulus: a particle "
                               "pair at zero gap pushes with stiffness G s^(d-1), s the particle spacing."},
+        {"contact.walls",
+         "Where the wall contact is evaluated: `particles` (each particle near a wall pushes) or "
+         "`cells` (each cell of the rows within the range pushes with its solid fraction; "
+         "docs/method.md, \"Contact\")."},
         {"solid_model.deformation",
          "`reference_map`: F from the particles' reference map, F^-1 = dX/dx at the cells "
          "(the method); `velocity_gradient`: each particle carries B and advances "
          "dB/dt = L B + B L^T with the mesh's velocity gradient L (the earlier "
          "marker-particle model, for comparison; docs/method.md)."},
+        {"solid_model.edge_differences",
+         "Where a cell of a body has a valid neighbour on one side only along an axis: `one_sided` "
+         "differences X there; `extend` leaves the cell to the extension of F from the interior "
+         "(docs/method.md)."},
 
         {"initial", "The fluid's initial velocity."},
         {"initial.velocity",

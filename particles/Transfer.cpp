@@ -109,6 +109,37 @@ void interpolateSet(const ParticleSet& set, const CubeGeometry& g, const std::ar
     }
 }
 
+// One face-velocity component at every particle of a set, each corner's
+// weight w times (psi + floor), psi the face's solid fraction (the mean of
+// its two cells' phi, clipped to [0, 1]). Written as v0 + sum W (v - v0) /
+// sum W, so a constant field comes out bitwise.
+template <int Dim>
+void interpolateSolidWeightedSet(const ParticleSet& set, const CubeGeometry& g, int axis, ConstFieldView v,
+                                 ConstFieldView phi, std::span<Real> out) {
+    constexpr int kCorners = 1 << Dim;
+    const std::array<Real, 3> shift = nodeShift(axis);
+    const std::array<const Real*, 3> x = positionArrays(set);
+    const auto off = cornerOffsets<Dim>(v.sy, v.sz);
+    const std::ptrdiff_t across = axis == 0 ? 1 : (axis == 1 ? v.sy : v.sz); // to the face's lower cell
+    const std::size_t count = set.size();
+    for (std::size_t p = 0; p < count; ++p) {
+        const ParticleStencil<Dim> st = stencilOf<Dim>(x.data(), p, g, shift, v.sy, v.sz);
+        const std::array<Real, kCorners> w = cornerWeights<Dim>(st, 1.0);
+        const Real v0 = v.origin[st.base];
+        Real total = 0.0;
+        Real sum = 0.0;
+        for (std::size_t c = 0; c < static_cast<std::size_t>(kCorners); ++c) {
+            const std::ptrdiff_t at = st.base + off[c];
+            const Real psi =
+                0.5 * (std::clamp(phi.origin[at], 0.0, 1.0) + std::clamp(phi.origin[at - across], 0.0, 1.0));
+            const Real weight = w[c] * (psi + ParticleTransfer::kSolidFaceFloor);
+            total += weight;
+            sum += weight * (v.origin[at] - v0);
+        }
+        out[p] = v0 + sum / total;
+    }
+}
+
 // Masked cell interpolation of ncomp components (component c at
 // field[c * blockStride]); returns the particles without a valid cell.
 template <int Dim>
@@ -364,6 +395,32 @@ void ParticleTransfer::interpolateFaceVelocity(const Field& faceVelocity,
                 interpolateSet<2>(set, g, nodeShift(a), faceVelocity.view(l, a), out.values(l, a));
             } else {
                 interpolateSet<3>(set, g, nodeShift(a), faceVelocity.view(l, a), out.values(l, a));
+            }
+        }
+    }
+}
+
+void ParticleTransfer::interpolateFaceVelocitySolidWeighted(const Field& faceVelocity, const Field& solidFraction,
+                                                            const ParticleContainer& particles,
+                                                            ParticleValues& out) const {
+    const int dim = m_grid.dimension();
+    checkField(faceVelocity, "interpolateFaceVelocitySolidWeighted", dim);
+    checkField(solidFraction, "interpolateFaceVelocitySolidWeighted", 1);
+    checkParticles(particles, "interpolateFaceVelocitySolidWeighted");
+    if (faceVelocity.layout().ghost != solidFraction.layout().ghost) {
+        throw InternalError("interpolateFaceVelocitySolidWeighted: the face velocity and the solid fraction "
+                            "must share a layout");
+    }
+    out.resize(particles, dim);
+    for (int l = 0; l < particles.numSets(); ++l) {
+        const ParticleSet& set = particles.set(l);
+        const CubeGeometry g = geometryOf(m_grid, particles.cube(l));
+        const ConstFieldView phi = solidFraction.view(l, 0);
+        for (int a = 0; a < dim; ++a) {
+            if (dim == 2) {
+                interpolateSolidWeightedSet<2>(set, g, a, faceVelocity.view(l, a), phi, out.values(l, a));
+            } else {
+                interpolateSolidWeightedSet<3>(set, g, a, faceVelocity.view(l, a), phi, out.values(l, a));
             }
         }
     }

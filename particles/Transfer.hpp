@@ -181,6 +181,15 @@ public:
     // out gets dimension components.
     void interpolateFaceVelocity(const Field& faceVelocity, const ParticleContainer& particles,
                                  ParticleValues& out) const;
+    // The same with each face's weight scaled by psi + kSolidFaceFloor, psi
+    // the face's solid fraction (mean of its two cells' clipped phi; ghost
+    // layer 1 valid, same layout as faceVelocity): a particle at a body's
+    // surface takes the velocity of the solid side of its stencil
+    // (particle_velocity: solid_face, docs/method.md). The floor keeps a
+    // stencil without solid a plain interpolation.
+    static constexpr Real kSolidFaceFloor = 1e-3;
+    void interpolateFaceVelocitySolidWeighted(const Field& faceVelocity, const Field& solidFraction,
+                                              const ParticleContainer& particles, ParticleValues& out) const;
     // Every component of a cell-centred field from the cell centres (the
     // paper's velocity interpolation when field = cell velocity). out gets
     // field.numComponents() components.

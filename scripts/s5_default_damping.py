@@ -3,18 +3,22 @@
 (cases/heavy_disc_settling.yaml) with the default artificial viscosity 0.1
 (the case file sets 0.5) and contact on, to t = 30, with each deformation
 model. Checks what the disc must do, and writes
-docs/verification/s5_default.md with a figure.
+docs/verification/s5_default.md with a figure (s5_default_off_axis.md with
+--center-x, ..._plain.md with --plain).
 
     scripts/s5_default_damping.py [--ranks 2] [--only reference_map,velocity_gradient]
-                                  [--range 1] [--reuse] [--work DIR] [--out DIR]
+                                  [--range 1] [--center-x 0.5] [--plain] [--reuse]
+                                  [--work DIR] [--out DIR]
 
 The checks: the disc comes to rest on the floor (its mean speed below 1e-3
 for 0.5, as scripts/validate.py's S5) and stays there (mean speed below
 1e-3 from then to t = 30, and at t = 30 within 0.01 of where it came to
 rest), its clipped area on the mesh within 0.5 % of the start over the run,
-no particle below the floor. Exit status 1 when a check of the
-velocity-gradient run fails (the reference-map run is reported; see
-docs/verification.md, "S5 with the default damping").
+no particle below the floor. The reference-map run uses the settings it
+needs for that (REFERENCE_MAP_SETTINGS: the wall contact on the cells,
+solid-weighted particle velocities, F left to the extension at the body's
+edge; docs/verification.md, "S5 with the default damping"); --plain runs it
+with the defaults instead, for comparison. Exit status 1 when a check fails.
 """
 import argparse
 import glob
@@ -31,6 +35,8 @@ BUILD = os.environ.get("CUBEFSI_BUILD", os.path.join(ROOT, "build"))
 CASE = os.path.join(ROOT, "cases", "heavy_disc_settling.yaml")
 END = 30.0
 MODELS = ("reference_map", "velocity_gradient")
+REFERENCE_MAP_SETTINGS = ["contact.walls=cells", "solid_model.particle_velocity=solid_face",
+                          "solid_model.edge_differences=extend"]
 
 
 def checks(m, directory):
@@ -72,6 +78,10 @@ def main():
     parser.add_argument("--only", default=",".join(MODELS))
     parser.add_argument("--range", type=float, default=1.0, help="contact.range in cells (default 1)")
     parser.add_argument("--reuse", action="store_true")
+    parser.add_argument("--center-x", type=float, default=0.5,
+                        help="the disc's initial centre x (0.5: on the axis; off it the symmetry is broken at once)")
+    parser.add_argument("--plain", action="store_true",
+                        help="run the reference map with the default settings (it then does not pass)")
     parser.add_argument("--work", default=os.path.join(ROOT, "output", "s5_default"))
     parser.add_argument("--out", default=os.path.join(ROOT, "docs", "verification"))
     parser.add_argument("--exe", default=os.path.join(BUILD, "app", "cubefsi"))
@@ -80,12 +90,18 @@ def main():
     for m in models:
         if m not in MODELS:
             parser.error(f"--only: unknown model '{m}' (allowed: {', '.join(MODELS)})")
+    flags = (f" --center-x {args.center_x!r}" if args.center_x != 0.5 else "") + (" --plain" if args.plain else "")
+    page = "s5_default" + ("_off_axis" if args.center_x != 0.5 else "") + ("_plain" if args.plain else "")
     results, commands = {}, []
     for model in models:
         sets = ["solid_model.artificial_viscosity=0.1", f"solid_model.deformation={model}",
                 f"contact.range={args.range:g}", f"time.end={END:g}", "monitors.every_steps=10",
                 "output.every_time=2.5", "output.fields=[particles]"]
-        directory = os.path.join(args.work, model)
+        if args.center_x != 0.5:
+            sets.append(f"solids.0.shape.center=[{args.center_x!r}, 1.5]")
+        if model == "reference_map" and not args.plain:
+            sets += REFERENCE_MAP_SETTINGS
+        directory = os.path.join(args.work, page, model)
         commands.append(user_command(args.ranks, "heavy_disc_settling.yaml", sets))
         if not args.reuse:
             out = mpirun_cubefsi(args.exe, CASE, directory, sets, args.ranks, model)
@@ -112,13 +128,15 @@ def main():
     fig.suptitle(f"S5 with artificial viscosity 0.1 and contact (range {args.range:g} cells), 64 × 128")
     fig.tight_layout()
     os.makedirs(args.out, exist_ok=True)
-    fig.savefig(os.path.join(args.out, "s5_default.png"), dpi=90)
+    fig.savefig(os.path.join(args.out, page + ".png"), dpi=90)
 
     lines = ["# S5 with the default damping", "",
              "The heavy disc of cases/heavy_disc_settling.yaml (64 × 128, density ratio 2, G = 10) with the "
              f"default artificial viscosity 0.1 and contact (range {args.range:g} cell{'' if args.range == 1 else 's'}), "
-             f"to t = {END:g}. Made by "
-             f"`scripts/s5_default_damping.py --ranks {args.ranks} --range {args.range:g}` on "
+             f"to t = {END:g}, the disc starting at x = {args.center_x!r}; the reference map "
+             + ("with the default settings" if args.plain else "with " + ", ".join(f"`{x}`" for x in REFERENCE_MAP_SETTINGS))
+             + ". Made by "
+             f"`scripts/s5_default_damping.py --ranks {args.ranks} --range {args.range:g}{flags}` on "
              f"{time.strftime('%Y-%m-%d %H:%M')}.", "",
              "| model | at rest from t | largest speed after | moved after | median speed, t ≥ 18 | "
              "clipped area change | lowest particle y | passes | wall s |", "|---|---|---|---|---|---|---|---|---|"]
@@ -129,12 +147,11 @@ def main():
                      f"{wall:.0f} |")
     lines += ["", "Targets: at rest (mean speed < 1e-3 for 0.5) and staying so to t = 30 (largest mean speed "
               "after < 1e-3, moved < 0.01), clipped area within 0.5 %, no particle below the floor (y ≥ 0).",
-              "", "![S5](s5_default.png)", "", "Commands:", ""] + [f"    {c}" for c in commands]
-    with open(os.path.join(args.out, "s5_default.md"), "w") as f:
+              "", f"![S5]({page}.png)", "", "Commands:", ""] + [f"    {c}" for c in commands]
+    with open(os.path.join(args.out, page + ".md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines[4:4 + 2 + len(results)]))
-    vg = results.get("velocity_gradient")
-    return 0 if vg is None or vg[1]["passed"] else 1
+    return 0 if all(c["passed"] for _, c, _ in results.values()) else 1
 
 
 if __name__ == "__main__":

@@ -15,6 +15,7 @@ namespace cubefsi {
 
 BodyContact::BodyContact(const CaseConfig& config, const SimulationState& state)
     : m_state(state), m_boundaryParticles(config, 2.0 * state.grid().dx()), m_forcesOn(config.contact.enabled),
+      m_wallForcesOn(config.contact.enabled && config.contact.walls == WallContact::Particles),
       m_dim(state.dimension()), m_range(config.contact.range * state.grid().dx()),
       m_reach((2.0 + config.contact.range) * state.grid().dx()),
       m_stiffness(config.contact.stiffness), m_lo(state.grid().lo()), m_hi(state.grid().hi()) {
@@ -106,7 +107,7 @@ void BodyContact::wallTerms(const Comm& comm, const ParticleValues& solidFractio
     // boundary one anyway, and no gather is needed. The forces are summed
     // exactly, so their total does not depend on the partition.
     const std::size_t bodies = m_wallGap.size();
-    std::vector<ExactSum> sums(m_forcesOn ? 3 * bodies : 0);
+    std::vector<ExactSum> sums(m_wallForcesOn ? 3 * bodies : 0);
     const ParticleContainer& particles = m_state.particles;
     for (int l = 0; l < particles.numSets(); ++l) {
         const ParticleSet& set = particles.set(l);
@@ -126,14 +127,14 @@ void BodyContact::wallTerms(const Comm& comm, const ParticleValues& solidFractio
                 const double x = set.x(a)[p];
                 const double gap = (low ? x - m_lo[a] : m_hi[a] - x) - 0.5 * m_spacing[b];
                 m_wallGap[b] = std::min(m_wallGap[b], gap);
-                if (m_forcesOn && gap < m_range) {
+                if (m_wallForcesOn && gap < m_range) {
                     sums[3 * b + static_cast<std::size_t>(a)].add((low ? 1.0 : -1.0) * push(gap, k));
                 }
             }
         }
     }
     MPI_Allreduce(MPI_IN_PLACE, m_wallGap.data(), static_cast<int>(bodies), MPI_DOUBLE, MPI_MIN, comm.raw());
-    if (m_forcesOn) {
+    if (m_wallForcesOn) {
         const std::vector<double> total = comm.sumExactly(sums);
         for (std::size_t b = 0; b < bodies; ++b) {
             m_force[b] = Vec3(total[3 * b], total[3 * b + 1], total[3 * b + 2]);
@@ -331,6 +332,12 @@ void BodyContact::CapBins::forEachNear(const Vec3& y, Fn&& fn) const {
                 }
             }
         }
+    }
+}
+
+void BodyContact::addWallForces(const std::vector<Vec3>& wall) {
+    for (std::size_t b = 0; b < m_force.size(); ++b) {
+        m_force[b] += wall[b];
     }
 }
 

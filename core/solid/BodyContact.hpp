@@ -8,7 +8,10 @@
 // interface flow carried off, alone in fluid cells) does not touch, and so
 // cannot hold its body up from afar; the gaps are those of the continuum.
 //
-// Walls: every particle on its own rank, the forces summed exactly. Pairs
+// Walls: every particle on its own rank, the forces summed exactly; with
+// contact.walls: cells the wall forces come from the mesh instead
+// (CellWallContact, added by the caller) and the particles give only the
+// gaps. Pairs
 // of bodies (several bodies only): the bodies' boundary particles
 // (ReferenceBoundary, within 2h of the reference boundary), gathered to every
 // rank in id order, so every rank evaluates the same pairs in the same
@@ -55,6 +58,9 @@ public:
     const std::vector<double>& bodyGaps() const { return m_bodyGap; }
     // Per body, after evaluate(): the total contact force (zero with contact off).
     const std::vector<Vec3>& forces() const { return m_force; }
+    // Adds wall forces evaluated elsewhere (per body; contact.walls: cells),
+    // after evaluate().
+    void addWallForces(const std::vector<Vec3>& wall);
 
     static constexpr double kNone = std::numeric_limits<double>::infinity();
     // A particle with a smaller solid fraction around it is not part of a
@@ -106,6 +112,7 @@ private:
     const SimulationState& m_state;
     ReferenceBoundary m_boundaryParticles;
     bool m_forcesOn;
+    bool m_wallForcesOn; // contact.walls: particles
     int m_dim;
     double m_range;                  // r, length
     double m_reach;                  // search reach of the body gaps

@@ -16,6 +16,7 @@ DeformationGradient::DeformationGradient(const CaseConfig& config, SimulationSta
                                          BoundaryFill& boundary, const ParticleTransfer& transfer)
     : m_state(state), m_halo(halo), m_boundary(boundary), m_transfer(transfer),
       m_dim(state.dimension()), m_bodies(static_cast<int>(config.solids.size())),
+      m_centralOnly(config.solidModel.edgeDifferences == EdgeDifferences::Extend),
       m_weight("solid_weight", layout, state.partition().numMyCubes(), 1),
       m_moments("solid_moments", layout, state.partition().numMyCubes(), 2 * state.dimension()),
       m_owner("solid_owner", layout, m_bodies > 1 ? state.partition().numMyCubes() : 0, 1),
@@ -203,11 +204,12 @@ void DeformationGradient::differenceCells(Field& nextMask) {
                                   sameBody(i + e.di, j + e.dj, k + e.dk);
                 const bool minus = mask(i - e.di, j - e.dj, k - e.dk) > 0.5 &&
                                    sameBody(i - e.di, j - e.dj, k - e.dk);
-                if (!plus && !minus) {
+                if (m_centralOnly ? !(plus && minus) : !(plus || minus)) {
                     ok = false;
                     break;
                 }
-                // Central where both neighbours are valid, else one-sided.
+                // Central where both neighbours are valid, else one-sided
+                // (edge_differences: one_sided).
                 const int ip = plus ? 1 : 0;
                 const int im = minus ? 1 : 0;
                 for (int a = 0; a < d; ++a) {

@@ -6,7 +6,8 @@
 // centre d_c are deposited with tent weights (W = sum w V_p). A cell is valid
 // when W >= V_cell / 2 (fewer particles give ill-conditioned F), and there
 // F^-1 = I - M_D M_x^-1, where the columns of M_x and M_D are the central
-// (one-sided at the edge of the valid set) differences of x_c + d_c and D_c.
+// (one-sided at the edge of the valid set, or there left to the extension
+// with solid_model.edge_differences: extend) differences of x_c + d_c and D_c.
 // Differencing the mean position with the same stencil makes this exact for
 // any affine map however partly a cell is covered: a body at rest is
 // stress-free to round-off. F is extended two cells beyond the valid set
@@ -81,6 +82,7 @@ private:
     const ParticleTransfer& m_transfer;
     int m_dim;
     int m_bodies;
+    bool m_centralOnly; // edge_differences: extend
 
     Field m_weight;                    // sum w V
     Field m_moments;                   // D_c (dim components), then d_c (dim)

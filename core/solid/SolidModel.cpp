@@ -60,7 +60,14 @@ SolidModel::SolidModel(const CaseConfig& config, SimulationState& state, const C
       m_roughness(config, state, m_workLayout, m_workHalo, boundary, m_transfer), m_contact(config, state),
       // Two cells: beyond the quadratic B-spline's 1.5 (BodyGroups' contract).
       m_groups(state.grid(), static_cast<int>(config.solids.size()), 2.0 * state.grid().dx()),
-      m_contactFraction("contact_fraction", m_workLayout, state.partition().numMyCubes(), 1) {
+      m_contactFraction("contact_fraction", m_workLayout, state.partition().numMyCubes(), 1),
+      m_cellWall(config, state),
+      m_contactGroupFraction("contact_group_fraction", m_workLayout,
+                             config.contact.enabled && config.contact.walls == WallContact::Cells &&
+                                     config.solids.size() > 1
+                                 ? state.partition().numMyCubes()
+                                 : 0,
+                             1) {
     if (config.contact.enabled) {
         m_state.bodyForce = Field("body_force", state.layout(), state.partition().numMyCubes(), state.dimension());
     }
@@ -103,10 +110,16 @@ void SolidModel::sampleVelocity() {
     ParticleContainer& particles = m_state.particles;
     // Particle velocity: the projected face velocities (divergence-free), or
     // the paper's cell-centred velocity.
-    if (m_config.solidModel.particleVelocity == ParticleVelocity::Face) {
+    const ParticleVelocity kind = m_config.solidModel.particleVelocity;
+    if (kind == ParticleVelocity::Face || kind == ParticleVelocity::SolidFace) {
         m_halo.exchange(m_state.faceVelocity);
         m_boundary.fillFaceVector(m_state.faceVelocity);
-        m_transfer.interpolateFaceVelocity(m_state.faceVelocity, particles, m_velocity);
+        if (kind == ParticleVelocity::SolidFace) { // phi's ghosts are valid (volumeFractionAndMixture)
+            m_transfer.interpolateFaceVelocitySolidWeighted(m_state.faceVelocity, m_state.volumeFraction, particles,
+                                                            m_velocity);
+        } else {
+            m_transfer.interpolateFaceVelocity(m_state.faceVelocity, particles, m_velocity);
+        }
     } else {
         m_transfer.interpolateCells(m_state.velocity, particles, m_velocity);
     }
@@ -156,7 +169,7 @@ void SolidModel::referenceMapToCells() {
     }
 }
 
-const BodyGroups& SolidModel::bodyGroups() {
+const BodyGroups& SolidModel::bodyGroups() const {
     if (m_groupsMoves != m_moves && m_materials.size() > 1) {
         m_groups.update(m_state.particles, m_comm);
         m_groupsMoves = m_moves;
@@ -468,7 +481,38 @@ void SolidModel::evaluateContact() const {
     m_boundary.fillScalar(m_contactFraction, ScalarBoundary::ZeroGradient);
     m_transfer.interpolateCells(m_contactFraction, m_state.particles, m_particleFraction);
     m_contact.evaluate(m_comm, m_particleFraction);
+    if (m_config.contact.enabled && m_config.contact.walls == WallContact::Cells) {
+        m_contact.addWallForces(cellWallForces());
+    }
     m_contactMoves = m_moves;
+}
+
+std::vector<Vec3> SolidModel::cellWallForces() const {
+    const std::size_t bodies = m_materials.size();
+    std::vector<ExactSum> sums(3 * bodies);
+    if (bodies == 1) {
+        m_cellWall.add(m_contactFraction, m_contactFraction, nullptr, 0, sums);
+    } else {
+        // Each body's share, a group's deposit at a time (BodyGroups).
+        const BodyGroups& groups = bodyGroups();
+        const Real invCell = 1.0 / std::pow(m_state.grid().dx(), m_dim);
+        for (int g = 0; g < groups.numGroups(); ++g) {
+            m_transfer.depositToCells(m_state.particles, m_contactGroupFraction,
+                                      BodySelection(groups.groupOfBody(), g), volumeFractionKernel());
+            m_transfer.completeDeposit(m_workHalo, DepositFields{&m_contactGroupFraction, nullptr, kCellCentred});
+            for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+                const FieldView phi = m_contactGroupFraction.view(cube);
+                forEachCell(m_state.layout(), [&](int i, int j, int k) { phi(i, j, k) *= invCell; });
+            }
+            m_cellWall.add(m_contactFraction, m_contactGroupFraction, &groups, g, sums);
+        }
+    }
+    const std::vector<double> total = m_comm.sumExactly(sums);
+    std::vector<Vec3> forces(bodies, Vec3::Zero());
+    for (std::size_t b = 0; b < bodies; ++b) {
+        forces[b] = Vec3(total[3 * b], total[3 * b + 1], total[3 * b + 2]);
+    }
+    return forces;
 }
 
 void SolidModel::contactForceToMesh() {

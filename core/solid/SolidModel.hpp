@@ -45,6 +45,7 @@
 #include "core/state/CaseParameters.hpp"
 #include "core/solid/BodyContact.hpp"
 #include "core/solid/BodyGroups.hpp"
+#include "core/solid/CellWallContact.hpp"
 #include "core/solid/DeformationGradient.hpp"
 #include "core/solid/StressRoughness.hpp"
 #include "core/solid/VelocityGradientModel.hpp"
@@ -158,8 +159,9 @@ private:
     // m_cellWeight = sum of phi_b V_cell over the selected bodies, folded and
     // complete (collective).
     void depositBodyVolume(BodySelection select);
-    // The bodies' deposit groups as of the current particles (collective).
-    const BodyGroups& bodyGroups();
+    // The bodies' deposit groups as of the current particles (collective;
+    // formed lazily, so also from the const contact evaluation).
+    const BodyGroups& bodyGroups() const;
     // The kernel of solid_model.volume_fraction_kernel.
     CellKernel volumeFractionKernel() const;
     // The contact force of every body per unit of its volume (contact on
@@ -168,6 +170,9 @@ private:
     void contactForceToMesh();
     // m_contact as of the current particles (collective).
     void evaluateContact() const;
+    // Per body: the wall forces of contact.walls: cells from m_contactFraction
+    // (collective).
+    std::vector<Vec3> cellWallForces() const;
 
     struct Material {
         double density, shearModulus, viscosity;
@@ -200,12 +205,14 @@ private:
     mutable StressRoughness m_roughness;
     mutable BodyContact m_contact;
     long long m_moves = 0;                 // particle moves so far (this object's)
-    BodyGroups m_groups;
-    long long m_groupsMoves = -1;          // m_moves when m_groups was formed
+    mutable BodyGroups m_groups;
+    mutable long long m_groupsMoves = -1;  // m_moves when m_groups was formed
     mutable long long m_contactMoves = -1; // m_moves when m_contact was evaluated
     std::vector<Vec3> m_contactPerVolume;  // F_b / V_b of every body
     mutable Field m_contactFraction;       // phi of all bodies, for the contact's particles
     mutable ParticleValues m_particleFraction;
+    CellWallContact m_cellWall;               // contact.walls: cells
+    mutable Field m_contactGroupFraction;     // one group's phi (cells, several bodies only)
     long long m_unsupported = 0;
     // Per body, per local cube: sum min(phi_b, 1) V_cell of the last update.
     std::vector<std::vector<double>> m_bodyClippedVolume;

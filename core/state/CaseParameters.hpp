@@ -79,8 +79,19 @@ struct MaterialConfig {
 
 // How particles get their velocity: `face` interpolates each component from
 // its own (divergence-free) face velocities, `cell` the paper's cell-centred
-// velocity (kept to show the difference, see docs/method.md).
-enum class ParticleVelocity { Face, Cell };
+// velocity (kept to show the difference, see docs/method.md); `solid_face`
+// is `face` with each face's weight scaled by its solid fraction, so that
+// a surface particle moves with the solid side of its stencil.
+enum class ParticleVelocity { Face, Cell, SolidFace };
+
+// Where F cannot be differenced centrally at a body's edge (key
+// solid_model.edge_differences): `one_sided` differences there, `extend`
+// leaves those cells to the extension from the interior.
+enum class EdgeDifferences { OneSided, Extend };
+
+// Where a body's wall contact is evaluated (key contact.walls): at its
+// particles, or at the cell rows along the wall from its volume fraction.
+enum class WallContact { Particles, Cells };
 
 // Kernel of the volume-fraction deposit (key solid_model.volume_fraction_kernel):
 // the quadratic B-spline (default) or the tent of the other transfers.
@@ -208,6 +219,7 @@ struct SolidModelConfig {
     VolumeFractionKernel volumeFractionKernel = VolumeFractionKernel::Quadratic; // volume_fraction_kernel
     StressTransfer stressTransfer = StressTransfer::Cells;                       // stress_transfer
     DeformationModel deformation = DeformationModel::ReferenceMap;               // deformation
+    EdgeDifferences edgeDifferences = EdgeDifferences::OneSided;                 // edge_differences
     bool operator==(const SolidModelConfig&) const = default;
 };
 
@@ -221,6 +233,7 @@ struct ContactConfig {
     bool enabled = false;
     double range = 1.0;     // cells, > 0
     double stiffness = 1.0; // > 0, relative to the shear modulus
+    WallContact walls = WallContact::Particles; // walls
     bool operator==(const ContactConfig&) const = default;
 };
 

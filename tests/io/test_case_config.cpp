@@ -182,6 +182,10 @@ std::vector<BadCase> badCases() {
          {"t.yaml:15:11: poisson.solver: unknown value 'sor'; allowed: rbsor, multigrid, mgcg"}},
         {"bad stress transfer", b + "solid_model:\n  stress_transfer: nodes\n", {},
          {"t.yaml:15:20: solid_model.stress_transfer: unknown value 'nodes'; allowed: cells, faces"}},
+        {"bad contact walls", b + "contact:\n  walls: faces\n", {},
+         {"t.yaml:15:10: contact.walls: unknown value 'faces'; allowed: particles, cells"}},
+        {"bad edge differences", b + "solid_model:\n  edge_differences: central\n", {},
+         {"t.yaml:15:21: solid_model.edge_differences: unknown value 'central'; allowed: one_sided, extend"}},
         {"tolerance range", b + "poisson:\n  tolerance: 1\n", {}, {"poisson.tolerance: 1 is out of range; must be in (0, 1)"}},
         {"sor omega range", b + "poisson:\n  sor_omega: 2\n", {}, {"poisson.sor_omega: 2 is out of range; must be in [0, 2)"}},
         {"multigrid sweeps range", b + "poisson:\n  multigrid_sweeps: 0\n", {},
@@ -413,6 +417,20 @@ solid_model: {particle_velocity: cell, artificial_viscosity: 0.3, volume_fractio
 )";
     CaseConfig c = parseCase(text3d, "inline3d");
     CHECK(c.solidModel.particleVelocity == ParticleVelocity::Cell);
+    CHECK(c.solidModel.edgeDifferences == EdgeDifferences::OneSided);
+    CHECK(!c.contact.enabled);
+    {
+        // The settings S5 needs with the reference map, and their round trip.
+        std::string s5 = text3d;
+        s5.replace(s5.find("particle_velocity: cell"), 23, "particle_velocity: solid_face, edge_differences: extend");
+        s5 += "contact: {range: 1.5, walls: cells}\n";
+        const CaseConfig e = parseCase(s5, "inline3d-s5");
+        CHECK(e.solidModel.particleVelocity == ParticleVelocity::SolidFace);
+        CHECK(e.solidModel.edgeDifferences == EdgeDifferences::Extend);
+        CHECK(e.contact.enabled);
+        CHECK(e.contact.walls == WallContact::Cells);
+        CHECK(roundTrip(e) == e);
+    }
     CHECK(c.partition.rebalanceEvery == 50);
     CHECK(c.partition.rebalanceThreshold == 0.25);
     CHECK(c.solidModel.artificialViscosity == 0.3);

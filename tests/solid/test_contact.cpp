@@ -5,14 +5,19 @@
 // body); forces and gaps are the same bits at every rank count; a disc
 // pressed onto the floor is pushed up, and none acts beyond the range; a
 // marker left behind by its body neither touches nor sets the gap; a heavy
-// disc put down just above the floor stays at rest there (default damping);
-// the outermost markers of a sphere stretched up to 2.5 times still touch.
+// disc put down just above the floor stays at rest there (default damping,
+// also with S5's reference-map settings); the outermost markers of a sphere
+// stretched up to 2.5 times still touch. The wall tests run with the wall
+// contact at the particles and on the cells (contact.walls), and the wall
+// force on the cells grows continuously as a disc is lowered onto the floor.
+#include "core/solid/CellWallContact.hpp"
 #include "tests/support/CaseFiles.hpp"
 #include "tests/support/CellFields.hpp"
 #include "tests/support/SerialReference.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <string>
@@ -84,6 +89,8 @@ TEST_CASE("Two discs in contact push each other apart; the mesh force sums to ze
 TEST_CASE("No contact force beyond the range; a disc pressed on the floor is pushed up", "[solid][mpi]") {
     const Comm comm;
     const double h = 1.0 / 64.0;
+    const std::string walls = GENERATE(std::string("particles"), std::string("cells"));
+    INFO("contact.walls: " << walls);
     {
         Simulation sim(withBodies({disc("a", 0.3, 0.5, 0.1), disc("b", 0.6, 0.5, 0.1)}, 1.0), comm);
         const SolidDiagnostics d = sim.solid()->diagnostics();
@@ -93,7 +100,9 @@ TEST_CASE("No contact force beyond the range; a disc pressed on the floor is pus
         CHECK(meshForce(sim, comm).norm() == 0.0);
     }
     {
-        Simulation sim(withBodies({disc("a", 0.5, 0.1 + 0.3 * h, 0.1)}, 1.0), comm);
+        CaseConfig c = withBodies({disc("a", 0.5, 0.1 + 0.3 * h, 0.1)}, 1.0);
+        c.contact.walls = walls == "cells" ? WallContact::Cells : WallContact::Particles;
+        Simulation sim(c, comm);
         const SolidDiagnostics d = sim.solid()->diagnostics();
         INFO("force " << d.bodies[0].contactForce.transpose() << ", wall gap " << d.bodies[0].wallGap);
         CHECK(d.bodies[0].contactForce[1] > 0.0);
@@ -143,7 +152,11 @@ TEST_CASE("Bodies touch across a periodic face as they do inside the domain", "[
 TEST_CASE("A marker left behind by its body neither touches nor sets the gap", "[solid][mpi]") {
     const Comm comm;
     const double h = 1.0 / 64.0;
-    Simulation sim(withBodies({disc("a", 0.5, 0.5, 0.1)}, 1.0), comm);
+    const std::string walls = GENERATE(std::string("particles"), std::string("cells"));
+    INFO("contact.walls: " << walls);
+    CaseConfig c = withBodies({disc("a", 0.5, 0.5, 0.1)}, 1.0);
+    c.contact.walls = walls == "cells" ? WallContact::Cells : WallContact::Particles;
+    Simulation sim(c, comm);
     const SolidDiagnostics before = sim.solid()->diagnostics();
     // One marker from inside the disc (so that the disc's own gap stays),
     // carried off to a quarter cell above the floor (as the flow at an
@@ -185,9 +198,16 @@ TEST_CASE("A marker left behind by its body neither touches nor sets the gap", "
 
 TEST_CASE("Contact forces, gaps and the run with them do not depend on the rank count", "[solid][mpi]") {
     const double h = 1.0 / 64.0, r = 0.12;
-    // Surfaces about 0.7 h apart, off centre: the contact has a tangential part.
-    CaseConfig c = withBodies({disc("left", 0.5 - r - 0.25 * h, 0.48, r), disc("right", 0.5 + r + 0.25 * h, 0.52, r)},
-                              1.5);
+    // Surfaces about 0.7 h apart, off centre: the contact has a tangential
+    // part. With the wall contact on the cells, both discs also touch the
+    // floor (each cell's share of the two bodies from their groups).
+    const std::string walls = GENERATE(std::string("particles"), std::string("cells"));
+    INFO("contact.walls: " << walls);
+    const bool cells = walls == "cells";
+    const double yLeft = cells ? r + 0.4 * h : 0.48, yRight = cells ? r + 0.6 * h : 0.52;
+    CaseConfig c = withBodies(
+        {disc("left", 0.5 - r - 0.25 * h, yLeft, r), disc("right", 0.5 + r + 0.25 * h, yRight, r)}, 1.5);
+    c.contact.walls = cells ? WallContact::Cells : WallContact::Particles;
     c.time.maxSteps = 20;
     struct Result {
         std::vector<double> u, force;
@@ -205,6 +225,11 @@ TEST_CASE("Contact forces, gaps and the run with them do not depend on the rank 
     CHECK(test::maxAbs(serial.force) > 0.0);
     CHECK(test::maxAbsDifference(parallel.u, serial.u) == 0.0);
     CHECK(test::maxAbsDifference(parallel.force, serial.force) == 0.0);
+    if (cells) { // both pushed up by the floor, and apart
+        CHECK(serial.bodies[0].contactForce[1] > 0.0);
+        CHECK(serial.bodies[1].contactForce[1] > 0.0);
+        CHECK(serial.bodies[0].contactForce[0] < 0.0);
+    }
     for (std::size_t b = 0; b < 2; ++b) {
         CHECK(parallel.bodies[b].contactForce == serial.bodies[b].contactForce);
         CHECK(parallel.bodies[b].bodyGap == serial.bodies[b].bodyGap);
@@ -217,10 +242,19 @@ TEST_CASE("A heavy disc put down just above the floor stays at rest there with c
     // cases/heavy_disc_settling.yaml at 32 x 64 with the default damping (its
     // case file sets 0.5), the disc's surface 0.015 above the floor, inside
     // the contact range of one cell (h = 1/32), at rest.
+    // Also with the settings S5 needs with the reference map (the wall
+    // contact on the cells, solid-weighted particle velocities, F left to
+    // the extension at the body's edge; docs/verification.md).
     const Comm comm;
-    CaseConfig c = test::loadCaseFile("heavy_disc_settling.yaml",
-                                      {"mesh.cells_per_cube=16", "solids.0.shape.center=[0.5, 0.14]",
-                                       "solid_model.artificial_viscosity=0.1", "contact.range=1", "time.end=4"});
+    const bool s5 = GENERATE(false, true);
+    INFO((s5 ? "S5's reference-map settings" : "default settings"));
+    std::vector<std::string> sets = {"mesh.cells_per_cube=16", "solids.0.shape.center=[0.5, 0.14]",
+                                     "solid_model.artificial_viscosity=0.1", "contact.range=1", "time.end=4"};
+    if (s5) {
+        sets.insert(sets.end(), {"contact.walls=cells", "solid_model.particle_velocity=solid_face",
+                                 "solid_model.edge_differences=extend"});
+    }
+    CaseConfig c = test::loadCaseFile("heavy_disc_settling.yaml", sets);
     Simulation sim(c, comm);
     double fastest = 0.0, lowestGap = 1.0;
     while (!sim.finished()) {
@@ -232,13 +266,62 @@ TEST_CASE("A heavy disc put down just above the floor stays at rest there with c
         }
     }
     if (comm.isRoot()) {
-        std::cout << "resting disc: largest mean speed over 2 <= t <= 4 " << fastest << ", smallest gap to the floor "
+        std::cout << "resting disc" << (s5 ? " (S5's reference-map settings)" : "")
+                  << ": largest mean speed over 2 <= t <= 4 " << fastest << ", smallest gap to the floor "
                   << lowestGap << "\n";
     }
     // Measured 1.5e-4 and 0.024 (0.77 h): the contact carries the disc's
     // weight. Without contact the disc also rests here, but sinks to 0.42 h.
     CHECK(fastest < 5e-4);
     CHECK(lowestGap > 0.6 / 32.0);
+}
+
+TEST_CASE("The wall contact on the cells grows continuously as a disc is lowered onto the floor", "[solid][mpi]") {
+    // A disc lowered rigidly in steps of h / 32, from a surface 1.5 h above
+    // the floor down to the floor (a body may not be seeded through a wall):
+    // the force (contact.walls: cells) starts
+    // at zero and grows monotonically and without a jump.
+    const Comm comm;
+    const double h = 1.0 / 64.0, r = 0.1;
+    CaseConfig c = withBodies({disc("a", 0.5, r + 1.5 * h, r)}, 1.0);
+    c.contact.walls = WallContact::Cells;
+    Simulation sim(c, comm);
+    std::vector<double> force;
+    for (int n = 0; n <= 48; ++n) {
+        if (n > 0) {
+            ParticleContainer& particles = sim.state().particles;
+            for (int l = 0; l < particles.numSets(); ++l) {
+                for (Real& y : particles.set(l).x(1)) {
+                    y -= h / 32.0;
+                }
+            }
+            sim.solid()->migrateParticles();
+            sim.solid()->update();
+        }
+        const SolidDiagnostics d = sim.solid()->diagnostics();
+        CHECK(std::abs(d.bodies[0].contactForce[0]) <= 1e-12 * std::abs(d.bodies[0].contactForce[1]) + 1e-300);
+        force.push_back(d.bodies[0].contactForce[1]);
+    }
+    const double largest = *std::max_element(force.begin(), force.end());
+    // jump: the largest change of the step from one step to the next (a
+    // cell switching on at full push would be 17 % of the largest force
+    // here, a particle at the particles' stiffness 8.5 %).
+    double jump = 0.0, drop = 0.0;
+    for (std::size_t n = 1; n < force.size(); ++n) {
+        drop = std::max(drop, force[n - 1] - force[n]);
+        if (n > 1) {
+            jump = std::max(jump, std::abs(force[n] - 2.0 * force[n - 1] + force[n - 2]));
+        }
+    }
+    INFO("force from " << force.front() << " to " << force.back() << ", largest change of step " << jump << ", largest drop "
+                       << drop);
+    CHECK(force.front() == 0.0);
+    CHECK(largest > 0.0);
+    CHECK(drop <= 1e-12 * largest);
+    CHECK(jump <= 0.03 * largest); // measured 0.9 %
+    CHECK(CellWallContact::pushFraction(CellWallContact::kNoPushFraction) == 0.0);
+    CHECK(CellWallContact::pushFraction(CellWallContact::kFullPushFraction) == 1.0);
+    CHECK(CellWallContact::pushFraction(0.4) == Approx(0.5).epsilon(1e-14));
 }
 
 TEST_CASE("A stretched sphere's outermost markers still touch", "[solid][mpi]") {

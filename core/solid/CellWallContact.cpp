@@ -1,0 +1,79 @@
+#include "core/solid/CellWallContact.hpp"
+
+#include "cube/CellLoops.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cubefsi {
+
+double CellWallContact::pushFraction(double phi) {
+    const double s =
+        std::clamp((phi - kNoPushFraction) / (kFullPushFraction - kNoPushFraction), 0.0, 1.0);
+    return s * s * (3.0 - 2.0 * s);
+}
+
+CellWallContact::CellWallContact(const CaseConfig& config, const SimulationState& state)
+    : m_state(state), m_range(config.contact.range * state.grid().dx()) {
+    const double h = state.grid().dx();
+    for (const SolidConfig& s : config.solids) {
+        m_stiffness.push_back(config.contact.stiffness * s.material.shearModulus *
+                              std::pow(h, state.dimension() - 1));
+    }
+    for (int f = 0; f < 2 * state.dimension(); ++f) {
+        const FaceType type = config.boundary.faces[static_cast<std::size_t>(f)].type;
+        m_wall[static_cast<std::size_t>(f)] = type == FaceType::Wall || type == FaceType::Slip;
+    }
+}
+
+void CellWallContact::add(const Field& phi, const Field& phiGroup, const BodyGroups* groups,
+                          int group, std::vector<ExactSum>& sums) const {
+    const CubeLayout& L = m_state.layout();
+    const CubeGrid& grid = m_state.grid();
+    const Real h = grid.dx();
+    const int dim = m_state.dimension();
+    const bool oneBody = groups == nullptr || groups->members(group).size() == 1;
+    const int onlyBody = groups == nullptr ? 0 : groups->members(group).front();
+    for (int f = 0; f < 2 * dim; ++f) {
+        if (!m_wall[static_cast<std::size_t>(f)]) {
+            continue;
+        }
+        const int a = faceAxis(f);
+        const bool low = faceSide(f) == 0;
+        const double sign = low ? 1.0 : -1.0;
+        for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+            const int id = m_state.partition().myCubes()[static_cast<std::size_t>(cube)];
+            if (!grid.isBoundaryFace(id, f)) {
+                continue;
+            }
+            const Vec3 lo = grid.cubeLo(id);
+            const ConstFieldView all = phi.view(cube);
+            const ConstFieldView mine = phiGroup.view(cube);
+            int body = onlyBody;
+            for (int row = 0; row < L.n && row * h < m_range; ++row) {
+                const double closeness = 1.0 - row * h / m_range;
+                int boxLo[3] = {0, 0, 0};
+                int boxHi[3] = {L.n, L.n, L.nz()};
+                boxLo[a] = low ? row : L.n - 1 - row;
+                boxHi[a] = boxLo[a] + 1;
+                forEachCellInBox(boxLo, boxHi, [&](int i, int j, int k) {
+                    const double total = all(i, j, k);
+                    const double share = mine(i, j, k);
+                    if (total <= kNoPushFraction || share <= 0.0) {
+                        return;
+                    }
+                    if (!oneBody) {
+                        body = groups->depositingBody(
+                            group, lo + Vec3(i + 0.5, j + 0.5, k + 0.5) * h, body);
+                    }
+                    const auto b = static_cast<std::size_t>(body);
+                    const double push = m_stiffness[b] * pushFraction(total) * closeness *
+                                        closeness * share / total;
+                    sums[3 * b + static_cast<std::size_t>(a)].add(sign * push);
+                });
+            }
+        }
+    }
+}
+
+} // namespace cubefsi
