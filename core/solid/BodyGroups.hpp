@@ -51,6 +51,9 @@ public:
     // The same for a cell holding a deposit of the group, which lies in one
     // box by the contract; InternalError when it does not.
     int depositingBody(int group, const Vec3& x, int hint = -1) const;
+    // The bounding box of body b's particles (lo > hi for a body without any).
+    const Vec3& boxLo(int body) const { return m_lo[static_cast<std::size_t>(body)]; }
+    const Vec3& boxHi(int body) const { return m_hi[static_cast<std::size_t>(body)]; }
 
 private:
     bool withinWidened(int body, const Vec3& x) const;

@@ -49,8 +49,8 @@ public:
     // cell). One body: groups = nullptr, and phiGroup is phi. Several:
     // phiGroup is the deposit of group `group` of `groups` alone, each
     // cell's share going to that group's body there
-    // (BodyGroups::depositingBody); the caller runs every group, so several
-    // bodies cost a deposit per group.
+    // (BodyGroups::depositingBody); the caller runs every group that has a
+    // body near a wall, so several bodies cost a deposit per such group.
     void add(const Field& phi, const Field& phiGroup, const BodyGroups* groups, int group,
              std::vector<ExactSum>& sums) const;
 

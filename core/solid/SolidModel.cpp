@@ -493,10 +493,32 @@ std::vector<Vec3> SolidModel::cellWallForces() const {
     if (bodies == 1) {
         m_cellWall.add(m_contactFraction, m_contactFraction, nullptr, 0, sums);
     } else {
-        // Each body's share, a group's deposit at a time (BodyGroups).
+        // Each body's share, a group's deposit at a time (BodyGroups),
+        // skipping groups with no particle that could deposit into the rows:
+        // farther from every wall than the rows (range, rounded up to cells)
+        // and the kernel's reach (1.5 h).
         const BodyGroups& groups = bodyGroups();
-        const Real invCell = 1.0 / std::pow(m_state.grid().dx(), m_dim);
+        const CubeGrid& grid = m_state.grid();
+        const Real h = grid.dx();
+        const Real invCell = 1.0 / std::pow(h, m_dim);
+        const double reach = (m_config.contact.range + 2.5) * h;
+        const auto nearWall = [&](int b) {
+            for (int f = 0; f < 2 * m_dim; ++f) {
+                const FaceType type = m_config.boundary.faces[static_cast<std::size_t>(f)].type;
+                const int a = faceAxis(f);
+                const bool close = faceSide(f) == 0 ? groups.boxLo(b)[a] - grid.lo()[a] < reach
+                                                    : grid.hi()[a] - groups.boxHi(b)[a] < reach;
+                if ((type == FaceType::Wall || type == FaceType::Slip) && close) {
+                    return true;
+                }
+            }
+            return false;
+        };
         for (int g = 0; g < groups.numGroups(); ++g) {
+            const std::span<const int> members = groups.members(g);
+            if (std::none_of(members.begin(), members.end(), nearWall)) {
+                continue;
+            }
             m_transfer.depositToCells(m_state.particles, m_contactGroupFraction,
                                       BodySelection(groups.groupOfBody(), g), volumeFractionKernel());
             m_transfer.completeDeposit(m_workHalo, DepositFields{&m_contactGroupFraction, nullptr, kCellCentred});

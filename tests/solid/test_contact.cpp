@@ -8,8 +8,9 @@
 // disc put down just above the floor stays at rest there (default damping,
 // also with S5's reference-map settings); the outermost markers of a sphere
 // stretched up to 2.5 times still touch. The wall tests run with the wall
-// contact at the particles and on the cells (contact.walls), and the wall
-// force on the cells grows continuously as a disc is lowered onto the floor.
+// contact at the particles and on the cells (contact.walls); the wall force
+// on the cells grows continuously as a disc is lowered onto the floor and,
+// with several bodies, is each body's own.
 #include "core/solid/CellWallContact.hpp"
 #include "tests/support/CaseFiles.hpp"
 #include "tests/support/CellFields.hpp"
@@ -322,6 +323,30 @@ TEST_CASE("The wall contact on the cells grows continuously as a disc is lowered
     CHECK(CellWallContact::pushFraction(CellWallContact::kNoPushFraction) == 0.0);
     CHECK(CellWallContact::pushFraction(CellWallContact::kFullPushFraction) == 1.0);
     CHECK(CellWallContact::pushFraction(0.4) == Approx(0.5).epsilon(1e-14));
+}
+
+TEST_CASE("The wall contact on the cells of several bodies is each body's own", "[solid][mpi]") {
+    // A disc on the floor, and far from every wall a touching pair (two
+    // deposit groups; the pair's second disc alone in the second group,
+    // which is skipped): the disc on the floor is pushed as when it is
+    // alone, the pair not at all by the walls.
+    const Comm comm;
+    const double h = 1.0 / 64.0, r = 0.1;
+    const std::string onFloor = disc("floor", 0.2, r + 0.3 * h, r);
+    CaseConfig alone = withBodies({onFloor}, 1.0);
+    alone.contact.walls = WallContact::Cells;
+    CaseConfig three = withBodies({onFloor, disc("b", 0.6, 0.5, r), disc("c", 0.6 + 2.0 * r + 0.5 * h, 0.5, r)}, 1.0);
+    three.contact.walls = WallContact::Cells;
+    const Vec3 single = Simulation(alone, comm).solid()->diagnostics().bodies[0].contactForce;
+    const std::vector<SolidBodyDiagnostics> bodies = Simulation(three, comm).solid()->diagnostics().bodies;
+    INFO("alone " << single.transpose() << ", with the pair " << bodies[0].contactForce.transpose() << "; pair "
+                  << bodies[1].contactForce.transpose() << ", " << bodies[2].contactForce.transpose());
+    CHECK(single[1] > 0.0);
+    CHECK(bodies[0].contactForce[1] == Approx(single[1]).epsilon(1e-14));
+    CHECK(bodies[0].contactForce[0] == Approx(single[0]).margin(1e-14 * single[1]));
+    CHECK(std::abs(bodies[1].contactForce[1]) <= 1e-12 * std::abs(bodies[1].contactForce[0])); // along x only
+    CHECK(bodies[1].contactForce[0] < 0.0);
+    CHECK(bodies[2].contactForce[0] == -bodies[1].contactForce[0]);
 }
 
 TEST_CASE("A stretched sphere's outermost markers still touch", "[solid][mpi]") {
