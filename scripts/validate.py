@@ -7,6 +7,7 @@ table: case, set-up, reference, measured, target, pass/fail, command) and
 one plot per benchmark.
 
     scripts/validate.py [--quick] [--only cavity,s2,...] [--np N] [--work DIR] [--out DIR]
+                         [--set KEY=VALUE ...]
 
 --quick runs coarse resolutions and short ends (minutes in total); the
 targets of a quick run are the suite's smoke checks where the suite has
@@ -45,10 +46,11 @@ class Runner:
     """Starts `cubefsi cases/X.yaml --set ...` under mpirun, one output
     directory per run, and keeps the commands for the table."""
 
-    def __init__(self, ranks, work, exe):
+    def __init__(self, ranks, work, exe, extra=()):
         self.ranks = ranks
         self.work = work
         self.exe = exe
+        self.extra = list(extra)  # --set of every run (validate.py --set)
         self.last = None  # the latest run's output directory
 
     def command_text(self, case, sets):
@@ -59,6 +61,7 @@ class Runner:
     def run(self, tag, case, sets):
         """Runs the case into WORK/tag; returns (directory, command text)."""
         directory = os.path.join(self.work, tag)
+        sets = list(sets) + self.extra
         cmd = ["nice", "-n", "10", "mpirun", "-n", str(self.ranks)]
         if self.ranks > (os.cpu_count() or 1):
             cmd.append("--oversubscribe")
@@ -638,6 +641,9 @@ def main():
     parser.add_argument("--work", default=os.path.join(ROOT, "output", "validate"), help="the runs' output")
     parser.add_argument("--out", default=os.path.join(ROOT, "docs", "verification"), help="results.md and plots")
     parser.add_argument("--exe", default=os.path.join(BUILD, "app", "cubefsi"))
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="added to every run after the benchmark's own (repeatable), e.g. to validate a "
+                             "non-default setting; use with --out and --work elsewhere")
     args = parser.parse_args()
     only = [b for b in args.only.split(",") if b]
     for b in only:
@@ -649,7 +655,7 @@ def main():
         parser.error("--np: expected at least 1")
     os.makedirs(args.out, exist_ok=True)
     os.makedirs(args.work, exist_ok=True)
-    runner = Runner(args.np, args.work, args.exe)
+    runner = Runner(args.np, args.work, args.exe, args.set)
     rows, plots = [], []
     start = time.time()
     for name in only:
