@@ -39,15 +39,6 @@ add_library(cubefsi_metis INTERFACE)
 target_include_directories(cubefsi_metis INTERFACE ${METIS_INCLUDE_DIR})
 target_link_libraries(cubefsi_metis INTERFACE ${METIS_LIBRARY})
 
-# Version string baked into binaries (and, later, into checkpoints).
-execute_process(COMMAND git describe --always --dirty
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE CUBEFSI_GIT_DESCRIBE
-                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT CUBEFSI_GIT_DESCRIBE)
-  set(CUBEFSI_GIT_DESCRIBE "unknown")
-endif()
-
 # cubefsi_include_root(TARGET FOLDER): TARGET's headers are FOLDER/*.hpp, and
 # TARGET exports an include root that holds those headers and nothing else
 # (symbolic links under build/include-roots/TARGET/FOLDER). A library thus

@@ -13,6 +13,7 @@
 #include "core/Simulation.hpp"
 #include "core/base/Comm.hpp"
 #include "core/base/CommCounters.hpp"
+#include "core/base/Version.hpp"
 #include "core/base/Error.hpp"
 #include "core/base/Log.hpp"
 #include "core/base/Timer.hpp"
@@ -76,7 +77,7 @@ int run(const Comm& comm, int argc, char** argv) {
         return ExitOk;
     }
     if (cl.version) {
-        out << "cubefsi " << CUBEFSI_VERSION << "\n";
+        out << "cubefsi " << cubefsiVersion() << "\n";
         return ExitOk;
     }
     if (cl.caseReference) {

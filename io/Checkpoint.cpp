@@ -1,6 +1,7 @@
 #include "io/Checkpoint.hpp"
 
 #include "core/base/Error.hpp"
+#include "core/base/Version.hpp"
 #include "io/CaseConfig.hpp"
 
 #include "io/Hdf5.hpp"
@@ -134,7 +135,7 @@ void requireAscending(const SimulationState& s) {
 // The header: what the case was and where the run stood (attributes).
 void writeHeader(hid_t root, const SimulationState& state, const CaseConfig& config, const Comm& comm) {
     writeAttribute(root, "format_version", kCheckpointFormatVersion);
-    writeStringAttribute(root, "cubefsi_version", CUBEFSI_VERSION);
+    writeStringAttribute(root, "cubefsi_version", cubefsiVersion());
     writeStringAttribute(root, "case_name", config.name);
     writeStringAttribute(root, "case_yaml", toYaml(config));
     writeAttribute(root, "step", state.step);

@@ -1,5 +1,6 @@
 #include "io/RunRecord.hpp"
 
+#include "core/base/Version.hpp"
 #include "io/TextFile.hpp"
 
 #include <cmath>
@@ -75,7 +76,7 @@ std::string runJson(const RunRecord& run) {
     std::string s = "{\n";
     s += member("case_name", quoted(run.caseName));
     s += member("case_file", quoted(run.caseSource));
-    s += member("cubefsi_version", quoted(CUBEFSI_VERSION));
+    s += member("cubefsi_version", quoted(cubefsiVersion()));
     s += member("ranks", number(static_cast<long long>(run.ranks)));
     s += member("start_step", number(run.startStep));
     s += member("end_step", number(run.endStep));
