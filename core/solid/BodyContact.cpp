@@ -33,8 +33,7 @@ BodyContact::BodyContact(const CaseConfig& config, const SimulationState& state)
         m_periodic[static_cast<std::size_t>(a)] = state.grid().periodic(a);
     }
     for (int f = 0; f < 2 * m_dim; ++f) {
-        const FaceType type = config.boundary.faces[static_cast<std::size_t>(f)].type;
-        m_wall[static_cast<std::size_t>(f)] = type == FaceType::Wall || type == FaceType::Slip;
+        m_wall[static_cast<std::size_t>(f)] = config.boundary.touchable(f);
     }
     const std::size_t bodies = config.solids.size();
     m_wallGap.assign(bodies, kNone);

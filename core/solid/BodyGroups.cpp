@@ -103,6 +103,10 @@ int BodyGroups::bodyAt(int group, const Vec3& x, int hint) const {
 }
 
 int BodyGroups::depositingBody(int group, const Vec3& x, int hint) const {
+    const std::vector<int>& members = m_members[static_cast<std::size_t>(group)];
+    if (members.size() == 1) {
+        return members.front(); // every deposit of the group is that body's
+    }
     const int body = bodyAt(group, x, hint);
     if (body < 0) {
         throw InternalError("BodyGroups: a deposit of group " + std::to_string(group) + " at (" + std::to_string(x[0]) +

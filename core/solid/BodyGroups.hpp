@@ -49,7 +49,8 @@ public:
     // `hint` (a body, e.g. the last answer) is tried first.
     int bodyAt(int group, const Vec3& x, int hint = -1) const;
     // The same for a cell holding a deposit of the group, which lies in one
-    // box by the contract; InternalError when it does not.
+    // box by the contract; InternalError when it does not. A group of one
+    // body gives that body without a look at the boxes.
     int depositingBody(int group, const Vec3& x, int hint = -1) const;
     // The bounding box of body b's particles (lo > hi for a body without any).
     const Vec3& boxLo(int body) const { return m_lo[static_cast<std::size_t>(body)]; }

@@ -21,9 +21,21 @@ CellWallContact::CellWallContact(const CaseConfig& config, const SimulationState
                               std::pow(h, state.dimension() - 1));
     }
     for (int f = 0; f < 2 * state.dimension(); ++f) {
-        const FaceType type = config.boundary.faces[static_cast<std::size_t>(f)].type;
-        m_wall[static_cast<std::size_t>(f)] = type == FaceType::Wall || type == FaceType::Slip;
+        m_wall[static_cast<std::size_t>(f)] = config.boundary.touchable(f);
     }
+}
+
+bool CellWallContact::reachesRows(const Vec3& lo, const Vec3& hi) const {
+    const CubeGrid& grid = m_state.grid();
+    const double reach = m_range + 2.5 * grid.dx();
+    for (int f = 0; f < 2 * m_state.dimension(); ++f) {
+        const int a = faceAxis(f);
+        const double distance = faceSide(f) == 0 ? lo[a] - grid.lo()[a] : grid.hi()[a] - hi[a];
+        if (m_wall[static_cast<std::size_t>(f)] && distance < reach) {
+            return true;
+        }
+    }
+    return false;
 }
 
 void CellWallContact::add(const Field& phi, const Field& phiGroup, const BodyGroups* groups,
@@ -32,8 +44,6 @@ void CellWallContact::add(const Field& phi, const Field& phiGroup, const BodyGro
     const CubeGrid& grid = m_state.grid();
     const Real h = grid.dx();
     const int dim = m_state.dimension();
-    const bool oneBody = groups == nullptr || groups->members(group).size() == 1;
-    const int onlyBody = groups == nullptr ? 0 : groups->members(group).front();
     for (int f = 0; f < 2 * dim; ++f) {
         if (!m_wall[static_cast<std::size_t>(f)]) {
             continue;
@@ -49,7 +59,7 @@ void CellWallContact::add(const Field& phi, const Field& phiGroup, const BodyGro
             const Vec3 lo = grid.cubeLo(id);
             const ConstFieldView all = phi.view(cube);
             const ConstFieldView mine = phiGroup.view(cube);
-            int body = onlyBody;
+            int body = groups == nullptr ? 0 : groups->members(group).front();
             for (int row = 0; row < L.n && row * h < m_range; ++row) {
                 const double closeness = 1.0 - row * h / m_range;
                 int boxLo[3] = {0, 0, 0};
@@ -62,7 +72,7 @@ void CellWallContact::add(const Field& phi, const Field& phiGroup, const BodyGro
                     if (total <= kNoPushFraction || share <= 0.0) {
                         return;
                     }
-                    if (!oneBody) {
+                    if (groups != nullptr) {
                         body = groups->depositingBody(
                             group, lo + Vec3(i + 0.5, j + 0.5, k + 0.5) * h, body);
                     }

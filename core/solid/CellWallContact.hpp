@@ -53,6 +53,10 @@ public:
     // body near a wall, so several bodies cost a deposit per such group.
     void add(const Field& phi, const Field& phiGroup, const BodyGroups* groups, int group,
              std::vector<ExactSum>& sums) const;
+    // Whether particles in the box [lo, hi] can deposit into the rows of a
+    // wall (within the rows, rounded up to cells, and the kernel's 1.5 h);
+    // a group none of whose bodies' boxes can is left out.
+    bool reachesRows(const Vec3& lo, const Vec3& hi) const;
 
 private:
     const SimulationState& m_state;

@@ -408,12 +408,11 @@ void SolidModel::volumeFractionAndMixture() {
                 force[a] = m_state.bodyForce.view(cube, a);
             }
             int body = severalBodies ? groups.members(g).front() : 0;
-            const bool oneBody = !severalBodies || groups.members(g).size() == 1;
             forEachCell(L, [&](int i, int j, int k) {
                 if (w(i, j, k) <= 0.0) {
                     return;
                 }
-                if (!oneBody) {
+                if (severalBodies) {
                     body = groups.depositingBody(g, lo + Vec3(i + 0.5, j + 0.5, k + 0.5) * h, body);
                 }
                 const auto b = static_cast<std::size_t>(body);
@@ -464,19 +463,23 @@ void SolidModel::depositBodyVolume(BodySelection select) {
     m_transfer.completeDeposit(m_workHalo, DepositFields{&m_cellWeight, nullptr, kCellCentred});
 }
 
+void SolidModel::depositFraction(BodySelection select, Field& phi) const {
+    m_transfer.depositToCells(m_state.particles, phi, select, volumeFractionKernel());
+    m_transfer.completeDeposit(m_workHalo, DepositFields{&phi, nullptr, kCellCentred});
+    const Real invCell = 1.0 / std::pow(m_state.grid().dx(), m_dim);
+    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+        const FieldView v = phi.view(cube);
+        forEachCell(m_state.layout(), [&](int i, int j, int k) { v(i, j, k) *= invCell; });
+    }
+}
+
 void SolidModel::evaluateContact() const {
     if (m_contactMoves == m_moves) {
         return;
     }
     // The solid fraction of all bodies at the particles, from their own
     // positions (not the last phi on the mesh, which a restart does not hold).
-    m_transfer.depositToCells(m_state.particles, m_contactFraction, kAllBodies, volumeFractionKernel());
-    m_transfer.completeDeposit(m_workHalo, DepositFields{&m_contactFraction, nullptr, kCellCentred});
-    const Real invCell = 1.0 / std::pow(m_state.grid().dx(), m_dim);
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const FieldView phi = m_contactFraction.view(cube);
-        forEachCell(m_state.layout(), [&](int i, int j, int k) { phi(i, j, k) *= invCell; });
-    }
+    depositFraction(kAllBodies, m_contactFraction);
     m_workHalo.exchange({&m_contactFraction});
     m_boundary.fillScalar(m_contactFraction, ScalarBoundary::ZeroGradient);
     m_transfer.interpolateCells(m_contactFraction, m_state.particles, m_particleFraction);
@@ -494,38 +497,15 @@ std::vector<Vec3> SolidModel::cellWallForces() const {
         m_cellWall.add(m_contactFraction, m_contactFraction, nullptr, 0, sums);
     } else {
         // Each body's share, a group's deposit at a time (BodyGroups),
-        // skipping groups with no particle that could deposit into the rows:
-        // farther from every wall than the rows (range, rounded up to cells)
-        // and the kernel's reach (1.5 h).
+        // skipping groups that cannot reach the wall rows.
         const BodyGroups& groups = bodyGroups();
-        const CubeGrid& grid = m_state.grid();
-        const Real h = grid.dx();
-        const Real invCell = 1.0 / std::pow(h, m_dim);
-        const double reach = (m_config.contact.range + 2.5) * h;
-        const auto nearWall = [&](int b) {
-            for (int f = 0; f < 2 * m_dim; ++f) {
-                const FaceType type = m_config.boundary.faces[static_cast<std::size_t>(f)].type;
-                const int a = faceAxis(f);
-                const bool close = faceSide(f) == 0 ? groups.boxLo(b)[a] - grid.lo()[a] < reach
-                                                    : grid.hi()[a] - groups.boxHi(b)[a] < reach;
-                if ((type == FaceType::Wall || type == FaceType::Slip) && close) {
-                    return true;
-                }
-            }
-            return false;
-        };
         for (int g = 0; g < groups.numGroups(); ++g) {
             const std::span<const int> members = groups.members(g);
-            if (std::none_of(members.begin(), members.end(), nearWall)) {
+            if (std::none_of(members.begin(), members.end(),
+                             [&](int b) { return m_cellWall.reachesRows(groups.boxLo(b), groups.boxHi(b)); })) {
                 continue;
             }
-            m_transfer.depositToCells(m_state.particles, m_contactGroupFraction,
-                                      BodySelection(groups.groupOfBody(), g), volumeFractionKernel());
-            m_transfer.completeDeposit(m_workHalo, DepositFields{&m_contactGroupFraction, nullptr, kCellCentred});
-            for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-                const FieldView phi = m_contactGroupFraction.view(cube);
-                forEachCell(m_state.layout(), [&](int i, int j, int k) { phi(i, j, k) *= invCell; });
-            }
+            depositFraction(BodySelection(groups.groupOfBody(), g), m_contactGroupFraction);
             m_cellWall.add(m_contactFraction, m_contactGroupFraction, &groups, g, sums);
         }
     }

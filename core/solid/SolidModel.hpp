@@ -168,6 +168,9 @@ private:
     // only); volumeFractionAndMixture() then spreads it as F_b phi_b / V_b
     // into state.bodyForce.
     void contactForceToMesh();
+    // phi of the selected bodies at the cells (fractions of a cell), folded
+    // and complete but ghosts not exchanged (collective; scratch m_transfer).
+    void depositFraction(BodySelection select, Field& phi) const;
     // m_contact as of the current particles (collective).
     void evaluateContact() const;
     // Per body: the wall forces of contact.walls: cells from m_contactFraction

@@ -54,6 +54,11 @@ struct FluidConfig {
 struct BoundaryConfig {
     std::array<FaceConfig, kNumFaces> faces{}; // default: no-slip walls
     bool periodic(int axis) const { return faces[2 * axis].type == FaceType::Periodic; }
+    // A face bodies can touch (contact): a wall, no-slip or slip.
+    bool touchable(int face) const {
+        const FaceType type = faces[static_cast<std::size_t>(face)].type;
+        return type == FaceType::Wall || type == FaceType::Slip;
+    }
     bool operator==(const BoundaryConfig&) const = default;
 };
 
