@@ -10,6 +10,7 @@
 
 #include "core/base/Comm.hpp"
 #include "cube/Field.hpp"
+#include "cube/Partition.hpp"
 
 #include <cstddef>
 #include <vector>
@@ -47,6 +48,29 @@ template <class Fn>
 CUBEFSI_ALWAYS_INLINE void forEachCubeCell(int numCubes, const CubeLayout& L, Fn&& fn) {
     for (int lc = 0; lc < numCubes; ++lc) {
         forEachCell(L, [&](int i, int j, int k) { fn(lc, i, j, k); });
+    }
+}
+
+// One of this rank's cubes, as forEachOwnedCube hands it over.
+struct OwnedCube {
+    int local; // index of the cube's block in this rank's fields (Field::view)
+    int id;    // global cube id (CubeGrid)
+    Vec3 lo;   // low corner of the cube; cell (i, j, k) is centred at lo + h (i + 1/2, j + 1/2, k + 1/2)
+    unsigned boundaryFaces; // bit f set: face f (x_lo .. z_hi) lies on a non-periodic domain boundary
+    bool isBoundaryFace(int face) const { return (boundaryFaces >> face) & 1U; }
+};
+
+// fn(const OwnedCube&) for this rank's cubes in local order (0 .. numMyCubes - 1).
+template <class Fn> CUBEFSI_ALWAYS_INLINE void forEachOwnedCube(const CubeGrid& grid, const Partition& partition, Fn&& fn) {
+    const std::vector<int>& ids = partition.myCubes();
+    for (std::size_t local = 0; local < ids.size(); ++local) {
+        const int id = ids[local];
+        unsigned faces = 0;
+        for (int f = 0; f < kNumFaces; ++f) {
+            faces |= grid.isBoundaryFace(id, f) ? 1U << f : 0U;
+        }
+        const OwnedCube cube{static_cast<int>(local), id, grid.cubeLo(id), faces};
+        fn(cube);
     }
 }
 

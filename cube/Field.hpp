@@ -84,6 +84,8 @@ public:
     ConstFieldView view(int localCube, int comp = 0) const {
         return ConstFieldView{block(localCube, comp) + m_layout.originOffset(), m_layout.sy(), m_layout.sz()};
     }
+    // A read-only view of a field the caller may write elsewhere (no cast to const).
+    ConstFieldView cview(int localCube, int comp = 0) const { return view(localCube, comp); }
 
     void fill(Real value);
     std::vector<Real>& data() { return m_data; }

@@ -237,3 +237,44 @@ TEST_CASE("dot has the same bits on any number of ranks", "[cube][mpi]") {
         CHECK(comm.max(d) == comm.min(d));
     }
 }
+
+TEST_CASE("forEachOwnedCube hands every owned cube once, in local order, with its id, corner and boundary faces") {
+    const Comm comm(MPI_COMM_WORLD);
+    for (const LatticeCase& c : {LatticeCase{2, {4, 3, 1}, 4, {false, true, false}},
+                                 LatticeCase{3, {3, 2, 2}, 2, {true, false, false}}}) {
+        INFO(c.name());
+        const CubeGrid grid = c.grid();
+        const Partition part = Partition::build(grid, comm);
+        int visits = 0;
+        int boundaryFaces = 0;
+        forEachOwnedCube(grid, part, [&](const OwnedCube& cube) {
+            CHECK(cube.local == visits);
+            CHECK(cube.id == part.myCubes()[static_cast<std::size_t>(visits)]);
+            CHECK(part.localIndex(cube.id) == cube.local);
+            CHECK(cube.lo == grid.cubeLo(cube.id));
+            for (int f = 0; f < kNumFaces; ++f) {
+                CHECK(cube.isBoundaryFace(f) == grid.isBoundaryFace(cube.id, f));
+                boundaryFaces += cube.isBoundaryFace(f) ? 1 : 0;
+            }
+            ++visits;
+        });
+        CHECK(visits == part.numMyCubes());
+        // The non-periodic faces of the whole lattice, over all ranks.
+        int expected = 0;
+        for (int a = 0; a < c.dim; ++a) {
+            if (!c.periodic[static_cast<std::size_t>(a)]) {
+                expected += 2 * c.cubes[0] * c.cubes[1] * c.cubes[2] / c.cubes[static_cast<std::size_t>(a)];
+            }
+        }
+        CHECK(comm.sum(static_cast<long long>(boundaryFaces)) == expected);
+    }
+}
+
+TEST_CASE("Field::cview reads what view wrote") {
+    const CubeLayout L{2, 4, 1};
+    Field f("f", L, 2, 2);
+    f.view(1, 1)(2, 3, 0) = 7.5;
+    const ConstFieldView v = f.cview(1, 1);
+    CHECK(v(2, 3, 0) == 7.5);
+    CHECK(f.cview(0, 0)(2, 3, 0) == 0.0);
+}
