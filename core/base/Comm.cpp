@@ -75,6 +75,28 @@ long long Comm::max(long long local) const {
     return global;
 }
 
+int Comm::min(int local) const {
+    int global = 0;
+    countCollective(sizeof(local));
+    MPI_Allreduce(&local, &global, 1, MPI_INT, MPI_MIN, m_comm);
+    return global;
+}
+
+namespace {
+
+std::vector<double> reduceEach(const std::vector<double>& local, MPI_Op op, MPI_Comm comm) {
+    std::vector<double> global(local.size(), 0.0);
+    countCollective(static_cast<double>(local.size() * sizeof(double)));
+    MPI_Allreduce(local.data(), global.data(), static_cast<int>(local.size()), MPI_DOUBLE, op, comm);
+    return global;
+}
+
+} // namespace
+
+std::vector<double> Comm::minEach(const std::vector<double>& local) const { return reduceEach(local, MPI_MIN, m_comm); }
+
+std::vector<double> Comm::maxEach(const std::vector<double>& local) const { return reduceEach(local, MPI_MAX, m_comm); }
+
 bool Comm::anyTrue(bool local) const {
     int l = local ? 1 : 0;
     int g = 0;
@@ -131,6 +153,16 @@ void Comm::broadcast(std::string& text, int root) const {
     if (n > 0) {
         MPI_Bcast(text.data(), static_cast<int>(n), MPI_CHAR, root, m_comm);
     }
+}
+
+void Comm::broadcast(std::span<int> values, int root) const {
+    countCollective(static_cast<double>(values.size() * sizeof(int)));
+    MPI_Bcast(values.data(), static_cast<int>(values.size()), MPI_INT, root, m_comm);
+}
+
+void Comm::broadcast(double& value, int root) const {
+    countCollective(sizeof(value));
+    MPI_Bcast(&value, 1, MPI_DOUBLE, root, m_comm);
 }
 
 namespace {

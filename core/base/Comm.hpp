@@ -8,6 +8,7 @@
 #include <mpi.h>
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,10 @@ public:
     double max(double local) const;
     double min(double local) const;
     long long max(long long local) const;
+    int min(int local) const;
+    // Element-wise minimum / maximum over ranks (every rank passes the same length).
+    std::vector<double> minEach(const std::vector<double>& local) const;
+    std::vector<double> maxEach(const std::vector<double>& local) const;
     bool anyTrue(bool local) const;
     bool allTrue(bool local) const;
     // The sum of every rank's values, bit-identical for any rank count and
@@ -51,6 +56,9 @@ public:
     // accumulators, the same number everywhere; they are normalised in place.
     std::vector<double> sumExactly(std::vector<ExactSum>& partials) const;
     void broadcast(std::string& text, int root = 0) const;
+    // root's values into every rank's `values` (the same length everywhere).
+    void broadcast(std::span<int> values, int root) const;
+    void broadcast(double& value, int root) const;
     std::vector<long long> allGather(long long local) const;
     // Every rank's values, concatenated in rank order, on every rank (one
     // MPI_Allgatherv; lengths may differ between ranks).

@@ -45,7 +45,7 @@ void BodyGroups::update(const ParticleContainer& particles, const Comm& comm) {
             }
         }
     }
-    MPI_Allreduce(MPI_IN_PLACE, extent.data(), static_cast<int>(extent.size()), MPI_DOUBLE, MPI_MIN, comm.raw());
+    extent = comm.minEach(extent);
     for (std::size_t b = 0; b < bodies; ++b) {
         for (int a = 0; a < 3; ++a) {
             m_lo[b][a] = a < m_dim ? extent[6 * b + static_cast<std::size_t>(a)] : 0.0;

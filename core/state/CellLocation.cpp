@@ -9,8 +9,7 @@
 namespace cubefsi {
 
 CellLocation agreeOnFirstCell(const Partition& partition, const Comm& comm, int cube, const Int3& cell) {
-    int lowest = INT_MAX;
-    MPI_Allreduce(&cube, &lowest, 1, MPI_INT, MPI_MIN, comm.raw());
+    const int lowest = comm.min(cube);
     CellLocation where;
     if (lowest == INT_MAX) {
         return where;
@@ -18,7 +17,7 @@ CellLocation agreeOnFirstCell(const Partition& partition, const Comm& comm, int 
     where.cube = lowest;
     where.owner = partition.owner(lowest);
     where.cell = cell;
-    MPI_Bcast(where.cell.data(), 3, MPI_INT, where.owner, comm.raw());
+    comm.broadcast(where.cell, where.owner);
     if (comm.rank() == where.owner) {
         where.localCube = partition.localIndex(lowest);
     }
@@ -51,7 +50,7 @@ std::string describeWorstValue(const CubeGrid& grid, const Partition& partition,
     if (!where.found()) {
         return "no cell to name"; // no cubes at all
     }
-    MPI_Bcast(&largest, 1, MPI_DOUBLE, where.owner, comm.raw());
+    comm.broadcast(largest, where.owner);
     std::ostringstream s;
     if (finite) {
         s << "largest |value| " << largest;

@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -20,6 +21,17 @@ TEST_CASE("Comm reductions and broadcast", "[base][mpi]") {
     std::string text = comm.isRoot() ? "hello from rank 0" : "";
     comm.broadcast(text);
     CHECK(text == "hello from rank 0");
+    CHECK(comm.min(comm.rank() + 3) == 3);
+    const std::vector<double> mine{static_cast<double>(comm.rank()), -static_cast<double>(comm.rank()), 2.5};
+    CHECK(comm.minEach(mine) == std::vector<double>{0.0, -(comm.size() - 1.0), 2.5});
+    CHECK(comm.maxEach(mine) == std::vector<double>{comm.size() - 1.0, 0.0, 2.5});
+    const int last = comm.size() - 1;
+    std::array<int, 3> triple{comm.rank(), 7 * comm.rank(), -comm.rank()};
+    comm.broadcast(triple, last);
+    CHECK(triple == std::array<int, 3>{last, 7 * last, -last});
+    double value = 0.25 * comm.rank();
+    comm.broadcast(value, last);
+    CHECK(value == 0.25 * last);
     const std::vector<long long> all = comm.allGather(10 * comm.rank());
     REQUIRE(all.size() == static_cast<std::size_t>(comm.size()));
     CHECK(all.back() == 10 * (comm.size() - 1));
