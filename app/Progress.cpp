@@ -17,14 +17,14 @@ namespace cubefsi {
 void printStages(std::ostream& out, const Simulation& simulation) {
     out << "step stages:";
     const char* separator = " ";
-    for (const Stage stage : simulation.stages()) {
-        out << separator << simulation.stageName(stage);
+    for (const StageTime& stage : simulation.stepStages()) {
+        out << separator << stage.label;
         separator = " -> ";
     }
     out << "\n";
 }
 
-ProgressPrinter::ProgressPrinter(std::ostream& out, const Simulation& simulation, bool quiet)
+ProgressPrinter::ProgressPrinter(std::ostream& out, Simulation& simulation, bool quiet)
     : m_out(out), m_simulation(simulation), m_quiet(quiet), m_firstStep(simulation.state().step),
       m_firstTime(simulation.state().time) {}
 
@@ -65,7 +65,7 @@ void ProgressPrinter::afterStep(const StepReport& r, double wall, bool force) {
     }
     m_out << "  max|div| " << maxDivergence << "  " << std::setprecision(3) << perStep * 1e3
           << " ms/step  ETA " << std::setprecision(4) << eta << " s\n";
-    if (const SolidModel* solid = m_simulation.solid()) {
+    if (Solid* solid = m_simulation.solid()) {
         // One line per body, with that body's own figures.
         const SolidDiagnostics d = solid->diagnostics(); // collective
         for (std::size_t b = 0; b < d.bodies.size(); ++b) {
@@ -89,12 +89,9 @@ namespace {
 
 // This rank's disjoint wall seconds of the run loop, in the order they run:
 // the step's stages, rebalancing, then I/O.
-std::vector<std::pair<std::string, double>> loopRows(const Simulation& simulation, double io) {
-    std::vector<std::pair<std::string, double>> rows;
-    for (const StageTime& stage : simulation.stageTimes()) {
-        rows.emplace_back(stage.name, stage.seconds);
-    }
-    rows.emplace_back("I/O (monitors, snapshots, checkpoints)", io);
+std::vector<StageTime> loopRows(const Simulation& simulation, double io) {
+    std::vector<StageTime> rows = simulation.stageTimes();
+    rows.push_back({"io", "I/O (monitors, snapshots, checkpoints)", io});
     return rows;
 }
 
@@ -119,21 +116,20 @@ std::vector<std::pair<const char*, double>> sentPerStep(const CommCounters& sent
 void printTimingSummary(std::ostream& out, const Comm& comm, const Simulation& simulation,
                         double io, double total, long long steps) {
     const CommCounters sent = commCounters(); // before this summary's own reductions
-    std::vector<std::pair<std::string, double>> rows = loopRows(simulation, io);
+    std::vector<StageTime> rows = loopRows(simulation, io);
     if (simulation.config().fluid.viscousIntegration == ViscousIntegration::CrankNicolson) {
         // A part of the predictor, shown under it.
-        const auto predictor = std::find_if(rows.begin(), rows.end(), [&](const auto& row) {
-            return row.first == simulation.stageName(Stage::Predictor);
-        });
-        rows.insert(predictor + 1, {"  of which implicit viscous", simulation.viscousSeconds()});
+        const auto predictor =
+            std::find_if(rows.begin(), rows.end(), [](const StageTime& row) { return row.id == "predictor"; });
+        rows.insert(predictor + 1, {"implicit_viscous", "  of which implicit viscous", simulation.viscousSeconds()});
     }
-    rows.emplace_back("  of all the above: halo exchange", sent.haloSeconds);
-    rows.emplace_back("total run loop", total);
+    rows.push_back({"halo_exchange", "  of all the above: halo exchange", sent.haloSeconds});
+    rows.push_back({"run_loop", "total run loop", total});
     out << "timing (wall seconds, min / max over " << comm.size() << " ranks):\n";
     char line[160];
-    for (const auto& [name, seconds] : rows) {
-        std::snprintf(line, sizeof line, "  %-40s %10.3f / %10.3f\n", name.c_str(),
-                      comm.min(seconds), comm.max(seconds));
+    for (const StageTime& row : rows) {
+        std::snprintf(line, sizeof line, "  %-40s %10.3f / %10.3f\n", row.label.c_str(), comm.min(row.seconds),
+                      comm.max(row.seconds));
         out << line;
     }
     std::snprintf(line, sizeof line, "  %-40s %10lld\n", "rebalances (partition.rebalance_every)",
@@ -161,9 +157,9 @@ TimingRecord timingRecord(const Comm& comm, const Simulation& simulation, const 
         return RankSpread{name, comm.max(local), comm.sum(local) / ranks};
     };
     TimingRecord record;
-    for (const auto& [name, seconds] : loopRows(simulation, io)) {
-        const RankSpread s = reduced(name, seconds);
-        record.stages.push_back(StageSeconds{s.name, s.max, s.mean});
+    for (const StageTime& row : loopRows(simulation, io)) {
+        const RankSpread s = reduced(row.label, row.seconds);
+        record.stages.push_back(StageSeconds{row.id, s.name, s.max, s.mean});
     }
     record.loopSeconds = reduced(record.loopSeconds.name, total);
     record.rebalances = simulation.rebalances();

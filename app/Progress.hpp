@@ -21,7 +21,7 @@ class ProgressPrinter {
 public:
     // quiet: no progress lines (rebalances are still reported). The ETA comes from whichever limit
     // (t_end or time.max_steps) ends the run first, counted from the simulation's state now.
-    ProgressPrinter(std::ostream& out, const Simulation& simulation, bool quiet);
+    ProgressPrinter(std::ostream& out, Simulation& simulation, bool quiet);
 
     // After each step, with run()'s wall seconds. Collective (max |div| and
     // the body figures are reductions), on every rank alike. force: print
@@ -30,7 +30,7 @@ public:
 
 private:
     std::ostream& m_out;
-    const Simulation& m_simulation;
+    Simulation& m_simulation;
     bool m_quiet;
     long long m_firstStep;
     double m_firstTime;

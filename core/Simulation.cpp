@@ -28,31 +28,13 @@ NumericalError atStep(const NumericalError& e, long long step, double time, doub
     return NumericalError(s.str());
 }
 
-std::vector<std::string> stageNames(DeformationModel deformation) {
-    std::vector<std::string> names(static_cast<std::size_t>(Stage::Count));
-    const auto set = [&](Stage stage, const char* name) { names[static_cast<std::size_t>(stage)] = name; };
-    const bool gradient = deformation == DeformationModel::VelocityGradient;
-    set(Stage::ParticleVelocity, gradient ? "particle velocity and L (v^n, L^n at x^n)" : "particle velocity (v^n at x^n)");
-    set(Stage::Predictor, "predictor (u*, Rhie-Chow U*_f)");
-    set(Stage::Poisson, "pressure Poisson");
-    set(Stage::Correction, "velocity correction");
-    set(Stage::ParticleMove, gradient ? "particle move and B (AB2)" : "particle move (AB2)");
-    set(Stage::Migration, "particle migration");
-    set(Stage::ReferenceMapToCells, "X to cells");
-    set(Stage::DeformationGradient, "F^-1 = dX/dx, F");
-    set(Stage::ParticleStress, gradient ? "sigma = G (B - I) on particles" : "sigma on particles");
-    set(Stage::SolidToMesh, "stress and phi to the mesh");
-    set(Stage::Rebalance, "rebalance (check, partition, move)");
-    return names;
-}
-
 } // namespace
 
 Simulation::Simulation(const CaseConfig& config, const Comm& comm, Start start)
     : Simulation(config, comm, buildPartition(config, makeGrid(config), comm), start) {}
 
 Simulation::Simulation(const CaseConfig& config, const Comm& comm, Partition partition, Start start)
-    : m_config(config), m_comm(comm), m_stages(stageNames(config.solidModel.deformation)) {
+    : m_config(config), m_comm(comm) {
     CubeGrid grid = makeGrid(config);
     m_state = std::make_unique<SimulationState>(std::move(grid), std::move(partition));
     SimulationState& s = *m_state;
@@ -124,7 +106,30 @@ void Simulation::buildSolvers() {
         }
     }
     if (!m_config.solids.empty()) {
-        m_solid = std::make_unique<SolidModel>(m_config, s, m_comm, *m_halo, *m_boundary);
+        m_solid = std::make_unique<Solid>(solidSections(m_config), s, m_comm, *m_halo, *m_boundary);
+    }
+    buildPipeline();
+}
+
+void Simulation::buildPipeline() {
+    m_pipeline = {};
+    const auto addSolid = [this](SolidPhase phase) {
+        for (SolidStage& stage : m_solid->stages(phase)) {
+            m_pipeline.add({stage.id, stage.label, [run = std::move(stage.run)](double dt, StepReport&) { run(dt); }});
+        }
+    };
+    if (m_solid) {
+        addSolid(SolidPhase::BeforeFluid); // v^n at x^n: the move's AB2 needs it before the predictor overwrites U_f
+    }
+    m_pipeline.add({"predictor", "predictor (u*, Rhie-Chow U*_f)",
+                    [this](double dt, StepReport& r) { r.fluid.viscous = m_fluid->predict(dt); }});
+    m_pipeline.add({"poisson", "pressure Poisson",
+                    [this](double, StepReport& r) { r.fluid.poisson = m_fluid->solvePressure(); }});
+    m_pipeline.add({"correction", "velocity correction", [this](double dt, StepReport&) { m_fluid->correct(dt); }});
+    if (m_solid) {
+        addSolid(SolidPhase::AfterFluid);
+        m_pipeline.add({"poisson_coefficients", "Poisson coefficients from rho",
+                        [this](double, StepReport&) { m_fluid->densityChanged(); }});
     }
 }
 
@@ -137,15 +142,14 @@ void Simulation::fillVelocity(const std::function<Vec3(const Vec3&)>& f) {
     SimulationState& s = *m_state;
     const CubeLayout& L = s.layout();
     const Real h = s.grid().dx();
-    for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
-        const Vec3 lo = s.grid().cubeLo(s.partition().myCubes()[static_cast<std::size_t>(cube)]);
+    forEachOwnedCube(s.grid(), s.partition(), [&](const OwnedCube& cube) {
         forEachCell(L, [&](int i, int j, int k) {
-            const Vec3 u = f(lo + h * Vec3(i + 0.5, j + 0.5, L.dim == 3 ? k + 0.5 : 0.0));
+            const Vec3 u = f(cube.lo + h * Vec3(i + 0.5, j + 0.5, L.dim == 3 ? k + 0.5 : 0.0));
             for (int a = 0; a < L.dim; ++a) {
-                s.velocity.view(cube, a)(i, j, k) = u[a];
+                s.velocity.view(cube.local, a)(i, j, k) = u[a];
             }
         });
-    }
+    });
 }
 
 void Simulation::projectInitialVelocity() {
@@ -183,27 +187,8 @@ StepReport Simulation::step(double dt) {
     report.dt = dt > 0.0 ? dt : nextTimeStep(s, m_config, m_comm, waveSpeed);
     dt = report.dt;
     m_boundary->setTime(s.time + dt); // boundary data of t^{n+1}
-    SolidModel* const solid = m_solid.get();
     try {
-        if (solid) {
-            m_stages.run(Stage::ParticleVelocity, [&] { solid->sampleVelocity(); });
-        }
-        report.fluid.viscous = m_stages.run(Stage::Predictor, [&] { return m_fluid->predict(dt); });
-        report.fluid.poisson = m_stages.run(Stage::Poisson, [&] { return m_fluid->solvePressure(); });
-        m_stages.run(Stage::Correction, [&] { m_fluid->correct(dt); });
-        if (solid) {
-            m_stages.run(Stage::ParticleMove, [&] { solid->moveParticles(dt); });
-            m_stages.run(Stage::Migration, [&] { solid->migrateParticles(); });
-            if (solid->usesReferenceMap()) {
-                m_stages.run(Stage::ReferenceMapToCells, [&] { solid->referenceMapToCells(); });
-                m_stages.run(Stage::DeformationGradient, [&] { solid->deformationGradientAtCells(); });
-            }
-            m_stages.run(Stage::ParticleStress, [&] { solid->particleStress(); });
-            m_stages.run(Stage::SolidToMesh, [&] {
-                solid->solidToMesh();
-                m_fluid->densityChanged(); // the Poisson coefficients follow rho
-            });
-        }
+        m_pipeline.run(dt, report);
     } catch (const NumericalError& e) {
         // The state is what the failing step left; it takes that step's
         // number and end time, as after checkHealth, so that it can be
@@ -218,25 +203,17 @@ StepReport Simulation::step(double dt) {
     return report;
 }
 
-std::vector<Stage> Simulation::stages() const {
-    std::vector<Stage> list;
-    for (int i = 0; i < static_cast<int>(Stage::Rebalance); ++i) {
-        const auto stage = static_cast<Stage>(i);
-        const bool particleStage = stage == Stage::ParticleVelocity || stage >= Stage::ParticleMove;
-        const bool referenceMapStage = stage == Stage::ReferenceMapToCells || stage == Stage::DeformationGradient;
-        if (!particleStage || (m_solid && (!referenceMapStage || m_solid->usesReferenceMap()))) {
-            list.push_back(stage);
-        }
+std::vector<StageTime> Simulation::stepStages() const {
+    std::vector<StageTime> list;
+    for (std::size_t i = 0; i < m_pipeline.size(); ++i) {
+        list.push_back({m_pipeline.stage(i).id, m_pipeline.stage(i).label, m_pipeline.seconds(i)});
     }
     return list;
 }
 
 std::vector<StageTime> Simulation::stageTimes() const {
-    std::vector<StageTime> list;
-    for (const Stage stage : stages()) {
-        list.push_back({stageName(stage), m_stages.seconds(stage)});
-    }
-    list.push_back({stageName(Stage::Rebalance), m_stages.seconds(Stage::Rebalance)});
+    std::vector<StageTime> list = stepStages();
+    list.push_back({"rebalance", "rebalance (check, partition, move)", m_rebalanceTimer.seconds()});
     return list;
 }
 
@@ -285,34 +262,33 @@ std::optional<RebalanceReport> Simulation::maybeRebalance() {
     if (!m_solid || m_comm.size() == 1) {
         return std::nullopt;
     }
-    return m_stages.run(Stage::Rebalance, [&]() -> std::optional<RebalanceReport> {
-        const double start = MPI_Wtime();
-        SimulationState& s = *m_state;
-        const std::vector<long long> particles = s.particles.globalCountPerCube(m_comm, s.grid().numCubes());
-        const Imbalance before = imbalance(s.partition(), particles);
-        m_largestParticleImbalance = std::max(m_largestParticleImbalance, before.particles);
-        if (before.particles <= m_config.partition.rebalanceThreshold) {
-            return std::nullopt;
-        }
-        // The same weights as the initial partition (core/state/MeshSetup),
-        // with the particles where they are now; every rank gets the same owners.
-        const Partition built = Partition::build(s.grid(), m_comm, {}, particles);
-        Partition next(s.grid(), Partition::matchLabels(built.owners(), s.partition().owners(), m_comm.size()),
-                       m_comm.size(), m_comm.rank());
-        const Imbalance after = imbalance(next, particles);
-        if (after.stepCost >= before.stepCost) {
-            return std::nullopt; // no cheaper partition: moving would only cost
-        }
-        RebalanceReport report;
-        report.step = s.step;
-        report.particleImbalanceBefore = before.particles;
-        report.particleImbalanceAfter = after.particles;
-        report.cellImbalanceBefore = before.cells;
-        report.cellImbalanceAfter = after.cells;
-        report.cubesMoved = rebalance(std::move(next));
-        report.seconds = MPI_Wtime() - start;
-        return report;
-    });
+    const ScopedTimer timed(m_rebalanceTimer);
+    const double start = MPI_Wtime();
+    SimulationState& s = *m_state;
+    const std::vector<long long> particles = s.particles.globalCountPerCube(m_comm, s.grid().numCubes());
+    const Imbalance before = imbalance(s.partition(), particles);
+    m_largestParticleImbalance = std::max(m_largestParticleImbalance, before.particles);
+    if (before.particles <= m_config.partition.rebalanceThreshold) {
+        return std::nullopt;
+    }
+    // The same weights as the initial partition (core/state/MeshSetup),
+    // with the particles where they are now; every rank gets the same owners.
+    const Partition built = Partition::build(s.grid(), m_comm, {}, particles);
+    Partition next(s.grid(), Partition::matchLabels(built.owners(), s.partition().owners(), m_comm.size()),
+                   m_comm.size(), m_comm.rank());
+    const Imbalance after = imbalance(next, particles);
+    if (after.stepCost >= before.stepCost) {
+        return std::nullopt; // no cheaper partition: moving would only cost
+    }
+    RebalanceReport report;
+    report.step = s.step;
+    report.particleImbalanceBefore = before.particles;
+    report.particleImbalanceAfter = after.particles;
+    report.cellImbalanceBefore = before.cells;
+    report.cellImbalanceAfter = after.cells;
+    report.cubesMoved = rebalance(std::move(next));
+    report.seconds = MPI_Wtime() - start;
+    return report;
 }
 
 int Simulation::rebalance(Partition to) {
@@ -326,7 +302,9 @@ int Simulation::rebalance(Partition to) {
     m_boundary.reset();
     m_halo.reset();
     const int moved = m_state->repartition(std::move(to), m_comm);
+    const StagePipeline<double, StepReport&> before = std::move(m_pipeline);
     buildSolvers();
+    m_pipeline.adopt(before);
     // The moved state is what a checkpoint of this step holds (the same
     // fields, ghost layers, particles and scalars), so continue exactly as a
     // restart from one does.
@@ -342,15 +320,15 @@ double Simulation::kineticEnergy() const {
     const CubeLayout& L = s.layout();
     const double cell = std::pow(s.grid().dx(), L.dim);
     std::vector<double> perCube(static_cast<std::size_t>(s.partition().numMyCubes()), 0.0);
-    for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
-        const ConstFieldView rho = s.density.view(cube);
+    forEachOwnedCube(s.grid(), s.partition(), [&](const OwnedCube& cube) {
+        const ConstFieldView rho = s.density.view(cube.local);
         double e = 0.0;
         for (int a = 0; a < L.dim; ++a) {
-            const ConstFieldView u = s.velocity.view(cube, a);
+            const ConstFieldView u = s.velocity.view(cube.local, a);
             forEachCell(L, [&](int i, int j, int k) { e += 0.5 * rho(i, j, k) * u(i, j, k) * u(i, j, k); });
         }
-        perCube[static_cast<std::size_t>(cube)] = e * cell;
-    }
+        perCube[static_cast<std::size_t>(cube.local)] = e * cell;
+    });
     return m_comm.sumReproducible(perCube);
 }
 

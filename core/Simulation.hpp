@@ -1,17 +1,18 @@
 // Simulation: the time loop of a case. Owns the state, the halo plan, the
 // boundary fill, the Poisson, fluid and solid solvers; step() runs the
-// method's flowchart as a pipeline of named stages (Stage), each timed by the
-// one call that runs it. All calls are collective.
+// method's flowchart as a pipeline of stages built once from the solvers
+// (buildPipeline, the one list of them), each timed by the loop that runs
+// it. All calls are collective.
 #pragma once
 
 #include "core/state/CaseParameters.hpp"
 #include "core/fluid/FluidSolver.hpp"
 #include "core/poisson/PoissonSolver.hpp"
-#include "core/solid/SolidModel.hpp"
+#include "core/solid/Solid.hpp"
 #include "core/state/SimulationState.hpp"
 #include "core/fluid/ViscousSolver.hpp"
 #include "core/base/Comm.hpp"
-#include "core/base/StageTimers.hpp"
+#include "core/base/StagePipeline.hpp"
 #include "core/base/Timer.hpp"
 #include "cube/BoundaryFill.hpp"
 #include "cube/HaloExchanger.hpp"
@@ -23,24 +24,6 @@
 #include <vector>
 
 namespace cubefsi {
-
-// The stages of a step, in the order step() runs them (docs/method.md); the
-// particle stages run only when the case has solids. Rebalance is not part
-// of a step: run() calls it between steps.
-enum class Stage {
-    ParticleVelocity,    // v^n = U_f^n at x^n (the move's AB2 needs it before the predictor overwrites U_f)
-    Predictor,           // u* (AB2 advection and stress, body force; CN viscous), U*_f by Rhie-Chow
-    Poisson,             // div(grad dp / rho) = div U*_f / dt
-    Correction,          // U_f, p^{n+1}, u^{n+1}
-    ParticleMove,        // x^{n+1} by AB2
-    Migration,           // particles to the cubes and ranks that hold them now
-    ReferenceMapToCells, // X at cell centres
-    DeformationGradient, // F^-1 = dX/dx by central differences, F
-    ParticleStress,      // F at the particles, B = F F^T, sigma_p = G (B - I)
-    SolidToMesh,         // stress on faces, phi -> rho, mu, Poisson coefficients
-    Rebalance,           // between steps: check, partition, move
-    Count
-};
 
 // What a rebalance did (run() rebalances between steps).
 struct RebalanceReport {
@@ -57,9 +40,10 @@ struct StepReport {
     std::optional<RebalanceReport> rebalance; // set by run() after the step, when it rebalanced
 };
 
-// A stage's wall seconds on this rank.
+// A stage (its stable id and its label) and its wall seconds on this rank.
 struct StageTime {
-    std::string name;
+    std::string id;
+    std::string label;
     double seconds = 0.0;
 };
 
@@ -90,8 +74,8 @@ public:
     BoundaryFill& boundary() { return *m_boundary; }
     FluidSolver& fluid() { return *m_fluid; }
     // Null when the case has no solids.
-    SolidModel* solid() { return m_solid.get(); }
-    const SolidModel* solid() const { return m_solid.get(); }
+    Solid* solid() { return m_solid.get(); }
+    const Solid* solid() const { return m_solid.get(); }
 
     // Sets u at every cell centre from f(x) and projects it (initial data).
     void setVelocity(const std::function<Vec3(const Vec3&)>& f);
@@ -110,11 +94,11 @@ public:
     using StepObserver = std::function<bool(const StepReport&, double wallSeconds)>;
     void run(const StepObserver& afterStep = {});
 
-    // The stages this case runs, in step order (without Rebalance).
-    std::vector<Stage> stages() const;
-    const std::string& stageName(Stage stage) const { return m_stages.name(stage); }
-    // Wall seconds of this rank per stage since construction: the stages in
-    // step order, then the rebalances; disjoint. Halo time: commCounters().
+    // The stages of a step of this case, in order, with this rank's wall
+    // seconds since construction.
+    std::vector<StageTime> stepStages() const;
+    // stepStages(), then the rebalances (id "rebalance"); disjoint. Halo
+    // time: commCounters().
     std::vector<StageTime> stageTimes() const;
     // Of the predictor's seconds, those of the implicit viscous solves
     // (crank_nicolson; 0 otherwise).
@@ -159,8 +143,11 @@ public:
 
 private:
     // The halo plan and boundary fill (when absent), Poisson, fluid and
-    // solid objects for the state's current partition; touches no field.
+    // solid objects for the state's current partition, and the step's
+    // pipeline over them; touches no field.
     void buildSolvers();
+    // The stages of a step, in order: the one list of them.
+    void buildPipeline();
     // A fresh start: solids seeded, the initial velocity set and projected.
     void initialState();
     // u at every cell centre from f(x) (interior cells only).
@@ -176,8 +163,9 @@ private:
     std::unique_ptr<PoissonSolver> m_poisson;
     std::unique_ptr<ViscousSolver> m_viscous; // crank_nicolson only
     std::unique_ptr<FluidSolver> m_fluid;
-    std::unique_ptr<SolidModel> m_solid;
-    StageTimers<Stage> m_stages;
+    std::unique_ptr<Solid> m_solid;
+    StagePipeline<double, StepReport&> m_pipeline; // (dt, the step's report)
+    Timer m_rebalanceTimer;
     // Implicit viscous seconds of the fluid solvers a rebalance replaced.
     double m_viscousSecondsBefore = 0.0;
     long long m_rebalances = 0;

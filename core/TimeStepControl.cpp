@@ -2,8 +2,9 @@
 
 #include "core/state/CellLocation.hpp"
 #include "core/fluid/ExactSolutions.hpp"
-#include "core/solid/SolidModel.hpp"
+#include "core/solid/Materials.hpp"
 #include "core/base/Error.hpp"
+#include "cube/CellLoops.hpp"
 
 #include <algorithm>
 #include <array>
@@ -20,15 +21,15 @@ TimeStepLimits timeStepLimits(const SimulationState& state, const Comm& comm, do
     const bool implicit = viscous == ViscousIntegration::CrankNicolson;
     Real maxSpeed = 0.0; // max sum_a |u_a|
     Real maxNu = 0.0;    // explicit: max mu / rho; crank_nicolson: max |mu_L - mu_R| / min rho over faces
-    for (int cube = 0; cube < state.partition().numMyCubes(); ++cube) {
-        const ConstFieldView rho = state.density.view(cube);
-        const ConstFieldView mu = state.viscosity.view(cube);
+    forEachOwnedCube(state.grid(), state.partition(), [&](const OwnedCube& cube) {
+        const ConstFieldView rho = state.density.view(cube.local);
+        const ConstFieldView mu = state.viscosity.view(cube.local);
         for (int k = 0; k < L.nz(); ++k) {
             for (int j = 0; j < L.n; ++j) {
                 for (int i = 0; i < L.n; ++i) {
                     Real speed = 0.0;
                     for (int a = 0; a < L.dim; ++a) {
-                        speed += std::abs(state.velocity.view(cube, a)(i, j, k));
+                        speed += std::abs(state.velocity.view(cube.local, a)(i, j, k));
                     }
                     maxSpeed = std::max(maxSpeed, speed);
                     if (!implicit) {
@@ -48,7 +49,7 @@ TimeStepLimits timeStepLimits(const SimulationState& state, const Comm& comm, do
                 }
             }
         }
-    }
+    });
     maxSpeed = std::max(comm.max(maxSpeed), static_cast<Real>(boundarySpeed));
     maxNu = comm.max(maxNu);
     TimeStepLimits limits;

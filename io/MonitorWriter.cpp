@@ -202,7 +202,7 @@ std::string MonitorWriter::open(const CaseConfig& config, long long resumeStep) 
     return m_out ? "" : "cannot write monitor file '" + m_path + "'";
 }
 
-void MonitorWriter::write(const Simulation& simulation, const StepReport& report, double wallSeconds) {
+void MonitorWriter::write(Simulation& simulation, const StepReport& report, double wallSeconds) {
     const SimulationState& s = simulation.state();
     const double energy = simulation.kineticEnergy();
     const double divergence = simulation.maxDivergence();

@@ -24,7 +24,8 @@ public:
 
     const std::string& path() const { return m_path; }
     // Appends one row for the current state (every rank must call).
-    void write(const Simulation& simulation, const StepReport& report, double wallSeconds);
+    // Non-const: the solid's gaps are measured first when no stage did (Solid::diagnostics).
+    void write(Simulation& simulation, const StepReport& report, double wallSeconds);
 
 private:
     // Rank 0: opens the file (see the constructor); "" or what went wrong.

@@ -19,7 +19,8 @@ namespace cubefsi {
 
 // One row of the timing table, reduced over the ranks.
 struct StageSeconds {
-    std::string name;
+    std::string id;   // stable (scripts key on it)
+    std::string name; // the label people read
     double max = 0.0;
     double mean = 0.0;
     long long calls = -1; // how often the stage ran; < 0 = not counted (left out of timing.json)

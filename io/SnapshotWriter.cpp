@@ -1,6 +1,7 @@
 #include "io/SnapshotWriter.hpp"
 
 #include "core/base/Error.hpp"
+#include "core/solid/DeformationGradient.hpp"
 #include "io/Hdf5.hpp"
 #include "io/ParallelFile.hpp"
 #include "io/ParticleRows.hpp"
@@ -200,7 +201,7 @@ void SnapshotWriter::write(const Simulation& simulation) {
         }
         file.agree();
         H5Id cells(H5Gcreate2(file.get(), "cells", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-        const SolidModel* solid = simulation.solid();
+        const Solid* solid = simulation.solid();
         Field referenceMap("reference_map", L, s.partition().numMyCubes(), d);
         if (solid != nullptr && wants(m_config, "reference_map")) {
             solid->referenceMapAtCells(referenceMap);
@@ -238,7 +239,8 @@ void SnapshotWriter::write(const Simulation& simulation) {
                     if (r >= d || col >= d) {
                         return r == col ? 1.0 : 0.0;
                     }
-                    return solid->deformationGradient().view(cube, r * d + col)(i, j, k);
+                    const DeformationGradient* F = solid->cellDeformation();
+                    return F != nullptr ? F->values().view(cube, r * d + col)(i, j, k) : 0.0;
                 };
             }
             writeCells(file, cells.get(), o.name, s, o.components, value);

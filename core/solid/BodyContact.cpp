@@ -13,14 +13,15 @@
 
 namespace cubefsi {
 
-BodyContact::BodyContact(const CaseConfig& config, const SimulationState& state)
-    : m_state(state), m_boundaryParticles(config, 2.0 * state.grid().dx()), m_forcesOn(config.contact.enabled),
-      m_wallForcesOn(config.contact.enabled && config.contact.walls == WallContact::Particles),
-      m_dim(state.dimension()), m_range(config.contact.range * state.grid().dx()),
-      m_reach((2.0 + config.contact.range) * state.grid().dx()),
-      m_stiffness(config.contact.stiffness), m_lo(state.grid().lo()), m_hi(state.grid().hi()) {
+BodyContact::BodyContact(const std::vector<SolidConfig>& solids, const ContactConfig& contact,
+                         const BoundaryConfig& boundary, const SimulationState& state)
+    : m_state(state), m_boundaryParticles(solids, state.dimension(), 2.0 * state.grid().dx()),
+      m_forcesOn(contact.enabled), m_wallForcesOn(contact.enabled && contact.walls == WallContact::Particles),
+      m_dim(state.dimension()), m_range(contact.range * state.grid().dx()),
+      m_reach((2.0 + contact.range) * state.grid().dx()),
+      m_stiffness(contact.stiffness), m_lo(state.grid().lo()), m_hi(state.grid().hi()) {
     const double h = state.grid().dx();
-    for (const SolidConfig& s : config.solids) {
+    for (const SolidConfig& s : solids) {
         double spacing = 0.0;
         for (int a = 0; a < m_dim; ++a) {
             spacing += h / s.particlesPerCell[static_cast<std::size_t>(a)];
@@ -33,9 +34,9 @@ BodyContact::BodyContact(const CaseConfig& config, const SimulationState& state)
         m_periodic[static_cast<std::size_t>(a)] = state.grid().periodic(a);
     }
     for (int f = 0; f < 2 * m_dim; ++f) {
-        m_wall[static_cast<std::size_t>(f)] = config.boundary.touchable(f);
+        m_wall[static_cast<std::size_t>(f)] = boundary.touchable(f);
     }
-    const std::size_t bodies = config.solids.size();
+    const std::size_t bodies = solids.size();
     m_wallGap.assign(bodies, kNone);
     m_bodyGap.assign(bodies, kNone);
     m_force.assign(bodies, Vec3::Zero());
@@ -132,7 +133,7 @@ void BodyContact::wallTerms(const Comm& comm, const ParticleValues& solidFractio
             }
         }
     }
-    MPI_Allreduce(MPI_IN_PLACE, m_wallGap.data(), static_cast<int>(bodies), MPI_DOUBLE, MPI_MIN, comm.raw());
+    m_wallGap = comm.minEach(m_wallGap);
     if (m_wallForcesOn) {
         const std::vector<double> total = comm.sumExactly(sums);
         for (std::size_t b = 0; b < bodies; ++b) {

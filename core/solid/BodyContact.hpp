@@ -45,7 +45,8 @@ namespace cubefsi {
 
 class BodyContact {
 public:
-    BodyContact(const CaseConfig& config, const SimulationState& state);
+    BodyContact(const std::vector<SolidConfig>& solids, const ContactConfig& contact, const BoundaryConfig& boundary,
+                const SimulationState& state);
 
     // Gathers the boundary particles and evaluates gaps and forces.
     // solidFraction: phi at every particle (one component). Collective.

@@ -13,15 +13,16 @@ double CellWallContact::pushFraction(double phi) {
     return s * s * (3.0 - 2.0 * s);
 }
 
-CellWallContact::CellWallContact(const CaseConfig& config, const SimulationState& state)
-    : m_state(state), m_range(config.contact.range * state.grid().dx()) {
+CellWallContact::CellWallContact(const std::vector<SolidConfig>& solids, const ContactConfig& contact,
+                                 const BoundaryConfig& boundary, const SimulationState& state)
+    : m_state(state), m_range(contact.range * state.grid().dx()) {
     const double h = state.grid().dx();
-    for (const SolidConfig& s : config.solids) {
-        m_stiffness.push_back(config.contact.stiffness * s.material.shearModulus *
+    for (const SolidConfig& s : solids) {
+        m_stiffness.push_back(contact.stiffness * s.material.shearModulus *
                               std::pow(h, state.dimension() - 1));
     }
     for (int f = 0; f < 2 * state.dimension(); ++f) {
-        m_wall[static_cast<std::size_t>(f)] = config.boundary.touchable(f);
+        m_wall[static_cast<std::size_t>(f)] = boundary.touchable(f);
     }
 }
 

@@ -42,7 +42,8 @@ public:
     // smooth step between.
     static double pushFraction(double phi);
 
-    CellWallContact(const CaseConfig& config, const SimulationState& state);
+    CellWallContact(const std::vector<SolidConfig>& solids, const ContactConfig& contact,
+                    const BoundaryConfig& boundary, const SimulationState& state);
 
     // Adds the wall pushes of the rows' cells to sums[3 b + a] (3 per body).
     // phi: the solid fraction of all bodies (cell-centred, fractions of a

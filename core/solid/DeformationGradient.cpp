@@ -11,12 +11,12 @@
 
 namespace cubefsi {
 
-DeformationGradient::DeformationGradient(const CaseConfig& config, SimulationState& state,
+DeformationGradient::DeformationGradient(int bodies, EdgeDifferences edgeDifferences, SimulationState& state,
                                          const CubeLayout& layout, HaloExchanger& halo,
                                          BoundaryFill& boundary, const ParticleTransfer& transfer)
     : m_state(state), m_halo(halo), m_boundary(boundary), m_transfer(transfer),
-      m_dim(state.dimension()), m_bodies(static_cast<int>(config.solids.size())),
-      m_centralOnly(config.solidModel.edgeDifferences == EdgeDifferences::Extend),
+      m_dim(state.dimension()), m_bodies(bodies),
+      m_centralOnly(edgeDifferences == EdgeDifferences::Extend),
       m_weight("solid_weight", layout, state.partition().numMyCubes(), 1),
       m_moments("solid_moments", layout, state.partition().numMyCubes(), 2 * state.dimension()),
       m_owner("solid_owner", layout, m_bodies > 1 ? state.partition().numMyCubes() : 0, 1),

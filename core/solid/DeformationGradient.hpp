@@ -48,8 +48,9 @@ public:
     static constexpr double kMaxCellVolumeChange = 1.5;
 
     // layout: the solid model's one-ghost work layout; halo exchanges it.
-    DeformationGradient(const CaseConfig& config, SimulationState& state, const CubeLayout& layout,
-                        HaloExchanger& halo, BoundaryFill& boundary,
+    // bodies: the case's number of bodies.
+    DeformationGradient(int bodies, EdgeDifferences edgeDifferences, SimulationState& state,
+                        const CubeLayout& layout, HaloExchanger& halo, BoundaryFill& boundary,
                         const ParticleTransfer& transfer);
 
     // Rebuilding F and its mask from the particles takes two calls, the two

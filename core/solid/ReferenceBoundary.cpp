@@ -4,11 +4,10 @@
 
 namespace cubefsi {
 
-ReferenceBoundary::ReferenceBoundary(const CaseConfig& config, double reach) {
-    for (const SolidConfig& s : config.solids) {
+ReferenceBoundary::ReferenceBoundary(const std::vector<SolidConfig>& solids, int dim, double reach) {
+    for (const SolidConfig& s : solids) {
         m_shapes.push_back(shapeFromConfig(s.shape));
     }
-    const int dim = config.domain.dimension;
     for (int k = dim == 3 ? -1 : 0; k <= (dim == 3 ? 1 : 0); ++k) {
         for (int j = -1; j <= 1; ++j) {
             for (int i = -1; i <= 1; ++i) {

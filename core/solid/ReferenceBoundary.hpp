@@ -17,7 +17,7 @@ namespace cubefsi {
 
 class ReferenceBoundary {
 public:
-    ReferenceBoundary(const CaseConfig& config, double reach);
+    ReferenceBoundary(const std::vector<SolidConfig>& solids, int dim, double reach);
 
     bool near(const ParticleSet& set, std::size_t p) const;
 

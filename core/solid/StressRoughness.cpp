@@ -7,10 +7,10 @@
 
 namespace cubefsi {
 
-StressRoughness::StressRoughness(const CaseConfig& config, const SimulationState& state, const CubeLayout& layout,
+StressRoughness::StressRoughness(const std::vector<SolidConfig>& solids, const SimulationState& state, const CubeLayout& layout,
                                  HaloExchanger& halo, BoundaryFill& boundary, ParticleTransfer& transfer)
     : m_state(state), m_halo(halo), m_boundary(boundary), m_transfer(transfer), m_dim(state.dimension()),
-      m_boundaryParticles(config, 2.0 * state.grid().dx()),
+      m_boundaryParticles(solids, state.dimension(), 2.0 * state.grid().dx()),
       m_weight("roughness_weight", layout, state.partition().numMyCubes(), 1),
       m_mean("roughness_mean", layout, state.partition().numMyCubes(),
              state.dimension() * (state.dimension() + 1) / 2),

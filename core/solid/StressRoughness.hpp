@@ -41,7 +41,7 @@ struct StressQuality {
 class StressRoughness {
 public:
     // layout and halo: the solid model's one-ghost work layout and its halo.
-    StressRoughness(const CaseConfig& config, const SimulationState& state, const CubeLayout& layout,
+    StressRoughness(const std::vector<SolidConfig>& solids, const SimulationState& state, const CubeLayout& layout,
                     HaloExchanger& halo, BoundaryFill& boundary, ParticleTransfer& transfer);
 
     // From the particles' current sigma (collective).

@@ -30,11 +30,11 @@ Shape shapeFromConfig(const ShapeConfig& c) {
     throw InternalError("shapeFromConfig: unknown shape kind");
 }
 
-long long seedSolids(const CaseConfig& config, const CubeGrid& grid, const Partition& partition,
+long long seedSolids(const std::vector<SolidConfig>& solids, const CubeGrid& grid, const Partition& partition,
                      ParticleContainer& particles) {
     long long seeded = 0;
-    for (std::size_t b = 0; b < config.solids.size(); ++b) {
-        const SolidConfig& s = config.solids[b];
+    for (std::size_t b = 0; b < solids.size(); ++b) {
+        const SolidConfig& s = solids[b];
         const Vec3 velocity(s.velocity[0], s.velocity[1], s.velocity[2]);
         seeded += seedBody(particles, grid, partition, shapeFromConfig(s.shape),
                            static_cast<int>(b), s.particlesPerCell, velocity);

@@ -16,9 +16,9 @@ namespace cubefsi {
 
 Shape shapeFromConfig(const ShapeConfig& config);
 
-// Seeds every body of the case into the cubes this rank owns (local,
-// deterministic, rank-independent ids and positions); returns the count.
-long long seedSolids(const CaseConfig& config, const CubeGrid& grid, const Partition& partition,
+// Seeds every body into the cubes this rank owns (local, deterministic,
+// rank-independent ids and positions; body b is solids[b]); returns the count.
+long long seedSolids(const std::vector<SolidConfig>& solids, const CubeGrid& grid, const Partition& partition,
                      ParticleContainer& particles);
 
 // Particles every body puts into each of `cubes` (all bodies summed; one entry

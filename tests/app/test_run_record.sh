@@ -33,6 +33,10 @@ if run["end_step"] <= run["start_step"]:
 names = [s["name"] for s in timing["stages"]]
 if len(names) < 5 or "pressure Poisson" not in names:
     problems.append(f"stages {names}")
+# Scripts key on the stable ids, never on the labels.
+ids = [s["id"] for s in timing["stages"]]
+if len(set(ids)) != len(ids) or not {"predictor", "poisson", "correction", "rebalance", "io"} <= set(ids):
+    problems.append(f"stage ids {ids}")
 for s in timing["stages"]:
     if not (s["seconds_max"] >= 0 and s["seconds_mean"] >= 0 and s["seconds_mean"] <= s["seconds_max"] * (1 + 1e-12)):
         problems.append(f"stage {s}")

@@ -1,15 +1,17 @@
 #!/usr/bin/env bash
 # The step as the method's flowchart, seen from outside: a run prints the
-# stages of its step in the method's order at start-up (all ten with a solid,
-# eight with the velocity-gradient model, which has no reference-map stages,
-# the three fluid stages without), and its timing summary has one row per
-# stage, in the same order, whose seconds add up to no more than the loop.
+# stages of its step in the method's order at start-up (eleven with a solid,
+# the reference map's two cell stages replaced by the velocity-gradient
+# model's L and B stages, a contact stage with contact on, the three fluid
+# stages without), and its timing summary has one row per stage, in the same
+# order, whose seconds add up to no more than the loop.
 #   test_stages.sh path/to/cubefsi
 set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../support/test_lib.sh" "$1"
 
-solid_stages="particle velocity (v^n at x^n) -> predictor (u*, Rhie-Chow U*_f) -> pressure Poisson -> velocity correction -> particle move (AB2) -> particle migration -> X to cells -> F^-1 = dX/dx, F -> sigma on particles -> stress and phi to the mesh"
-gradient_stages="particle velocity and L (v^n, L^n at x^n) -> predictor (u*, Rhie-Chow U*_f) -> pressure Poisson -> velocity correction -> particle move and B (AB2) -> particle migration -> sigma = G (B - I) on particles -> stress and phi to the mesh"
+solid_stages="particle velocity (v^n at x^n) -> predictor (u*, Rhie-Chow U*_f) -> pressure Poisson -> velocity correction -> particle move (AB2) -> particle migration -> X to cells -> F^-1 = dX/dx, F -> sigma on particles -> stress and phi to the mesh -> Poisson coefficients from rho"
+gradient_stages="particle velocity (v^n at x^n) -> L^n = grad u at x^n -> predictor (u*, Rhie-Chow U*_f) -> pressure Poisson -> velocity correction -> B^{n+1} by AB2 -> particle move (AB2) -> particle migration -> sigma on particles -> stress and phi to the mesh -> Poisson coefficients from rho"
+contact_stages="particle velocity (v^n at x^n) -> predictor (u*, Rhie-Chow U*_f) -> pressure Poisson -> velocity correction -> particle move (AB2) -> particle migration -> X to cells -> F^-1 = dX/dx, F -> sigma on particles -> contact gaps and forces -> stress and phi to the mesh -> Poisson coefficients from rho"
 fluid_stages="predictor (u*, Rhie-Chow U*_f) -> pressure Poisson -> velocity correction"
 
 # The timing rows: the stages, in the same order, then the run loop's total;
@@ -45,6 +47,8 @@ for np in 1 3; do
   check "$np" soft_disc_cavity.yaml "$solid_stages" --set mesh.cubes="[4,4]" --set mesh.cells_per_cube=8 --set time.max_steps=10
   check "$np" soft_disc_cavity.yaml "$gradient_stages" --set mesh.cubes="[4,4]" --set mesh.cells_per_cube=8 \
     --set time.max_steps=10 --set solid_model.deformation=velocity_gradient
+  check "$np" soft_disc_cavity.yaml "$contact_stages" --set mesh.cubes="[4,4]" --set mesh.cells_per_cube=8 \
+    --set time.max_steps=10 --set 'contact={range: 1}'
   check "$np" cavity2d_re100.yaml "$fluid_stages" --set mesh.cubes="[4,4]" --set mesh.cells_per_cube=8 --set time.max_steps=10
 done
 

@@ -24,6 +24,7 @@
 // The smoke test bounds the drift of the sum (cell-centred kinetic energy)
 // with either dissipation.
 #include "core/TimeStepControl.hpp"
+#include "core/solid/DeformationGradient.hpp"
 #include "tests/support/CaseFiles.hpp"
 #include "tests/support/CellFields.hpp"
 #include "tests/support/ParticleTestUtil.hpp"
@@ -220,8 +221,10 @@ Energy energy(const Simulation& sim, const Comm& comm) {
         }
     }
     double strainCells = 0.0, validCells = 0.0, extendedCells = 0.0;
-    const Field& cellF = sim.solid()->deformationGradient();
-    const Field& cellMask = sim.solid()->deformationMask();
+    const DeformationGradient* cellDeformation = sim.solid()->cellDeformation();
+    REQUIRE(cellDeformation != nullptr); // the reference map's F at the cells
+    const Field& cellF = cellDeformation->values();
+    const Field& cellMask = cellDeformation->mask();
     const double G = sim.config().solids.front().material.shearModulus;
     for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
         const ConstFieldView mask = cellMask.view(cube);

@@ -6,6 +6,7 @@
 // the rank count, bodies in contact do not mix their reference maps, and
 // both stress transfers (faces, cells) carry a uniform stress exactly, the
 // cell transfer without forcing the odd-even velocity mode.
+#include "core/solid/DeformationGradient.hpp"
 #include "tests/support/CaseFiles.hpp"
 #include "tests/support/CellFields.hpp"
 #include "tests/support/ParticleTestUtil.hpp"
@@ -166,7 +167,7 @@ TEST_CASE("A cell's F is kept only inside the volume-change band 1/1.5 < det F <
     Simulation sim(discCase(0.0, 16), comm);
     const double k = DeformationGradient::kMaxCellVolumeChange;
     auto countMask = [&](double value) {
-        const Field& mask = sim.solid()->deformationMask();
+        const Field& mask = sim.solid()->cellDeformation()->mask();
         const CubeLayout& L = sim.state().layout();
         double n = 0.0;
         for (int cube = 0; cube < sim.state().partition().numMyCubes(); ++cube) {

@@ -72,11 +72,10 @@ Eigen::Matrix3d exponential(const Eigen::Matrix3d& M) {
 double affineError(const Eigen::Matrix2d& A, double dt, int steps, const Comm& comm) {
     Simulation sim(discCase(0.0, 16), comm);
     imposeLinearVelocity(sim, A);
-    SolidModel& solid = *sim.solid();
+    Solid& solid = *sim.solid();
     for (int n = 0; n < steps; ++n) {
-        solid.sampleVelocity();
-        solid.moveParticles(dt);
-        solid.migrateParticles();
+        solid.runStages(SolidPhase::BeforeFluid, dt); // v^n and L^n
+        solid.runStages(SolidPhase::AfterFluid, dt);  // B^{n+1}, the move, the migration (and the stress)
     }
     Eigen::Matrix3d A3 = Eigen::Matrix3d::Zero();
     A3.block<2, 2>(0, 0) = A;

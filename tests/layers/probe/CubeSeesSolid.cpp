@@ -1,4 +1,4 @@
 // ... and not a layer above: this include must not compile.
-#include "core/solid/SolidModel.hpp"
+#include "core/solid/Solid.hpp"
 
 int cubefsiLayerProbe() { return 0; }

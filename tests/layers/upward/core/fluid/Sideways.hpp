@@ -1,4 +1,4 @@
 // A planted sibling include: the fluid does not see the solid.
 #pragma once
 
-#include "core/solid/SolidModel.hpp"
+#include "core/solid/Solid.hpp"
