@@ -7,7 +7,7 @@
 # alone would pick one. The discs are elastic, G = 50: the loads on them
 # (their excess weight, the dynamic pressure, ~2 dyn/cm^2) strain them by a
 # few per cent; contact keeps them apart. docs/verification.md, "Drafting,
-# kissing and tumbling"; scripts/dkt.py runs it and a softer pair.
+# kissing and tumbling"; scripts/validate.py --only dkt runs it and a softer pair.
 name: dkt_two_discs
 
 domain:

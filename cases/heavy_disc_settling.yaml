@@ -36,7 +36,7 @@ solids:
 # Resting on the floor without contact needs more damping than the default
 # 0.1 (docs/verification.md, S5; the film under the disc is not resolved).
 # With contact and three settings of the reference map the default damping
-# does (scripts/s5_default_damping.py; docs/verification.md, "S5 with the
+# does (scripts/validate.py --only s5_default; docs/verification.md, "S5 with the
 # default damping"). Without contact, with
 # 0.5 the disc reaches the floor at t ~ 9 and is at rest (mean speed < 1e-3
 # for 0.5, the S5 test's rule) from t ~ 17.8; run on to t = 30 it stays there

@@ -5,7 +5,7 @@
 # effective viscosity is the mean wall shear stress over the imposed rate
 # (monitor columns wall_shear_y_lo_x, wall_shear_y_hi_x), to be compared
 # with Einstein's 1 + 2.5 phi (docs/verification.md, "Dilute suspension";
-# scripts/suspension_viscosity.py runs it against Ca).
+# scripts/validate.py --only suspension runs it against Ca).
 name: suspension_couette
 
 domain:

@@ -4,27 +4,50 @@ the cubefsi executable on the case files of cases/ (with --set for the
 resolution and the run length), reads what the runs write (monitors.csv,
 run.json, the HDF5 snapshots) and writes docs/verification/results.md (one
 table: case, set-up, reference, measured, target, pass/fail, command) and
-one plot per benchmark.
+one plot per benchmark; and the studies of scripts/studies/, each with its
+own page of docs/verification/.
 
     scripts/validate.py [--quick] [--only cavity,s2,...] [--np N] [--work DIR] [--out DIR]
-                         [--set KEY=VALUE ...]
+                         [--set KEY=VALUE ...] [--reuse] [--exe EXE] [study options]
+
+The registry: the benchmarks cavity, cavity3d, taylor_green, beltrami,
+couette, s2, s3, s4, s5 (functions of this file) and the studies
+  dkt                     drafting, kissing, tumbling of two discs: dkt.md
+  s5_default              S5 at the default damping, with contact: s5_default*.md
+  suspension              suspension viscosity against Ca: suspension*.md
+  many_bodies             64 spheres at several rank counts: many_bodies.md
+  reference_map_settings  S5's reference-map settings on S2, S3: reference_map_settings.md
+  models                  the two deformation models side by side: models*.md
+(scripts/studies/NAME.py, whose docstring says what it runs). --only picks
+any of them, comma-separated. Without --only the benchmarks run, not the
+studies: those write their own pages rather than rows of results.md, and
+at full length take from a minute (many_bodies, reference_map_settings) to
+hours (suspension), so they run when named. results.md is written when
+benchmarks ran (with the rows of any study run beside them); a study alone
+writes its page and prints its rows.
 
 --quick runs coarse resolutions and short ends (minutes in total); the
 targets of a quick run are the suite's smoke checks where the suite has
-them, otherwise the row is indicative (pass/fail "-"). The full runs take
-hours (S2 at 256^2, S3 at 64^3, the 64^3 cube) and are niced.
+them, otherwise the row is indicative (pass/fail "-"); a study's quick page
+says so under its title. The full runs take hours (S2 at 256^2, S3 at
+64^3, the 64^3 cube). Every run is niced and started by
+script_support.Runner (one output directory per run under --work); --set
+adds to every run, benchmark or study; --reuse takes a finished run found
+in --work instead of running it again.
 Exit status 0 when every checked target is met, 1 otherwise.
 """
 import argparse
+import importlib
 import math
 import os
-import shlex
-import subprocess
 import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from script_support import import_or_exit, read_monitors, read_run_record  # noqa: E402
+if __name__ == "__main__":  # the studies' `import validate` is this module, not a second copy
+    sys.modules.setdefault("validate", sys.modules[__name__])
+from script_support import (Failed, Runner, default_exe, import_or_exit, read_monitors,  # noqa: E402,F401
+                            read_run_record)
 
 np = import_or_exit("numpy")
 h5py = import_or_exit("h5py")
@@ -33,52 +56,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-BUILD = os.environ.get("CUBEFSI_BUILD", os.path.join(ROOT, "build"))
 DATA = os.path.join(ROOT, "tests", "data")
+# The registry. Benchmarks: functions of this file, name(runner, quick, out)
+# -> (rows, plots), their rows make results.md. Studies: modules of
+# scripts/studies/, each with run(runner, quick) -> (rows, pages) and
+# add_options(group) for its own command-line options.
 BENCHMARKS = ["cavity", "cavity3d", "taylor_green", "beltrami", "couette", "s2", "s3", "s4", "s5"]
-
-
-class Failed(Exception):
-    """A run that did not finish (its output is in the message)."""
-
-
-class Runner:
-    """Starts `cubefsi cases/X.yaml --set ...` under mpirun, one output
-    directory per run, and keeps the commands for the table."""
-
-    def __init__(self, ranks, work, exe, extra=()):
-        self.ranks = ranks
-        self.work = work
-        self.exe = exe
-        self.extra = list(extra)  # --set of every run (validate.py --set)
-        self.last = None  # the latest run's output directory
-
-    def command_text(self, case, sets):
-        """The command as a user would type it (the output directory left out)."""
-        words = ["cubefsi", "cases/" + case] + [w for s in sets for w in ("--set", s)]
-        return ("mpirun -n %d " % self.ranks if self.ranks > 1 else "") + " ".join(shlex.quote(w) for w in words)
-
-    def run(self, tag, case, sets):
-        """Runs the case into WORK/tag; returns (directory, command text)."""
-        directory = os.path.join(self.work, tag)
-        sets = list(sets) + self.extra
-        cmd = ["nice", "-n", "10", "mpirun", "-n", str(self.ranks)]
-        if self.ranks > (os.cpu_count() or 1):
-            cmd.append("--oversubscribe")
-        cmd += [self.exe, os.path.join(ROOT, "cases", case), "--quiet",
-                "--set", "output.directory=" + directory, "--set", "output.overwrite=true"]
-        for s in sets:
-            cmd += ["--set", s]
-        start = time.time()
-        print(f"  run {tag}: {self.command_text(case, sets)}", flush=True)
-        out = subprocess.run(cmd, capture_output=True, text=True, check=False)
-        if out.returncode != 0:
-            lines = (out.stdout + out.stderr).splitlines()
-            why = [line for line in lines if "error" in line] or lines[-1:] or ["no output"]
-            raise Failed(f"{tag}: exit {out.returncode}: {why[0]}")
-        print(f"    done in {time.time() - start:.0f} s", flush=True)
-        self.last = directory
-        return directory, self.command_text(case, sets)
+STUDIES = ["dkt", "s5_default", "suspension", "many_bodies", "reference_map_settings", "models"]
 
 
 # ---------------------------------------------------------------- reading the output
@@ -632,41 +616,78 @@ def markdown(rows, plots, header):
     return "\n".join(lines) + "\n"
 
 
+def study(name):
+    """The module scripts/studies/<name>.py."""
+    return importlib.import_module("studies." + name)
+
+
+def write_page(out, name, text, quick):
+    """A study's page into `out`; a quick run's says so under its title."""
+    if quick and "Quick run" not in text:
+        title, _, rest = text.partition("\n")
+        text = title + "\n\nQuick run (`--quick`: short runs that check the study's script, not its numbers).\n" + rest
+    with open(os.path.join(out, name), "w") as f:
+        f.write(text)
+    print(f"  page {os.path.join(out, name)}", flush=True)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                      formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
     parser.add_argument("--quick", action="store_true", help="coarse resolutions and short ends (minutes)")
-    parser.add_argument("--only", default=",".join(BENCHMARKS), help="comma-separated: " + ", ".join(BENCHMARKS))
+    parser.add_argument("--only", default=",".join(BENCHMARKS),
+                        help="comma-separated benchmarks (default all of them): " + ", ".join(BENCHMARKS)
+                        + "; and studies: " + ", ".join(STUDIES))
     parser.add_argument("--np", type=int, default=2, help="MPI ranks per run (default 2)")
     parser.add_argument("--work", default=os.path.join(ROOT, "output", "validate"), help="the runs' output")
-    parser.add_argument("--out", default=os.path.join(ROOT, "docs", "verification"), help="results.md and plots")
-    parser.add_argument("--exe", default=os.path.join(BUILD, "app", "cubefsi"))
+    parser.add_argument("--out", default=os.path.join(ROOT, "docs", "verification"),
+                        help="results.md, the studies' pages and the plots")
+    parser.add_argument("--exe", default=default_exe(), help="the cubefsi executable "
+                        "(default $CUBEFSI_BUILD/app/cubefsi, CUBEFSI_BUILD defaulting to build/)")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="added to every run after the benchmark's own (repeatable), e.g. to validate a "
                              "non-default setting; use with --out and --work elsewhere")
+    parser.add_argument("--reuse", action="store_true",
+                        help="take a run whose directory in --work holds a finished run.json (from an earlier "
+                             "call with the same options) instead of running it again")
+    parser.add_argument("--end", type=float, default=None, metavar="T",
+                        help="dkt, suspension, many_bodies: the simulated end time (default each study's own)")
+    for name in STUDIES:
+        study(name).add_options(parser.add_argument_group(f"{name} (with --only {name})"))
     args = parser.parse_args()
     only = [b for b in args.only.split(",") if b]
     for b in only:
-        if b not in BENCHMARKS:
-            parser.error(f"unknown benchmark '{b}'; known: {', '.join(BENCHMARKS)}")
+        if b not in BENCHMARKS + STUDIES:
+            parser.error(f"unknown benchmark '{b}'; known: {', '.join(BENCHMARKS)}; studies: {', '.join(STUDIES)}")
     if not os.access(args.exe, os.X_OK):
         parser.error(f"no cubefsi executable at {args.exe} (build it, or give --exe)")
     if args.np < 1:
         parser.error("--np: expected at least 1")
     os.makedirs(args.out, exist_ok=True)
     os.makedirs(args.work, exist_ok=True)
-    runner = Runner(args.np, args.work, args.exe, args.set)
+    runner = Runner(args.np, args.work, args.exe, args.set, out=args.out, reuse=args.reuse, options=args)
     rows, plots = [], []
     start = time.time()
     for name in only:
         print(f"== {name}", flush=True)
         try:
-            r, p = globals()[name](runner, args.quick, args.out)
+            if name in STUDIES:
+                r, pages = study(name).run(runner, args.quick)
+                p = []
+                for page, text in pages.items():
+                    write_page(args.out, page, text, args.quick)
+            else:
+                r, p = globals()[name](runner, args.quick, args.out)
         except Failed as e:
             r, p = [row(name, "", "", f"run failed: {e}", "", False, "")], []
             print(f"  FAILED: {e}", flush=True)
         rows += r
         plots += p
+    for r in rows:
+        if r["passed"] is not None:
+            print(f"  {'pass' if r['passed'] else 'FAIL'}: {r['case']}, {r['setup']}: {r['measured']}")
+    if not any(name in BENCHMARKS for name in only):
+        return 0 if all(r["passed"] is not False for r in rows) else 1  # studies alone: their pages, no results.md
     version = "unknown"
     try:
         version = read_run_record(runner.last)[0]["cubefsi_version"] if runner.last else version

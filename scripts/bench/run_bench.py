@@ -25,7 +25,8 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # scripts/
-from script_support import communication_per_step, read_monitors, read_run_record, stage_seconds  # noqa: E402
+from script_support import (communication_per_step, cubefsi_command, mpirun_prefix, read_monitors,  # noqa: E402
+                            read_run_record, stage_seconds)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 BUILD = os.environ.get("CUBEFSI_BUILD", os.path.join(ROOT, "build"))
@@ -95,29 +96,15 @@ STAGES = ["fluid predictor + correction", "pressure Poisson", "particles (veloci
           "total run loop"]
 
 
-# As scripts/env.sh: Open MPI refuses root unless told. The yield of waiting
-# ranks is left to Open MPI (on only when oversubscribed); forcing it on for
-# every job slows 2 ranks on 2 cores (docs/benchmarks.md).
-if os.geteuid() == 0:
-    os.environ.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
-    os.environ.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
-
-
-def mpirun(ranks):
-    cmd = ["mpirun", "-n", str(ranks)]
-    if ranks > (os.cpu_count() or 1):
-        cmd.append("--oversubscribe")
-    return cmd
+# The command lines come from script_support (cubefsi_command, mpirun_prefix;
+# Open MPI's as-root permission is set there too); the runs are not niced
+# and are timed here, from timing.json, not by script_support.Runner.
 
 
 def run_case(case, overrides, ranks, steps, workdir):
-    cmd = mpirun(ranks) + [EXE, os.path.join(ROOT, "cases", case), "--quiet",
-                           "--set", "output.directory=" + workdir, "--set", "output.overwrite=true",
-                           "--set", "output.every_steps=0", "--set", "output.every_time=0",
-                           "--set", "monitors.every_steps=1000000",
-                           "--set", "time.max_steps=%d" % steps, "--set", "time.end=1e9"]
-    for o in overrides:
-        cmd += ["--set", o]
+    cmd = cubefsi_command(EXE, case, workdir, ["output.every_steps=0", "output.every_time=0",
+                                               "monitors.every_steps=1000000", "time.max_steps=%d" % steps,
+                                               "time.end=1e9"] + list(overrides), ranks, nice=None)
     out = subprocess.run(cmd, capture_output=True, text=True, check=False)
     if out.returncode != 0:
         sys.exit("benchmark run failed: %s\n%s%s" % (" ".join(cmd), out.stdout[-2000:], out.stderr[-2000:]))
@@ -141,11 +128,9 @@ def communication(case, overrides, ranks, steps, workdir):
 
 
 def poisson_iterations(case, overrides, workdir):
-    cmd = [EXE, os.path.join(ROOT, "cases", case), "--set", "output.directory=" + workdir,
-           "--set", "output.overwrite=true", "--set", "time.max_steps=5", "--set", "time.end=1e9",
-           "--set", "monitors.every_steps=1", "--set", "output.every_steps=0", "--set", "output.every_time=0"]
-    for o in overrides:
-        cmd += ["--set", o]
+    cmd = cubefsi_command(EXE, case, workdir, ["time.max_steps=5", "time.end=1e9", "monitors.every_steps=1",
+                                               "output.every_steps=0", "output.every_time=0"] + list(overrides),
+                          None, nice=None, quiet=False)
     subprocess.run(cmd, capture_output=True, text=True, check=False)
     monitors = os.path.join(workdir, "monitors.csv")
     if not os.path.exists(monitors):
@@ -167,7 +152,7 @@ def poisson_alone(sizes):
     runs = []
     for solver, cells, ranks in [(s, c, 1) for s in ("multigrid", "mgcg") for c in sizes] + \
             [(s, sizes[-1], 2) for s in ("multigrid", "mgcg")]:
-        out = subprocess.run(mpirun(ranks) + [exe, "--cells", str(cells), "--solver", solver, "--repeat", "3"],
+        out = subprocess.run(mpirun_prefix(ranks) + [exe, "--cells", str(cells), "--solver", solver, "--repeat", "3"],
                              capture_output=True, text=True, check=False)
         if out.returncode != 0:
             sys.exit("B4 failed: %s%s" % (out.stdout[-2000:], out.stderr[-2000:]))

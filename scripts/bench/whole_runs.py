@@ -35,7 +35,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # scripts/
-from script_support import read_run_record, stage_seconds  # noqa: E402
+from script_support import cubefsi_command, read_run_record, stage_seconds  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 BUILD = os.environ.get("CUBEFSI_BUILD", os.path.join(ROOT, "build"))
@@ -51,10 +51,6 @@ CASES = {
     "S2-128-c16-t20": ("soft_disc_cavity.yaml", ["mesh.cubes=[8,8]", "mesh.cells_per_cube=16"], 20.0),
 }
 
-if os.geteuid() == 0:
-    os.environ.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
-    os.environ.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
-
 
 def parse_variant(text):
     name, _, rest = text.partition("=")
@@ -65,17 +61,12 @@ def parse_variant(text):
 
 
 def run(exe, case, overrides, end, ranks, workdir):
-    cmd = ["mpirun", "-n", str(ranks)]
-    if ranks > (os.cpu_count() or 1):
-        cmd.append("--oversubscribe")
-    cmd += [exe, os.path.join(ROOT, "cases", case), "--quiet",
-            "--set", "output.directory=" + workdir, "--set", "output.overwrite=true",
-            "--set", "output.every_steps=0", "--set", "output.every_time=0",
-            "--set", "checkpoint.every_steps=0", "--set", "checkpoint.every_time=0",
-            "--set", "checkpoint.every_minutes=0",
-            "--set", "monitors.every_steps=1000000", "--set", "time.end=%g" % end]
-    for o in overrides:
-        cmd += ["--set", o]
+    # The command line from script_support, not niced; the wall time around
+    # the bare process measured here (script_support.Runner's runs are niced).
+    cmd = cubefsi_command(exe, case, workdir, ["output.every_steps=0", "output.every_time=0",
+                                               "checkpoint.every_steps=0", "checkpoint.every_time=0",
+                                               "checkpoint.every_minutes=0", "monitors.every_steps=1000000",
+                                               "time.end=%g" % end] + list(overrides), ranks, nice=None)
     start = time.time()
     out = subprocess.run(cmd, capture_output=True, text=True, check=False)
     wall = time.time() - start

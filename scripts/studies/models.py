@@ -1,12 +1,11 @@
-#!/usr/bin/python3
 """The two deformation models side by side: the reference map (the method)
 and the velocity-gradient model (B advanced on the particles with the mesh's
 velocity gradient, the earlier marker-particle model), on the same solid
-benchmarks with the same settings. Writes docs/verification/models.md (tables
-and figures, with the commands) from the runs' monitors and snapshots.
+benchmarks with the same settings. Writes models.md (the list of pages) and
+a page per case, models_<case>.md (tables and figures, with the commands),
+from the runs' monitors and snapshots.
 
-    scripts/compare_deformation_models.py [--quick] [--only s1,s2,s3,s4s5] [--np N] [--jobs J]
-                                          [--work DIR] [--out DIR]
+    scripts/validate.py --only models [--quick] [--models-cases s1,s2,s3,s4s5] [--np N] [--jobs J] [--reuse]
 
   s1  oscillating Couette sandwich (mu_s = 0), h = 1/32 and 1/64, to t = 16.8:
       velocity error and the solid's shear stress at the particles against
@@ -20,21 +19,18 @@ and figures, with the commands) from the runs' monitors and snapshots.
 
 --quick: coarse and short (a few minutes; for checking the script). Every
 run is `cubefsi cases/X.yaml --set ... --set solid_model.deformation=M`;
---jobs runs that many at once (default 2, each with --np ranks). --reuse
-takes a run whose directory holds a finished run.json (from an earlier
-call with the same options) instead of running it again. Each case writes
-its own page, models_<case>.md; models.md lists the pages there are.
+--jobs runs that many at once (default 2, each with --np ranks; the pages
+of docs/verification were made with --np 1). --reuse takes a run whose
+directory holds a finished run.json (from an earlier call with the same
+options) instead of running it again.
 """
-import argparse
 import concurrent.futures
 import math
 import os
-import sys
 import time
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import validate as V  # noqa: E402  (the runner and readers of the benchmarks)
-from script_support import read_monitors, read_run_record  # noqa: E402
+import validate as V  # the readers of the benchmarks
+from script_support import Failed, read_monitors, read_run_record
 
 np, h5py, plt = V.np, V.h5py, V.plt
 MODELS = ["reference_map", "velocity_gradient"]
@@ -42,15 +38,7 @@ LABEL = {"reference_map": "reference map", "velocity_gradient": "velocity gradie
 STYLE = {"reference_map": "-", "velocity_gradient": "--"}
 
 
-REUSE = False  # --reuse
 RUN_SECONDS = []  # wall seconds of every run of the current case (their run.json)
-
-
-def finished_before(directory):
-    try:
-        return read_run_record(directory)[0]["status"] == "finished"
-    except (RuntimeError, KeyError):
-        return False
 
 
 def run_all(runner, jobs, specs):
@@ -58,16 +46,12 @@ def run_all(runner, jobs, specs):
     A failed run keeps what it wrote (monitors up to the failure)."""
     def one(spec):
         tag, case, sets = spec
-        directory = os.path.join(runner.work, tag)
-        if REUSE and finished_before(directory):
-            print(f"  reuse {tag}", flush=True)
-            return tag, (directory, runner.command_text(case, sets), None)
         try:
-            directory, command = runner.run(tag, case, sets)
+            directory, command = runner.run("models/" + tag, case, sets)
             return tag, (directory, command, None)
-        except V.Failed as e:
+        except Failed as e:
             print(f"    FAILED: {e}", flush=True)
-            return tag, (os.path.join(runner.work, tag), runner.command_text(case, sets), str(e))
+            return tag, (os.path.join(runner.work, "models", tag), runner.command_text(case, sets), str(e))
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
         runs = dict(pool.map(one, specs))
     for directory, _, _ in runs.values():
@@ -383,54 +367,39 @@ def s4s5(runner, jobs, quick, out):
 CASES = {"s1": s1, "s2": s2, "s3": s3, "s4s5": s4s5}
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                     formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
-    parser.add_argument("--quick", action="store_true", help="coarse and short (minutes)")
-    parser.add_argument("--only", default=",".join(CASES), help="comma-separated: " + ", ".join(CASES))
-    parser.add_argument("--np", type=int, default=1, help="MPI ranks per run (default 1)")
-    parser.add_argument("--jobs", type=int, default=2, help="runs at once (default 2)")
-    parser.add_argument("--work", default=os.path.join(V.ROOT, "output", "models"), help="the runs' output")
-    parser.add_argument("--out", default=os.path.join(V.ROOT, "docs", "verification"), help="models.md and plots")
-    parser.add_argument("--exe", default=os.path.join(V.BUILD, "app", "cubefsi"))
-    parser.add_argument("--reuse", action="store_true", help="take finished runs from --work instead of rerunning")
-    args = parser.parse_args()
-    only = [c for c in args.only.split(",") if c]
+def add_options(group):
+    group.add_argument("--models-cases", default=",".join(CASES), help="comma-separated: " + ", ".join(CASES))
+    group.add_argument("--jobs", type=int, default=2, help="runs at once (default 2)")
+
+
+def run(runner, quick):
+    """Runs the cases of --models-cases into WORK/models; the pages
+    models_<case>.md and models.md (listing those there are in --out)."""
+    options = runner.options
+    only = [c for c in options.models_cases.split(",") if c]
     for c in only:
         if c not in CASES:
-            parser.error(f"unknown case '{c}'; known: {', '.join(CASES)}")
-    if not os.access(args.exe, os.X_OK):
-        parser.error(f"no cubefsi executable at {args.exe} (build it, or give --exe)")
-    os.makedirs(args.out, exist_ok=True)
-    os.makedirs(args.work, exist_ok=True)
-    runner = V.Runner(args.np, args.work, args.exe)
-    global REUSE
-    REUSE = args.reuse
+            raise SystemExit(f"validate.py: error: --models-cases: unknown case '{c}'; known: {', '.join(CASES)}")
+    out = runner.out
+    pages = {}
     for name in only:
-        print(f"== {name}", flush=True)
+        print(f"== models: {name}", flush=True)
         RUN_SECONDS.clear()
-        lines, _ = CASES[name](runner, args.jobs, args.quick, args.out)
-        command = f"scripts/compare_deformation_models.py{' --quick' if args.quick else ''} --only {name} " \
-                  f"--np {args.np} --jobs {args.jobs}"
-        header = [("Quick run (coarse, short: checks the script, not the comparison)" if args.quick else
+        lines, _ = CASES[name](runner, options.jobs, quick, out)
+        command = f"scripts/validate.py --only models{' --quick' if quick else ''} --models-cases {name} " \
+                  f"--np {runner.ranks} --jobs {options.jobs}"
+        header = [("Quick run (coarse, short: checks the script, not the comparison)" if quick else
                    "Full run") + f", produced by `{command}` on {time.strftime('%Y-%m-%d %H:%M')}, "
                   f"{len(RUN_SECONDS)} runs of {sum(RUN_SECONDS):.0f} wall seconds in all (their run.json), "
-                  f"{args.np} rank(s) each.", ""]
-        with open(os.path.join(args.out, f"models_{name}.md"), "w") as f:
-            f.write("\n".join(lines[:2] + header + lines[2:]) + "\n")
-    pages = [n for n in CASES if os.path.exists(os.path.join(args.out, f"models_{n}.md"))]
+                  f"{runner.ranks} rank(s) each.", ""]
+        pages[f"models_{name}.md"] = "\n".join(lines[:2] + header + lines[2:]) + "\n"
+    listed = [n for n in CASES if f"models_{n}.md" in pages or os.path.exists(os.path.join(out, f"models_{n}.md"))]
     index = ["# The two deformation models side by side", "",
              "`solid_model.deformation: reference_map` (the method) against `velocity_gradient` (B advanced "
              "on the particles with the mesh's velocity gradient), on the same benchmarks with the same "
-             "settings, made by `scripts/compare_deformation_models.py` (each page says how and when). What the "
+             "settings, made by `scripts/validate.py --only models` (each page says how and when). What the "
              "measures are: docs/method.md (\"Stress quality\"); what the tables show: docs/verification.md "
              "(\"Reference map against velocity gradient\").", ""]
-    index += [f"- [{CASES[n].__doc__.strip().splitlines()[0]}](models_{n}.md)" for n in pages]
-    with open(os.path.join(args.out, "models.md"), "w") as f:
-        f.write("\n".join(index) + "\n")
-    print(f"results in {os.path.join(args.out, 'models.md')}")
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
+    index += [f"- [{CASES[n].__doc__.strip().splitlines()[0]}](models_{n}.md)" for n in listed]
+    pages["models.md"] = "\n".join(index) + "\n"
+    return [], pages

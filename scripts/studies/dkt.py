@@ -1,30 +1,25 @@
-#!/usr/bin/python3
 """Drafting, kissing and tumbling of two elastic discs settling in a channel
 (cases/dkt_two_discs.yaml): runs the pair of the case file (G = 50) and a
-softer pair (G = 10), finds the events in the monitors and writes
-docs/verification/dkt.md with a figure.
+softer pair (G = 10), finds the events in the monitors and writes dkt.md
+with a figure (dkt.png).
 
-    scripts/dkt.py [--ranks 2] [--only stiff,soft] [--end 4] [--reuse] [--work DIR] [--out DIR]
+    scripts/validate.py --only dkt [--np 2] [--dkt-variants stiff,soft] [--end 4] [--reuse]
 
 Events, from the monitors (every 10 steps):
   drafting  the upper disc falls faster than the lower one by 10 %;
   kissing   the surface gap first falls within the contact range;
   tumbling  the line of centres first turns past 45 degrees from vertical;
   overtaken the upper disc's centre first passes below the lower one's.
---reuse makes the page from finished runs in --work without running.
+--quick: to t = 0.2 (unless --end), which checks the script only.
 """
-import argparse
 import math
 import os
-import sys
 import time
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from script_support import import_or_exit, mpirun_cubefsi, read_monitors, read_run_record, user_command  # noqa: E402,E501
+import validate as V
+from script_support import read_monitors, read_run_record
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-BUILD = os.environ.get("CUBEFSI_BUILD", os.path.join(ROOT, "build"))
-CASE = os.path.join(ROOT, "cases", "dkt_two_discs.yaml")
+CASE = "dkt_two_discs.yaml"
 H = 2.0 / 128          # the case's cell size
 RANGE = 1.0            # its contact range, cells
 DIAMETER = 0.2
@@ -32,6 +27,11 @@ VARIANTS = {
     "stiff": ("G = 50 (the case file)", []),
     "soft": ("G = 10", ["solids.0.material.shear_modulus=10", "solids.1.material.shear_modulus=10"]),
 }
+
+
+def add_options(group):
+    group.add_argument("--dkt-variants", default=",".join(VARIANTS),
+                       help="comma-separated: " + ", ".join(VARIANTS) + " (default both)")
 
 
 def first(t, condition):
@@ -70,37 +70,25 @@ def fmt(v, spec=".2f"):
     return "–" if v is None else format(v, spec)
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                     formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
-    parser.add_argument("--ranks", type=int, default=2)
-    parser.add_argument("--only", default="stiff,soft")
-    parser.add_argument("--end", type=float, default=4.0)
-    parser.add_argument("--reuse", action="store_true")
-    parser.add_argument("--work", default=os.path.join(ROOT, "output", "dkt"))
-    parser.add_argument("--out", default=os.path.join(ROOT, "docs", "verification"))
-    parser.add_argument("--exe", default=os.path.join(BUILD, "app", "cubefsi"))
-    args = parser.parse_args()
-    names = [n for n in args.only.split(",") if n]
+def run(runner, quick):
+    options = runner.options
+    end = options.end if options.end is not None else (0.2 if quick else 4.0)
+    names = [n for n in options.dkt_variants.split(",") if n]
     for n in names:
         if n not in VARIANTS:
-            parser.error(f"--only: unknown variant '{n}' (allowed: {', '.join(VARIANTS)})")
-    results, commands, walls = {}, [], {}
+            raise SystemExit(f"validate.py: error: --dkt-variants: unknown variant '{n}' "
+                             f"(allowed: {', '.join(VARIANTS)})")
+    results, commands, walls, rows = {}, [], {}, []
     for name in names:
         label, sets = VARIANTS[name]
-        sets = sets + [f"time.end={args.end:g}"]
-        directory = os.path.join(args.work, name)
-        commands.append(user_command(args.ranks, "dkt_two_discs.yaml", sets))
-        if not args.reuse:
-            out = mpirun_cubefsi(args.exe, CASE, directory, sets, args.ranks, name)
-            if out.returncode != 0:
-                print(out.stdout[-2000:] + out.stderr[-2000:])
-                sys.exit(f"the {name} run failed (exit {out.returncode})")
-        run, _ = read_run_record(directory)
-        walls[name] = run["wall_seconds"]
+        sets = sets + [f"time.end={end:g}"]
+        directory, command = runner.run(f"dkt/{name}", CASE, sets)
+        commands.append(command)
+        run_record, _ = read_run_record(directory)
+        walls[name] = run_record["wall_seconds"]
         results[name] = (label, read_monitors(os.path.join(directory, "monitors.csv")))
 
-    plt = import_or_exit("matplotlib.pyplot")
+    plt = V.plt
     fig, axes = plt.subplots(1, 3, figsize=(13, 4))
     styles = {"stiff": "-", "soft": "--"}
     for name, (label, m) in results.items():
@@ -116,35 +104,32 @@ def main():
     axes[0].legend(fontsize=7)
     axes[2].legend(fontsize=7)
     fig.tight_layout()
-    os.makedirs(args.out, exist_ok=True)
-    figure = os.path.join(args.out, "dkt.png")
-    fig.savefig(figure, dpi=90)
+    fig.savefig(os.path.join(runner.out, "dkt.png"), dpi=90)
+    plt.close(fig)
 
+    made = f"scripts/validate.py --only dkt{' --quick' if quick else ''} --np {runner.ranks} --end {end:g}"
     lines = ["# Drafting, kissing and tumbling", "",
              "Two elastic discs (diameter 0.2, density 1.01) settling in a closed channel 2 × 8 of fluid "
              "(density 1, viscosity 0.01, g = 981), centres at (0.999, 7.2) and (1, 6.8): the set-up as commonly "
              "quoted from Glowinski et al. (2001), the upper disc 0.001 off the axis to break the symmetry. 128 × 512 cells (12.8 per diameter), contact range 1 cell. "
-             f"Made by `scripts/dkt.py --ranks {args.ranks} --end {args.end:g}` on {time.strftime('%Y-%m-%d %H:%M')}.",
+             f"Made by `{made}` on {time.strftime('%Y-%m-%d %H:%M')}.",
              "", "| variant | drafting | kissing | tumbling | overtaken | smallest gap / h (at t) "
              "| largest fall speed | det F range | max abs(σ) | area change | wall s |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
-    for name, (label, m) in results.items():
+    for (name, (label, m)), command in zip(results.items(), commands):
         e = events(m)
         lines.append(f"| {label} | {fmt(e['drafting'])} | {fmt(e['kissing'])} | {fmt(e['tumbling'])} | "
                      f"{fmt(e['overtaken'])} | {fmt(e['gap_min'] / H if math.isfinite(e['gap_min']) else None)} "
                      f"({fmt(e['t_gap_min'])}) | {e['speed_max']:.2f} | {e['detF'][0]:.3f}–{e['detF'][1]:.3f} | "
                      f"{e['stress_max']:.3g} | {100 * e['volume']:.2f} % | {walls[name]:.0f} |")
-    lines += ["", "Times in s; '–': not within the run (to t = %g)." % args.end,
+        rows.append(V.row("DKT two discs", f"{label}, t = {end:g}", "drafting, kissing, tumbling (dkt.md)",
+                          f"drafting {fmt(e['drafting'])}, kissing {fmt(e['kissing'])}, tumbling "
+                          f"{fmt(e['tumbling'])}, overtaken {fmt(e['overtaken'])}", "(indicative)", None, command))
+    lines += ["", "Times in s; '–': not within the run (to t = %g)." % end,
               "Drafting: the upper disc falls 10 % faster than the lower; kissing: the surface gap first within "
               "the contact range; tumbling: the line of centres first past 45° from the vertical; overtaken: "
               "the upper centre first below the lower one. Area change: largest relative change of each "
               "disc's clipped area on the mesh.", "", "![DKT](dkt.png)", "", "Commands:", ""]
     lines += [f"    {c}" for c in commands]
-    with open(os.path.join(args.out, "dkt.md"), "w") as f:
-        f.write("\n".join(lines) + "\n")
     print("\n".join(lines[4:4 + 2 + len(results)]))
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
+    return rows, {"dkt.md": "\n".join(lines) + "\n"}
