@@ -41,23 +41,28 @@ def read_run_record(directory):
 # The benchmark tables group the step's stages (timing.json names them one by
 # one, in step order) into the columns they have always had; the
 # velocity-gradient model's stages (solid_model.deformation) fall into the same.
-STAGE_GROUPS = {
-    "fluid predictor + correction": ["predictor (u*, Rhie-Chow U*_f)", "velocity correction"],
-    "particles (velocity, AB2)": ["particle velocity (v^n at x^n)", "particle move (AB2)",
-                                  "particle velocity and L (v^n, L^n at x^n)", "particle move and B (AB2)"],
-    "solid update (X, F, sigma, phi)": ["X to cells", "F^-1 = dX/dx, F", "sigma on particles",
-                                        "sigma = G (B - I) on particles", "stress and phi to the mesh"],
+# The rows of the per-stage tables: a label and the stages it sums, by the
+# stable ids of timing.json (never by the stages' display labels). A stage a
+# run does not have (the velocity-gradient model's, contact's) adds 0.
+STAGE_ROWS = {
+    "fluid predictor + correction": ["predictor", "correction"],
+    "pressure Poisson": ["poisson"],
+    "particles (velocity, AB2)": ["particle_velocity", "velocity_gradient", "cauchy_green", "particle_move"],
+    "particle migration": ["migration"],
+    "solid update (X, F, sigma, phi)": ["reference_map_to_cells", "deformation_gradient", "particle_stress",
+                                        "contact", "solid_to_mesh", "poisson_coefficients"],
+    "I/O (monitors, snapshots, checkpoints)": ["io"],
 }
 
 
 def stage_seconds(timing, kind="seconds_max"):
-    """{stage name: seconds} of a timing.json, `kind` seconds_max or seconds_mean,
-    with the STAGE_GROUPS sums added (a group's max is the sum of its stages'
-    maxima: an upper bound of the slowest rank's time)."""
-    seconds = {stage["name"]: stage[kind] for stage in timing["stages"]}
-    for group, members in STAGE_GROUPS.items():
-        if group not in seconds:
-            seconds[group] = sum(seconds.get(m, 0.0) for m in members)
+    """{key: seconds} of a timing.json, `kind` seconds_max or seconds_mean:
+    every stage under its id, and every STAGE_ROWS row under its label (a
+    row's max is the sum of its stages' maxima: an upper bound of the slowest
+    rank's time)."""
+    seconds = {stage["id"]: stage[kind] for stage in timing["stages"]}
+    for row, ids in STAGE_ROWS.items():
+        seconds[row] = sum(seconds.get(i, 0.0) for i in ids)
     return seconds
 
 
