@@ -1,4 +1,4 @@
-add_library(cubefsi_app_lib CommandLine.cpp Progress.cpp Decomposition.cpp MemoryEstimate.cpp NumericalFailure.cpp RestartCase.cpp RunChecks.cpp RunControl.cpp)
+add_library(cubefsi_app_lib CommandLine.cpp Progress.cpp Decomposition.cpp MemoryEstimate.cpp NumericalFailure.cpp RestartCase.cpp RunChecks.cpp RunControl.cpp StepOutputs.cpp)
 cubefsi_include_root(cubefsi_app_lib app)
 target_link_libraries(cubefsi_app_lib PUBLIC cubefsi_io cubefsi_core)
 

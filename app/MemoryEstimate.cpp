@@ -22,9 +22,8 @@ namespace {
 //           [--set solids.0.particles_per_cell=..] [--set solids=[two bodies]]
 // at 1, 2 and 4 ranks, fitted per cell with ghost layers, per particle and per
 // cube (and --dry-run's own peak for the grid of 1024^2 cubes), each raised
-// by 20 % so that the estimate errs high; poisson.solver mgcg needs ~6 %
-// more than the default multigrid and is within that. The measured figures
-// are in docs/running.md.
+// with a margin so that the estimate errs high (poisson.solver mgcg included).
+// The measured figures and the margin's reason are in docs/running.md.
 constexpr double kMiB = 1024.0 * 1024.0;
 constexpr double kBaseBytes = 40.0 * kMiB;     // MPI, libraries, the case
 constexpr double kBytesPerGridCube = 400.0;    // the grid and partition every rank holds

@@ -1,4 +1,4 @@
-// cubefsi-poisson-bench: benchmark B4 of issue 6, the pressure Poisson solve
+// cubefsi-poisson-bench: benchmark B4 (docs/benchmarks.md), the pressure Poisson solve
 // alone. Unit box with walls (Neumann, singular), a heavy ball of radius 1/4
 // with density ratio `--ratio` and a 2-cell tanh interface (the face
 // coefficients of an FSI run), a rough right-hand side (deterministic noise

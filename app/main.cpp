@@ -10,6 +10,7 @@
 #include "app/RestartCase.hpp"
 #include "app/RunChecks.hpp"
 #include "app/RunControl.hpp"
+#include "app/StepOutputs.hpp"
 #include "core/Simulation.hpp"
 #include "core/base/Comm.hpp"
 #include "core/base/CommCounters.hpp"
@@ -149,9 +150,6 @@ int run(const Comm& comm, int argc, char** argv) {
     }
     RunControl control(config, comm, simulation.state().time);
     installStopSignalHandlers();
-    const long long every = config.monitors.everySteps;
-    std::string lastCheckpoint;
-    RunControl::Decision stopped;
     Timer ioTimer;
     commCounters() = CommCounters{};
     const long long firstStep = simulation.state().step;
@@ -183,40 +181,16 @@ int run(const Comm& comm, int argc, char** argv) {
                                exitCode};
         return writeRunRecord(config.output.directory, record, timing, comm);
     };
-    const Simulation::StepObserver afterStep = [&](const StepReport& r, double wall) {
-        const SimulationState& s = simulation.state();
-        RunControl::Decision d;
-        {
-            const ScopedTimer timedIo(ioTimer);
-            if (s.step % every == 0 || simulation.finished()) {
-                monitors.write(simulation, r, wall);
-            }
-            d = control.afterStep(s, simulation.finished(), wall);
-            if (snapshots.due(s, simulation.finished() || d.stop)) {
-                snapshots.write(simulation);
-            }
-            if (d.checkpoint) {
-                lastCheckpoint = checkpointPath(config, s.step);
-                writeCheckpoint(lastCheckpoint, s, config, comm);
-                pruneCheckpoints(config, config.checkpoint.keep, comm);
-                control.checkpointWritten(wall);
-            }
-        }
-        if (d.stop) {
-            stopped = d;
-        }
-        progress.afterStep(r, wall, simulation.finished() || d.stop);
-        return !d.stop;
-    };
+    StepOutputs outputs(config, comm, simulation, monitors, snapshots, control, progress, ioTimer);
     try {
-        simulation.run(afterStep);
+        simulation.run([&](const StepReport& r, double wall) { return outputs.afterStep(r, wall); });
     } catch (const NumericalError& e) {
         // Thrown on every rank together: the failure state is written
         // collectively, the error itself is printed by main().
         {
             const ScopedTimer timedIo(ioTimer);
             writeFailureState(e, simulation, snapshots, comm, out, cl.casePath,
-                              lastCheckpoint.empty() ? restartFile : lastCheckpoint);
+                              outputs.lastCheckpoint().empty() ? restartFile : outputs.lastCheckpoint());
         }
         const std::string problem = finishRecords("numerical failure", e.what(), ExitNumerical);
         if (!problem.empty()) {
@@ -226,6 +200,8 @@ int run(const Comm& comm, int argc, char** argv) {
         throw;
     }
     const SimulationState& state = simulation.state();
+    const RunControl::Decision& stopped = outputs.stopped();
+    const std::string& lastCheckpoint = outputs.lastCheckpoint();
     const std::string status = !stopped.stop ? "finished"
                                : stopped.reason == "time.walltime_limit"
                                    ? "stopped by walltime limit"

@@ -38,8 +38,7 @@ Simulation::Simulation(const CaseConfig& config, const Comm& comm, Partition par
     CubeGrid grid = makeGrid(config);
     m_state = std::make_unique<SimulationState>(std::move(grid), std::move(partition));
     SimulationState& s = *m_state;
-    m_halo = std::make_unique<HaloExchanger>(s.grid(), s.partition(), comm, s.layout(), kGhostWidth);
-    m_boundary = std::make_unique<BoundaryFill>(s.grid(), s.partition(), makeFaceBoundaries(config));
+    buildHaloAndBoundaryFill();
     s.density.fill(config.fluid.density);
     s.viscosity.fill(config.fluid.viscosity);
     m_halo->exchange({&s.velocity, &s.pressure, &s.density, &s.viscosity});
@@ -80,11 +79,16 @@ void Simulation::initialState() {
     projectInitialVelocity();
 }
 
+void Simulation::buildHaloAndBoundaryFill() {
+    const SimulationState& s = *m_state;
+    m_halo = std::make_unique<HaloExchanger>(s.grid(), s.partition(), m_comm, s.layout(), kGhostWidth);
+    m_boundary = std::make_unique<BoundaryFill>(s.grid(), s.partition(), makeFaceBoundaries(m_config));
+}
+
 void Simulation::buildSolvers() {
     SimulationState& s = *m_state;
     if (!m_halo) {
-        m_halo = std::make_unique<HaloExchanger>(s.grid(), s.partition(), m_comm, s.layout(), kGhostWidth);
-        m_boundary = std::make_unique<BoundaryFill>(s.grid(), s.partition(), makeFaceBoundaries(m_config));
+        buildHaloAndBoundaryFill();
     }
     m_poisson = makePoissonSolver(m_config.poisson, s.grid(), s.partition(), m_comm, *m_halo, *m_boundary);
     const auto& g = m_config.fluid.gravity;

@@ -142,6 +142,8 @@ public:
     std::vector<double> wallShear() const;
 
 private:
+    // The halo plan and the boundary fill for the state's current partition.
+    void buildHaloAndBoundaryFill();
     // The halo plan and boundary fill (when absent), Poisson, fluid and
     // solid objects for the state's current partition, and the step's
     // pipeline over them; touches no field.

@@ -131,9 +131,9 @@ Quality quality(const CubeGrid& grid, const std::vector<long long>& weight, int 
 // The step-time model used to choose between partitions when a second
 // weight (particles) is given: the stages of each kind of work are separated
 // by halo exchanges, so a step costs the heaviest part's first weight plus
-// the heaviest part's second weight. One particle counts as much as one cell
-// (B1 measured 0.20 us per cell-step in the fluid stages and 0.22 us per
-// particle-step in the solid stages).
+// the heaviest part's second weight. One particle counts as much as one cell:
+// benchmark B1's cell-step of the fluid stages and particle-step of the solid
+// stages are close (docs/benchmarks.md, the partition weights).
 long long stepCost(const std::vector<long long>& first, const std::vector<long long>& second, int numParts,
                    const std::vector<int>& owner) {
     return maxLoad(first, numParts, owner) + maxLoad(second, numParts, owner);

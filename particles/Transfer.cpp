@@ -339,10 +339,6 @@ void ParticleColumns::addStress(int component) {
     addComponent([&](int l) { return m_particles->set(l).sigma(component); });
 }
 
-void ParticleColumns::addDefGrad(int component) {
-    addComponent([&](int l) { return m_particles->set(l).defGrad(component); });
-}
-
 void ParticleColumns::addValues(const ParticleValues& values, int comp) {
     if (values.numSets() != m_numSets || comp < 0 || comp >= values.numComponents()) {
         throw InternalError("ParticleColumns::addValues: values do not fit this container");

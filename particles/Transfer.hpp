@@ -145,7 +145,6 @@ public:
     void addPositions(int count);
     void addReferenceMap(int count);
     void addStress(int component);  // one StressComponent
-    void addDefGrad(int component); // one ParticleSet::defGradIndex
     // Component `comp` of per-particle results of the same container.
     void addValues(const ParticleValues& values, int comp);
 

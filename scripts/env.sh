@@ -20,10 +20,9 @@ if [ "$(id -u)" -eq 0 ]; then
 fi
 # Waiting ranks: Open MPI yields the core by itself when a node is
 # oversubscribed (more ranks than cores, --oversubscribe) and spins otherwise.
-# Forcing the yield for every job (as this file did) puts a sched_yield
-# system call into every poll of every halo exchange: B1 at 2 ranks on
-# 2 cores ran 7 % (16^2 cubes) and 13 % (64^2 cubes) slower, medians of 5
-# interleaved pairs (docs/benchmarks.md).
+# Forcing the yield for every job puts a sched_yield system call into every
+# poll of every halo exchange, which makes B1 at 2 ranks on 2 cores slower
+# (docs/benchmarks.md has the interleaved A/B).
 
 # mpirun flags for N ranks: --oversubscribe only when N exceeds the cores.
 cubefsi_mpirun_flags() {

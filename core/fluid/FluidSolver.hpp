@@ -103,8 +103,6 @@ public:
 
     // max over cells of |div U_f| (collective).
     double maxFaceDivergence() const;
-    // The Poisson right-hand side of the last step: div U*_f / dt.
-    const Field& poissonRhs() const { return m_poissonRhs; }
 
     // Wall seconds this rank spent in the implicit viscous solves
     // (crank_nicolson; part of the predictor).

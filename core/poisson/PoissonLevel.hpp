@@ -116,8 +116,6 @@ public:
     // Local. max over this rank's cells of sum_f coupling_f / diagonal_c, the
     // contraction of the Jacobi iteration (finalised coefficients).
     double maxJacobiContraction() const;
-    // Parity of the global index of cell (0, 0, 0) of a local cube.
-    int originParity(int localCube) const { return m_parity[static_cast<std::size_t>(localCube)]; }
 
 private:
     void checkLayout(const Field& f, const char* what) const;

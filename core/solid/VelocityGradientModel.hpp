@@ -46,16 +46,13 @@ public:
     // The particles must be those of the last sampleGradient().
     void advance(double dt, const Ab2Weights& ab2);
 
-    // L at the cells of the last sample, row-major dim x dim (L_ab = d u_a / d x_b).
-    const Field& cellGradient() const { return m_cellGradient; }
-
 private:
     SimulationState& m_state;
     HaloExchanger& m_halo;
     BoundaryFill& m_boundary;
     const ParticleTransfer& m_transfer;
     int m_dim;
-    Field m_cellGradient;
+    Field m_cellGradient; // L at the cells of the last sample, row-major dim x dim (L_ab = d u_a / d x_b)
     ParticleValues m_particleGradient; // dim x dim per particle, row-major
 };
 
