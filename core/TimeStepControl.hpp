@@ -18,7 +18,7 @@
 //     dissipative only on compressive modes (E = mu grad div - the implicit
 //     part's extra normal term), which the projection removes, and on
 //     solenoidal modes it is anti-dissipative by at most half the implicit
-//     part: unconditionally stable (tests/fluid/test_viscous_limit checks
+//     part: unconditionally stable (tests/core/test_viscous_limit checks
 //     it far beyond rho h^2 / ((d-1) mu)). What remains explicit is
 //     grad(mu) . d_m u, whose symbol scales with the viscosity jump across
 //     a face over h^2; the bound takes the constant-mu analysis of E with
