@@ -9,6 +9,7 @@
 #include "cube/Partition.hpp"
 #include "particles/ParticleContainer.hpp"
 #include "particles/Seeding.hpp"
+#include "tests/support/Hash.hpp"
 
 #include <mpi.h>
 
@@ -19,14 +20,6 @@
 #include <vector>
 
 namespace cubefsi::test {
-
-// splitmix64 finaliser.
-inline std::uint64_t mix(std::uint64_t x) {
-    x += 0x9E3779B97F4A7C15ull;
-    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-    return x ^ (x >> 31);
-}
 
 // Uniform in [-1, 1), a function of (id, step, axis) only.
 inline Real symmetricRandom(GlobalId id, int step, int axis) {
