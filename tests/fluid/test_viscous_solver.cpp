@@ -8,6 +8,7 @@
 #include "core/fluid/ViscousSolver.hpp"
 #include "core/base/Comm.hpp"
 #include "cube/BoundaryFill.hpp"
+#include "cube/CellLoops.hpp"
 #include "cube/HaloExchanger.hpp"
 #include "cube/Partition.hpp"
 #include "tests/support/SerialReference.hpp"
@@ -78,8 +79,9 @@ struct Setup {
         }
         // rho and mu at the cell centres, ghosts included (as the mixture's are).
         const int g = layout.ghost;
-        for (int lc = 0; lc < part.numMyCubes(); ++lc) {
-            const Vec3 lo = grid.cubeLo(part.myCubes()[static_cast<std::size_t>(lc)]);
+        forEachOwnedCube(grid, part, [&](const OwnedCube& cube) {
+            const int lc = cube.local;
+            const Vec3& lo = cube.lo;
             for (int k = -layout.gz(); k < layout.nz() + layout.gz(); ++k) {
                 for (int j = -g; j < n + g; ++j) {
                     for (int i = -g; i < n + g; ++i) {
@@ -92,7 +94,7 @@ struct Setup {
                     }
                 }
             }
-        }
+        });
         u.fill(0.0);
         halo.exchange(u);
         fill.fillVector(u);
@@ -116,8 +118,9 @@ struct Setup {
     double maxError() const {
         double worst = 0.0;
         const int n = layout.n;
-        for (int lc = 0; lc < part.numMyCubes(); ++lc) {
-            const Vec3 lo = grid.cubeLo(part.myCubes()[static_cast<std::size_t>(lc)]);
+        forEachOwnedCube(grid, part, [&](const OwnedCube& cube) {
+            const int lc = cube.local;
+            const Vec3& lo = cube.lo;
             for (int k = 0; k < layout.nz(); ++k) {
                 for (int j = 0; j < n; ++j) {
                     for (int i = 0; i < n; ++i) {
@@ -128,7 +131,7 @@ struct Setup {
                     }
                 }
             }
-        }
+        });
         return comm.max(worst);
     }
 
@@ -137,18 +140,18 @@ struct Setup {
         const CubeLayout& L = layout;
         const std::size_t perCube = static_cast<std::size_t>(L.n) * L.n * L.nz() * L.dim;
         std::vector<double> local(perCube * static_cast<std::size_t>(grid.numCubes()), 0.0);
-        for (int lc = 0; lc < part.numMyCubes(); ++lc) {
-            std::size_t at = perCube * static_cast<std::size_t>(part.myCubes()[static_cast<std::size_t>(lc)]);
+        forEachOwnedCube(grid, part, [&](const OwnedCube& cube) {
+            std::size_t at = perCube * static_cast<std::size_t>(cube.id);
             for (int m = 0; m < L.dim; ++m) {
                 for (int k = 0; k < L.nz(); ++k) {
                     for (int j = 0; j < L.n; ++j) {
                         for (int i = 0; i < L.n; ++i) {
-                            local[at++] = u.view(lc, m)(i, j, k);
+                            local[at++] = u.view(cube.local, m)(i, j, k);
                         }
                     }
                 }
             }
-        }
+        });
         std::vector<double> global(local.size());
         MPI_Allreduce(local.data(), global.data(), static_cast<int>(local.size()), MPI_DOUBLE, MPI_SUM,
                       comm.raw());

@@ -45,7 +45,7 @@ TEST_CASE("Poisson: transfers reproduce linear functions", "[poisson]") {
         restrictAverage(fine, back);
         double errP = 0.0;
         double errR = 0.0;
-        const ConstFieldView f = static_cast<const Field&>(fine).view(0);
+        const ConstFieldView f = fine.cview(0);
         // The first ghost layer of fine too (prolongAdd writes it).
         for (int k = -gz; k < (dim == 3 ? 2 * nc : 1) + gz; ++k) {
             for (int j = -1; j <= 2 * nc; ++j) {
@@ -113,7 +113,7 @@ TEST_CASE("Poisson: coarse face coefficients are the mean of the fine faces they
         coarse.setRawFromFiner(fine);
         long long bad = 0;
         for (int lc = 0; lc < fineSet.part.numMyCubes(); ++lc) {
-            const ConstFieldView rho = static_cast<const Field&>(fineSet.rho).view(lc);
+            const ConstFieldView rho = fineSet.rho.cview(lc);
             for (int a = 0; a < dim; ++a) {
                 const ConstFieldView cc = coarse.coupling().view(lc, a);
                 int hi[3] = {2, 2, dim == 3 ? 2 : 1};

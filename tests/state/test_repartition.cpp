@@ -7,6 +7,7 @@
 // scalars stay; CubeRedistribution counts the cubes that changed owner.
 #include "core/state/SimulationState.hpp"
 #include "core/base/Comm.hpp"
+#include "cube/CellLoops.hpp"
 #include "cube/CubeRedistribution.hpp"
 #include "cube/Partition.hpp"
 
@@ -56,13 +57,13 @@ void fill(SimulationState& s) {
     for (std::size_t f = 0; f < fields.size(); ++f) {
         Field& field = *fields[f];
         const std::size_t words = static_cast<std::size_t>(field.numComponents()) * field.layout().blockSize();
-        for (int l = 0; l < s.partition().numMyCubes(); ++l) {
-            const auto cube = static_cast<std::uint64_t>(s.partition().myCubes()[static_cast<std::size_t>(l)]);
-            Real* block = field.block(l);
+        forEachOwnedCube(s.grid(), s.partition(), [&](const OwnedCube& owned) {
+            const auto cube = static_cast<std::uint64_t>(owned.id);
+            Real* block = field.block(owned.local);
             for (std::size_t k = 0; k < words; ++k) {
                 block[k] = label(f, cube, k);
             }
-        }
+        });
     }
     for (int l = 0; l < s.particles.numSets(); ++l) {
         const int cube = s.particles.cube(l);
@@ -83,14 +84,14 @@ long long mismatches(const SimulationState& s) {
             field.data().size() != words * static_cast<std::size_t>(s.partition().numMyCubes())) {
             return bad + 1;
         }
-        for (int l = 0; l < s.partition().numMyCubes(); ++l) {
-            const auto cube = static_cast<std::uint64_t>(s.partition().myCubes()[static_cast<std::size_t>(l)]);
-            const Real* block = field.block(l);
+        forEachOwnedCube(s.grid(), s.partition(), [&](const OwnedCube& owned) {
+            const auto cube = static_cast<std::uint64_t>(owned.id);
+            const Real* block = field.block(owned.local);
             for (std::size_t k = 0; k < words; ++k) {
                 const Real expected = label(f, cube, k);
                 bad += std::memcmp(&block[k], &expected, sizeof(Real)) != 0 ? 1 : 0;
             }
-        }
+        });
     }
     if (!s.particles.matches(s.partition())) {
         return bad + 1;

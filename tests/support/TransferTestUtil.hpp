@@ -7,6 +7,7 @@
 #pragma once
 
 #include "core/base/Comm.hpp"
+#include "cube/CellLoops.hpp"
 #include "cube/HaloExchanger.hpp"
 #include "cube/Partition.hpp"
 #include "particles/Seeding.hpp"
@@ -250,11 +251,10 @@ inline std::vector<Real> gatherOwned(const Field& field, const CubeGrid& grid, c
     const Int3 e = globalExtent(grid, faceAxis);
     std::vector<long long> idx;
     std::vector<Real> val;
-    for (int l = 0; l < part.numMyCubes(); ++l) {
-        const int cube = part.myCubes()[static_cast<std::size_t>(l)];
-        const Int3 origin = grid.cellOrigin(cube);
+    forEachOwnedCube(grid, part, [&](const OwnedCube& cube) {
+        const Int3 origin = grid.cellOrigin(cube.id);
         int hi[3] = {n, n, layout.nz()};
-        if (faceAxis >= 0 && grid.isBoundaryFace(cube, 2 * faceAxis + 1)) {
+        if (faceAxis >= 0 && cube.isBoundaryFace(2 * faceAxis + 1)) {
             hi[faceAxis] = n + 1;
         }
         for (int k = 0; k < hi[2]; ++k) {
@@ -263,12 +263,12 @@ inline std::vector<Real> gatherOwned(const Field& field, const CubeGrid& grid, c
                     idx.push_back(static_cast<long long>(
                         globalIndex(e, Int3{origin[0] + i, origin[1] + j, origin[2] + k})));
                     for (int c = 0; c < ncomp; ++c) {
-                        val.push_back(field.view(l, c)(i, j, k));
+                        val.push_back(field.view(cube.local, c)(i, j, k));
                     }
                 }
             }
         }
-    }
+    });
     const std::vector<long long> allIdx = test::allGatherv(idx, MPI_LONG_LONG, comm);
     const std::vector<Real> allVal = test::allGatherv(val, MPI_DOUBLE, comm);
     const std::size_t nodes = static_cast<std::size_t>(e[0]) * e[1] * e[2];
