@@ -75,7 +75,7 @@ TEST_CASE("Poisson: multigrid V-cycles to 1e-8 stay bounded under refinement in 
         INFO((d == DensityKind::Constant ? "constant rho" : "rho ratio 1000")
              << ": " << list(counts));
         CHECK(spread(counts) <= 3);
-        CHECK(*std::max_element(counts.begin(), counts.end()) <= 10); // #6's B4 target
+        CHECK(*std::max_element(counts.begin(), counts.end()) <= 10); // benchmark B4's target (docs/benchmarks.md)
     }
 }
 
@@ -89,7 +89,7 @@ TEST_CASE("Poisson: multigrid V-cycles to 1e-8 stay bounded under refinement in 
         INFO((d == DensityKind::Constant ? "constant rho" : "rho ratio 1000")
              << ": " << list(counts));
         CHECK(spread(counts) <= 3);
-        CHECK(*std::max_element(counts.begin(), counts.end()) <= 10); // #6's B4 target
+        CHECK(*std::max_element(counts.begin(), counts.end()) <= 10); // benchmark B4's target (docs/benchmarks.md)
     }
 }
 
