@@ -74,7 +74,7 @@ std::string describeShape(const ShapeConfig& s, int dim) {
     switch (s.kind) {
     case ShapeKind::Circle:
     case ShapeKind::Sphere:
-        return std::string(s.kind == ShapeKind::Circle ? "circle" : "sphere") + " at " + point(s.center, dim) +
+        return std::string(enumName(kShapeKindNames, s.kind)) + " at " + point(s.center, dim) +
                ", radius " + formatNumber(s.radius);
     case ShapeKind::Rectangle:
     case ShapeKind::Box:

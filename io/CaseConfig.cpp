@@ -20,38 +20,7 @@ namespace cubefsi {
 namespace {
 
 const char* const kAxisNames[3] = {"x", "y", "z"};
-
-const char* shapeKindName(ShapeKind k) {
-    switch (k) {
-    case ShapeKind::Circle:
-        return "circle";
-    case ShapeKind::Sphere:
-        return "sphere";
-    case ShapeKind::Rectangle:
-        return "rectangle";
-    case ShapeKind::Box:
-        return "box";
-    case ShapeKind::Slab:
-        return "slab";
-    case ShapeKind::Union:
-        return "union";
-    case ShapeKind::Difference:
-        return "difference";
-    }
-    return "?";
-}
-
-const char* solverName(PoissonSolverKind k) {
-    switch (k) {
-    case PoissonSolverKind::RbSor:
-        return "rbsor";
-    case PoissonSolverKind::Multigrid:
-        return "multigrid";
-    case PoissonSolverKind::MgCg:
-        return "mgcg";
-    }
-    return "?";
-}
+constexpr EnumName<int> kAxisChoices[] = {{0, "x"}, {1, "y"}, {2, "z"}}; // a slab's axis
 
 const std::vector<std::string>& outputFieldNames() {
     static const std::vector<std::string> names{"velocity",        "pressure",   "density",
@@ -136,19 +105,13 @@ void readFluid(NodeReader& r, FluidConfig& f, int dim) {
     r.get("density", f.density, Range::greaterThan(0.0));
     r.require("viscosity", f.viscosity, Range::atLeast(0.0));
     r.getVector("gravity", f.gravity, dim, 0.0);
-    r.getEnum("viscous_time_integration", f.viscousIntegration,
-              {{"explicit", ViscousIntegration::Explicit}, {"crank_nicolson", ViscousIntegration::CrankNicolson}});
+    r.getEnum("viscous_time_integration", f.viscousIntegration, kViscousIntegrationNames);
     r.get("viscous_tolerance", f.viscousTolerance, Range::open(0.0, 1.0));
     r.finish();
 }
 
 void readFace(NodeReader& r, FaceConfig& f, int face, int dim) {
-    r.requireEnum("type", f.type,
-                  {{"wall", FaceType::Wall},
-                   {"slip", FaceType::Slip},
-                   {"periodic", FaceType::Periodic},
-                   {"inflow", FaceType::Inflow},
-                   {"outflow", FaceType::Outflow}});
+    r.requireEnum("type", f.type, kFaceTypeNames);
     bool hasVelocity = r.getVector("velocity", f.velocity, dim, 0.0);
     std::string profile = "constant";
     const bool hasProfile = r.get("profile", profile);
@@ -229,18 +192,13 @@ void checkBoxCorners(NodeReader& r, const ShapeConfig& s, int dim) {
     }
 }
 
-const std::initializer_list<Choice<ShapeKind>> kShapeChoices = {
-    {"circle", ShapeKind::Circle}, {"sphere", ShapeKind::Sphere}, {"rectangle", ShapeKind::Rectangle},
-    {"box", ShapeKind::Box},       {"slab", ShapeKind::Slab},     {"union", ShapeKind::Union},
-    {"difference", ShapeKind::Difference}};
-
 void readShapeOfKind(NodeReader& r, ShapeConfig& s, int dim);
 
 void readShape(NodeReader& r, ShapeConfig& s, int dim) {
-    r.requireEnum("type", s.kind, kShapeChoices);
+    r.requireEnum("type", s.kind, kShapeKindNames);
     if (r.recording()) {
         // The keys of every type, each marked with the types that take it.
-        for (const Choice<ShapeKind>& choice : kShapeChoices) {
+        for (const EnumName<ShapeKind>& choice : kShapeKindNames) {
             r.recordOnlyWhen("type", choice.name);
             ShapeConfig variant;
             variant.kind = choice.value;
@@ -255,7 +213,7 @@ void readShape(NodeReader& r, ShapeConfig& s, int dim) {
 void readShapeOfKind(NodeReader& r, ShapeConfig& s, int dim) {
     auto needDimension = [&](int want, const char* alternative) {
         if (dim != want && !r.recording()) {
-            r.fail("type", std::string(shapeKindName(s.kind)) + " needs dimension " + std::to_string(want) +
+            r.fail("type", std::string(enumName(kShapeKindNames, s.kind)) + " needs dimension " + std::to_string(want) +
                                " but dimension is " + std::to_string(dim) + "; use " + alternative);
         }
     };
@@ -286,7 +244,7 @@ void readShapeOfKind(NodeReader& r, ShapeConfig& s, int dim) {
         }
         break;
     case ShapeKind::Slab:
-        r.requireEnum("axis", s.axis, {{"x", 0}, {"y", 1}, {"z", 2}});
+        r.requireEnum("axis", s.axis, kAxisChoices);
         if (dim == 2 && s.axis == 2) {
             r.fail("axis", "z is not allowed when dimension is 2; allowed: x, y");
         }
@@ -339,8 +297,7 @@ std::optional<PackRequest> readPack(NodeReader& solid, const SolidConfig& s, con
     const int dim = c.domain.dimension;
     PackRequest q;
     q.dimension = dim;
-    pack->getEnum("arrangement", q.arrangement,
-                  {{"lattice", PackArrangement::Lattice}, {"random", PackArrangement::Random}});
+    pack->getEnum("arrangement", q.arrangement, kPackArrangementNames);
     std::array<double, 3> lo = c.domain.lo, hi = c.domain.hi;
     if (std::optional<NodeReader> region = pack->section("region")) {
         region->requireVector("lo", lo, dim, 0.0);
@@ -360,7 +317,7 @@ std::optional<PackRequest> readPack(NodeReader& solid, const SolidConfig& s, con
     }
     if (s.shape.kind != ShapeKind::Circle && s.shape.kind != ShapeKind::Sphere) {
         solid.fail("pack", "packs circles (2D) or spheres (3D) only; the shape is a " +
-                               std::string(shapeKindName(s.shape.kind)));
+                               std::string(enumName(kShapeKindNames, s.shape.kind)));
     }
     if (byCount == byFraction) {
         pack->fail(byCount ? "volume_fraction" : "count", "give exactly one of count and volume_fraction");
@@ -497,33 +454,15 @@ void readTime(NodeReader& r, TimeConfig& t) {
     }
 }
 
-const char* initialVelocityName(InitialVelocity v) {
-    switch (v) {
-    case InitialVelocity::TaylorGreen:
-        return "taylor_green";
-    case InitialVelocity::EthierSteinman:
-        return "ethier_steinman";
-    case InitialVelocity::Rest:
-        break;
-    }
-    return "rest";
-}
-
 void readInitial(NodeReader& r, InitialConfig& c) {
-    r.getEnum("velocity", c.velocity,
-              {{"rest", InitialVelocity::Rest},
-               {"taylor_green", InitialVelocity::TaylorGreen},
-               {"ethier_steinman", InitialVelocity::EthierSteinman}});
+    r.getEnum("velocity", c.velocity, kInitialVelocityNames);
     r.get("amplitude", c.amplitude);
     r.get("wavenumber", c.wavenumber, Range::greaterThan(0.0));
     r.finish();
 }
 
 void readPoisson(NodeReader& r, PoissonConfig& p) {
-    r.getEnum("solver", p.solver,
-              {{"rbsor", PoissonSolverKind::RbSor},
-               {"multigrid", PoissonSolverKind::Multigrid},
-               {"mgcg", PoissonSolverKind::MgCg}});
+    r.getEnum("solver", p.solver, kPoissonSolverKindNames);
     r.get("tolerance", p.tolerance, Range::open(0.0, 1.0));
     r.get("max_iterations", p.maxIterations, Range::greaterThan(0));
     // 0 selects the optimal omega automatically; SOR diverges for omega >= 2.
@@ -632,27 +571,19 @@ void readCase(NodeReader& r, CaseConfig& c) {
     }
     readSolids(r, c);
     if (std::optional<NodeReader> s = r.section("solid_model")) {
-        s->getEnum("particle_velocity", c.solidModel.particleVelocity,
-                   {{"face", ParticleVelocity::Face},
-                    {"cell", ParticleVelocity::Cell},
-                    {"solid_face", ParticleVelocity::SolidFace}});
+        s->getEnum("particle_velocity", c.solidModel.particleVelocity, kParticleVelocityNames);
         s->get("artificial_viscosity", c.solidModel.artificialViscosity, Range::atLeast(0.0));
-        s->getEnum("volume_fraction_kernel", c.solidModel.volumeFractionKernel,
-                   {{"quadratic", VolumeFractionKernel::Quadratic}, {"tent", VolumeFractionKernel::Tent}});
-        s->getEnum("stress_transfer", c.solidModel.stressTransfer,
-                   {{"cells", StressTransfer::Cells}, {"faces", StressTransfer::Faces}});
-        s->getEnum("deformation", c.solidModel.deformation,
-                   {{"reference_map", DeformationModel::ReferenceMap},
-                    {"velocity_gradient", DeformationModel::VelocityGradient}});
-        s->getEnum("edge_differences", c.solidModel.edgeDifferences,
-                   {{"one_sided", EdgeDifferences::OneSided}, {"extend", EdgeDifferences::Extend}});
+        s->getEnum("volume_fraction_kernel", c.solidModel.volumeFractionKernel, kVolumeFractionKernelNames);
+        s->getEnum("stress_transfer", c.solidModel.stressTransfer, kStressTransferNames);
+        s->getEnum("deformation", c.solidModel.deformation, kDeformationModelNames);
+        s->getEnum("edge_differences", c.solidModel.edgeDifferences, kEdgeDifferencesNames);
         s->finish();
     }
     if (std::optional<NodeReader> s = r.section("contact")) {
         c.contact.enabled = true;
         s->get("range", c.contact.range, Range::greaterThan(0.0));
         s->get("stiffness", c.contact.stiffness, Range::greaterThan(0.0));
-        s->getEnum("walls", c.contact.walls, {{"particles", WallContact::Particles}, {"cells", WallContact::Cells}});
+        s->getEnum("walls", c.contact.walls, kWallContactNames);
         s->finish();
     }
     if (std::optional<NodeReader> s = r.section("initial")) {
@@ -803,19 +734,7 @@ const char* faceName(int face) {
 }
 
 const char* faceTypeName(FaceType t) {
-    switch (t) {
-    case FaceType::Wall:
-        return "wall";
-    case FaceType::Slip:
-        return "slip";
-    case FaceType::Periodic:
-        return "periodic";
-    case FaceType::Inflow:
-        return "inflow";
-    case FaceType::Outflow:
-        return "outflow";
-    }
-    return "?";
+    return enumName(kFaceTypeNames, t);
 }
 
 Override parseOverride(const std::string& keyEqualsValue) {
@@ -946,7 +865,7 @@ void emitVector(YAML::Emitter& e, const std::array<T, 3>& v, int dim) {
 
 void emitShape(YAML::Emitter& e, const ShapeConfig& s, int dim) {
     e << YAML::BeginMap;
-    e << YAML::Key << "type" << YAML::Value << shapeKindName(s.kind);
+    e << YAML::Key << "type" << YAML::Value << enumName(kShapeKindNames, s.kind);
     switch (s.kind) {
     case ShapeKind::Circle:
     case ShapeKind::Sphere:
@@ -1011,7 +930,7 @@ std::string toYaml(const CaseConfig& c) {
     e << YAML::Key << "gravity" << YAML::Value;
     emitVector(e, c.fluid.gravity, dim);
     e << YAML::Key << "viscous_time_integration" << YAML::Value
-      << (c.fluid.viscousIntegration == ViscousIntegration::Explicit ? "explicit" : "crank_nicolson");
+      << enumName(kViscousIntegrationNames, c.fluid.viscousIntegration);
     e << YAML::Key << "viscous_tolerance" << YAML::Value;
     emitNumber(e, c.fluid.viscousTolerance);
     e << YAML::EndMap;
@@ -1081,19 +1000,15 @@ std::string toYaml(const CaseConfig& c) {
 
     e << YAML::Key << "solid_model" << YAML::Value << YAML::BeginMap;
     e << YAML::Key << "particle_velocity" << YAML::Value
-      << (c.solidModel.particleVelocity == ParticleVelocity::Face
-              ? "face"
-              : (c.solidModel.particleVelocity == ParticleVelocity::Cell ? "cell" : "solid_face"));
+      << enumName(kParticleVelocityNames, c.solidModel.particleVelocity);
     e << YAML::Key << "artificial_viscosity" << YAML::Value;
     emitNumber(e, c.solidModel.artificialViscosity);
     e << YAML::Key << "volume_fraction_kernel" << YAML::Value
-      << (c.solidModel.volumeFractionKernel == VolumeFractionKernel::Quadratic ? "quadratic" : "tent");
-    e << YAML::Key << "stress_transfer" << YAML::Value
-      << (c.solidModel.stressTransfer == StressTransfer::Cells ? "cells" : "faces");
-    e << YAML::Key << "deformation" << YAML::Value
-      << (c.solidModel.deformation == DeformationModel::ReferenceMap ? "reference_map" : "velocity_gradient");
+      << enumName(kVolumeFractionKernelNames, c.solidModel.volumeFractionKernel);
+    e << YAML::Key << "stress_transfer" << YAML::Value << enumName(kStressTransferNames, c.solidModel.stressTransfer);
+    e << YAML::Key << "deformation" << YAML::Value << enumName(kDeformationModelNames, c.solidModel.deformation);
     e << YAML::Key << "edge_differences" << YAML::Value
-      << (c.solidModel.edgeDifferences == EdgeDifferences::OneSided ? "one_sided" : "extend");
+      << enumName(kEdgeDifferencesNames, c.solidModel.edgeDifferences);
     e << YAML::EndMap;
 
     if (c.contact.enabled) {
@@ -1102,12 +1017,12 @@ std::string toYaml(const CaseConfig& c) {
         emitNumber(e, c.contact.range);
         e << YAML::Key << "stiffness" << YAML::Value;
         emitNumber(e, c.contact.stiffness);
-        e << YAML::Key << "walls" << YAML::Value << (c.contact.walls == WallContact::Particles ? "particles" : "cells");
+        e << YAML::Key << "walls" << YAML::Value << enumName(kWallContactNames, c.contact.walls);
         e << YAML::EndMap;
     }
 
     e << YAML::Key << "initial" << YAML::Value << YAML::BeginMap;
-    e << YAML::Key << "velocity" << YAML::Value << initialVelocityName(c.initial.velocity);
+    e << YAML::Key << "velocity" << YAML::Value << enumName(kInitialVelocityNames, c.initial.velocity);
     e << YAML::Key << "amplitude" << YAML::Value;
     emitNumber(e, c.initial.amplitude);
     e << YAML::Key << "wavenumber" << YAML::Value;
@@ -1115,7 +1030,7 @@ std::string toYaml(const CaseConfig& c) {
     e << YAML::EndMap;
 
     e << YAML::Key << "poisson" << YAML::Value << YAML::BeginMap;
-    e << YAML::Key << "solver" << YAML::Value << solverName(c.poisson.solver);
+    e << YAML::Key << "solver" << YAML::Value << enumName(kPoissonSolverKindNames, c.poisson.solver);
     e << YAML::Key << "tolerance" << YAML::Value;
     emitNumber(e, c.poisson.tolerance);
     e << YAML::Key << "max_iterations" << YAML::Value << c.poisson.maxIterations;

@@ -13,10 +13,11 @@
 //   <source>: --set <key.path>: <what is wrong>; <what is allowed>
 #pragma once
 
+#include "core/base/EnumNames.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <array>
-#include <initializer_list>
 #include <limits>
 #include <optional>
 #include <string>
@@ -60,12 +61,6 @@ struct Range {
     bool contains(double v) const;
     bool unbounded() const { return !lo && !hi; }
     std::string describe() const; // ">= 0", "> 0", "in (0, 1]"
-};
-
-template <class E>
-struct Choice {
-    const char* name;
-    E value;
 };
 
 // Shortest text that reads back to exactly the same double.
@@ -188,10 +183,11 @@ public:
     template <class T>
     void require(const std::string& key, T& out, const Range& range = Range::any());
 
-    template <class E>
-    bool getEnum(const std::string& key, E& out, std::initializer_list<Choice<E>> choices);
-    template <class E>
-    void requireEnum(const std::string& key, E& out, std::initializer_list<Choice<E>> choices);
+    // A name of `names` (core/base/EnumNames.hpp), allowed in their order.
+    template <class E, std::size_t N>
+    bool getEnum(const std::string& key, E& out, const EnumName<E> (&names)[N]);
+    template <class E, std::size_t N>
+    void requireEnum(const std::string& key, E& out, const EnumName<E> (&names)[N]);
 
     // A list of `dimension` entries (x, y[, z]). In 2D a third entry is also
     // accepted: it must equal `zIn2d` unless `ignoreZIn2d`; out[2] = zIn2d in 2D.
@@ -362,53 +358,39 @@ void NodeReader::require(const std::string& key, T& out, const Range& range) {
     }
 }
 
-template <class E>
-bool NodeReader::getEnum(const std::string& key, E& out, std::initializer_list<Choice<E>> choices) {
+template <class E, std::size_t N>
+bool NodeReader::getEnum(const std::string& key, E& out, const EnumName<E> (&names)[N]) {
     if (recording()) {
-        std::vector<std::string> names;
-        std::string current;
-        for (const Choice<E>& c : choices) {
-            names.push_back(c.name);
-            if (c.value == out) {
-                current = c.name;
+        std::string current; // none when `out` has no name (a placeholder default)
+        for (const EnumName<E>& n : names) {
+            if (n.value == out) {
+                current = n.name;
             }
         }
-        record(key, "name", current, joinNames(names), false);
+        record(key, "name", current, joinedEnumNames(names), false);
         return false;
     }
     std::string text;
     if (!get(key, text)) {
         return false;
     }
-    std::vector<std::string> names;
-    for (const Choice<E>& c : choices) {
-        if (text == c.name) {
-            out = c.value;
-            return true;
-        }
-        names.push_back(c.name);
+    if (const std::optional<E> value = enumValue(names, text)) {
+        out = *value;
+        return true;
     }
-    std::string hint = suggest(text, names);
+    std::string hint = suggest(text, enumNameList(names));
     fail(key, "unknown value '" + text + "'" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
-                  "; allowed: " + joinNames(names));
+                  "; allowed: " + joinedEnumNames(names));
 }
 
-template <class E>
-void NodeReader::requireEnum(const std::string& key, E& out, std::initializer_list<Choice<E>> choices) {
+template <class E, std::size_t N>
+void NodeReader::requireEnum(const std::string& key, E& out, const EnumName<E> (&names)[N]) {
     if (recording()) {
-        std::vector<std::string> names;
-        for (const Choice<E>& c : choices) {
-            names.push_back(c.name);
-        }
-        record(key, "name", "", joinNames(names), true);
+        record(key, "name", "", joinedEnumNames(names), true);
         return;
     }
-    if (!getEnum(key, out, choices)) {
-        std::vector<std::string> names;
-        for (const Choice<E>& c : choices) {
-            names.push_back(c.name);
-        }
-        failMissing(key, "allowed: " + joinNames(names));
+    if (!getEnum(key, out, names)) {
+        failMissing(key, "allowed: " + joinedEnumNames(names));
     }
 }
 

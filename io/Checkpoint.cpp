@@ -48,12 +48,8 @@ struct FileHeader {
     int hasRhsHistory = 0;
     // solid_model.deformation of the run that wrote it (absent in files of
     // before the velocity-gradient model: those are reference_map).
-    std::string deformation = "reference_map";
+    std::string deformation = enumName(kDeformationModelNames, DeformationModel::ReferenceMap);
 };
-
-const char* deformationName(DeformationModel model) {
-    return model == DeformationModel::VelocityGradient ? "velocity_gradient" : "reference_map";
-}
 
 // Reads the header of an open file; returns an error text ("" when fine).
 std::string readHeader(hid_t file, const std::string& path, FileHeader& h) {
@@ -108,9 +104,10 @@ std::string checkMatchesCase(const FileHeader& h, const CaseConfig& c, const std
         return "'" + path + "' is from another case: it holds " + std::to_string(h.bodies) +
                " solid bodies, the case has " + std::to_string(c.solids.size());
     }
-    if (h.bodies > 0 && h.deformation != deformationName(c.solidModel.deformation)) {
+    const std::string deformation = enumName(kDeformationModelNames, c.solidModel.deformation);
+    if (h.bodies > 0 && h.deformation != deformation) {
         return "'" + path + "' was written by the " + h.deformation +
-               " solid model; the case's solid_model.deformation is " + deformationName(c.solidModel.deformation) +
+               " solid model; the case's solid_model.deformation is " + deformation +
                " (the particles' state differs; restart with the same model)";
     }
     return "";
@@ -143,7 +140,7 @@ void writeHeader(hid_t root, const SimulationState& state, const CaseConfig& con
     writeAttribute(root, "dt_prev", state.dtPrev);
     writeAttribute(root, "particle_dt_prev", state.particleDtPrev);
     writeAttribute(root, "has_rhs_history", state.hasRhsHistory ? 1 : 0);
-    writeStringAttribute(root, "deformation_model", deformationName(config.solidModel.deformation));
+    writeStringAttribute(root, "deformation_model", enumName(kDeformationModelNames, config.solidModel.deformation));
     writeAttribute(root, "ranks", comm.size());
     writeAttribute(root, "dimension", config.domain.dimension);
     writeAttribute(root, "cells_per_cube", config.mesh.cellsPerCube);

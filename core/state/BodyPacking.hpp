@@ -6,6 +6,7 @@
 // and rank. Pure; throws InputError naming what cannot be met.
 #pragma once
 
+#include "core/base/EnumNames.hpp"
 #include "core/base/Types.hpp"
 
 #include <cstdint>
@@ -14,6 +15,8 @@
 namespace cubefsi {
 
 enum class PackArrangement { Lattice, Random };
+inline constexpr EnumName<PackArrangement> kPackArrangementNames[] = {{PackArrangement::Lattice, "lattice"},
+                                                                       {PackArrangement::Random, "random"}};
 
 struct PackRequest {
     PackArrangement arrangement = PackArrangement::Lattice;

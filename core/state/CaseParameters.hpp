@@ -1,8 +1,11 @@
 // CaseParameters: the typed parameters of a case, as plain structs with
 // defaults. io/CaseConfig parses and validates YAML into them; the solver
 // layers read them. No behaviour beyond trivial derived values lives here.
+// Each enum that YAML names has its table of names beside it
+// (core/base/EnumNames.hpp), the one place those names are spelled.
 #pragma once
 
+#include "core/base/EnumNames.hpp"
 #include "cube/FaceType.hpp"
 
 #include <array>
@@ -39,6 +42,8 @@ struct MeshConfig {
 // transposed gradient's tangential derivatives AB2 (core/TimeStepControl
 // gives the bound that part keeps: none where mu is uniform).
 enum class ViscousIntegration { Explicit, CrankNicolson };
+inline constexpr EnumName<ViscousIntegration> kViscousIntegrationNames[] = {
+    {ViscousIntegration::Explicit, "explicit"}, {ViscousIntegration::CrankNicolson, "crank_nicolson"}};
 
 struct FluidConfig {
     double density = 1.0;                         // > 0
@@ -63,6 +68,10 @@ struct BoundaryConfig {
 };
 
 enum class ShapeKind { Circle, Sphere, Rectangle, Box, Slab, Union, Difference };
+inline constexpr EnumName<ShapeKind> kShapeKindNames[] = {
+    {ShapeKind::Circle, "circle"}, {ShapeKind::Sphere, "sphere"}, {ShapeKind::Rectangle, "rectangle"},
+    {ShapeKind::Box, "box"},       {ShapeKind::Slab, "slab"},     {ShapeKind::Union, "union"},
+    {ShapeKind::Difference, "difference"}};
 struct ShapeConfig {
     ShapeKind kind = ShapeKind::Circle;
     std::array<double, 3> center{0.0, 0.0, 0.0}; // circle / sphere
@@ -88,19 +97,27 @@ struct MaterialConfig {
 // is `face` with each face's weight scaled by its solid fraction, so that
 // a surface particle moves with the solid side of its stencil.
 enum class ParticleVelocity { Face, Cell, SolidFace };
+inline constexpr EnumName<ParticleVelocity> kParticleVelocityNames[] = {
+    {ParticleVelocity::Face, "face"}, {ParticleVelocity::Cell, "cell"}, {ParticleVelocity::SolidFace, "solid_face"}};
 
 // Where F cannot be differenced centrally at a body's edge (key
 // solid_model.edge_differences): `one_sided` differences there, `extend`
 // leaves those cells to the extension from the interior.
 enum class EdgeDifferences { OneSided, Extend };
+inline constexpr EnumName<EdgeDifferences> kEdgeDifferencesNames[] = {{EdgeDifferences::OneSided, "one_sided"},
+                                                                       {EdgeDifferences::Extend, "extend"}};
 
 // Where a body's wall contact is evaluated (key contact.walls): at its
 // particles, or at the cell rows along the wall from its volume fraction.
 enum class WallContact { Particles, Cells };
+inline constexpr EnumName<WallContact> kWallContactNames[] = {{WallContact::Particles, "particles"},
+                                                               {WallContact::Cells, "cells"}};
 
 // Kernel of the volume-fraction deposit (key solid_model.volume_fraction_kernel):
 // the quadratic B-spline (default) or the tent of the other transfers.
 enum class VolumeFractionKernel { Quadratic, Tent };
+inline constexpr EnumName<VolumeFractionKernel> kVolumeFractionKernelNames[] = {
+    {VolumeFractionKernel::Quadratic, "quadratic"}, {VolumeFractionKernel::Tent, "tent"}};
 
 // How the particles' stress reaches the faces (key solid_model.stress_transfer):
 // `cells` (default) deposits it to the cell centres (normalised inside the
@@ -110,6 +127,8 @@ enum class VolumeFractionKernel { Quadratic, Tent };
 // `cells` conserves the discrete energy far better (S4) and gives S1 its
 // order and S3 a run with the default damping (docs/method.md, "The solid").
 enum class StressTransfer { Cells, Faces };
+inline constexpr EnumName<StressTransfer> kStressTransferNames[] = {{StressTransfer::Cells, "cells"},
+                                                                     {StressTransfer::Faces, "faces"}};
 
 // What the particles' stress is computed from (key solid_model.deformation):
 // `reference_map` (default, the method of docs/method.md) differentiates the
@@ -118,6 +137,8 @@ enum class StressTransfer { Cells, Faces };
 // method improves on) carries B on each particle and advances
 // dB/dt = L B + B L^T with L = grad u interpolated from the mesh.
 enum class DeformationModel { ReferenceMap, VelocityGradient };
+inline constexpr EnumName<DeformationModel> kDeformationModelNames[] = {
+    {DeformationModel::ReferenceMap, "reference_map"}, {DeformationModel::VelocityGradient, "velocity_gradient"}};
 
 struct SolidConfig {
     std::string name;                             // default "solid<index>"
@@ -132,6 +153,10 @@ struct SolidConfig {
 //   taylor_green     u = -A cos(kx) sin(ky), v = A sin(kx) cos(ky)  (F1)
 //   ethier_steinman  the 3D Beltrami flow of F2 with a = A, d = k
 enum class InitialVelocity { Rest, TaylorGreen, EthierSteinman };
+inline constexpr EnumName<InitialVelocity> kInitialVelocityNames[] = {
+    {InitialVelocity::Rest, "rest"},
+    {InitialVelocity::TaylorGreen, "taylor_green"},
+    {InitialVelocity::EthierSteinman, "ethier_steinman"}};
 struct InitialConfig {
     InitialVelocity velocity = InitialVelocity::Rest;
     double amplitude = 1.0;  // A (taylor_green) or a (ethier_steinman)
@@ -139,6 +164,7 @@ struct InitialConfig {
     bool operator==(const InitialConfig&) const = default;
 };
 
+// Not named in YAML (no table): the mode is which of time.dt and time.cfl is given.
 enum class TimeStepMode { Fixed, Cfl };
 struct TimeConfig {
     double end = 0.0;            // t_end > 0, required
@@ -152,6 +178,10 @@ struct TimeConfig {
 };
 
 enum class PoissonSolverKind { RbSor, Multigrid, MgCg };
+inline constexpr EnumName<PoissonSolverKind> kPoissonSolverKindNames[] = {
+    {PoissonSolverKind::RbSor, "rbsor"},
+    {PoissonSolverKind::Multigrid, "multigrid"},
+    {PoissonSolverKind::MgCg, "mgcg"}};
 struct PoissonConfig {
     PoissonSolverKind solver = PoissonSolverKind::Multigrid;
     double tolerance = 1e-8;   // relative residual, in (0, 1)
