@@ -19,3 +19,6 @@ set_tests_properties(paraview PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "io;par
 cubefsi_add_test(test_yaml_text SOURCES test_yaml_text.cpp LIBS cubefsi_io LABELS io faults)
 cubefsi_add_test(test_case_reference SOURCES test_case_reference.cpp LIBS cubefsi_io LABELS io docs)
 cubefsi_add_test(test_body_packing SOURCES test_body_packing.cpp LIBS cubefsi_io LABELS io)
+cubefsi_add_test(test_enum_names SOURCES test_enum_names.cpp LIBS cubefsi_io LABELS io)
+# A new enumerator must get a case in the test's exhaustive switches (and so a name).
+target_compile_options(test_enum_names PRIVATE -Werror=switch)
