@@ -429,6 +429,25 @@ void readSolids(NodeReader& root, CaseConfig& c) {
     }
 }
 
+void readSolidModel(NodeReader& r, SolidModelConfig& m) {
+    r.getEnum("particle_velocity", m.particleVelocity, kParticleVelocityNames);
+    r.get("artificial_viscosity", m.artificialViscosity, Range::atLeast(0.0));
+    r.getEnum("volume_fraction_kernel", m.volumeFractionKernel, kVolumeFractionKernelNames);
+    r.getEnum("stress_transfer", m.stressTransfer, kStressTransferNames);
+    r.getEnum("deformation", m.deformation, kDeformationModelNames);
+    r.getEnum("edge_differences", m.edgeDifferences, kEdgeDifferencesNames);
+    r.finish();
+}
+
+// The section's presence turns contact on.
+void readContact(NodeReader& r, ContactConfig& c) {
+    c.enabled = true;
+    r.get("range", c.range, Range::greaterThan(0.0));
+    r.get("stiffness", c.stiffness, Range::greaterThan(0.0));
+    r.getEnum("walls", c.walls, kWallContactNames);
+    r.finish();
+}
+
 void readTime(NodeReader& r, TimeConfig& t) {
     r.require("end", t.end, Range::greaterThan(0.0));
     bool hasDt = r.get("dt", t.dt, Range::greaterThan(0.0));
@@ -571,20 +590,10 @@ void readCase(NodeReader& r, CaseConfig& c) {
     }
     readSolids(r, c);
     if (std::optional<NodeReader> s = r.section("solid_model")) {
-        s->getEnum("particle_velocity", c.solidModel.particleVelocity, kParticleVelocityNames);
-        s->get("artificial_viscosity", c.solidModel.artificialViscosity, Range::atLeast(0.0));
-        s->getEnum("volume_fraction_kernel", c.solidModel.volumeFractionKernel, kVolumeFractionKernelNames);
-        s->getEnum("stress_transfer", c.solidModel.stressTransfer, kStressTransferNames);
-        s->getEnum("deformation", c.solidModel.deformation, kDeformationModelNames);
-        s->getEnum("edge_differences", c.solidModel.edgeDifferences, kEdgeDifferencesNames);
-        s->finish();
+        readSolidModel(*s, c.solidModel);
     }
     if (std::optional<NodeReader> s = r.section("contact")) {
-        c.contact.enabled = true;
-        s->get("range", c.contact.range, Range::greaterThan(0.0));
-        s->get("stiffness", c.contact.stiffness, Range::greaterThan(0.0));
-        s->getEnum("walls", c.contact.walls, kWallContactNames);
-        s->finish();
+        readContact(*s, c.contact);
     }
     if (std::optional<NodeReader> s = r.section("initial")) {
         readInitial(*s, c.initial);
