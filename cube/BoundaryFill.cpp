@@ -70,12 +70,12 @@ void BoundaryFill::fillProfile(Field& u, int face, int layers, bool faceCentred)
     int hi[3] = {n + g, n + g, L.nz() + L.gz()};
     lo[axis] = 0;
     hi[axis] = 1;
-    for (int cube : m_partition.myCubes()) {
-        if (!m_grid.isBoundaryFace(cube, face)) {
-            continue;
+    forEachOwnedCube(m_grid, m_partition, [&](const OwnedCube& cube) {
+        if (!cube.isBoundaryFace(face)) {
+            return;
         }
-        const int local = m_partition.localIndex(cube);
-        const Vec3 origin = m_grid.cubeLo(cube);
+        const int local = cube.local;
+        const Vec3 origin = cube.lo;
         FieldView v[3];
         for (int c = 0; c < L.dim; ++c) {
             v[c] = u.view(local, c);
@@ -104,7 +104,7 @@ void BoundaryFill::fillProfile(Field& u, int face, int layers, bool faceCentred)
                 }
             }
         });
-    }
+    });
 }
 
 void BoundaryFill::fill(Field& f, int face, int layers, const Real* sign, const Real* value,
@@ -119,11 +119,11 @@ void BoundaryFill::fill(Field& f, int face, int layers, const Real* sign, const 
     a0[axis] = 0;
     a1[axis] = 1;
     const std::ptrdiff_t stride[3] = {1, L.sy(), L.sz()};
-    for (int cube : m_partition.myCubes()) {
-        if (!m_grid.isBoundaryFace(cube, face)) {
-            continue;
+    forEachOwnedCube(m_grid, m_partition, [&](const OwnedCube& cube) {
+        if (!cube.isBoundaryFace(face)) {
+            return;
         }
-        const int local = m_partition.localIndex(cube);
+        const int local = cube.local;
         for (int c = 0; c < f.numComponents(); ++c) {
             if (c == skipComponent) {
                 continue;
@@ -149,7 +149,7 @@ void BoundaryFill::fill(Field& f, int face, int layers, const Real* sign, const 
                 }
             }
         }
-    }
+    });
 }
 
 void BoundaryFill::fillVector(Field& u, int layers) const { fillVectorRules(u, layers, false); }

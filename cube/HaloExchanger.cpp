@@ -118,7 +118,8 @@ HaloExchanger::HaloExchanger(const CubeGrid& grid, const Partition& partition, c
     const auto& offsets = grid.offsets();
     std::map<int, Peer> peers;
     std::vector<Item> local;
-    for (int recv : partition.myCubes()) {
+    forEachOwnedCube(grid, partition, [&](const OwnedCube& cube) {
+        const int recv = cube.id;
         for (std::size_t o = 0; o < offsets.size(); ++o) {
             const int src = grid.neighbour(recv, offsets[o]);
             if (src < 0) {
@@ -133,10 +134,11 @@ HaloExchanger::HaloExchanger(const CubeGrid& grid, const Partition& partition, c
                 p.recvs.push_back(item);
             }
         }
-    }
+    });
     // The cubes that need my cubes' data: recv = neighbour(src, -o) for each
     // direction o from recv to src.
-    for (int src : partition.myCubes()) {
+    forEachOwnedCube(grid, partition, [&](const OwnedCube& cube) {
+        const int src = cube.id;
         for (std::size_t o = 0; o < offsets.size(); ++o) {
             const int recv = grid.neighbour(src, -offsets[o]);
             if (recv < 0 || partition.owner(recv) == me) {
@@ -146,7 +148,7 @@ HaloExchanger::HaloExchanger(const CubeGrid& grid, const Partition& partition, c
             p.rank = partition.owner(recv);
             p.sends.push_back(Item{recv, static_cast<int>(o), src});
         }
-    }
+    });
     const std::ptrdiff_t sy = layout.sy();
     const std::ptrdiff_t sz = layout.sz();
     for (const Item& it : local) {
