@@ -26,9 +26,9 @@ void forEachPrescribedBoundaryFace(const SimulationState& state, const BoundaryF
         const int a = faceAxis(face);
         const int wallIndex = faceSide(face) == 0 ? 0 : L.n;
         const int inward = faceSide(face) == 0 ? 1 : -1;
-        for (int cube = 0; cube < state.partition().numMyCubes(); ++cube) {
-            if (!state.grid().isBoundaryFace(state.partition().myCubes()[static_cast<std::size_t>(cube)], face)) {
-                continue;
+        forEachOwnedCube(state.grid(), state.partition(), [&](const OwnedCube& cube) {
+            if (!cube.isBoundaryFace(face)) {
+                return;
             }
             int lo[3] = {0, 0, 0};
             int hi[3] = {L.n, L.n, L.nz()};
@@ -37,11 +37,11 @@ void forEachPrescribedBoundaryFace(const SimulationState& state, const BoundaryF
             for (int k = lo[2]; k < hi[2]; ++k) {
                 for (int j = lo[1]; j < hi[1]; ++j) {
                     for (int i = lo[0]; i < hi[0]; ++i) {
-                        fn(cube, a, i, j, k, inward);
+                        fn(cube.local, a, i, j, k, inward);
                     }
                 }
             }
-        }
+        });
     }
 }
 
@@ -189,21 +189,21 @@ void FluidSolver::momentumRhs(Field& out, Field* compact) const {
     // The kept faces (one allocation per call, reused by every cube).
     std::vector<FaceFlux<2>> row2, plane2;
     std::vector<FaceFlux<3>> row3, plane3;
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+    forEachOwnedCube(m_state.grid(), m_state.partition(), [&](const OwnedCube& cube) {
         MomentumViews v;
         for (int a = 0; a < dim; ++a) {
-            v.u[a] = m_state.velocity.view(cube, a);
-            v.uf[a] = m_state.faceVelocity.view(cube, a);
-            v.r[a] = out.view(cube, a);
+            v.u[a] = m_state.velocity.view(cube.local, a);
+            v.uf[a] = m_state.faceVelocity.view(cube.local, a);
+            v.r[a] = out.view(cube.local, a);
             if (compact) {
-                v.compact[a] = compact->view(cube, a);
+                v.compact[a] = compact->view(cube.local, a);
             }
             for (int m = 0; m < dim; ++m) {
-                v.sigma[a][m] = m_state.solidStress.view(cube, a * dim + m);
+                v.sigma[a][m] = m_state.solidStress.view(cube.local, a * dim + m);
             }
         }
-        v.rho = m_state.density.view(cube);
-        v.mu = m_state.viscosity.view(cube);
+        v.rho = m_state.density.view(cube.local);
+        v.mu = m_state.viscosity.view(cube.local);
         if (dim == 3) {
             compact ? momentumRhsCube<3, true>(v, L.n, invH, row3, plane3)
                     : momentumRhsCube<3, false>(v, L.n, invH, row3, plane3);
@@ -211,7 +211,7 @@ void FluidSolver::momentumRhs(Field& out, Field* compact) const {
             compact ? momentumRhsCube<2, true>(v, L.n, invH, row2, plane2)
                     : momentumRhsCube<2, false>(v, L.n, invH, row2, plane2);
         }
-    }
+    });
 }
 
 void FluidSolver::predictCells(double dt, ViscousStats& viscous) {
@@ -236,15 +236,15 @@ void FluidSolver::predictCells(double dt, ViscousStats& viscous) {
     }
     const CubeLayout& L = m_state.layout();
     faceAccelerations(m_state.pressure, m_gravity, m_faceAccel); // a_f(p^n)
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const ConstFieldView rho = m_state.density.view(cube);
+    forEachOwnedCube(m_state.grid(), m_state.partition(), [&](const OwnedCube& cube) {
+        const ConstFieldView rho = m_state.density.view(cube.local);
         for (int m = 0; m < L.dim; ++m) {
             const Axis e(m);
-            const ConstFieldView u = m_state.velocity.view(cube, m);
-            const ConstFieldView r = m_rhs.view(cube, m);
-            const ConstFieldView rPrev = m_state.momentumRhsPrev.view(cube, m);
-            const ConstFieldView af = static_cast<const Field&>(m_faceAccel).view(cube, m);
-            const FieldView us = m_predicted.view(cube, m);
+            const ConstFieldView u = m_state.velocity.view(cube.local, m);
+            const ConstFieldView r = m_rhs.view(cube.local, m);
+            const ConstFieldView rPrev = m_state.momentumRhsPrev.view(cube.local, m);
+            const ConstFieldView af = m_faceAccel.cview(cube.local, m);
+            const FieldView us = m_predicted.view(cube.local, m);
             if (!implicit) {
                 forEachCell(L, [&](int i, int j, int k) {
                     const Real cellAccel = 0.5 * (af(i, j, k) + af(i + e.di, j + e.dj, k + e.dk));
@@ -255,7 +255,7 @@ void FluidSolver::predictCells(double dt, ViscousStats& viscous) {
             }
             // Crank-Nicolson: (rho/dt) u* - theta D u* = (rho/dt) u^n + AB2(R) + (1 - theta) D u^n
             // + rho a_c(p^n), overwriting D u^n with that right-hand side.
-            const FieldView rhs = m_viscousWork.view(cube, m);
+            const FieldView rhs = m_viscousWork.view(cube.local, m);
             forEachCell(L, [&](int i, int j, int k) {
                 const Real cellAccel = 0.5 * (af(i, j, k) + af(i + e.di, j + e.dj, k + e.dk));
                 const Real advance = b0 * r(i, j, k) - b1 * rPrev(i, j, k) + rho(i, j, k) * cellAccel;
@@ -263,7 +263,7 @@ void FluidSolver::predictCells(double dt, ViscousStats& viscous) {
                 rhs(i, j, k) = rho(i, j, k) / dt * u(i, j, k) + advance + explicitViscous * rhs(i, j, k);
             });
         }
-    }
+    });
     std::swap(m_rhs.data(), m_state.momentumRhsPrev.data());
     m_state.dtPrev = dt;
     m_state.hasRhsHistory = true;
@@ -282,15 +282,15 @@ void FluidSolver::predictCells(double dt, ViscousStats& viscous) {
 void FluidSolver::faceAccelerations(const Field& p, const Vec3& gravity, Field& out) const {
     const CubeLayout& L = m_state.layout();
     const Real invH = 1.0 / m_state.grid().dx();
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const ConstFieldView pv = p.view(cube);
-        const ConstFieldView rho = m_state.density.view(cube);
+    forEachOwnedCube(m_state.grid(), m_state.partition(), [&](const OwnedCube& cube) {
+        const ConstFieldView pv = p.view(cube.local);
+        const ConstFieldView rho = m_state.density.view(cube.local);
         const bool bodyForce = m_state.bodyForce.numCubes() > 0;
         for (int a = 0; a < L.dim; ++a) {
             const Axis e(a);
-            const FieldView af = out.view(cube, a);
+            const FieldView af = out.view(cube.local, a);
             const Real g = gravity[a];
-            const ConstFieldView f = bodyForce ? m_state.bodyForce.view(cube, a) : ConstFieldView{};
+            const ConstFieldView f = bodyForce ? m_state.bodyForce.view(cube.local, a) : ConstFieldView{};
             // Faces -1..n+1 along a (one beyond each end, for the neighbours'
             // cell accelerations in the Rhie-Chow interpolation).
             const int lo[3] = {-e.di, -e.dj, L.dim == 3 ? -e.dk : 0};
@@ -308,7 +308,7 @@ void FluidSolver::faceAccelerations(const Field& p, const Vec3& gravity, Field& 
                 }
             }
         }
-    }
+    });
     // A wall, slip or inflow face prescribes the normal velocity: no force acts
     // through it. The wall cell takes the acceleration of its inner face, which
     // keeps a hydrostatic pressure exactly in balance with gravity.
@@ -321,12 +321,12 @@ void FluidSolver::faceAccelerations(const Field& p, const Vec3& gravity, Field& 
 
 void FluidSolver::faceVelocitiesFrom(const Field& cellVelocity, double dt) {
     const CubeLayout& L = m_state.layout();
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+    forEachOwnedCube(m_state.grid(), m_state.partition(), [&](const OwnedCube& cube) {
         for (int a = 0; a < L.dim; ++a) {
             const Axis e(a);
-            const ConstFieldView us = cellVelocity.view(cube, a);
-            const ConstFieldView af = static_cast<const Field&>(m_faceAccel).view(cube, a);
-            const FieldView uf = m_state.faceVelocity.view(cube, a);
+            const ConstFieldView us = cellVelocity.view(cube.local, a);
+            const ConstFieldView af = m_faceAccel.cview(cube.local, a);
+            const FieldView uf = m_state.faceVelocity.view(cube.local, a);
             // Faces 0..n along a: the cube's own low faces and its last high face.
             forEachFace(L, a, [&](int i, int j, int k) {
                 const int li = i - e.di, lj = j - e.dj, lk = k - e.dk;
@@ -338,7 +338,7 @@ void FluidSolver::faceVelocitiesFrom(const Field& cellVelocity, double dt) {
                               dt * (af(i, j, k) - 0.5 * (accelL + accelR));
             });
         }
-    }
+    });
     // Where the boundary prescribes the normal velocity, U*_f is the face
     // average of u* and its ghost, i.e. u_b . n.
     forEachPrescribedBoundaryFace(m_state, m_boundary, [&](int cube, int a, int i, int j, int k, int) {
@@ -354,10 +354,11 @@ void FluidSolver::divergenceRhs(double dt) {
 
 void FluidSolver::faceDivergence(const Field& faces, Real scale, Field& out) const {
     const CubeLayout& L = m_state.layout();
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const FieldView rhs = out.view(cube);
+    forEachOwnedCube(m_state.grid(), m_state.partition(), [&](const OwnedCube& cube) {
+        const FieldView rhs = out.view(cube.local);
         // The views once per cube, not per cell (the third is unused in 2D).
-        const ConstFieldView uf[3] = {faces.view(cube, 0), faces.view(cube, 1), faces.view(cube, L.dim - 1)};
+        const ConstFieldView uf[3] = {faces.view(cube.local, 0), faces.view(cube.local, 1),
+                                      faces.view(cube.local, L.dim - 1)};
         forEachCell(L, [&](int i, int j, int k) {
             Real div = 0.0;
             for (int a = 0; a < L.dim; ++a) {
@@ -366,7 +367,7 @@ void FluidSolver::faceDivergence(const Field& faces, Real scale, Field& out) con
             }
             rhs(i, j, k) = div * scale;
         });
-    }
+    });
 }
 
 FluidStepStats FluidSolver::balanceBodyForce() {
@@ -394,19 +395,19 @@ void FluidSolver::correct(double dt, const Vec3& gravity) {
     // U_f = U*_f - dt/rho_f (grad dp)_f on every face; at walls dp's even
     // mirror makes the correction vanish, at outflow faces its odd mirror
     // gives the Dirichlet flux.
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const ConstFieldView dp = static_cast<const Field&>(m_state.pressureIncrement).view(cube);
-        const ConstFieldView rho = static_cast<const Field&>(m_state.density).view(cube);
+    forEachOwnedCube(m_state.grid(), m_state.partition(), [&](const OwnedCube& cube) {
+        const ConstFieldView dp = m_state.pressureIncrement.cview(cube.local);
+        const ConstFieldView rho = m_state.density.cview(cube.local);
         for (int a = 0; a < L.dim; ++a) {
             const Axis e(a);
-            const FieldView uf = m_state.faceVelocity.view(cube, a);
+            const FieldView uf = m_state.faceVelocity.view(cube.local, a);
             forEachFace(L, a, [&](int i, int j, int k) {
                 const int li = i - e.di, lj = j - e.dj, lk = k - e.dk;
                 const Real rhoF = 0.5 * (rho(li, lj, lk) + rho(i, j, k));
                 uf(i, j, k) -= dt * invH / rhoF * (dp(i, j, k) - dp(li, lj, lk));
             });
         }
-    }
+    });
     // p^{n+1} = p^n + dp, ghosts included (dp's are valid after the solve).
     std::vector<Real>& pressure = m_state.pressure.data();
     const std::vector<Real>& increment = m_state.pressureIncrement.data();
@@ -416,20 +417,20 @@ void FluidSolver::correct(double dt, const Vec3& gravity) {
     // u^{n+1} = u* + dt (a_c(p^{n+1}) - a_c(p^n)): the cell velocity changes
     // by the face-averaged change of acceleration (balanced-force form).
     faceAccelerations(m_state.pressure, gravity, m_faceAccelNew);
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+    forEachOwnedCube(m_state.grid(), m_state.partition(), [&](const OwnedCube& cube) {
         for (int a = 0; a < L.dim; ++a) {
             const Axis e(a);
-            const ConstFieldView us = static_cast<const Field&>(m_predicted).view(cube, a);
-            const ConstFieldView oldA = static_cast<const Field&>(m_faceAccel).view(cube, a);
-            const ConstFieldView newA = static_cast<const Field&>(m_faceAccelNew).view(cube, a);
-            const FieldView u = m_state.velocity.view(cube, a);
+            const ConstFieldView us = m_predicted.cview(cube.local, a);
+            const ConstFieldView oldA = m_faceAccel.cview(cube.local, a);
+            const ConstFieldView newA = m_faceAccelNew.cview(cube.local, a);
+            const FieldView u = m_state.velocity.view(cube.local, a);
             forEachCell(L, [&](int i, int j, int k) {
                 const int ri = i + e.di, rj = j + e.dj, rk = k + e.dk;
                 u(i, j, k) = us(i, j, k) + 0.5 * dt * (newA(i, j, k) + newA(ri, rj, rk) - oldA(i, j, k) -
                                                        oldA(ri, rj, rk));
             });
         }
-    }
+    });
     m_halo.exchange(m_state.velocity);
     m_boundary.fillVector(m_state.velocity);
 }
@@ -438,17 +439,17 @@ double FluidSolver::maxFaceDivergence() const {
     const CubeLayout& L = m_state.layout();
     const Real invH = 1.0 / m_state.grid().dx();
     Real worst = 0.0;
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+    forEachOwnedCube(m_state.grid(), m_state.partition(), [&](const OwnedCube& cube) {
         forEachCell(L, [&](int i, int j, int k) {
             Real div = 0.0;
             for (int a = 0; a < L.dim; ++a) {
                 const Axis e(a);
-                const ConstFieldView uf = m_state.faceVelocity.view(cube, a);
+                const ConstFieldView uf = m_state.faceVelocity.view(cube.local, a);
                 div += uf(i + e.di, j + e.dj, k + e.dk) - uf(i, j, k);
             }
             worst = std::max(worst, std::abs(div * invH));
         });
-    }
+    });
     return m_comm.max(worst);
 }
 

@@ -58,21 +58,21 @@ void ViscousSolver::setCoefficients(const Field& density, const Field& viscosity
         PoissonLevel& level = m_components[static_cast<std::size_t>(m)]->level;
         Field& coupling = level.rawCoupling();
         Field& alpha = level.rawCellTerm();
-        for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
-            const ConstFieldView mu = viscosity.view(lc);
-            const ConstFieldView rho = density.view(lc);
+        forEachOwnedCube(m_grid, m_partition, [&](const OwnedCube& cube) {
+            const ConstFieldView mu = viscosity.view(cube.local);
+            const ConstFieldView rho = density.view(cube.local);
             for (int a = 0; a < dim; ++a) {
                 const Axis e(a);
                 const Real weight = (a == m ? 2.0 : 1.0) * 0.5 * m_theta;
-                const FieldView c = coupling.view(lc, a);
+                const FieldView c = coupling.view(cube.local, a);
                 // Boundary faces included (finalise folds them).
                 forEachFace(L, a, [&](int i, int j, int k) {
                     c(i, j, k) = weight * (mu(i, j, k) + mu(i - e.di, j - e.dj, k - e.dk));
                 });
             }
-            const FieldView al = alpha.view(lc);
+            const FieldView al = alpha.view(cube.local);
             forEachCell(L, [&](int i, int j, int k) { al(i, j, k) = rho(i, j, k) / dt; });
-        }
+        });
         m_components[static_cast<std::size_t>(m)]->multigrid.setOperatorFromRawFinest();
         m_contraction[static_cast<std::size_t>(m)] = m_comm.max(level.maxJacobiContraction());
     }
@@ -84,12 +84,12 @@ std::vector<double> ViscousSolver::defect(int m, const Field& u, const Field& rh
     const Real invDt = 1.0 / m_dt;
     const Real theta = m_theta;
     std::vector<double> rhsSquares(static_cast<std::size_t>(m_partition.numMyCubes()), 0.0);
-    for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
-        const ConstFieldView um = u.view(lc, m);
-        const ConstFieldView b = rhs.view(lc, m);
-        const ConstFieldView mu = m_viscosity->view(lc);
-        const ConstFieldView rho = m_density->view(lc);
-        const FieldView out = m_defect.view(lc);
+    forEachOwnedCube(m_grid, m_partition, [&](const OwnedCube& cube) {
+        const ConstFieldView um = u.view(cube.local, m);
+        const ConstFieldView b = rhs.view(cube.local, m);
+        const ConstFieldView mu = m_viscosity->view(cube.local);
+        const ConstFieldView rho = m_density->view(cube.local);
+        const FieldView out = m_defect.view(cube.local);
         double squares = 0.0;
         forEachCell(m_defect.layout(), [&](int i, int j, int k) {
             // theta D_m u at the cell, from the ghosts as they are
@@ -107,8 +107,8 @@ std::vector<double> ViscousSolver::defect(int m, const Field& u, const Field& rh
             out(i, j, k) = hu - b(i, j, k); // -(rhs - H u)
             squares += b(i, j, k) * b(i, j, k);
         });
-        rhsSquares[static_cast<std::size_t>(lc)] = squares;
-    }
+        rhsSquares[static_cast<std::size_t>(cube.local)] = squares;
+    });
     return rhsSquares;
 }
 
@@ -163,9 +163,9 @@ ViscousStats ViscousSolver::solve(Field& u, const Field& rhs) {
         if (cycles == 0) {
             continue;
         }
-        for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
-            add(m_delta.layout(), u.view(lc, m), static_cast<const Field&>(m_delta).view(lc));
-        }
+        forEachOwnedCube(m_grid, m_partition, [&](const OwnedCube& cube) {
+            add(m_delta.layout(), u.view(cube.local, m), m_delta.cview(cube.local));
+        });
     }
     return stats;
 }

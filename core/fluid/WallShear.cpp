@@ -27,7 +27,6 @@ std::vector<double> wallShear(const SimulationState& state, const BoundaryConfig
     const CubeLayout& L = state.layout();
     const CubeGrid& grid = state.grid();
     const Real h = grid.dx();
-    const int numCubes = state.partition().numMyCubes();
     // One exact sum per component over the wall cubes' partial sums, all in
     // one collective.
     std::vector<ExactSum> sums(components.size());
@@ -48,12 +47,12 @@ std::vector<double> wallShear(const SimulationState& state, const BoundaryConfig
         }
         areas.push_back(area);
         const double cellArea = std::pow(h, L.dim - 1);
-        for (int cube = 0; cube < numCubes; ++cube) {
-            if (!grid.isBoundaryFace(state.partition().myCubes()[static_cast<std::size_t>(cube)], c.face)) {
-                continue;
+        forEachOwnedCube(grid, state.partition(), [&](const OwnedCube& cube) {
+            if (!cube.isBoundaryFace(c.face)) {
+                return;
             }
-            const ConstFieldView u = state.velocity.view(cube, c.axis);
-            const ConstFieldView mu = state.viscosity.view(cube);
+            const ConstFieldView u = state.velocity.view(cube.local, c.axis);
+            const ConstFieldView mu = state.viscosity.view(cube.local);
             int lo[3] = {0, 0, 0};
             int hi[3] = {L.n, L.n, L.nz()};
             lo[a] = inside;
@@ -65,7 +64,7 @@ std::vector<double> wallShear(const SimulationState& state, const BoundaryConfig
                 sum += muF * (u(i, j, k) - u(i + gi, j + gj, k + gk)) / h;
             });
             sums[n].add(sum * cellArea);
-        }
+        });
     }
     std::vector<double> means = comm.sumExactly(sums);
     for (std::size_t n = 0; n < means.size(); ++n) {
