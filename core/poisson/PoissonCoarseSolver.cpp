@@ -48,11 +48,11 @@ void PoissonCoarseSolver::factorise(const PoissonLevel& level) {
     const int perCell = 1 + dim;
     std::vector<double> mine;
     mine.reserve(static_cast<std::size_t>(m_partition.numMyCubes() * m_cells * perCell));
-    for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
-        const ConstFieldView diagonal = level.diagonal().view(lc);
+    forEachOwnedCube(m_grid, m_partition, [&](const OwnedCube& cube) {
+        const ConstFieldView diagonal = level.diagonal().view(cube.local);
         ConstFieldView coupling[3];
         for (int a = 0; a < dim; ++a) {
-            coupling[a] = level.coupling().view(lc, a);
+            coupling[a] = level.coupling().view(cube.local, a);
         }
         forEachCell(level.layout(), [&](int i, int j, int k) {
             mine.push_back(diagonal(i, j, k));
@@ -60,7 +60,7 @@ void PoissonCoarseSolver::factorise(const PoissonLevel& level) {
                 mine.push_back(coupling[a](i, j, k));
             }
         });
-    }
+    });
     std::vector<double> all;
     m_gather.gather(mine, m_cells * perCell, all);
 
@@ -134,10 +134,10 @@ void PoissonCoarseSolver::solve(const Field& b, Field& x) const {
     const int n = m_n;
     std::vector<double> mine;
     mine.reserve(static_cast<std::size_t>(m_partition.numMyCubes() * m_cells));
-    for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
-        const ConstFieldView v = b.view(lc);
+    forEachOwnedCube(m_grid, m_partition, [&](const OwnedCube& cube) {
+        const ConstFieldView v = b.view(cube.local);
         forEachCell(b.layout(), [&](int i, int j, int k) { mine.push_back(v(i, j, k)); });
-    }
+    });
     std::vector<double> all;
     m_gather.gather(mine, m_cells, all);
     const int unknowns = static_cast<int>(all.size());
@@ -176,9 +176,8 @@ void PoissonCoarseSolver::solve(const Field& b, Field& x) const {
     const int khi = dim == 3 ? ghi : 1;
     auto side = [n](int i) { return i < 0 ? -1 : (i >= n ? 1 : 0); };
     auto wrap = [n](int i) { return i < 0 ? i + n : (i >= n ? i - n : i); };
-    for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
-        const int cube = m_partition.myCubes()[static_cast<std::size_t>(lc)];
-        const FieldView v = x.view(lc);
+    forEachOwnedCube(m_grid, m_partition, [&](const OwnedCube& cube) {
+        const FieldView v = x.view(cube.local);
         // The cube itself and its 3^d - 1 neighbours, indexed by offset + 1 per axis.
         int around[3][3][3];
         for (int dk = -1; dk <= 1; ++dk) {
@@ -187,8 +186,8 @@ void PoissonCoarseSolver::solve(const Field& b, Field& x) const {
                     const bool self = di == 0 && dj == 0 && dk == 0;
                     around[dk + 1][dj + 1][di + 1] =
                         self || (dim == 2 && dk != 0)
-                            ? cube
-                            : m_grid.neighbour(cube, Offset{{di, dj, dk}});
+                            ? cube.id
+                            : m_grid.neighbour(cube.id, Offset{{di, dj, dk}});
                 }
             }
         }
@@ -203,7 +202,7 @@ void PoissonCoarseSolver::solve(const Field& b, Field& x) const {
                 }
             }
         }
-    }
+    });
     m_fill.fillScalar(x, m_kind, 1);
 }
 

@@ -94,10 +94,10 @@ PoissonLevel::PoissonLevel(const CubeGrid& grid, const Partition& partition, con
                     partition.numMyCubes()),
       m_cellTerm("poisson_cell_term", CubeLayout{grid.dimension(), n, 1}, 0),
       m_halo(grid, partition, comm, m_layout, 1) {
-    for (int cube : partition.myCubes()) {
-        const Int3 c = grid.lattice(cube);
+    forEachOwnedCube(grid, partition, [&](const OwnedCube& cube) {
+        const Int3 c = grid.lattice(cube.id);
         m_parity.push_back(((c[0] + c[1] + c[2]) * n) & 1);
-    }
+    });
 }
 
 void PoissonLevel::checkLayout(const Field& f, const char* what) const {
@@ -113,17 +113,17 @@ void PoissonLevel::setRawFromDensity(const Field& density) {
         throw InternalError("PoissonLevel: density field '" + density.name() +
                             "' does not match the level");
     }
-    for (int lc = 0; lc < m_numCubes; ++lc) {
-        const ConstFieldView rho = density.view(lc);
+    forEachOwnedCube(m_grid, m_partition, [&](const OwnedCube& cube) {
+        const ConstFieldView rho = density.view(cube.local);
         for (int a = 0; a < dim(); ++a) {
-            const FieldView c = m_coupling.view(lc, a);
+            const FieldView c = m_coupling.view(cube.local, a);
             const Axis e(a);
             forEachFace(m_layout, a, [&](int i, int j, int k) {
                 // b_f = 1 / rho_f with rho_f the arithmetic mean of the two cells.
                 c(i, j, k) = 2.0 / (rho(i, j, k) + rho(i - e.di, j - e.dj, k - e.dk));
             });
         }
-    }
+    });
 }
 
 Field& PoissonLevel::rawCellTerm() {
@@ -141,9 +141,9 @@ void PoissonLevel::setRawFromFiner(const PoissonLevel& finer) {
     if (finer.hasCellTerm()) {
         Field& alpha = rawCellTerm();
         const Real childWeight = d == 3 ? 0.125 : 0.25;
-        for (int lc = 0; lc < m_numCubes; ++lc) {
-            const FieldView ac = alpha.view(lc);
-            const ConstFieldView af = finer.m_cellTerm.view(lc);
+        forEachOwnedCube(m_grid, m_partition, [&](const OwnedCube& cube) {
+            const FieldView ac = alpha.view(cube.local);
+            const ConstFieldView af = finer.m_cellTerm.view(cube.local);
             forEachCell(m_layout, [&](int i, int j, int k) {
                 Real s = 0.0;
                 for (int c = 0; c < (1 << d); ++c) {
@@ -151,13 +151,13 @@ void PoissonLevel::setRawFromFiner(const PoissonLevel& finer) {
                 }
                 ac(i, j, k) = s * childWeight;
             });
-        }
+        });
     }
     const Real weight = d == 3 ? 0.25 : 0.5;
-    for (int lc = 0; lc < m_numCubes; ++lc) {
+    forEachOwnedCube(m_grid, m_partition, [&](const OwnedCube& cube) {
         for (int a = 0; a < d; ++a) {
-            const FieldView cc = m_coupling.view(lc, a);
-            const ConstFieldView cf = finer.m_coupling.view(lc, a);
+            const FieldView cc = m_coupling.view(cube.local, a);
+            const ConstFieldView cf = finer.m_coupling.view(cube.local, a);
             int tangential[2] = {0, 0};
             int nt = 0;
             for (int t = 0; t < d; ++t) {
@@ -178,7 +178,7 @@ void PoissonLevel::setRawFromFiner(const PoissonLevel& finer) {
                 cc(i, j, k) = s * weight;
             });
         }
-    }
+    });
 }
 
 void PoissonLevel::finalise() {
@@ -186,16 +186,15 @@ void PoissonLevel::finalise() {
     const int d = dim();
     const int nz = m_layout.nz();
     m_diagonal.fill(0.0);
-    for (int lc = 0; lc < m_numCubes; ++lc) {
-        const int cube = m_partition.myCubes()[static_cast<std::size_t>(lc)];
-        const FieldView diag = m_diagonal.view(lc);
+    forEachOwnedCube(m_grid, m_partition, [&](const OwnedCube& cube) {
+        const FieldView diag = m_diagonal.view(cube.local);
         for (int face = 0; face < 2 * d; ++face) {
-            if (!m_grid.isBoundaryFace(cube, face)) {
+            if (!cube.isBoundaryFace(face)) {
                 continue;
             }
             const int a = faceAxis(face);
             const bool dirichlet = scalarFaceIsDirichlet(m_kind, m_fill.face(face).type, a);
-            const FieldView c = m_coupling.view(lc, a);
+            const FieldView c = m_coupling.view(cube.local, a);
             int lo[3] = {0, 0, 0};
             int hi[3] = {n, n, nz};
             lo[a] = faceSide(face) == 0 ? 0 : n - 1; // the boundary cells
@@ -212,12 +211,12 @@ void PoissonLevel::finalise() {
                 beta = 0.0;
             });
         }
-        const ConstFieldView cx = m_coupling.view(lc, 0);
-        const ConstFieldView cy = m_coupling.view(lc, 1);
-        const ConstFieldView cz = m_coupling.view(lc, d == 3 ? 2 : 1);
-        const FieldView inv = m_invDiagonal.view(lc);
+        const ConstFieldView cx = m_coupling.view(cube.local, 0);
+        const ConstFieldView cy = m_coupling.view(cube.local, 1);
+        const ConstFieldView cz = m_coupling.view(cube.local, d == 3 ? 2 : 1);
+        const FieldView inv = m_invDiagonal.view(cube.local);
         const bool helmholtz = hasCellTerm();
-        const ConstFieldView alpha = helmholtz ? static_cast<const Field&>(m_cellTerm).view(lc) : ConstFieldView{};
+        const ConstFieldView alpha = helmholtz ? m_cellTerm.cview(cube.local) : ConstFieldView{};
         const Real h2 = m_h * m_h;
         forEachCell(m_layout, [&](int i, int j, int k) {
             diag(i, j, k) += couplingSum(d, cx, cy, cz, i, j, k);
@@ -228,23 +227,23 @@ void PoissonLevel::finalise() {
             // all-Neumann lattice, which is never relaxed.
             inv(i, j, k) = diag(i, j, k) > 0.0 ? 1.0 / diag(i, j, k) : 0.0;
         });
-    }
+    });
 }
 
 double PoissonLevel::maxJacobiContraction() const {
     const int d = dim();
     double worst = 0.0;
-    for (int lc = 0; lc < m_numCubes; ++lc) {
-        const ConstFieldView cx = m_coupling.view(lc, 0);
-        const ConstFieldView cy = m_coupling.view(lc, 1);
-        const ConstFieldView cz = m_coupling.view(lc, d == 3 ? 2 : 1);
-        const ConstFieldView diag = m_diagonal.view(lc);
+    forEachOwnedCube(m_grid, m_partition, [&](const OwnedCube& cube) {
+        const ConstFieldView cx = m_coupling.view(cube.local, 0);
+        const ConstFieldView cy = m_coupling.view(cube.local, 1);
+        const ConstFieldView cz = m_coupling.view(cube.local, d == 3 ? 2 : 1);
+        const ConstFieldView diag = m_diagonal.view(cube.local);
         forEachCell(m_layout, [&](int i, int j, int k) {
             if (diag(i, j, k) > 0.0) {
                 worst = std::max(worst, couplingSum(d, cx, cy, cz, i, j, k) / diag(i, j, k));
             }
         });
-    }
+    });
     return worst;
 }
 
@@ -253,7 +252,8 @@ void PoissonLevel::relax(Field& x, const Field& b, int colour, Real omega) const
     checkLayout(b, "relax b");
     const Real h2 = m_h * m_h;
     const int d = dim();
-    for (int lc = 0; lc < m_numCubes; ++lc) {
+    forEachOwnedCube(m_grid, m_partition, [&](const OwnedCube& cube) {
+        const int lc = cube.local;
         const int first = colour + m_parity[static_cast<std::size_t>(lc)];
         const ConstFieldView cx = m_coupling.view(lc, 0);
         const ConstFieldView cy = m_coupling.view(lc, 1);
@@ -264,16 +264,17 @@ void PoissonLevel::relax(Field& x, const Field& b, int colour, Real omega) const
             relaxCube<2>(x.view(lc), b.view(lc), cx, cy, cy, m_invDiagonal.view(lc), n(), first, h2,
                          omega);
         }
-    }
+    });
 }
 
 namespace {
 
 // Runs applyCube<D> on every local cube with a per-cube output functor maker.
 template <class MakeOut>
-void forEachApplied(const CubeLayout& L, int numCubes, Real invH2, const Field& x,
-                    const Field& coupling, const Field& diagonal, MakeOut&& makeOut) {
-    for (int lc = 0; lc < numCubes; ++lc) {
+void forEachApplied(const CubeGrid& grid, const Partition& partition, const CubeLayout& L, Real invH2,
+                    const Field& x, const Field& coupling, const Field& diagonal, MakeOut&& makeOut) {
+    forEachOwnedCube(grid, partition, [&](const OwnedCube& cube) {
+        const int lc = cube.local;
         const ConstFieldView cx = coupling.view(lc, 0);
         const ConstFieldView cy = coupling.view(lc, 1);
         auto out = makeOut(lc);
@@ -283,7 +284,7 @@ void forEachApplied(const CubeLayout& L, int numCubes, Real invH2, const Field& 
         } else {
             applyCube<2>(L, x.view(lc), cx, cy, cy, diagonal.view(lc), invH2, out);
         }
-    }
+    });
 }
 
 } // namespace
@@ -293,7 +294,7 @@ void PoissonLevel::residual(const Field& x, const Field& b, Field& r) const {
     if (!(b.layout() == r.layout()) || b.layout().n != n()) {
         throw InternalError("PoissonLevel::residual: b and r must share a layout with n cells");
     }
-    forEachApplied(m_layout, m_numCubes, 1.0 / (m_h * m_h), x, m_coupling, m_diagonal, [&](int lc) {
+    forEachApplied(m_grid, m_partition, m_layout, 1.0 / (m_h * m_h), x, m_coupling, m_diagonal, [&](int lc) {
         const ConstFieldView bv = b.view(lc);
         const FieldView rv = r.view(lc);
         return [bv, rv](int i, int j, int k, Real ax) { rv(i, j, k) = bv(i, j, k) - ax; };
@@ -305,7 +306,7 @@ void PoissonLevel::apply(const Field& x, Field& q) const {
     if (q.layout().n != n() || q.layout().dim != dim()) {
         throw InternalError("PoissonLevel::apply: q must have n cells");
     }
-    forEachApplied(m_layout, m_numCubes, 1.0 / (m_h * m_h), x, m_coupling, m_diagonal, [&](int lc) {
+    forEachApplied(m_grid, m_partition, m_layout, 1.0 / (m_h * m_h), x, m_coupling, m_diagonal, [&](int lc) {
         const FieldView qv = q.view(lc);
         return [qv](int i, int j, int k, Real ax) { qv(i, j, k) = ax; };
     });
@@ -318,7 +319,7 @@ std::vector<double> PoissonLevel::residualSquares(const Field& x, const Field& b
         throw InternalError("PoissonLevel::residualSquares: b must have n cells");
     }
     std::vector<double> out(static_cast<std::size_t>(m_numCubes), 0.0);
-    forEachApplied(m_layout, m_numCubes, 1.0 / (m_h * m_h), x, m_coupling, m_diagonal, [&](int lc) {
+    forEachApplied(m_grid, m_partition, m_layout, 1.0 / (m_h * m_h), x, m_coupling, m_diagonal, [&](int lc) {
         const ConstFieldView bv = b.view(lc);
         double* acc = &out[static_cast<std::size_t>(lc)];
         return [bv, acc, shift](int i, int j, int k, Real ax) {

@@ -172,8 +172,8 @@ void ReplicatedCoarseSolver::buildIndexMaps() {
     m_scatterSrc.clear();
     const int klo = dim == 3 ? -1 : 0;
     const int khi = dim == 3 ? n + 1 : 1;
-    for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
-        const Int3 L = m_grid.lattice(m_partition.myCubes()[static_cast<std::size_t>(lc)]);
+    forEachOwnedCube(m_grid, m_partition, [&](const OwnedCube& cube) {
+        const Int3 L = m_grid.lattice(cube.id);
         for (int k = klo; k < khi; ++k) {
             for (int j = -1; j <= n; ++j) {
                 for (int i = -1; i <= n; ++i) {
@@ -192,12 +192,12 @@ void ReplicatedCoarseSolver::buildIndexMaps() {
                     }
                     // x (one component, m_layout) is checked against the layout in solve().
                     m_scatterDst.push_back(cellOffset(
-                        m_layout, static_cast<std::size_t>(lc) * m_layout.blockSize(), i, j, k));
+                        m_layout, static_cast<std::size_t>(cube.local) * m_layout.blockSize(), i, j, k));
                     m_scatterSrc.push_back(copyIndex(m_copyX, g, 0));
                 }
             }
         }
-    }
+    });
 }
 
 void ReplicatedCoarseSolver::setOperator(const PoissonLevel& level) {
@@ -207,12 +207,12 @@ void ReplicatedCoarseSolver::setOperator(const PoissonLevel& level) {
         throw InternalError("ReplicatedCoarseSolver::setOperator: the level does not match");
     }
     m_mine.clear();
-    for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
+    forEachOwnedCube(m_grid, m_partition, [&](const OwnedCube& cube) {
         for (int a = 0; a < dim; ++a) {
-            const ConstFieldView c = level.coupling().view(lc, a);
+            const ConstFieldView c = level.coupling().view(cube.local, a);
             forEachFace(m_layout, a, [&](int i, int j, int k) { m_mine.push_back(c(i, j, k)); });
         }
-    }
+    });
     const int perCube = dim * (n + 1) * n * (dim == 3 ? n : 1);
     m_gather.gather(m_mine, perCube, m_all);
     std::vector<Real>& coupling = m_copyFine.rawCoupling().data();
@@ -229,10 +229,10 @@ void ReplicatedCoarseSolver::setOperator(const PoissonLevel& level) {
 void ReplicatedCoarseSolver::gatherCells(const Field& f, Field& copy) {
     const int n = m_layout.n;
     m_mine.clear();
-    for (int lc = 0; lc < m_partition.numMyCubes(); ++lc) {
-        const ConstFieldView v = f.view(lc);
+    forEachOwnedCube(m_grid, m_partition, [&](const OwnedCube& cube) {
+        const ConstFieldView v = f.view(cube.local);
         forEachCell(m_layout, [&](int i, int j, int k) { m_mine.push_back(v(i, j, k)); });
-    }
+    });
     m_gather.gather(m_mine, n * n * m_layout.nz(), m_all);
     std::vector<Real>& out = copy.data();
     for (std::size_t s = 0; s < m_cellToCopy.size(); ++s) {
