@@ -8,6 +8,7 @@
 
 #include "core/base/Comm.hpp"
 #include "core/base/Types.hpp"
+#include "cube/CellLoops.hpp"
 #include "cube/CubeGrid.hpp"
 #include "cube/Field.hpp"
 #include "cube/Partition.hpp"
@@ -49,12 +50,11 @@ CellLocation findFirstCell(const CubeGrid& grid, const Partition& partition, con
         }
         return false;
     };
-    for (int lc = 0; lc < partition.numMyCubes(); ++lc) {
-        const int id = partition.myCubes()[static_cast<std::size_t>(lc)];
-        if (id < bestCube && scan(lc)) {
-            bestCube = id;
+    forEachOwnedCube(grid, partition, [&](const OwnedCube& cube) {
+        if (cube.id < bestCube && scan(cube.local)) {
+            bestCube = cube.id;
         }
-    }
+    });
     return agreeOnFirstCell(partition, comm, bestCube, bestCell);
 }
 
