@@ -1,6 +1,7 @@
 #include "particles/Migration.hpp"
 
 #include "core/base/Error.hpp"
+#include "cube/CellLoops.hpp"
 
 #include <climits>
 #include <cmath>
@@ -301,14 +302,14 @@ MigrationPlan::MigrationPlan(const CubeGrid& grid, const Partition& partition, c
     checkPartition(partition, comm, "MigrationPlan");
     const int me = partition.myRank();
     std::vector<std::uint8_t> isPeer(static_cast<std::size_t>(partition.numParts()), 0);
-    for (int cube : partition.myCubes()) {
+    forEachOwnedCube(grid, partition, [&](const OwnedCube& cube) {
         for (const Offset& o : grid.offsets()) {
-            const int n = grid.neighbour(cube, o);
+            const int n = grid.neighbour(cube.id, o);
             if (n >= 0 && partition.owner(n) != me) {
                 isPeer[static_cast<std::size_t>(partition.owner(n))] = 1;
             }
         }
-    }
+    });
     m_slotOfRank.assign(isPeer.size(), -1);
     for (std::size_t r = 0; r < isPeer.size(); ++r) {
         if (isPeer[r] != 0) {

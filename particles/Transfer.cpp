@@ -584,8 +584,7 @@ void ParticleTransfer::foldWallGhosts(Field& field, int faceAxis) const {
     // Deposits reach ghost layer 1 only; deeper layers are folded too (when
     // the cube is deep enough to mirror them) so the routine is a pure mirror.
     const int layers = std::min(layout.ghost, n);
-    for (int l = 0; l < m_partition.numMyCubes(); ++l) {
-        const int cube = m_partition.myCubes()[static_cast<std::size_t>(l)];
+    forEachOwnedCube(m_grid, m_partition, [&](const OwnedCube& cube) {
         // Axis by axis, each over the full tangential extent: an edge ghost
         // beyond a wall first moves into the cube-face ghost next to it, which
         // accumulate then carries to the neighbour.
@@ -594,14 +593,14 @@ void ParticleTransfer::foldWallGhosts(Field& field, int faceAxis) const {
                 continue; // the wall faces of the family are real faces
             }
             for (int side = 0; side < 2; ++side) {
-                if (!m_grid.isBoundaryFace(cube, 2 * axis + side)) {
+                if (!cube.isBoundaryFace(2 * axis + side)) {
                     continue;
                 }
                 for (int m = 0; m < layers; ++m) {
                     const int ghost = side == 0 ? -1 - m : n + m;
                     const int mirror = side == 0 ? m : n - 1 - m;
                     for (int c = 0; c < field.numComponents(); ++c) {
-                        const FieldView v = field.view(l, c);
+                        const FieldView v = field.view(cube.local, c);
                         forPlane(layout, axis, ghost, true, [&](int i, int j, int k) {
                             int mi = i;
                             int mj = j;
@@ -614,7 +613,7 @@ void ParticleTransfer::foldWallGhosts(Field& field, int faceAxis) const {
                 }
             }
         }
-    }
+    });
 }
 
 void ParticleTransfer::completeDeposits(HaloExchanger& halo,
@@ -664,14 +663,13 @@ void ParticleTransfer::completeDeposits(HaloExchanger& halo,
         // else of the scratch is non-zero, so nothing else lands there.
         const int n = layout.n;
         const int axis = d.faceAxis;
-        for (int l = 0; l < m_partition.numMyCubes(); ++l) {
-            if (!m_grid.isBoundaryFace(m_partition.myCubes()[static_cast<std::size_t>(l)],
-                                       2 * axis + 1)) {
-                continue;
+        forEachOwnedCube(m_grid, m_partition, [&](const OwnedCube& cube) {
+            if (!cube.isBoundaryFace(2 * axis + 1)) {
+                return;
             }
             for (int c = 0; c <= ncomp; ++c) {
-                const FieldView from = c == 0 ? d.weight->view(l, 0) : d.values->view(l, c - 1);
-                const FieldView to = scratch->view(l, c);
+                const FieldView from = c == 0 ? d.weight->view(cube.local, 0) : d.values->view(cube.local, c - 1);
+                const FieldView to = scratch->view(cube.local, c);
                 forPlane(layout, axis, n, true, [&](int i, int j, int k) {
                     int ti = i;
                     int tj = j;
@@ -681,7 +679,7 @@ void ParticleTransfer::completeDeposits(HaloExchanger& halo,
                     from(i, j, k) = 0.0;
                 });
             }
-        }
+        });
         fields.push_back(scratch.get());
         wallPlanes.push_back(WallPlanes{&d, scratch.get()});
     }
@@ -692,14 +690,13 @@ void ParticleTransfer::completeDeposits(HaloExchanger& halo,
         const int n = layout.n;
         const int axis = d.faceAxis;
         const int ncomp = d.values != nullptr ? d.values->numComponents() : 0;
-        for (int l = 0; l < m_partition.numMyCubes(); ++l) {
-            if (!m_grid.isBoundaryFace(m_partition.myCubes()[static_cast<std::size_t>(l)],
-                                       2 * axis + 1)) {
-                continue;
+        forEachOwnedCube(m_grid, m_partition, [&](const OwnedCube& cube) {
+            if (!cube.isBoundaryFace(2 * axis + 1)) {
+                return;
             }
             for (int c = 0; c <= ncomp; ++c) {
-                const FieldView to = c == 0 ? d.weight->view(l, 0) : d.values->view(l, c - 1);
-                const ConstFieldView from = static_cast<const Field*>(w.scratch)->view(l, c);
+                const FieldView to = c == 0 ? d.weight->view(cube.local, 0) : d.values->view(cube.local, c - 1);
+                const ConstFieldView from = w.scratch->cview(cube.local, c);
                 // Tangential interior only: the owned wall faces.
                 forPlane(layout, axis, n, false, [&](int i, int j, int k) {
                     int fi = i;
@@ -709,7 +706,7 @@ void ParticleTransfer::completeDeposits(HaloExchanger& halo,
                     to(i, j, k) = from(fi, fj, fk);
                 });
             }
-        }
+        });
     }
 }
 
