@@ -2,6 +2,7 @@
 
 #include "core/base/Error.hpp"
 #include "core/base/Version.hpp"
+#include "cube/CellLoops.hpp"
 #include "io/CaseConfig.hpp"
 
 #include "io/Hdf5.hpp"
@@ -118,10 +119,10 @@ std::string checkMatchesCase(const FileHeader& h, const CaseConfig& c, const std
 
 RowBlocks myCubeRows(const SimulationState& s) {
     RowBlocks rows;
-    for (const int id : s.partition().myCubes()) {
-        rows.first.push_back(static_cast<hsize_t>(id));
+    forEachOwnedCube(s.grid(), s.partition(), [&](const OwnedCube& cube) {
+        rows.first.push_back(static_cast<hsize_t>(cube.id));
         rows.count.push_back(1);
-    }
+    });
     return rows;
 }
 

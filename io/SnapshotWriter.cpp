@@ -230,7 +230,7 @@ void SnapshotWriter::write(const Simulation& simulation) {
                 };
             } else if (name == "reference_map") {
                 value = [&](int cube, int i, int j, int k, int c) {
-                    return c < d ? static_cast<const Field&>(referenceMap).view(cube, c)(i, j, k) : 0.0;
+                    return c < d ? referenceMap.cview(cube, c)(i, j, k) : 0.0;
                 };
             } else { // deformation: F at cells, 3x3 row-major (identity rows/cols padded in 2D)
                 value = [&](int cube, int i, int j, int k, int c) {
