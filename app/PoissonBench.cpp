@@ -17,6 +17,7 @@
 #include "core/base/Comm.hpp"
 #include "core/base/Error.hpp"
 #include "cube/BoundaryFill.hpp"
+#include "cube/CellLoops.hpp"
 #include "cube/CubeGrid.hpp"
 #include "cube/Field.hpp"
 #include "cube/HaloExchanger.hpp"
@@ -134,16 +135,14 @@ int run(const Options& o, const Comm& comm) {
     Field rhs("rhs", layout, part.numMyCubes());
     const double delta = 2.0 / o.cells;
     const Int3 total = grid.globalCells();
-    for (int l = 0; l < part.numMyCubes(); ++l) {
-        const int cube = part.myCubes()[static_cast<std::size_t>(l)];
-        const Int3 origin = grid.cellOrigin(cube);
-        const FieldView r = rho.view(l);
-        const FieldView b = rhs.view(l);
+    forEachOwnedCube(grid, part, [&](const OwnedCube& cube) {
+        const Int3 origin = grid.cellOrigin(cube.id);
+        const FieldView r = rho.view(cube.local);
+        const FieldView b = rhs.view(cube.local);
         for (int k = 0; k < layout.nz(); ++k) {
             for (int j = 0; j < layout.n; ++j) {
                 for (int i = 0; i < layout.n; ++i) {
-                    const Vec3 x = grid.cubeLo(cube) +
-                                   grid.dx() * Vec3(i + 0.5, j + 0.5, o.dim == 3 ? k + 0.5 : 0.0);
+                    const Vec3 x = cube.lo + grid.dx() * Vec3(i + 0.5, j + 0.5, o.dim == 3 ? k + 0.5 : 0.0);
                     const Vec3 centre(0.5, 0.5, o.dim == 3 ? 0.5 : 0.0);
                     const double d = (x - centre).norm() - 0.25;
                     r(i, j, k) = 1.0 + (o.ratio - 1.0) * 0.5 * (1.0 - std::tanh(d / delta));
@@ -156,7 +155,7 @@ int run(const Options& o, const Comm& comm) {
                 }
             }
         }
-    }
+    });
     halo.exchange(rho);
     fill.fillScalar(rho, ScalarBoundary::ZeroGradient);
 
