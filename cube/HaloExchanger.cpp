@@ -227,7 +227,7 @@ void HaloExchanger::pack(const std::vector<Field*>& fields, const Item& item, Di
     const Box& box = (fromGhost ? m_ghostBox : m_sourceBox)[static_cast<std::size_t>(item.offset)];
     for (Field* f : fields) {
         for (int c = 0; c < f->numComponents(); ++c) {
-            const ConstFieldView v = static_cast<const Field*>(f)->view(cube, c);
+            const ConstFieldView v = f->cview(cube, c);
             forEachCellInBox(box.lo, box.hi, [&](int i, int j, int k) { *out++ = v(i, j, k); });
         }
     }
