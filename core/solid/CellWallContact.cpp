@@ -52,14 +52,13 @@ void CellWallContact::add(const Field& phi, const Field& phiGroup, const BodyGro
         const int a = faceAxis(f);
         const bool low = faceSide(f) == 0;
         const double sign = low ? 1.0 : -1.0;
-        for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-            const int id = m_state.partition().myCubes()[static_cast<std::size_t>(cube)];
-            if (!grid.isBoundaryFace(id, f)) {
-                continue;
+        forEachOwnedCube(grid, m_state.partition(), [&](const OwnedCube& cube) {
+            if (!cube.isBoundaryFace(f)) {
+                return;
             }
-            const Vec3 lo = grid.cubeLo(id);
-            const ConstFieldView all = phi.view(cube);
-            const ConstFieldView mine = phiGroup.view(cube);
+            const Vec3& lo = cube.lo;
+            const ConstFieldView all = phi.view(cube.local);
+            const ConstFieldView mine = phiGroup.view(cube.local);
             int body = groups == nullptr ? 0 : groups->members(group).front();
             for (int row = 0; row < L.n && row * h < m_range; ++row) {
                 const double closeness = 1.0 - row * h / m_range;
@@ -83,7 +82,7 @@ void CellWallContact::add(const Field& phi, const Field& phiGroup, const BodyGro
                     sums[3 * b + static_cast<std::size_t>(a)].add(sign * push);
                 });
             }
-        }
+        });
     }
 }
 

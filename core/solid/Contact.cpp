@@ -37,10 +37,10 @@ void Contact::update(long long moves) {
 void Contact::depositFraction(BodySelection select, Field& phi) {
     m_work.depositVolume(m_state.particles, select, phi);
     const Real invCell = 1.0 / std::pow(m_state.grid().dx(), m_state.dimension());
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const FieldView v = phi.view(cube);
+    forEachOwnedCube(m_state.grid(), m_state.partition(), [&](const OwnedCube& cube) {
+        const FieldView v = phi.view(cube.local);
         forEachCell(m_state.layout(), [&](int i, int j, int k) { v(i, j, k) *= invCell; });
-    }
+    });
 }
 
 std::vector<Vec3> Contact::cellWallForces() {

@@ -47,16 +47,16 @@ void DeformationGradient::depositBodies(BodySelection select, Field& weight, Fie
     const int kRing = d == 3 ? 1 : 0;
     const int ringLo[3] = {-1, -1, -kRing};
     const int ringHi[3] = {L.n + 1, L.n + 1, L.nz() + kRing};
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const ConstFieldView w = static_cast<const Field&>(weight).view(cube);
+    forEachOwnedCube(m_state.grid(), m_state.partition(), [&](const OwnedCube& cube) {
+        const ConstFieldView w = weight.cview(cube.local);
         for (int a = 0; a < d; ++a) {
-            const FieldView m = moments.view(cube, d + a);
+            const FieldView m = moments.view(cube.local, d + a);
             forEachCellInBox(ringLo, ringHi, [&](int i, int j, int k) {
                 const int idx[3] = {i, j, k};
                 m(i, j, k) -= (idx[a] + 0.5) * h * w(i, j, k);
             });
         }
-    }
+    });
     // Deposits beyond walls belong to no particle average: accumulate drops them.
     m_halo.accumulate({&weight, &moments});
 }
@@ -68,13 +68,13 @@ void DeformationGradient::keepHeaviestBody(const BodyGroups& groups, int group, 
     const int ncomp = m_moments.numComponents();
     const auto stride = static_cast<std::ptrdiff_t>(m_moments.layout().blockSize());
     const std::span<const int> members = groups.members(group);
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const Vec3 lo = m_state.grid().cubeLo(m_state.partition().myCubes()[static_cast<std::size_t>(cube)]);
-        const ConstFieldView wb = groupWeight.view(cube);
-        const FieldView w = m_weight.view(cube);
-        const ConstFieldView from = groupMoments.view(cube, 0);
-        const FieldView to = m_moments.view(cube, 0);
-        const FieldView owner = m_owner.view(cube);
+    forEachOwnedCube(m_state.grid(), m_state.partition(), [&](const OwnedCube& cube) {
+        const Vec3& lo = cube.lo;
+        const ConstFieldView wb = groupWeight.view(cube.local);
+        const FieldView w = m_weight.view(cube.local);
+        const ConstFieldView from = groupMoments.view(cube.local, 0);
+        const FieldView to = m_moments.view(cube.local, 0);
+        const FieldView owner = m_owner.view(cube.local);
         int body = members.front();
         forEachCell(L, [&](int i, int j, int k) {
             if (wb(i, j, k) <= 0.0 || wb(i, j, k) < w(i, j, k)) {
@@ -94,7 +94,7 @@ void DeformationGradient::keepHeaviestBody(const BodyGroups& groups, int group, 
                 (&to(i, j, k))[c * stride] = (&from(i, j, k))[c * stride];
             }
         });
-    }
+    });
 }
 
 void DeformationGradient::referenceMapToCells(const BodyGroups& groups) {
@@ -137,11 +137,11 @@ void DeformationGradient::referenceMapToCells(const BodyGroups& groups) {
     }
     // Means per cell and the valid cells, ghosts included.
     const Real fullCell = std::pow(h, d);
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const ConstFieldView w = static_cast<const Field&>(m_weight).view(cube);
-        const FieldView valid = m_mask.view(cube);
+    forEachOwnedCube(m_state.grid(), m_state.partition(), [&](const OwnedCube& cube) {
+        const ConstFieldView w = m_weight.cview(cube.local);
+        const FieldView valid = m_mask.view(cube.local);
         for (int c = 0; c < 2 * d; ++c) {
-            const FieldView m = m_moments.view(cube, c);
+            const FieldView m = m_moments.view(cube.local, c);
             forEachCell(L, [&](int i, int j, int k) {
                 m(i, j, k) = w(i, j, k) > 0.0 ? m(i, j, k) / w(i, j, k) : 0.0;
                 if (c == 0) {
@@ -149,7 +149,7 @@ void DeformationGradient::referenceMapToCells(const BodyGroups& groups) {
                 }
             });
         }
-    }
+    });
     if (m_bodies > 1) {
         m_halo.exchange({&m_moments, &m_mask, &m_owner});
     } else {
@@ -172,22 +172,22 @@ void DeformationGradient::differenceCells(Field& nextMask) {
     const CubeLayout& L = m_state.layout();
     const Real h = m_state.grid().dx();
     const int d = m_dim;
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const ConstFieldView mask = static_cast<const Field&>(m_mask).view(cube);
+    forEachOwnedCube(m_state.grid(), m_state.partition(), [&](const OwnedCube& cube) {
+        const ConstFieldView mask = m_mask.cview(cube.local);
         // One body: every valid cell holds its map (no owner field).
         const bool severalBodies = m_bodies > 1;
         const ConstFieldView owner =
-            severalBodies ? static_cast<const Field&>(m_owner).view(cube) : ConstFieldView{};
-        const FieldView next = nextMask.view(cube);
+            severalBodies ? m_owner.cview(cube.local) : ConstFieldView{};
+        const FieldView next = nextMask.view(cube.local);
         ConstFieldView disp[3];
         ConstFieldView offset[3];
         FieldView F[9];
         for (int a = 0; a < d; ++a) {
-            disp[a] = static_cast<const Field&>(m_moments).view(cube, a);
-            offset[a] = static_cast<const Field&>(m_moments).view(cube, d + a);
+            disp[a] = m_moments.cview(cube.local, a);
+            offset[a] = m_moments.cview(cube.local, d + a);
         }
         for (int c = 0; c < m_dim * m_dim; ++c) {
-            F[c] = m_defGrad.view(cube, c);
+            F[c] = m_defGrad.view(cube.local, c);
         }
         forEachCell(L, [&](int i, int j, int k) {
             bool ok = mask(i, j, k) > 0.5;
@@ -242,7 +242,7 @@ void DeformationGradient::differenceCells(Field& nextMask) {
                 }
             }
         });
-    }
+    });
     std::swap(m_mask.data(), nextMask.data());
 }
 
@@ -253,12 +253,12 @@ void DeformationGradient::extend(Field& scratch) {
     for (int pass = 0; pass < 2; ++pass) {
         m_halo.exchange({&m_defGrad, &m_mask});
         m_boundary.fillScalar(m_mask, ScalarBoundary::Zero);
-        for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-            const ConstFieldView mask = static_cast<const Field&>(m_mask).view(cube);
-            const FieldView next = scratch.view(cube);
+        forEachOwnedCube(m_state.grid(), m_state.partition(), [&](const OwnedCube& cube) {
+            const ConstFieldView mask = m_mask.cview(cube.local);
+            const FieldView next = scratch.view(cube.local);
             FieldView F[9];
             for (int c = 0; c < m_dim * m_dim; ++c) {
-                F[c] = m_defGrad.view(cube, c);
+                F[c] = m_defGrad.view(cube.local, c);
             }
             const int kr = d == 3 ? 1 : 0;
             // Rows (fixed j, k, ghosts included) holding a known cell: most
@@ -315,7 +315,7 @@ void DeformationGradient::extend(Field& scratch) {
                     }
                 }
             }
-        }
+        });
         std::swap(m_mask.data(), scratch.data());
     }
     m_halo.exchange({&m_defGrad, &m_mask});
@@ -325,21 +325,20 @@ void DeformationGradient::extend(Field& scratch) {
 void DeformationGradient::referenceMapAtCells(Field& out) const {
     const CubeLayout& L = m_state.layout();
     const Real h = m_state.grid().dx();
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const Vec3 lo =
-            m_state.grid().cubeLo(m_state.partition().myCubes()[static_cast<std::size_t>(cube)]);
-        const ConstFieldView w = m_weight.view(cube);
+    forEachOwnedCube(m_state.grid(), m_state.partition(), [&](const OwnedCube& cube) {
+        const Vec3& lo = cube.lo;
+        const ConstFieldView w = m_weight.view(cube.local);
         for (int a = 0; a < m_dim; ++a) {
-            const ConstFieldView disp = m_moments.view(cube, a);
-            const ConstFieldView offset = m_moments.view(cube, m_dim + a);
-            const FieldView X = out.view(cube, a);
+            const ConstFieldView disp = m_moments.view(cube.local, a);
+            const ConstFieldView offset = m_moments.view(cube.local, m_dim + a);
+            const FieldView X = out.view(cube.local, a);
             forEachCell(L, [&](int i, int j, int k) {
                 const int idx[3] = {i, j, k};
                 const Real centre = lo[a] + (idx[a] + 0.5) * h;
                 X(i, j, k) = w(i, j, k) > 0.0 ? centre + offset(i, j, k) - disp(i, j, k) : 0.0;
             });
         }
-    }
+    });
 }
 
 } // namespace cubefsi

@@ -32,17 +32,17 @@ StressQuality StressRoughness::measure(const Comm& comm) {
     m_transfer.depositToCells(particles, columns, m_weight, m_mean);
     m_transfer.completeDeposit(m_halo, DepositFields{&m_weight, &m_mean, kCellCentred});
     const int numComponents = static_cast<int>(m_components.size());
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
-        const ConstFieldView w = static_cast<const Field&>(m_weight).view(cube);
-        const FieldView mask = m_mask.view(cube);
+    forEachOwnedCube(m_state.grid(), m_state.partition(), [&](const OwnedCube& cube) {
+        const ConstFieldView w = m_weight.cview(cube.local);
+        const FieldView mask = m_mask.view(cube.local);
         forEachCell(L, [&](int i, int j, int k) { mask(i, j, k) = w(i, j, k) > 0.0 ? 1.0 : 0.0; });
         for (int c = 0; c < numComponents; ++c) {
-            const FieldView q = m_mean.view(cube, c);
+            const FieldView q = m_mean.view(cube.local, c);
             forEachCell(L, [&](int i, int j, int k) {
                 q(i, j, k) = w(i, j, k) > 0.0 ? q(i, j, k) / w(i, j, k) : 0.0;
             });
         }
-    }
+    });
     m_halo.exchange({&m_mean, &m_mask});
     m_boundary.fillScalar(m_mean, ScalarBoundary::ZeroGradient, 1);
     m_boundary.fillScalar(m_mask, ScalarBoundary::ZeroGradient, 1);

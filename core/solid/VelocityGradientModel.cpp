@@ -16,13 +16,13 @@ void VelocityGradientModel::sampleGradient() {
     const CubeLayout& L = m_cellGradient.layout();
     const int d = m_dim;
     const Real invH = 1.0 / m_state.grid().dx();
-    for (int cube = 0; cube < m_state.partition().numMyCubes(); ++cube) {
+    forEachOwnedCube(m_state.grid(), m_state.partition(), [&](const OwnedCube& cube) {
         for (int a = 0; a < d; ++a) {
-            const ConstFieldView u = static_cast<const Field&>(m_state.velocity).view(cube, a);
-            const ConstFieldView uf = static_cast<const Field&>(m_state.faceVelocity).view(cube, a);
+            const ConstFieldView u = static_cast<const Field&>(m_state.velocity).view(cube.local, a);
+            const ConstFieldView uf = static_cast<const Field&>(m_state.faceVelocity).view(cube.local, a);
             for (int b = 0; b < d; ++b) {
                 const Axis e(b);
-                const FieldView out = m_cellGradient.view(cube, a * d + b);
+                const FieldView out = m_cellGradient.view(cube.local, a * d + b);
                 if (a == b) {
                     // Faces i and i + 1 along a bound cell i: its own faces 0..n.
                     forEachCell(L, [&](int i, int j, int k) {
@@ -36,7 +36,7 @@ void VelocityGradientModel::sampleGradient() {
                 }
             }
         }
-    }
+    });
     m_halo.exchange(m_cellGradient);
     m_boundary.fillScalar(m_cellGradient, ScalarBoundary::ZeroGradient, 1);
     m_transfer.interpolateCells(m_cellGradient, m_state.particles, m_particleGradient);

@@ -115,7 +115,7 @@ TEST_CASE("accumulate sums ghost deposits into the mirrored interior cells", "[c
             for (int cube : part.myCubes()) {
                 const Int3 o = grid.cellOrigin(cube);
                 for (int c = 0; c < ncomp; ++c) {
-                    const ConstFieldView v = static_cast<const Field&>(f).view(part.localIndex(cube), c);
+                    const ConstFieldView v = f.cview(part.localIndex(cube), c);
                     for (int k = 0; k < L.nz(); ++k) {
                         for (int j = 0; j < L.n; ++j) {
                             for (int i = 0; i < L.n; ++i) {
@@ -163,7 +163,7 @@ TEST_CASE("accumulate is bitwise independent of the partition", "[cube][mpi]") {
         // Global interior values in cube order, gathered on every rank.
         std::vector<Real> global(static_cast<std::size_t>(grid.numCubes() * 16), 0.0);
         for (int cube : part.myCubes()) {
-            const ConstFieldView v = static_cast<const Field&>(f).view(part.localIndex(cube));
+            const ConstFieldView v = f.cview(part.localIndex(cube));
             for (int j = 0; j < 4; ++j) {
                 for (int i = 0; i < 4; ++i) {
                     global[static_cast<std::size_t>(cube * 16 + i + 4 * j)] = v(i, j);

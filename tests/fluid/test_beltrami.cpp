@@ -2,6 +2,7 @@
 // from the exact solution on every face: velocity errors at 16^3, 32^3, 48^3
 // converge at second order (dt proportional to h).
 #include "core/Simulation.hpp"
+#include "cube/CellLoops.hpp"
 #include "core/fluid/ExactSolutions.hpp"
 #include "tests/support/CaseFiles.hpp"
 
@@ -40,22 +41,22 @@ double runBeltrami(int cubes, const Comm& comm) {
     const EthierSteinmanFlow exact{c.initial.amplitude, c.initial.wavenumber, nu};
     double sum = 0.0;
     long long cells = 0;
-    for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
-        const Vec3 lo = s.grid().cubeLo(s.partition().myCubes()[static_cast<std::size_t>(cube)]);
+    forEachOwnedCube(s.grid(), s.partition(), [&](const OwnedCube& cube) {
+        const Vec3& lo = cube.lo;
         for (int k = 0; k < L.n; ++k) {
             for (int j = 0; j < L.n; ++j) {
                 for (int i = 0; i < L.n; ++i) {
                     const Vec3 x = lo + h * Vec3(i + 0.5, j + 0.5, k + 0.5);
                     const Vec3 ue = exact.velocity(x, s.time);
                     for (int a = 0; a < 3; ++a) {
-                        const double d = s.velocity.view(cube, a)(i, j, k) - ue[a];
+                        const double d = s.velocity.view(cube.local, a)(i, j, k) - ue[a];
                         sum += d * d;
                     }
                     ++cells;
                 }
             }
         }
-    }
+    });
     return std::sqrt(comm.sum(sum) / static_cast<double>(comm.sum(cells)));
 }
 

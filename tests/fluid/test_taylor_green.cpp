@@ -2,6 +2,7 @@
 // pressure against the exact decaying solution at 32^2, 64^2, 128^2 converge
 // at second order in space (dt proportional to h, so AB2's dt^2 error scales
 // alike), and the face velocities stay discretely divergence-free.
+#include "cube/CellLoops.hpp"
 #include "tests/support/CaseFiles.hpp"
 #include "tests/support/CellFields.hpp"
 
@@ -57,8 +58,8 @@ Errors runTaylorGreen(int n, const Comm& comm, ViscousIntegration viscous = Visc
     double sumDp2 = 0.0;
     long long cells = 0;
     // Pressure is defined up to a constant: compare mean-removed fields.
-    for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
-        const Vec3 lo = s.grid().cubeLo(s.partition().myCubes()[static_cast<std::size_t>(cube)]);
+    forEachOwnedCube(s.grid(), s.partition(), [&](const OwnedCube& cube) {
+        const Vec3& lo = cube.lo;
         for (int j = 0; j < L.n; ++j) {
             for (int i = 0; i < L.n; ++i) {
                 const double x = lo[0] + (i + 0.5) * h;
@@ -66,29 +67,29 @@ Errors runTaylorGreen(int n, const Comm& comm, ViscousIntegration viscous = Visc
                 const double ue = -std::cos(x) * std::sin(y) * decay;
                 const double ve = std::sin(x) * std::cos(y) * decay;
                 const double pex = -0.25 * (std::cos(2 * x) + std::cos(2 * y)) * decay * decay;
-                const double du = s.velocity.view(cube, 0)(i, j) - ue;
-                const double dv = s.velocity.view(cube, 1)(i, j) - ve;
+                const double du = s.velocity.view(cube.local, 0)(i, j) - ue;
+                const double dv = s.velocity.view(cube.local, 1)(i, j) - ve;
                 sumU += du * du + dv * dv;
-                sumP += s.pressure.view(cube)(i, j);
+                sumP += s.pressure.view(cube.local)(i, j);
                 sumPe += pex;
                 ++cells;
             }
         }
-    }
+    });
     const double meanP = comm.sum(sumP) / static_cast<double>(comm.sum(cells));
     const double meanPe = comm.sum(sumPe) / static_cast<double>(comm.sum(cells));
-    for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
-        const Vec3 lo = s.grid().cubeLo(s.partition().myCubes()[static_cast<std::size_t>(cube)]);
+    forEachOwnedCube(s.grid(), s.partition(), [&](const OwnedCube& cube) {
+        const Vec3& lo = cube.lo;
         for (int j = 0; j < L.n; ++j) {
             for (int i = 0; i < L.n; ++i) {
                 const double x = lo[0] + (i + 0.5) * h;
                 const double y = lo[1] + (j + 0.5) * h;
                 const double pex = -0.25 * (std::cos(2 * x) + std::cos(2 * y)) * decay * decay;
-                const double d = (s.pressure.view(cube)(i, j) - meanP) - (pex - meanPe);
+                const double d = (s.pressure.view(cube.local)(i, j) - meanP) - (pex - meanPe);
                 sumDp2 += d * d;
             }
         }
-    }
+    });
     const double total = static_cast<double>(comm.sum(cells));
     Errors e;
     e.velocity = std::sqrt(comm.sum(sumU) / total);

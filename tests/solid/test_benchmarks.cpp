@@ -23,6 +23,7 @@
 //               recorded as a cross-check of the cell-centred one.
 // The smoke test bounds the drift of the sum (cell-centred kinetic energy)
 // with either dissipation.
+#include "cube/CellLoops.hpp"
 #include "core/TimeStepControl.hpp"
 #include "core/solid/DeformationGradient.hpp"
 #include "tests/support/CaseFiles.hpp"
@@ -153,13 +154,13 @@ Energy energy(const Simulation& sim, const Comm& comm) {
     const double h = s.grid().dx();
     const double cell = std::pow(h, d);
     double kinetic = 0.0, rate = 0.0, kineticFaces = 0.0, power = 0.0;
-    for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
-        const ConstFieldView rho = s.density.view(cube);
-        const ConstFieldView mu = s.viscosity.view(cube);
+    forEachOwnedCube(s.grid(), s.partition(), [&](const OwnedCube& cube) {
+        const ConstFieldView rho = s.density.view(cube.local);
+        const ConstFieldView mu = s.viscosity.view(cube.local);
         ConstFieldView u[3], uf[3];
         for (int a = 0; a < d; ++a) {
-            u[a] = s.velocity.view(cube, a);
-            uf[a] = s.faceVelocity.view(cube, a);
+            u[a] = s.velocity.view(cube.local, a);
+            uf[a] = s.faceVelocity.view(cube.local, a);
         }
         for (int k = 0; k < L.nz(); ++k) {
             for (int j = 0; j < L.n; ++j) {
@@ -219,19 +220,19 @@ Energy energy(const Simulation& sim, const Comm& comm) {
                 }
             }
         }
-    }
+    });
     double strainCells = 0.0, validCells = 0.0, extendedCells = 0.0;
     const DeformationGradient* cellDeformation = sim.solid()->cellDeformation();
     REQUIRE(cellDeformation != nullptr); // the reference map's F at the cells
     const Field& cellF = cellDeformation->values();
     const Field& cellMask = cellDeformation->mask();
     const double G = sim.config().solids.front().material.shearModulus;
-    for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
-        const ConstFieldView mask = cellMask.view(cube);
-        const ConstFieldView phi = s.volumeFraction.view(cube);
+    forEachOwnedCube(s.grid(), s.partition(), [&](const OwnedCube& cube) {
+        const ConstFieldView mask = cellMask.view(cube.local);
+        const ConstFieldView phi = s.volumeFraction.view(cube.local);
         ConstFieldView F[9];
         for (int c = 0; c < d * d; ++c) {
-            F[c] = cellF.view(cube, c);
+            F[c] = cellF.view(cube.local, c);
         }
         for (int k = 0; k < L.nz(); ++k) {
             for (int j = 0; j < L.n; ++j) {
@@ -248,7 +249,7 @@ Energy energy(const Simulation& sim, const Comm& comm) {
                 }
             }
         }
-    }
+    });
     double strain = 0.0;
     test::forEachParticle(s.particles, [&](const ParticleSet& set, std::size_t p) {
         const double G = sim.config().solids[static_cast<std::size_t>(set.bodies()[p])].material.shearModulus;

@@ -75,8 +75,8 @@ TEST_CASE("Bodies apart share a group, and a group's deposit is each body's own"
             transfer.completeDeposit(halo, DepositFields{&bodyWeight, nullptr, kCellCentred});
             for (int cube = 0; cube < cubes; ++cube) {
                 const Vec3 lo = s.grid().cubeLo(s.partition().myCubes()[static_cast<std::size_t>(cube)]);
-                const ConstFieldView wg = static_cast<const Field&>(groupWeight).view(cube);
-                const ConstFieldView wb = static_cast<const Field&>(bodyWeight).view(cube);
+                const ConstFieldView wg = groupWeight.cview(cube);
+                const ConstFieldView wb = bodyWeight.cview(cube);
                 forEachCell(s.layout(), [&](int i, int j, int k) {
                     const bool mine = groups.bodyAt(g, lo + Vec3(i + 0.5, j + 0.5, 0.5) * h) == b;
                     owned += mine && wb(i, j, k) > 0.0 ? 1 : 0;

@@ -6,6 +6,7 @@
 // the rank count, bodies in contact do not mix their reference maps, and
 // both stress transfers (faces, cells) carry a uniform stress exactly, the
 // cell transfer without forcing the odd-even velocity mode.
+#include "cube/CellLoops.hpp"
 #include "core/solid/DeformationGradient.hpp"
 #include "tests/support/CaseFiles.hpp"
 #include "tests/support/CellFields.hpp"
@@ -85,12 +86,12 @@ FaceStressCheck faceStressAgainst(const Simulation& sim, const Eigen::Matrix2d& 
     const SimulationState& s = sim.state();
     const CubeLayout& L = s.layout();
     FaceStressCheck r;
-    for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
-        const ConstFieldView phi = s.volumeFraction.view(cube);
+    forEachOwnedCube(s.grid(), s.partition(), [&](const OwnedCube& cube) {
+        const ConstFieldView phi = s.volumeFraction.view(cube.local);
         for (int a = 0; a < 2; ++a) {
             const int di = a == 0, dj = a == 1;
             for (int m = 0; m < 2; ++m) {
-                const ConstFieldView f = s.solidStress.view(cube, a * 2 + m);
+                const ConstFieldView f = s.solidStress.view(cube.local, a * 2 + m);
                 // Faces 0..n along a: the cube's momentum balance reads all of them.
                 for (int j = 0; j < L.n + dj; ++j) {
                     for (int i = 0; i < L.n + di; ++i) {
@@ -105,7 +106,7 @@ FaceStressCheck faceStressAgainst(const Simulation& sim, const Eigen::Matrix2d& 
                 }
             }
         }
-    }
+    });
     return {comm.max(r.fullError), comm.max(r.emptyValue), comm.sum(r.fullFaces)};
 }
 
@@ -116,20 +117,20 @@ std::pair<double, double> oddEvenForce(const Simulation& sim, int m, const Comm&
     const SimulationState& s = sim.state();
     const CubeLayout& L = s.layout();
     double projection = 0.0, magnitude = 0.0;
-    for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
-        const Int3 o = s.grid().cellOrigin(s.partition().myCubes()[static_cast<std::size_t>(cube)]);
+    forEachOwnedCube(s.grid(), s.partition(), [&](const OwnedCube& cube) {
+        const Int3 o = s.grid().cellOrigin(cube.id);
         for (int j = 0; j < L.n; ++j) {
             for (int i = 0; i < L.n; ++i) {
                 double f = 0.0;
                 for (int a = 0; a < 2; ++a) {
-                    const ConstFieldView sf = s.solidStress.view(cube, a * 2 + m);
+                    const ConstFieldView sf = s.solidStress.view(cube.local, a * 2 + m);
                     f += sf(i + (a == 0), j + (a == 1)) - sf(i, j);
                 }
                 projection += ((o[0] + i + o[1] + j) % 2 == 0 ? 1.0 : -1.0) * f;
                 magnitude += std::abs(f);
             }
         }
-    }
+    });
     return {comm.sum(projection), comm.sum(magnitude)};
 }
 
@@ -170,14 +171,14 @@ TEST_CASE("A cell's F is kept only inside the volume-change band 1/1.5 < det F <
         const Field& mask = sim.solid()->cellDeformation()->mask();
         const CubeLayout& L = sim.state().layout();
         double n = 0.0;
-        for (int cube = 0; cube < sim.state().partition().numMyCubes(); ++cube) {
-            const ConstFieldView m = mask.view(cube);
+        forEachOwnedCube(sim.state().grid(), sim.state().partition(), [&](const OwnedCube& cube) {
+            const ConstFieldView m = mask.view(cube.local);
             for (int j = 0; j < L.n; ++j) {
                 for (int i = 0; i < L.n; ++i) {
                     n += m(i, j) == value ? 1.0 : 0.0;
                 }
             }
-        }
+        });
         return comm.sum(n);
     };
     // A sheared stretch with det A = J.

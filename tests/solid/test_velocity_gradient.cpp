@@ -3,6 +3,7 @@
 // the particles' B follows the exact B(t) = e^{Lt} e^{L^T t} to second order
 // (AB2), a body at rest keeps B = I, and a disc in the lid cavity gives the
 // same B on every particle, the same velocity and phi, at any rank count.
+#include "cube/CellLoops.hpp"
 #include "tests/support/CaseFiles.hpp"
 #include "tests/support/CellFields.hpp"
 #include "tests/support/ParticleTestUtil.hpp"
@@ -39,11 +40,11 @@ void imposeLinearVelocity(Simulation& sim, const Eigen::Matrix2d& A) {
     const CubeLayout& L = s.layout();
     const double h = s.grid().dx();
     const Vec3 lo = s.grid().lo();
-    for (int cube = 0; cube < s.partition().numMyCubes(); ++cube) {
-        const Int3 o = s.grid().cellOrigin(s.partition().myCubes()[static_cast<std::size_t>(cube)]);
+    forEachOwnedCube(s.grid(), s.partition(), [&](const OwnedCube& cube) {
+        const Int3 o = s.grid().cellOrigin(cube.id);
         for (int a = 0; a < 2; ++a) {
-            const FieldView u = s.velocity.view(cube, a);
-            const FieldView uf = s.faceVelocity.view(cube, a);
+            const FieldView u = s.velocity.view(cube.local, a);
+            const FieldView uf = s.faceVelocity.view(cube.local, a);
             for (int j = -L.ghost; j < L.n + L.ghost; ++j) {
                 for (int i = -L.ghost; i < L.n + L.ghost; ++i) {
                     const Eigen::Vector2d x(lo[0] + (o[0] + i + 0.5) * h - kDiscCentre[0],
@@ -54,7 +55,7 @@ void imposeLinearVelocity(Simulation& sim, const Eigen::Matrix2d& A) {
                 }
             }
         }
-    }
+    });
 }
 
 // e^{M}, by its Taylor series (|M| < 1 here: 30 terms are exact to round-off).
