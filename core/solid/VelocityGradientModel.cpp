@@ -18,8 +18,8 @@ void VelocityGradientModel::sampleGradient() {
     const Real invH = 1.0 / m_state.grid().dx();
     forEachOwnedCube(m_state.grid(), m_state.partition(), [&](const OwnedCube& cube) {
         for (int a = 0; a < d; ++a) {
-            const ConstFieldView u = static_cast<const Field&>(m_state.velocity).view(cube.local, a);
-            const ConstFieldView uf = static_cast<const Field&>(m_state.faceVelocity).view(cube.local, a);
+            const ConstFieldView u = m_state.velocity.cview(cube.local, a);
+            const ConstFieldView uf = m_state.faceVelocity.cview(cube.local, a);
             for (int b = 0; b < d; ++b) {
                 const Axis e(b);
                 const FieldView out = m_cellGradient.view(cube.local, a * d + b);

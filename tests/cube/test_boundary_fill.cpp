@@ -109,7 +109,7 @@ TEST_CASE("BoundaryFill: face values of walls, slip, inflow, outflow in 3D", "[c
                         }
                         const FaceType type = faces[static_cast<std::size_t>(face)].type;
                         for (int c = 0; c < 3; ++c) {
-                            const ConstFieldView v = static_cast<const Field&>(u).view(local, c);
+                            const ConstFieldView v = u.cview(local, c);
                             const Real gv = v(g[0], g[1], g[2]);
                             const Real iv = v(in[0], in[1], in[2]);
                             const Real wall = faces[static_cast<std::size_t>(face)].velocity[c];
@@ -121,7 +121,7 @@ TEST_CASE("BoundaryFill: face values of walls, slip, inflow, outflow in 3D", "[c
                                 expectNear(gv, iv);
                             }
                         }
-                        const ConstFieldView pv = static_cast<const Field&>(p).view(local);
+                        const ConstFieldView pv = p.cview(local);
                         if (type == FaceType::Outflow) {
                             expectNear(pv(g[0], g[1], g[2]) + pv(in[0], in[1], in[2]), 0.0); // p = 0
                         } else {
@@ -156,8 +156,8 @@ TEST_CASE("BoundaryFill: 2D lid cavity corners and zero-gradient scalars", "[cub
     for (int cube : s.part.myCubes()) {
         const int local = s.part.localIndex(cube);
         const Int3 c = grid.lattice(cube);
-        const ConstFieldView ux = static_cast<const Field&>(u).view(local, 0);
-        const ConstFieldView f = static_cast<const Field&>(phi).view(local);
+        const ConstFieldView ux = u.cview(local, 0);
+        const ConstFieldView f = phi.cview(local);
         if (c[1] == 1) {
             // Lid: the face average is the lid speed along the whole top,
             // including the ghost columns at the side walls (corners).
