@@ -13,8 +13,15 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(CUBEFSI_NATIVE "Compile with -march=native (not portable across machines)" OFF)
 option(CUBEFSI_BUILD_TESTS "Build the test suite" ON)
+# The tree builds clean with -Wall -Wextra on Debian's GCC; a new warning
+# fails the build (and so the tests). Another compiler may warn where this
+# one does not: -DCUBEFSI_WARNINGS_AS_ERRORS=OFF.
+option(CUBEFSI_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
 
 add_compile_options(-Wall -Wextra)
+if(CUBEFSI_WARNINGS_AS_ERRORS)
+  add_compile_options(-Werror)
+endif()
 # GCC 12 reports false -Wrestrict positives inside std::string concatenation
 # at -O2/-O3 (GCC bug 105651); silence only that one, only there.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
