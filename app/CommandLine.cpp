@@ -9,13 +9,16 @@ namespace cubefsi {
 
 const char* usageText() {
     return "usage: cubefsi CASE.yaml [options]\n"
-           "  --set key.path=value   override a case-file entry (repeatable), e.g. --set fluid.viscosity=0.01\n"
-           "  --dry-run[=RANKS]      validate the case, print the decomposition for this run's ranks\n"
+           "  --set key.path=value   override a case-file entry (repeatable), e.g. --set "
+           "fluid.viscosity=0.01\n"
+           "  --dry-run[=RANKS]      validate the case, print the decomposition for this run's "
+           "ranks\n"
            "                         (or for RANKS ranks), and exit\n"
            "  --restart FILE|latest  continue from a checkpoint\n"
            "  --quiet                no progress lines (batch logs)\n"
            "  --print-output-directory  print the case's output directory and exit (for scripts)\n"
-           "  --case-reference       print the reference of every case-file key (Markdown) and exit\n"
+           "  --case-reference       print the reference of every case-file key (Markdown) and "
+           "exit\n"
            "  --version, --help\n"
            "exit status: 0 ok, 2 bad input, 3 numerical failure, 4 I/O failure\n";
 }
@@ -69,7 +72,8 @@ CommandLine parseCommandLine(int argc, char** argv) {
         } else if (cl.casePath.empty()) {
             cl.casePath = arg;
         } else {
-            throw InputError("more than one case file given ('" + cl.casePath + "' and '" + arg + "')");
+            throw InputError("more than one case file given ('" + cl.casePath + "' and '" + arg +
+                             "')");
         }
     }
     if (cl.casePath.empty() && !cl.help && !cl.version && !cl.caseReference) {

@@ -9,12 +9,14 @@
 namespace cubefsi {
 
 void printDecomposition(std::ostream& out, const CaseConfig& config, const CubeGrid& grid,
-                        const Partition& partition, const std::vector<long long>& particlesPerCube) {
+                        const Partition& partition,
+                        const std::vector<long long>& particlesPerCube) {
     const PartitionStats s = partition.stats(grid);
     const Int3 cells = grid.globalCells();
     const Int3& cubes = grid.cubes();
     const bool three = grid.dimension() == 3;
-    out << "case '" << config.name << "': " << grid.dimension() << "D, " << cells[0] << " x " << cells[1];
+    out << "case '" << config.name << "': " << grid.dimension() << "D, " << cells[0] << " x "
+        << cells[1];
     if (three) {
         out << " x " << cells[2];
     }
@@ -38,7 +40,8 @@ void printDecomposition(std::ostream& out, const CaseConfig& config, const CubeG
     if (!particlesPerCube.empty()) {
         particles.assign(static_cast<std::size_t>(partition.numParts()), 0);
         for (int c = 0; c < grid.numCubes(); ++c) {
-            particles[static_cast<std::size_t>(partition.owner(c))] += particlesPerCube[static_cast<std::size_t>(c)];
+            particles[static_cast<std::size_t>(partition.owner(c))] +=
+                particlesPerCube[static_cast<std::size_t>(c)];
         }
     }
     out << "partition over " << partition.numParts() << " rank(s)"
@@ -46,13 +49,13 @@ void printDecomposition(std::ostream& out, const CaseConfig& config, const CubeG
             : particles.empty()       ? " (METIS by cells)"
                                       : " (METIS by cells and solid particles)")
         << "\n";
-    out << "  rank   cubes        cells  halo face cells  neighbour ranks" << (particles.empty() ? "" : "  particles")
-        << "\n";
+    out << "  rank   cubes        cells  halo face cells  neighbour ranks"
+        << (particles.empty() ? "" : "  particles") << "\n";
     for (int r = 0; r < partition.numParts(); ++r) {
         const auto ur = static_cast<std::size_t>(r);
         out << "  " << std::setw(4) << r << "  " << std::setw(6) << s.cubesPerRank[ur] << "  "
-            << std::setw(11) << s.cellsPerRank[ur] << "  " << std::setw(15) << s.haloFaceCellsPerRank[ur]
-            << "  ";
+            << std::setw(11) << s.cellsPerRank[ur] << "  " << std::setw(15)
+            << s.haloFaceCellsPerRank[ur] << "  ";
         if (s.neighbourRanks[ur].empty()) {
             out << "-";
         }
@@ -68,7 +71,8 @@ void printDecomposition(std::ostream& out, const CaseConfig& config, const CubeG
         long long t = 0;
         for (int a = 0; a < grid.dimension(); ++a) {
             // interior cube faces normal to a, times cells per face
-            const long long faces = grid.periodic(a) ? cubes[static_cast<std::size_t>(a)] : cubes[static_cast<std::size_t>(a)] - 1;
+            const long long faces = grid.periodic(a) ? cubes[static_cast<std::size_t>(a)]
+                                                     : cubes[static_cast<std::size_t>(a)] - 1;
             long long across = 1;
             for (int b = 0; b < grid.dimension(); ++b) {
                 if (b != a) {
@@ -79,8 +83,9 @@ void printDecomposition(std::ostream& out, const CaseConfig& config, const CubeG
         }
         return t;
     }();
-    const long long faceCells = three ? static_cast<long long>(grid.cellsPerCube()) * grid.cellsPerCube()
-                                      : grid.cellsPerCube();
+    const long long faceCells =
+        three ? static_cast<long long>(grid.cellsPerCube()) * grid.cellsPerCube()
+              : grid.cellsPerCube();
     out << std::fixed << std::setprecision(2) << "imbalance: " << 100.0 * s.imbalance
         << " %   edge cut: " << s.edgeCut << " face cells (" << s.edgeCut / std::max(1LL, faceCells)
         << " of " << totalFaces << " cube faces)\n";
@@ -93,18 +98,20 @@ void printDecomposition(std::ostream& out, const CaseConfig& config, const CubeG
         }
         const double mean = static_cast<double>(total) / static_cast<double>(particles.size());
         out << "particles per rank: min / mean / max = " << lo << " / " << mean << " / " << hi
-            << "   imbalance: " << (mean > 0.0 ? 100.0 * (static_cast<double>(hi) / mean - 1.0) : 0.0) << " %\n";
+            << "   imbalance: "
+            << (mean > 0.0 ? 100.0 * (static_cast<double>(hi) / mean - 1.0) : 0.0) << " %\n";
     }
     out.unsetf(std::ios::floatfield);
-    const std::vector<double> memory = estimatedPeakBytesPerRank(config, grid, partition, particlesPerCube);
+    const std::vector<double> memory =
+        estimatedPeakBytesPerRank(config, grid, partition, particlesPerCube);
     const auto largest = std::max_element(memory.begin(), memory.end());
     double totalMemory = 0.0;
     for (double b : memory) {
         totalMemory += b;
     }
-    out << "memory estimate (peak resident, docs/running.md): max " << formatBytes(*largest) << " per rank (rank "
-        << largest - memory.begin() << "), total " << formatBytes(totalMemory) << "; available on this node: "
-        << formatBytes(availableMemoryBytes()) << "\n";
+    out << "memory estimate (peak resident, docs/running.md): max " << formatBytes(*largest)
+        << " per rank (rank " << largest - memory.begin() << "), total " << formatBytes(totalMemory)
+        << "; available on this node: " << formatBytes(availableMemoryBytes()) << "\n";
 }
 
 } // namespace cubefsi

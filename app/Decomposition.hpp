@@ -17,6 +17,7 @@ namespace cubefsi {
 class Partition;
 
 void printDecomposition(std::ostream& out, const CaseConfig& config, const CubeGrid& grid,
-                        const Partition& partition, const std::vector<long long>& particlesPerCube = {});
+                        const Partition& partition,
+                        const std::vector<long long>& particlesPerCube = {});
 
 } // namespace cubefsi

@@ -1,7 +1,7 @@
 #include "app/MemoryEstimate.hpp"
 
-#include "core/state/SimulationState.hpp"
 #include "core/base/Error.hpp"
+#include "core/state/SimulationState.hpp"
 #include "cube/Partition.hpp"
 
 #include <mpi.h>
@@ -38,7 +38,8 @@ constexpr double kBytesPerParticle = 600.0;
 
 } // namespace
 
-double estimatedPeakBytes(const CaseConfig& config, const CubeGrid& grid, long long cubes, long long particles) {
+double estimatedPeakBytes(const CaseConfig& config, const CubeGrid& grid, long long cubes,
+                          long long particles) {
     const bool three = grid.dimension() == 3;
     const bool solids = !config.solids.empty();
     double perCell = three ? (solids ? kBytesPerCell3dSolid : kBytesPerCell3d)
@@ -100,12 +101,12 @@ std::string formatBytes(double bytes) {
     return text;
 }
 
-void checkMemoryFits(const Comm& comm, const CaseConfig& config, const CubeGrid& grid, const Partition* partition,
-                     const std::vector<long long>& particlesPerCube) {
+void checkMemoryFits(const Comm& comm, const CaseConfig& config, const CubeGrid& grid,
+                     const Partition* partition, const std::vector<long long>& particlesPerCube) {
     double mine = 0.0;
     if (partition != nullptr) {
-        mine = estimatedPeakBytesPerRank(config, grid, *partition, particlesPerCube)[static_cast<std::size_t>(
-            comm.rank())];
+        mine = estimatedPeakBytesPerRank(config, grid, *partition,
+                                         particlesPerCube)[static_cast<std::size_t>(comm.rank())];
     } else {
         const long long cubes = grid.numCubes() / comm.size();
         mine = estimatedPeakBytes(config, grid, cubes, 0);
@@ -133,12 +134,14 @@ void checkMemoryFits(const Comm& comm, const CaseConfig& config, const CubeGrid&
     }
     std::string message;
     if (comm.rank() == first.rank) {
-        message = "the run is expected to need " + formatBytes(needed) + " of memory on the node of rank " +
-                  std::to_string(comm.rank()) + " (" + std::to_string(ranksHere) + " rank(s) there, up to " +
-                  formatBytes(largest) + " each, estimated peak resident memory" +
-                  (partition != nullptr ? "" : " of an even share of the cells") + "), but the node has only " +
-                  formatBytes(available) +
-                  " available (MemAvailable); use more nodes or a coarser mesh (mesh.cubes, mesh.cells_per_cube). "
+        message = "the run is expected to need " + formatBytes(needed) +
+                  " of memory on the node of rank " + std::to_string(comm.rank()) + " (" +
+                  std::to_string(ranksHere) + " rank(s) there, up to " + formatBytes(largest) +
+                  " each, estimated peak resident memory" +
+                  (partition != nullptr ? "" : " of an even share of the cells") +
+                  "), but the node has only " + formatBytes(available) +
+                  " available (MemAvailable); use more nodes or a coarser mesh (mesh.cubes, "
+                  "mesh.cells_per_cube). "
                   "The model is in docs/running.md; --dry-run prints the estimate";
     }
     comm.broadcast(message, first.rank);

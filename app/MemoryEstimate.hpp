@@ -21,7 +21,8 @@ class Partition;
 
 // Expected peak bytes of one rank holding `cubes` cubes and `particles`
 // particles.
-double estimatedPeakBytes(const CaseConfig& config, const CubeGrid& grid, long long cubes, long long particles);
+double estimatedPeakBytes(const CaseConfig& config, const CubeGrid& grid, long long cubes,
+                          long long particles);
 
 // Per rank of the partition; particlesPerCube as buildPartition returns it
 // (empty without solids).
@@ -41,6 +42,7 @@ std::string formatBytes(double bytes);
 // particles (the least the largest rank needs), so that a run far beyond the
 // machine stops before it is partitioned.
 void checkMemoryFits(const Comm& comm, const CaseConfig& config, const CubeGrid& grid,
-                     const Partition* partition = nullptr, const std::vector<long long>& particlesPerCube = {});
+                     const Partition* partition = nullptr,
+                     const std::vector<long long>& particlesPerCube = {});
 
 } // namespace cubefsi

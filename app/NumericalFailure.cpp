@@ -2,9 +2,9 @@
 
 namespace cubefsi {
 
-void writeFailureState(const NumericalError& error, const Simulation& simulation, SnapshotWriter& snapshots,
-                       const Comm& comm, std::ostream& out, const std::string& casePath,
-                       const std::string& lastCheckpoint) {
+void writeFailureState(const NumericalError& error, const Simulation& simulation,
+                       SnapshotWriter& snapshots, const Comm& comm, std::ostream& out,
+                       const std::string& casePath, const std::string& lastCheckpoint) {
     const SimulationState& s = simulation.state();
     out << "numerical failure at step " << s.step << ", t = " << s.time << "\n";
     try {
@@ -15,8 +15,8 @@ void writeFailureState(const NumericalError& error, const Simulation& simulation
         out << "the failure state could not be written: " << e.what() << "\n";
     }
     if (!lastCheckpoint.empty()) {
-        out << "last good checkpoint " << lastCheckpoint << "; continue from it with: mpirun -n " << comm.size()
-            << " cubefsi " << casePath << " --restart " << lastCheckpoint << "\n";
+        out << "last good checkpoint " << lastCheckpoint << "; continue from it with: mpirun -n "
+            << comm.size() << " cubefsi " << casePath << " --restart " << lastCheckpoint << "\n";
     }
     out << std::flush;
 }

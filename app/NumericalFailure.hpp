@@ -17,8 +17,8 @@ namespace cubefsi {
 // Collective: NumericalError is thrown on every rank together (every check
 // that raises it rests on globally reduced values), so all ranks arrive here.
 // lastCheckpoint: the newest checkpoint of the run ("" when none).
-void writeFailureState(const NumericalError& error, const Simulation& simulation, SnapshotWriter& snapshots,
-                       const Comm& comm, std::ostream& out, const std::string& casePath,
-                       const std::string& lastCheckpoint);
+void writeFailureState(const NumericalError& error, const Simulation& simulation,
+                       SnapshotWriter& snapshots, const Comm& comm, std::ostream& out,
+                       const std::string& casePath, const std::string& lastCheckpoint);
 
 } // namespace cubefsi

@@ -13,9 +13,9 @@
 //   mpirun -n P cubefsi-poisson-bench [--dim 3] [--cells 128] [--cube 16]
 //       [--ratio 1000] [--solver multigrid|mgcg|rbsor] [--tolerance 1e-8]
 //       [--repeat 3]
-#include "core/poisson/PoissonFactory.hpp"
 #include "core/base/Comm.hpp"
 #include "core/base/Error.hpp"
+#include "core/poisson/PoissonFactory.hpp"
 #include "cube/BoundaryFill.hpp"
 #include "cube/CellLoops.hpp"
 #include "cube/CubeGrid.hpp"
@@ -100,8 +100,8 @@ Options parse(int argc, char** argv) {
         }
     }
     if ((o.dim != 2 && o.dim != 3) || o.cube < 1 || o.cells < o.cube || o.cells % o.cube != 0 ||
-        o.ratio < 1.0 || o.tolerance <= 0.0 || o.tolerance >= 1.0 || o.repeat < 1 ||
-        o.sweeps < 1 || o.omega <= 0.0 || o.omega >= 2.0) {
+        o.ratio < 1.0 || o.tolerance <= 0.0 || o.tolerance >= 1.0 || o.repeat < 1 || o.sweeps < 1 ||
+        o.omega <= 0.0 || o.omega >= 2.0) {
         usage("need dim 2 or 3, cells a multiple of cube, ratio >= 1, 0 < tolerance < 1, repeat >= "
               "1, sweeps >= 1, 0 < omega < 2");
     }
@@ -142,7 +142,8 @@ int run(const Options& o, const Comm& comm) {
         for (int k = 0; k < layout.nz(); ++k) {
             for (int j = 0; j < layout.n; ++j) {
                 for (int i = 0; i < layout.n; ++i) {
-                    const Vec3 x = cube.lo + grid.dx() * Vec3(i + 0.5, j + 0.5, o.dim == 3 ? k + 0.5 : 0.0);
+                    const Vec3 x =
+                        cube.lo + grid.dx() * Vec3(i + 0.5, j + 0.5, o.dim == 3 ? k + 0.5 : 0.0);
                     const Vec3 centre(0.5, 0.5, o.dim == 3 ? 0.5 : 0.0);
                     const double d = (x - centre).norm() - 0.25;
                     r(i, j, k) = 1.0 + (o.ratio - 1.0) * 0.5 * (1.0 - std::tanh(d / delta));
@@ -192,10 +193,10 @@ int run(const Options& o, const Comm& comm) {
                     "\"relative_residual\": %.3e, "
                     "\"converged\": %s, \"solve_seconds\": %.6f, \"set_density_seconds\": %.6f, "
                     "\"seconds_per_iteration\": %.6f, \"us_per_cell_iteration\": %.6f}\n",
-                    o.dim, o.cells, o.cube, comm.size(), o.solverName.c_str(), o.sweeps, o.omega, o.ratio,
-                    o.tolerance,
-                    stats.iterations, stats.relativeResidual, stats.converged ? "true" : "false",
-                    solveSeconds, setSeconds, solveSeconds / std::max(stats.iterations, 1),
+                    o.dim, o.cells, o.cube, comm.size(), o.solverName.c_str(), o.sweeps, o.omega,
+                    o.ratio, o.tolerance, stats.iterations, stats.relativeResidual,
+                    stats.converged ? "true" : "false", solveSeconds, setSeconds,
+                    solveSeconds / std::max(stats.iterations, 1),
                     1e6 * solveSeconds / std::max(stats.iterations, 1) / cells);
     }
     return stats.converged ? 0 : 3;

@@ -119,23 +119,25 @@ void printTimingSummary(std::ostream& out, const Comm& comm, const Simulation& s
     std::vector<StageTime> rows = loopRows(simulation, io);
     if (simulation.config().fluid.viscousIntegration == ViscousIntegration::CrankNicolson) {
         // A part of the predictor, shown under it.
-        const auto predictor =
-            std::find_if(rows.begin(), rows.end(), [](const StageTime& row) { return row.id == "predictor"; });
-        rows.insert(predictor + 1, {"implicit_viscous", "  of which implicit viscous", simulation.viscousSeconds()});
+        const auto predictor = std::find_if(
+            rows.begin(), rows.end(), [](const StageTime& row) { return row.id == "predictor"; });
+        rows.insert(predictor + 1, {"implicit_viscous", "  of which implicit viscous",
+                                    simulation.viscousSeconds()});
     }
     rows.push_back({"halo_exchange", "  of all the above: halo exchange", sent.haloSeconds});
     rows.push_back({"run_loop", "total run loop", total});
     out << "timing (wall seconds, min / max over " << comm.size() << " ranks):\n";
     char line[160];
     for (const StageTime& row : rows) {
-        std::snprintf(line, sizeof line, "  %-40s %10.3f / %10.3f\n", row.label.c_str(), comm.min(row.seconds),
-                      comm.max(row.seconds));
+        std::snprintf(line, sizeof line, "  %-40s %10.3f / %10.3f\n", row.label.c_str(),
+                      comm.min(row.seconds), comm.max(row.seconds));
         out << line;
     }
     std::snprintf(line, sizeof line, "  %-40s %10lld\n", "rebalances (partition.rebalance_every)",
                   simulation.rebalances());
     out << line;
-    std::snprintf(line, sizeof line, "  %-40s %10.2f %%\n", "largest particle imbalance at the checks",
+    std::snprintf(line, sizeof line, "  %-40s %10.2f %%\n",
+                  "largest particle imbalance at the checks",
                   100.0 * simulation.largestParticleImbalance());
     out << line;
     const double mib = peakResidentMiB();

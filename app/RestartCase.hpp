@@ -19,7 +19,8 @@ namespace cubefsi {
 
 // `fromFile` is the case file with the overrides; differences between it and
 // the stored case are reported on `out` (the stored case wins).
-CaseConfig restartCase(const CaseConfig& fromFile, const CheckpointHeader& header, const std::string& checkpoint,
-                       const std::vector<Override>& overrides, std::ostream& out);
+CaseConfig restartCase(const CaseConfig& fromFile, const CheckpointHeader& header,
+                       const std::string& checkpoint, const std::vector<Override>& overrides,
+                       std::ostream& out);
 
 } // namespace cubefsi

@@ -5,8 +5,8 @@
 #pragma once
 
 #include "app/CommandLine.hpp"
-#include "core/state/CaseParameters.hpp"
 #include "core/base/Comm.hpp"
+#include "core/state/CaseParameters.hpp"
 #include "io/Checkpoint.hpp"
 
 #include <iosfwd>
@@ -22,6 +22,7 @@ void checkRestartHasWork(const CaseConfig& config, const CheckpointHeader& check
 // not a cubefsi checkpoint, or --restart latest finds none), whether it has
 // work left, and the output directory (checkOutputDirectory; a previous
 // run's files there are a note on `out`, not an error).
-void checkDryRunFiles(std::ostream& out, const CommandLine& cl, const CaseConfig& config, const Comm& comm);
+void checkDryRunFiles(std::ostream& out, const CommandLine& cl, const CaseConfig& config,
+                      const Comm& comm);
 
 } // namespace cubefsi

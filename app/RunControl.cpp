@@ -12,7 +12,9 @@ namespace {
 
 volatile std::sig_atomic_t g_stopSignal = 0;
 
-extern "C" void onStopSignal(int signal) { g_stopSignal = signal; }
+extern "C" void onStopSignal(int signal) {
+    g_stopSignal = signal;
+}
 
 // mpirun sets OMPI_COMM_WORLD_SIZE for every process it starts; read at
 // load time, before MPI_Init can change the environment.
@@ -25,7 +27,8 @@ std::string signalName(int signal) {
         // sending the ranks SIGTERM (after odls_base_sigkill_timeout
         // seconds, and SIGKILL as long again later), so the user may have
         // pressed Ctrl-C.
-        return g_startedByMpirun ? "SIGTERM (mpirun turns SIGINT and SIGTERM into SIGTERM)" : "SIGTERM";
+        return g_startedByMpirun ? "SIGTERM (mpirun turns SIGINT and SIGTERM into SIGTERM)"
+                                 : "SIGTERM";
     case SIGINT:
         return "SIGINT";
     case SIGUSR1:
@@ -55,7 +58,8 @@ bool RunControl::checkpointsEnabled() const {
     return c.everySteps > 0 || c.everyTime > 0.0 || c.everyMinutes > 0.0;
 }
 
-RunControl::Decision RunControl::afterStep(const SimulationState& state, bool finished, double wallSeconds) {
+RunControl::Decision RunControl::afterStep(const SimulationState& state, bool finished,
+                                           double wallSeconds) {
     Decision d;
     const CheckpointConfig& c = m_config.checkpoint;
     m_maxStepWall = std::max(m_maxStepWall, wallSeconds - m_lastWall);
@@ -69,7 +73,8 @@ RunControl::Decision RunControl::afterStep(const SimulationState& state, bool fi
         const double limit = m_config.time.walltimeLimit;
         // Stop while two more of the slowest steps still fit.
         flags[0] = limit > 0.0 && wallSeconds + 2.0 * m_maxStepWall >= limit;
-        flags[1] = c.everyMinutes > 0.0 && wallSeconds - m_lastCheckpointWall >= 60.0 * c.everyMinutes;
+        flags[1] =
+            c.everyMinutes > 0.0 && wallSeconds - m_lastCheckpointWall >= 60.0 * c.everyMinutes;
     }
     MPI_Bcast(flags, 2, MPI_INT, 0, m_comm.raw());
     const bool timeDue = m_everyTime.due(state.time); // simulated time: the same on every rank
@@ -80,7 +85,8 @@ RunControl::Decision RunControl::afterStep(const SimulationState& state, bool fi
         d.stop = true;
         d.reason = "time.walltime_limit";
     }
-    d.checkpoint = d.stop || flags[1] || timeDue || (c.everySteps > 0 && state.step % c.everySteps == 0) ||
+    d.checkpoint = d.stop || flags[1] || timeDue ||
+                   (c.everySteps > 0 && state.step % c.everySteps == 0) ||
                    (finished && checkpointsEnabled());
     return d;
 }

@@ -12,10 +12,10 @@
 // agrees. afterStep() is collective.
 #pragma once
 
-#include "core/state/CaseParameters.hpp"
-#include "core/state/SimulationState.hpp"
 #include "core/base/Comm.hpp"
 #include "core/base/TimeSchedule.hpp"
+#include "core/state/CaseParameters.hpp"
+#include "core/state/SimulationState.hpp"
 
 #include <string>
 

@@ -4,10 +4,11 @@
 
 namespace cubefsi {
 
-StepOutputs::StepOutputs(const CaseConfig& config, const Comm& comm, Simulation& simulation, MonitorWriter& monitors,
-                         SnapshotWriter& snapshots, RunControl& control, ProgressPrinter& progress, Timer& ioTimer)
-    : m_config(config), m_comm(comm), m_simulation(simulation), m_monitors(monitors), m_snapshots(snapshots),
-      m_control(control), m_progress(progress), m_ioTimer(ioTimer) {}
+StepOutputs::StepOutputs(const CaseConfig& config, const Comm& comm, Simulation& simulation,
+                         MonitorWriter& monitors, SnapshotWriter& snapshots, RunControl& control,
+                         ProgressPrinter& progress, Timer& ioTimer)
+    : m_config(config), m_comm(comm), m_simulation(simulation), m_monitors(monitors),
+      m_snapshots(snapshots), m_control(control), m_progress(progress), m_ioTimer(ioTimer) {}
 
 bool StepOutputs::afterStep(const StepReport& report, double wallSeconds) {
     const SimulationState& s = m_simulation.state();

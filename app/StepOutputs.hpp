@@ -20,8 +20,9 @@ namespace cubefsi {
 class StepOutputs {
 public:
     // Keeps references to all of its arguments.
-    StepOutputs(const CaseConfig& config, const Comm& comm, Simulation& simulation, MonitorWriter& monitors,
-                SnapshotWriter& snapshots, RunControl& control, ProgressPrinter& progress, Timer& ioTimer);
+    StepOutputs(const CaseConfig& config, const Comm& comm, Simulation& simulation,
+                MonitorWriter& monitors, SnapshotWriter& snapshots, RunControl& control,
+                ProgressPrinter& progress, Timer& ioTimer);
 
     // As Simulation::StepObserver: false when the run is to stop now.
     bool afterStep(const StepReport& report, double wallSeconds);

@@ -14,10 +14,10 @@
 #include "core/Simulation.hpp"
 #include "core/base/Comm.hpp"
 #include "core/base/CommCounters.hpp"
-#include "core/base/Version.hpp"
 #include "core/base/Error.hpp"
 #include "core/base/Log.hpp"
 #include "core/base/Timer.hpp"
+#include "core/base/Version.hpp"
 #include "core/state/MeshSetup.hpp"
 #include "cube/Partition.hpp"
 #include "io/CaseConfig.hpp"
@@ -183,14 +183,16 @@ int run(const Comm& comm, int argc, char** argv) {
     };
     StepOutputs outputs(config, comm, simulation, monitors, snapshots, control, progress, ioTimer);
     try {
-        simulation.run([&](const StepReport& r, double wall) { return outputs.afterStep(r, wall); });
+        simulation.run(
+            [&](const StepReport& r, double wall) { return outputs.afterStep(r, wall); });
     } catch (const NumericalError& e) {
         // Thrown on every rank together: the failure state is written
         // collectively, the error itself is printed by main().
         {
             const ScopedTimer timedIo(ioTimer);
             writeFailureState(e, simulation, snapshots, comm, out, cl.casePath,
-                              outputs.lastCheckpoint().empty() ? restartFile : outputs.lastCheckpoint());
+                              outputs.lastCheckpoint().empty() ? restartFile
+                                                               : outputs.lastCheckpoint());
         }
         const std::string problem = finishRecords("numerical failure", e.what(), ExitNumerical);
         if (!problem.empty()) {
@@ -255,7 +257,8 @@ int main(int argc, char** argv) {
         return e.code();
     } catch (const std::exception& e) {
         std::cout << std::flush;
-        std::cerr << ("cubefsi: internal error on rank " + std::to_string(comm.rank()) + ": " + e.what() + "\n")
+        std::cerr << ("cubefsi: internal error on rank " + std::to_string(comm.rank()) + ": " +
+                      e.what() + "\n")
                   << std::flush;
         MPI_Abort(comm.raw(), ExitInternal);
     }

@@ -61,9 +61,10 @@ void Simulation::initialState() {
         m_solid->initialise(); // particles, phi, rho, mu, stress of the initial state
         m_fluid->densityChanged();
     }
-    const bool movingBodies = std::any_of(m_config.solids.begin(), m_config.solids.end(), [](const SolidConfig& b) {
-        return b.velocity != std::array<double, 3>{0.0, 0.0, 0.0};
-    });
+    const bool movingBodies =
+        std::any_of(m_config.solids.begin(), m_config.solids.end(), [](const SolidConfig& b) {
+            return b.velocity != std::array<double, 3>{0.0, 0.0, 0.0};
+        });
     if (m_config.initial.velocity == InitialVelocity::Rest && !movingBodies) {
         m_fluid->balanceBodyForce(); // (projectInitialVelocity does it after its projection)
         return;
@@ -81,8 +82,10 @@ void Simulation::initialState() {
 
 void Simulation::buildHaloAndBoundaryFill() {
     const SimulationState& s = *m_state;
-    m_halo = std::make_unique<HaloExchanger>(s.grid(), s.partition(), m_comm, s.layout(), kGhostWidth);
-    m_boundary = std::make_unique<BoundaryFill>(s.grid(), s.partition(), makeFaceBoundaries(m_config));
+    m_halo =
+        std::make_unique<HaloExchanger>(s.grid(), s.partition(), m_comm, s.layout(), kGhostWidth);
+    m_boundary =
+        std::make_unique<BoundaryFill>(s.grid(), s.partition(), makeFaceBoundaries(m_config));
 }
 
 void Simulation::buildSolvers() {
@@ -90,23 +93,27 @@ void Simulation::buildSolvers() {
     if (!m_halo) {
         buildHaloAndBoundaryFill();
     }
-    m_poisson = makePoissonSolver(m_config.poisson, s.grid(), s.partition(), m_comm, *m_halo, *m_boundary);
+    m_poisson =
+        makePoissonSolver(m_config.poisson, s.grid(), s.partition(), m_comm, *m_halo, *m_boundary);
     const auto& g = m_config.fluid.gravity;
     m_viscous.reset();
     if (m_config.fluid.viscousIntegration == ViscousIntegration::CrankNicolson) {
-        m_viscous = std::make_unique<ViscousSolver>(s.grid(), s.partition(), m_comm, *m_boundary, m_config.poisson,
-                                                    m_config.fluid.viscousTolerance, 0.5);
+        m_viscous =
+            std::make_unique<ViscousSolver>(s.grid(), s.partition(), m_comm, *m_boundary,
+                                            m_config.poisson, m_config.fluid.viscousTolerance, 0.5);
     }
-    m_fluid = std::make_unique<FluidSolver>(s, m_comm, *m_halo, *m_boundary, *m_poisson, Vec3(g[0], g[1], g[2]),
-                                            m_viscous.get());
+    m_fluid = std::make_unique<FluidSolver>(s, m_comm, *m_halo, *m_boundary, *m_poisson,
+                                            Vec3(g[0], g[1], g[2]), m_viscous.get());
     for (int f = 0; f < kNumFaces; ++f) {
         const FaceConfig& face = m_config.boundary.faces[static_cast<std::size_t>(f)];
         if (face.exactProfile) {
-            m_boundary->setProfile(f, [this](const Vec3& x, double t) { return exactVelocity(m_config, x, t); });
+            m_boundary->setProfile(
+                f, [this](const Vec3& x, double t) { return exactVelocity(m_config, x, t); });
         } else if (face.oscillation > 0.0) {
             const Vec3 v(face.velocity[0], face.velocity[1], face.velocity[2]);
             const double omega = face.oscillation;
-            m_boundary->setProfile(f, [v, omega](const Vec3&, double t) { return Vec3(v * std::sin(omega * t)); });
+            m_boundary->setProfile(
+                f, [v, omega](const Vec3&, double t) { return Vec3(v * std::sin(omega * t)); });
         }
     }
     if (!m_config.solids.empty()) {
@@ -119,17 +126,20 @@ void Simulation::buildPipeline() {
     m_pipeline = {};
     const auto addSolid = [this](SolidPhase phase) {
         for (SolidStage& stage : m_solid->stages(phase)) {
-            m_pipeline.add({stage.id, stage.label, [run = std::move(stage.run)](double dt, StepReport&) { run(dt); }});
+            m_pipeline.add({stage.id, stage.label,
+                            [run = std::move(stage.run)](double dt, StepReport&) { run(dt); }});
         }
     };
     if (m_solid) {
-        addSolid(SolidPhase::BeforeFluid); // v^n at x^n: the move's AB2 needs it before the predictor overwrites U_f
+        addSolid(SolidPhase::BeforeFluid); // v^n at x^n: the move's AB2 needs it before the
+                                           // predictor overwrites U_f
     }
     m_pipeline.add({"predictor", "predictor (u*, Rhie-Chow U*_f)",
                     [this](double dt, StepReport& r) { r.fluid.viscous = m_fluid->predict(dt); }});
     m_pipeline.add({"poisson", "pressure Poisson",
                     [this](double, StepReport& r) { r.fluid.poisson = m_fluid->solvePressure(); }});
-    m_pipeline.add({"correction", "velocity correction", [this](double dt, StepReport&) { m_fluid->correct(dt); }});
+    m_pipeline.add({"correction", "velocity correction",
+                    [this](double dt, StepReport&) { m_fluid->correct(dt); }});
     if (m_solid) {
         addSolid(SolidPhase::AfterFluid);
         m_pipeline.add({"poisson_coefficients", "Poisson coefficients from rho",
@@ -221,12 +231,15 @@ std::vector<StageTime> Simulation::stageTimes() const {
     return list;
 }
 
-double Simulation::viscousSeconds() const { return m_viscousSecondsBefore + m_fluid->viscousSeconds(); }
+double Simulation::viscousSeconds() const {
+    return m_viscousSecondsBefore + m_fluid->viscousSeconds();
+}
 
 namespace {
 
 // max / mean - 1 of per-rank sums of a per-cube weight (0 when it is all 0).
-double imbalanceOf(const std::vector<long long>& perCube, const std::vector<int>& owners, int ranks) {
+double imbalanceOf(const std::vector<long long>& perCube, const std::vector<int>& owners,
+                   int ranks) {
     std::vector<long long> load(static_cast<std::size_t>(ranks), 0);
     long long total = 0;
     for (std::size_t c = 0; c < perCube.size(); ++c) {
@@ -240,7 +253,8 @@ double imbalanceOf(const std::vector<long long>& perCube, const std::vector<int>
     return static_cast<double>(*std::max_element(load.begin(), load.end())) / mean - 1.0;
 }
 
-long long maxLoad(const std::vector<long long>& perCube, const std::vector<int>& owners, int ranks) {
+long long maxLoad(const std::vector<long long>& perCube, const std::vector<int>& owners,
+                  int ranks) {
     std::vector<long long> load(static_cast<std::size_t>(ranks), 0);
     for (std::size_t c = 0; c < perCube.size(); ++c) {
         load[static_cast<std::size_t>(owners[c])] += perCube[c];
@@ -250,15 +264,18 @@ long long maxLoad(const std::vector<long long>& perCube, const std::vector<int>&
 
 } // namespace
 
-Simulation::Imbalance Simulation::imbalance(const Partition& partition, const std::vector<long long>& particles) const {
+Simulation::Imbalance Simulation::imbalance(const Partition& partition,
+                                            const std::vector<long long>& particles) const {
     const int ranks = partition.numParts();
-    const std::vector<long long> cells(partition.owners().size(), m_state->grid().cellsPerCubeTotal());
+    const std::vector<long long> cells(partition.owners().size(),
+                                       m_state->grid().cellsPerCubeTotal());
     Imbalance b;
     b.cells = imbalanceOf(cells, partition.owners(), ranks);
     b.particles = imbalanceOf(particles, partition.owners(), ranks);
     // The partitioner's step-time model: the cell and the particle stages are
     // separated by halo exchanges, so each waits for its heaviest rank.
-    b.stepCost = maxLoad(cells, partition.owners(), ranks) + maxLoad(particles, partition.owners(), ranks);
+    b.stepCost =
+        maxLoad(cells, partition.owners(), ranks) + maxLoad(particles, partition.owners(), ranks);
     return b;
 }
 
@@ -269,7 +286,8 @@ std::optional<RebalanceReport> Simulation::maybeRebalance() {
     const ScopedTimer timed(m_rebalanceTimer);
     const double start = MPI_Wtime();
     SimulationState& s = *m_state;
-    const std::vector<long long> particles = s.particles.globalCountPerCube(m_comm, s.grid().numCubes());
+    const std::vector<long long> particles =
+        s.particles.globalCountPerCube(m_comm, s.grid().numCubes());
     const Imbalance before = imbalance(s.partition(), particles);
     m_largestParticleImbalance = std::max(m_largestParticleImbalance, before.particles);
     if (before.particles <= m_config.partition.rebalanceThreshold) {
@@ -278,7 +296,8 @@ std::optional<RebalanceReport> Simulation::maybeRebalance() {
     // The same weights as the initial partition (core/state/MeshSetup),
     // with the particles where they are now; every rank gets the same owners.
     const Partition built = Partition::build(s.grid(), m_comm, {}, particles);
-    Partition next(s.grid(), Partition::matchLabels(built.owners(), s.partition().owners(), m_comm.size()),
+    Partition next(s.grid(),
+                   Partition::matchLabels(built.owners(), s.partition().owners(), m_comm.size()),
                    m_comm.size(), m_comm.rank());
     const Imbalance after = imbalance(next, particles);
     if (after.stepCost >= before.stepCost) {
@@ -317,7 +336,9 @@ int Simulation::rebalance(Partition to) {
     return moved;
 }
 
-double Simulation::maxDivergence() const { return m_fluid->maxFaceDivergence(); }
+double Simulation::maxDivergence() const {
+    return m_fluid->maxFaceDivergence();
+}
 
 double Simulation::kineticEnergy() const {
     const SimulationState& s = *m_state;
@@ -329,7 +350,8 @@ double Simulation::kineticEnergy() const {
         double e = 0.0;
         for (int a = 0; a < L.dim; ++a) {
             const ConstFieldView u = s.velocity.view(cube.local, a);
-            forEachCell(L, [&](int i, int j, int k) { e += 0.5 * rho(i, j, k) * u(i, j, k) * u(i, j, k); });
+            forEachCell(
+                L, [&](int i, int j, int k) { e += 0.5 * rho(i, j, k) * u(i, j, k) * u(i, j, k); });
         }
         perCube[static_cast<std::size_t>(cube.local)] = e * cell;
     });

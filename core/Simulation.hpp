@@ -5,15 +5,15 @@
 // it. All calls are collective.
 #pragma once
 
-#include "core/state/CaseParameters.hpp"
-#include "core/fluid/FluidSolver.hpp"
-#include "core/poisson/PoissonSolver.hpp"
-#include "core/solid/Solid.hpp"
-#include "core/state/SimulationState.hpp"
-#include "core/fluid/ViscousSolver.hpp"
 #include "core/base/Comm.hpp"
 #include "core/base/StagePipeline.hpp"
 #include "core/base/Timer.hpp"
+#include "core/fluid/FluidSolver.hpp"
+#include "core/fluid/ViscousSolver.hpp"
+#include "core/poisson/PoissonSolver.hpp"
+#include "core/solid/Solid.hpp"
+#include "core/state/CaseParameters.hpp"
+#include "core/state/SimulationState.hpp"
 #include "cube/BoundaryFill.hpp"
 #include "cube/HaloExchanger.hpp"
 
@@ -60,7 +60,8 @@ public:
     Simulation(const CaseConfig& config, const Comm& comm, Start start = Start::Fresh);
     // With a partition the caller built (and printed) already, so it is not
     // computed twice; it must be for this case's grid and comm.
-    Simulation(const CaseConfig& config, const Comm& comm, Partition partition, Start start = Start::Fresh);
+    Simulation(const CaseConfig& config, const Comm& comm, Partition partition,
+               Start start = Start::Fresh);
 
     // After state() was filled from a checkpoint: rebuilds what follows from
     // it (solid stress, phi, mixture, Poisson coefficients) exactly as the end
@@ -130,7 +131,8 @@ public:
         double cells = 0.0, particles = 0.0;
         long long stepCost = 0;
     };
-    Imbalance imbalance(const Partition& partition, const std::vector<long long>& particlesPerCube) const;
+    Imbalance imbalance(const Partition& partition,
+                        const std::vector<long long>& particlesPerCube) const;
 
     // sum over cells of rho |u|^2 / 2 V_cell (collective, rank-independent).
     double kineticEnergy() const;

@@ -1,9 +1,9 @@
 #include "core/TimeStepControl.hpp"
 
-#include "core/state/CellLocation.hpp"
+#include "core/base/Error.hpp"
 #include "core/fluid/ExactSolutions.hpp"
 #include "core/solid/Materials.hpp"
-#include "core/base/Error.hpp"
+#include "core/state/CellLocation.hpp"
 #include "cube/CellLoops.hpp"
 
 #include <algorithm>
@@ -20,7 +20,8 @@ TimeStepLimits timeStepLimits(const SimulationState& state, const Comm& comm, do
     const Real h = state.grid().dx();
     const bool implicit = viscous == ViscousIntegration::CrankNicolson;
     Real maxSpeed = 0.0; // max sum_a |u_a|
-    Real maxNu = 0.0;    // explicit: max mu / rho; crank_nicolson: max |mu_L - mu_R| / min rho over faces
+    Real maxNu =
+        0.0; // explicit: max mu / rho; crank_nicolson: max |mu_L - mu_R| / min rho over faces
     forEachOwnedCube(state.grid(), state.partition(), [&](const OwnedCube& cube) {
         const ConstFieldView rho = state.density.view(cube.local);
         const ConstFieldView mu = state.viscosity.view(cube.local);
@@ -57,7 +58,7 @@ TimeStepLimits timeStepLimits(const SimulationState& state, const Comm& comm, do
     const double factor = implicit ? L.dim - 1 : 4.0 * (L.dim + 1);
     // factor * maxNu can overflow to inf, which would read as "no limit".
     const double denominator = factor * maxNu;
-    limits.viscous = maxNu <= 0.0                ? 0.0
+    limits.viscous = maxNu <= 0.0                 ? 0.0
                      : std::isfinite(denominator) ? h * h / denominator
                                                   : h * h / factor / maxNu;
     limits.elastic = waveSpeed > 0.0 ? h / waveSpeed : 0.0;
@@ -138,7 +139,8 @@ InitialTimeStepLimits initialTimeStepLimits(const CaseConfig& config) {
     out.nu = config.fluid.viscosity / config.fluid.density;
     for (std::size_t b = 0; b < config.solids.size(); ++b) {
         const MaterialConfig& m = config.solids[b].material;
-        const double nu = dampedSolidViscosity(m, config.solidModel.artificialViscosity, h) / m.density;
+        const double nu =
+            dampedSolidViscosity(m, config.solidModel.artificialViscosity, h) / m.density;
         if (nu > out.nu) {
             out.nu = nu;
             out.nuSolid = static_cast<int>(b);
@@ -158,12 +160,13 @@ InitialTimeStepLimits initialTimeStepLimits(const CaseConfig& config) {
     return out;
 }
 
-double nextTimeStep(const SimulationState& state, const CaseConfig& config, const Comm& comm, double waveSpeed) {
+double nextTimeStep(const SimulationState& state, const CaseConfig& config, const Comm& comm,
+                    double waveSpeed) {
     const TimeConfig& time = config.time;
     double dt = time.dt;
     if (time.mode == TimeStepMode::Cfl) {
-        const TimeStepLimits limits = timeStepLimits(state, comm, waveSpeed, config.fluid.viscousIntegration,
-                                                     boundarySpeed(config));
+        const TimeStepLimits limits = timeStepLimits(
+            state, comm, waveSpeed, config.fluid.viscousIntegration, boundarySpeed(config));
         dt = std::numeric_limits<double>::infinity();
         for (double limit : {limits.advective, limits.viscous, limits.elastic}) {
             if (limit > 0.0) {
@@ -191,16 +194,19 @@ void checkHealth(const SimulationState& state, double dt, const Comm& comm) {
     const Real h = state.grid().dx();
     // sum_a |u_a| at a cell, NaN when u or p is not finite there.
     auto speed = [&](int cube, int i, int j, int k) {
-        Real sum = std::isfinite(state.pressure.view(cube)(i, j, k)) ? 0.0 : std::numeric_limits<Real>::quiet_NaN();
+        Real sum = std::isfinite(state.pressure.view(cube)(i, j, k))
+                       ? 0.0
+                       : std::numeric_limits<Real>::quiet_NaN();
         for (int a = 0; a < L.dim; ++a) {
             sum += std::abs(state.velocity.view(cube, a)(i, j, k));
         }
         return sum;
     };
-    const CellLocation bad = findFirstCell(state.grid(), state.partition(), comm, [&](int cube, int i, int j, int k) {
-        const Real s = speed(cube, i, j, k);
-        return !std::isfinite(s) || s * dt / h > 1.0;
-    });
+    const CellLocation bad =
+        findFirstCell(state.grid(), state.partition(), comm, [&](int cube, int i, int j, int k) {
+            const Real s = speed(cube, i, j, k);
+            return !std::isfinite(s) || s * dt / h > 1.0;
+        });
     if (!bad.found()) {
         return;
     }

@@ -26,9 +26,9 @@
 //   elasticity  h / sqrt(G / rho_s)  (once solids exist)
 #pragma once
 
+#include "core/base/Comm.hpp"
 #include "core/state/CaseParameters.hpp"
 #include "core/state/SimulationState.hpp"
-#include "core/base/Comm.hpp"
 
 namespace cubefsi {
 
@@ -40,7 +40,8 @@ struct TimeStepLimits {
 
 // waveSpeed: the fastest elastic wave sqrt(G / rho_s) of the solids (0: none).
 // boundarySpeed: a floor of max sum_a |u_a| (see boundarySpeed()).
-TimeStepLimits timeStepLimits(const SimulationState& state, const Comm& comm, double waveSpeed = 0.0,
+TimeStepLimits timeStepLimits(const SimulationState& state, const Comm& comm,
+                              double waveSpeed = 0.0,
                               ViscousIntegration viscous = ViscousIntegration::Explicit,
                               double boundarySpeed = 0.0);
 
@@ -63,7 +64,7 @@ struct InitialTimeStepLimits {
     double speed = 0.0;
     int speedFace = -1; // the wall or inflow face of `speed`; -1: the initial velocity
     double nu = 0.0;
-    int nuSolid = -1;   // the solid of `nu`; -1: the fluid
+    int nuSolid = -1; // the solid of `nu`; -1: the fluid
     double waveSpeed = 0.0;
     int waveSolid = -1; // the solid of `waveSpeed`
 };

@@ -9,8 +9,8 @@
 namespace cubefsi {
 
 ScalarBoundary velocityComponentBoundary(int a) {
-    static constexpr ScalarBoundary kinds[3] = {ScalarBoundary::VelocityX, ScalarBoundary::VelocityY,
-                                                ScalarBoundary::VelocityZ};
+    static constexpr ScalarBoundary kinds[3] = {
+        ScalarBoundary::VelocityX, ScalarBoundary::VelocityY, ScalarBoundary::VelocityZ};
     if (a < 0 || a > 2) {
         throw InternalError("velocityComponentBoundary: component out of range");
     }
@@ -54,7 +54,8 @@ void BoundaryFill::setVelocity(int face, const Vec3& velocity) {
 void BoundaryFill::setProfile(int face, VelocityProfile profile) {
     const FaceType t = m_faces[static_cast<std::size_t>(face)].type;
     if (t != FaceType::Wall && t != FaceType::Inflow) {
-        throw InternalError("BoundaryFill::setProfile: only wall and inflow faces take a velocity profile");
+        throw InternalError(
+            "BoundaryFill::setProfile: only wall and inflow faces take a velocity profile");
     }
     m_profiles[static_cast<std::size_t>(face)] = std::move(profile);
 }
@@ -152,9 +153,13 @@ void BoundaryFill::fill(Field& f, int face, int layers, const Real* sign, const 
     });
 }
 
-void BoundaryFill::fillVector(Field& u, int layers) const { fillVectorRules(u, layers, false); }
+void BoundaryFill::fillVector(Field& u, int layers) const {
+    fillVectorRules(u, layers, false);
+}
 
-void BoundaryFill::fillFaceVector(Field& uf, int layers) const { fillVectorRules(uf, layers, true); }
+void BoundaryFill::fillFaceVector(Field& uf, int layers) const {
+    fillVectorRules(uf, layers, true);
+}
 
 void BoundaryFill::fillVectorRules(Field& u, int layers, bool faceCentred) const {
     const int dim = m_grid.dimension();
@@ -205,7 +210,10 @@ void BoundaryFill::fillScalar(Field& s, ScalarBoundary kind, int layers) const {
             continue;
         }
         const bool dirichlet = scalarFaceIsDirichlet(kind, type, faceAxis(face));
-        std::fill(sign.begin(), sign.end(), kind == ScalarBoundary::Zero ? 0.0 : dirichlet ? -1.0 : 1.0);
+        std::fill(sign.begin(), sign.end(),
+                  kind == ScalarBoundary::Zero ? 0.0
+                  : dirichlet                  ? -1.0
+                                               : 1.0);
         fill(s, face, layers, sign.data(), value.data());
     }
 }

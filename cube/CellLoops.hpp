@@ -55,13 +55,17 @@ CUBEFSI_ALWAYS_INLINE void forEachCubeCell(int numCubes, const CubeLayout& L, Fn
 struct OwnedCube {
     int local; // index of the cube's block in this rank's fields (Field::view)
     int id;    // global cube id (CubeGrid)
-    Vec3 lo;   // low corner of the cube; cell (i, j, k) is centred at lo + h (i + 1/2, j + 1/2, k + 1/2)
-    unsigned boundaryFaces; // bit f set: face f (x_lo .. z_hi) lies on a non-periodic domain boundary
+    Vec3 lo;   // low corner of the cube; cell (i, j, k) is centred at lo + h (i + 1/2, j + 1/2, k +
+               // 1/2)
+    unsigned
+        boundaryFaces; // bit f set: face f (x_lo .. z_hi) lies on a non-periodic domain boundary
     bool isBoundaryFace(int face) const { return (boundaryFaces >> face) & 1U; }
 };
 
 // fn(const OwnedCube&) for this rank's cubes in local order (0 .. numMyCubes - 1).
-template <class Fn> CUBEFSI_ALWAYS_INLINE void forEachOwnedCube(const CubeGrid& grid, const Partition& partition, Fn&& fn) {
+template <class Fn>
+CUBEFSI_ALWAYS_INLINE void forEachOwnedCube(const CubeGrid& grid, const Partition& partition,
+                                            Fn&& fn) {
     const std::vector<int>& ids = partition.myCubes();
     for (std::size_t local = 0; local < ids.size(); ++local) {
         const int id = ids[local];

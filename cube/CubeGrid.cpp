@@ -9,7 +9,8 @@ namespace cubefsi {
 
 CubeGrid::CubeGrid(int dimension, Int3 cubes, int cellsPerCube, Vec3 lo, Real dx,
                    std::array<bool, 3> periodic)
-    : m_dim(dimension), m_cubes(cubes), m_n(cellsPerCube), m_lo(lo), m_dx(dx), m_periodic(periodic) {
+    : m_dim(dimension), m_cubes(cubes), m_n(cellsPerCube), m_lo(lo), m_dx(dx),
+      m_periodic(periodic) {
     if (m_dim != 2 && m_dim != 3) {
         throw InternalError("CubeGrid: dimension must be 2 or 3");
     }
@@ -40,9 +41,12 @@ CubeGrid::CubeGrid(int dimension, Int3 cubes, int cellsPerCube, Vec3 lo, Real dx
         const Int3 c = lattice(id);
         for (int face = 0; face < 2 * m_dim; ++face) {
             const auto axis = static_cast<std::size_t>(faceAxis(face));
-            const bool boundary = !m_periodic[axis] && (faceSide(face) == 0 ? c[axis] == 0 : c[axis] == m_cubes[axis] - 1);
+            const bool boundary =
+                !m_periodic[axis] &&
+                (faceSide(face) == 0 ? c[axis] == 0 : c[axis] == m_cubes[axis] - 1);
             if (boundary) {
-                m_boundaryFaces[static_cast<std::size_t>(id)] |= static_cast<unsigned char>(1u << face);
+                m_boundaryFaces[static_cast<std::size_t>(id)] |=
+                    static_cast<unsigned char>(1u << face);
             }
         }
     }
@@ -106,7 +110,6 @@ int CubeGrid::offsetIndex(const Offset& o) const {
     }
     throw InternalError("CubeGrid::offsetIndex: not a neighbour offset");
 }
-
 
 int CubeGrid::cubeContaining(const Vec3& x) const {
     Int3 c{0, 0, 0};

@@ -16,7 +16,9 @@ namespace cubefsi {
 // A neighbour direction: each of dx, dy, dz in {-1, 0, 1}, not all zero.
 struct Offset {
     int d[3];
-    bool operator==(const Offset& o) const { return d[0] == o.d[0] && d[1] == o.d[1] && d[2] == o.d[2]; }
+    bool operator==(const Offset& o) const {
+        return d[0] == o.d[0] && d[1] == o.d[1] && d[2] == o.d[2];
+    }
     Offset operator-() const { return Offset{{-d[0], -d[1], -d[2]}}; }
 };
 
@@ -38,7 +40,9 @@ public:
     // Global cell count per direction (1 in z for 2D).
     Int3 globalCells() const;
 
-    int id(const Int3& lattice) const { return lattice[0] + m_cubes[0] * (lattice[1] + m_cubes[1] * lattice[2]); }
+    int id(const Int3& lattice) const {
+        return lattice[0] + m_cubes[0] * (lattice[1] + m_cubes[1] * lattice[2]);
+    }
     Int3 lattice(int id) const;
     // Lower corner of a cube and of its first interior cell's face.
     Vec3 cubeLo(int id) const;

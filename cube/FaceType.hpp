@@ -8,13 +8,17 @@ namespace cubefsi {
 
 enum class FaceType { Wall, Slip, Periodic, Inflow, Outflow };
 inline constexpr EnumName<FaceType> kFaceTypeNames[] = {{FaceType::Wall, "wall"},
-                                                         {FaceType::Slip, "slip"},
-                                                         {FaceType::Periodic, "periodic"},
-                                                         {FaceType::Inflow, "inflow"},
-                                                         {FaceType::Outflow, "outflow"}};
+                                                        {FaceType::Slip, "slip"},
+                                                        {FaceType::Periodic, "periodic"},
+                                                        {FaceType::Inflow, "inflow"},
+                                                        {FaceType::Outflow, "outflow"}};
 constexpr int kNumFaces = 6;
 
-constexpr int faceAxis(int face) { return face / 2; }
-constexpr int faceSide(int face) { return face % 2; } // 0 = low, 1 = high
+constexpr int faceAxis(int face) {
+    return face / 2;
+}
+constexpr int faceSide(int face) {
+    return face % 2;
+} // 0 = low, 1 = high
 
 } // namespace cubefsi

@@ -38,11 +38,12 @@ struct CubeLayout {
     int nz() const { return dim == 3 ? n : 1; }
     // Ghost layers in z (0 in 2D).
     int gz() const { return dim == 3 ? ghost : 0; }
-    bool operator==(const CubeLayout& o) const { return dim == o.dim && n == o.n && ghost == o.ghost; }
+    bool operator==(const CubeLayout& o) const {
+        return dim == o.dim && n == o.n && ghost == o.ghost;
+    }
 };
 
-template <class T>
-struct BasicFieldView {
+template <class T> struct BasicFieldView {
     T* origin = nullptr;
     int sy = 0;
     int sz = 0;
@@ -79,10 +80,12 @@ public:
         return m_data.data() + blockIndex(localCube, comp) * m_layout.blockSize();
     }
     FieldView view(int localCube, int comp = 0) {
-        return FieldView{block(localCube, comp) + m_layout.originOffset(), m_layout.sy(), m_layout.sz()};
+        return FieldView{block(localCube, comp) + m_layout.originOffset(), m_layout.sy(),
+                         m_layout.sz()};
     }
     ConstFieldView view(int localCube, int comp = 0) const {
-        return ConstFieldView{block(localCube, comp) + m_layout.originOffset(), m_layout.sy(), m_layout.sz()};
+        return ConstFieldView{block(localCube, comp) + m_layout.originOffset(), m_layout.sy(),
+                              m_layout.sz()};
     }
     // A read-only view of a field the caller may write elsewhere (no cast to const).
     ConstFieldView cview(int localCube, int comp = 0) const { return view(localCube, comp); }

@@ -84,7 +84,8 @@ std::vector<int> contiguousOwners(const std::vector<long long>& weight, int numP
     for (int c = 0; c < n; ++c) {
         // Part p takes cubes while the running weight's midpoint is in its share,
         // but always leaves at least one cube for each later part.
-        int p = static_cast<int>(((2 * acc + weight[static_cast<std::size_t>(c)]) * numParts) / (2 * total));
+        int p = static_cast<int>(((2 * acc + weight[static_cast<std::size_t>(c)]) * numParts) /
+                                 (2 * total));
         p = std::min(p, numParts - 1);
         p = std::max(p, numParts - (n - c));
         if (c > 0) {
@@ -106,7 +107,8 @@ struct Quality {
     }
 };
 
-long long maxLoad(const std::vector<long long>& weight, int numParts, const std::vector<int>& owner) {
+long long maxLoad(const std::vector<long long>& weight, int numParts,
+                  const std::vector<int>& owner) {
     std::vector<long long> load(static_cast<std::size_t>(numParts), 0);
     for (std::size_t c = 0; c < owner.size(); ++c) {
         load[static_cast<std::size_t>(owner[c])] += weight[c];
@@ -134,8 +136,8 @@ Quality quality(const CubeGrid& grid, const std::vector<long long>& weight, int 
 // the heaviest part's second weight. One particle counts as much as one cell:
 // benchmark B1's cell-step of the fluid stages and particle-step of the solid
 // stages are close (docs/benchmarks.md, the partition weights).
-long long stepCost(const std::vector<long long>& first, const std::vector<long long>& second, int numParts,
-                   const std::vector<int>& owner) {
+long long stepCost(const std::vector<long long>& first, const std::vector<long long>& second,
+                   int numParts, const std::vector<int>& owner) {
     return maxLoad(first, numParts, owner) + maxLoad(second, numParts, owner);
 }
 
@@ -153,7 +155,8 @@ void rebalance(const CubeGrid& grid, const std::vector<long long>& weight, int n
         ++count[static_cast<std::size_t>(owner[c])];
     }
     for (std::size_t iteration = 0; iteration < 4 * owner.size(); ++iteration) {
-        const int heavy = static_cast<int>(std::max_element(load.begin(), load.end()) - load.begin());
+        const int heavy =
+            static_cast<int>(std::max_element(load.begin(), load.end()) - load.begin());
         if (count[static_cast<std::size_t>(heavy)] <= 1) {
             return;
         }
@@ -179,7 +182,8 @@ void rebalance(const CubeGrid& grid, const std::vector<long long>& weight, int n
                 const long long peak = std::max(load[static_cast<std::size_t>(heavy)] - weight[c],
                                                 load[static_cast<std::size_t>(to)] + weight[c]);
                 const long long cutDelta = internal - shared;
-                if (peak < bestPeak || (peak == bestPeak && bestCube >= 0 && cutDelta < bestCutDelta)) {
+                if (peak < bestPeak ||
+                    (peak == bestPeak && bestCube >= 0 && cutDelta < bestCutDelta)) {
                     if (peak < load[static_cast<std::size_t>(heavy)]) {
                         bestCube = static_cast<int>(c);
                         bestTo = to;
@@ -262,12 +266,12 @@ std::vector<int> Partition::computeOwners(const CubeGrid& grid, int numParts,
         }
         real_t* ub = both ? ubvec.data() : nullptr;
         const int status =
-            recursive ? METIS_PartGraphRecursive(&nvtxs, &ncon, g.xadj.data(), g.adjncy.data(), w.data(),
-                                                 nullptr, g.adjwgt.data(), &nparts, nullptr, ub,
-                                                 options, &objval, part.data())
+            recursive ? METIS_PartGraphRecursive(&nvtxs, &ncon, g.xadj.data(), g.adjncy.data(),
+                                                 w.data(), nullptr, g.adjwgt.data(), &nparts,
+                                                 nullptr, ub, options, &objval, part.data())
                       : METIS_PartGraphKway(&nvtxs, &ncon, g.xadj.data(), g.adjncy.data(), w.data(),
-                                            nullptr, g.adjwgt.data(), &nparts, nullptr, ub,
-                                            options, &objval, part.data());
+                                            nullptr, g.adjwgt.data(), &nparts, nullptr, ub, options,
+                                            &objval, part.data());
         if (status != METIS_OK) {
             throw InternalError("METIS failed with status " + std::to_string(status));
         }
@@ -314,8 +318,8 @@ std::vector<int> Partition::computeOwners(const CubeGrid& grid, int numParts,
     return best;
 }
 
-std::vector<int> Partition::matchLabels(const std::vector<int>& owners, const std::vector<int>& current,
-                                        int numParts) {
+std::vector<int> Partition::matchLabels(const std::vector<int>& owners,
+                                        const std::vector<int>& current, int numParts) {
     if (owners.size() != current.size()) {
         throw InternalError("Partition::matchLabels: one owner per cube expected in both");
     }
@@ -334,7 +338,8 @@ std::vector<int> Partition::matchLabels(const std::vector<int>& owners, const st
     std::vector<char> taken(static_cast<std::size_t>(numParts), 0);
     for (const auto& [count, parts] : pairs) {
         const auto [part, old] = parts;
-        if (label[static_cast<std::size_t>(part)] < 0 && taken[static_cast<std::size_t>(old)] == 0) {
+        if (label[static_cast<std::size_t>(part)] < 0 &&
+            taken[static_cast<std::size_t>(old)] == 0) {
             label[static_cast<std::size_t>(part)] = old;
             taken[static_cast<std::size_t>(old)] = 1;
         }
@@ -398,7 +403,8 @@ Partition Partition::build(const CubeGrid& grid, const Comm& comm,
     return Partition(grid, std::move(owners), comm.size(), comm.rank());
 }
 
-PartitionStats Partition::stats(const CubeGrid& grid, const std::vector<long long>& extraWeight) const {
+PartitionStats Partition::stats(const CubeGrid& grid,
+                                const std::vector<long long>& extraWeight) const {
     PartitionStats s;
     const auto np = static_cast<std::size_t>(m_numParts);
     s.cubesPerRank.assign(np, 0);

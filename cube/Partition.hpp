@@ -52,8 +52,8 @@ public:
     // possible keep the owner they have in `current` (greedy on the largest
     // overlaps): a new partition's quality does not depend on its labels, the
     // cost of moving to it does. Serial and deterministic.
-    static std::vector<int> matchLabels(const std::vector<int>& owners, const std::vector<int>& current,
-                                        int numParts);
+    static std::vector<int> matchLabels(const std::vector<int>& owners,
+                                        const std::vector<int>& current, int numParts);
 
     int numParts() const { return m_numParts; }
     int myRank() const { return m_myRank; }
@@ -65,7 +65,8 @@ public:
     int localIndex(int cube) const { return m_localIndex[static_cast<std::size_t>(cube)]; }
     bool isMine(int cube) const { return owner(cube) == m_myRank; }
 
-    PartitionStats stats(const CubeGrid& grid, const std::vector<long long>& extraWeight = {}) const;
+    PartitionStats stats(const CubeGrid& grid,
+                         const std::vector<long long>& extraWeight = {}) const;
 
 private:
     int m_numParts;

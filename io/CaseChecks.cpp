@@ -1,7 +1,7 @@
 #include "io/CaseChecks.hpp"
 
-#include "core/state/SolidSeeding.hpp"
 #include "core/TimeStepControl.hpp"
+#include "core/state/SolidSeeding.hpp"
 #include "io/CaseConfig.hpp"
 #include "particles/ShapeGeometry.hpp"
 
@@ -34,7 +34,8 @@ const char* const kAxisNames[3] = {"x", "y", "z"};
     std::string walked = parts[0];
     for (std::size_t i = 1; i + 1 < parts.size(); ++i) {
         const YAML::Node parent = node;
-        const YAML::Node child = parent.IsSequence() ? parent[std::stoul(parts[i])] : parent[parts[i]];
+        const YAML::Node child =
+            parent.IsSequence() ? parent[std::stoul(parts[i])] : parent[parts[i]];
         if (child.IsDefined() && !child.Mark().is_null()) {
             mark = child.Mark();
         }
@@ -78,7 +79,8 @@ std::string describeShape(const ShapeConfig& s, int dim) {
                ", radius " + formatNumber(s.radius);
     case ShapeKind::Rectangle:
     case ShapeKind::Box:
-        return std::string(s.kind == ShapeKind::Rectangle ? "rectangle " : "box ") + intervals(s.lo, s.hi, dim);
+        return std::string(s.kind == ShapeKind::Rectangle ? "rectangle " : "box ") +
+               intervals(s.lo, s.hi, dim);
     case ShapeKind::Slab:
         return "slab " + formatNumber(s.from) + " <= " + kAxisNames[std::clamp(s.axis, 0, 2)] +
                " <= " + formatNumber(s.to);
@@ -150,22 +152,27 @@ void checkSolidGeometry(NodeReader& root, const CaseConfig& c) {
         const std::string key = "solids." + std::to_string(i) + ".shape";
         const Shape& shape = s.shapes[i];
         if (!intersects(shape, s.domain, s.dim, s.sampling)) {
-            failAt(root, key, describeSolid(c, i) + " lies entirely outside the domain " + domainText(c) +
-                                  "; every body must lie inside the domain");
+            failAt(root, key,
+                   describeSolid(c, i) + " lies entirely outside the domain " + domainText(c) +
+                       "; every body must lie inside the domain");
         }
         if (covers(shape, s.domain, s.dim, s.sampling)) {
-            failAt(root, key, describeSolid(c, i) + " covers the whole domain " + domainText(c) +
-                                  ", which leaves no fluid; a body must leave fluid around it");
+            failAt(root, key,
+                   describeSolid(c, i) + " covers the whole domain " + domainText(c) +
+                       ", which leaves no fluid; a body must leave fluid around it");
         }
         for (int a = 0; a < s.dim; ++a) {
             const auto ua = static_cast<std::size_t>(a);
             if (c.boundary.periodic(a)) {
                 if (!spansOrStaysInside(shape, a, c.domain.lo[ua], c.domain.hi[ua])) {
                     failAt(root, key,
-                           describeSolid(c, i) + " crosses the periodic boundary in " + kAxisNames[a] + " (" +
-                               formatNumber(c.domain.lo[ua]) + " or " + formatNumber(c.domain.hi[ua]) +
-                               "); bodies are seeded without wrapping around a periodic boundary, so a body "
-                               "must stay inside the period or span it whole (a slab or a box as wide as the "
+                           describeSolid(c, i) + " crosses the periodic boundary in " +
+                               kAxisNames[a] + " (" + formatNumber(c.domain.lo[ua]) + " or " +
+                               formatNumber(c.domain.hi[ua]) +
+                               "); bodies are seeded without wrapping around a periodic boundary, "
+                               "so a body "
+                               "must stay inside the period or span it whole (a slab or a box as "
+                               "wide as the "
                                "domain)");
                 }
                 continue;
@@ -174,10 +181,12 @@ void checkSolidGeometry(NodeReader& root, const CaseConfig& c) {
                 if (intersects(shape, beyond(s, f), s.dim, s.sampling)) {
                     const double wall = f % 2 == 0 ? c.domain.lo[ua] : c.domain.hi[ua];
                     failAt(root, key,
-                           describeSolid(c, i) + " reaches through the " + faceTypeName(c.boundary.faces[f].type) +
-                               " face " + faceName(f) + " (" + kAxisNames[a] + " = " + formatNumber(wall) +
+                           describeSolid(c, i) + " reaches through the " +
+                               faceTypeName(c.boundary.faces[f].type) + " face " + faceName(f) +
+                               " (" + kAxisNames[a] + " = " + formatNumber(wall) +
                                "): part of it lies outside the domain " + domainText(c) +
-                               "; a body must lie inside the domain (only a periodic boundary may cut it)");
+                               "; a body must lie inside the domain (only a periodic boundary may "
+                               "cut it)");
                 }
             }
         }
@@ -186,7 +195,8 @@ void checkSolidGeometry(NodeReader& root, const CaseConfig& c) {
         for (std::size_t i = 0; i < j; ++i) {
             if (overlap(s.shapes[i], s.shapes[j], s.domain, s.dim, s.sampling)) {
                 failAt(root, "solids." + std::to_string(j) + ".shape",
-                       describeSolid(c, j) + " overlaps " + describeSolid(c, i) + " (solids." + std::to_string(i) +
+                       describeSolid(c, j) + " overlaps " + describeSolid(c, i) + " (solids." +
+                           std::to_string(i) +
                            "); bodies must not overlap: a cell holds one body's reference map");
             }
         }
@@ -200,18 +210,22 @@ std::vector<std::string> solidGeometryWarnings(const CaseConfig& c) {
     }
     const SolidScene s = sceneOf(c);
     const double near = 2.0 * s.h;
-    const std::string why = " (less than 2 cells, 2 h = " + approx(near) +
-                            "): the gap is not resolved (the particles' kernels and the extension of F reach 2 cells)";
+    const std::string why =
+        " (less than 2 cells, 2 h = " + approx(near) +
+        "): the gap is not resolved (the particles' kernels and the extension of F reach 2 cells)";
     for (std::size_t i = 0; i < c.solids.size(); ++i) {
         for (int f = 0; f < 2 * s.dim; ++f) {
             if (c.boundary.periodic(f / 2)) {
                 continue;
             }
             const Region wall = beyond(s, f);
-            const double distance = gap(s.shapes[i], Shape::box(wall.lo, wall.hi), s.dim, s.sampling);
+            const double distance =
+                gap(s.shapes[i], Shape::box(wall.lo, wall.hi), s.dim, s.sampling);
             if (distance < near) {
-                out.push_back("solids." + std::to_string(i) + ": " + describeSolid(c, i) + " is " + approx(distance) +
-                              " from the " + faceTypeName(c.boundary.faces[f].type) + " face " + faceName(f) + why);
+                out.push_back("solids." + std::to_string(i) + ": " + describeSolid(c, i) + " is " +
+                              approx(distance) + " from the " +
+                              faceTypeName(c.boundary.faces[f].type) + " face " + faceName(f) +
+                              why);
             }
         }
     }
@@ -235,17 +249,19 @@ void checkTimeStep(NodeReader& root, const CaseConfig& c) {
     // The limits of the initial state, each with the parameter behind it.
     struct Limit {
         double value;
-        std::string kind;   // what the limit is
-        std::string what;   // the quantity that sets it ("the speed", "mu / rho")
-        double causeValue;  // its value; the limit is inversely proportional to it
-        std::string cause;  // where it comes from, as text
-        std::string key;    // the key to change
+        std::string kind;  // what the limit is
+        std::string what;  // the quantity that sets it ("the speed", "mu / rho")
+        double causeValue; // its value; the limit is inversely proportional to it
+        std::string cause; // where it comes from, as text
+        std::string key;   // the key to change
     };
     std::vector<Limit> limits;
     if (init.limits.advective > 0.0) {
-        const std::string key = init.speedFace >= 0 ? std::string("boundary.") + faceName(init.speedFace) + ".velocity"
-                                                    : "initial.amplitude";
-        limits.push_back({init.limits.advective, "advective limit h / max sum|u_a|", "the speed", init.speed,
+        const std::string key =
+            init.speedFace >= 0 ? std::string("boundary.") + faceName(init.speedFace) + ".velocity"
+                                : "initial.amplitude";
+        limits.push_back({init.limits.advective, "advective limit h / max sum|u_a|", "the speed",
+                          init.speed,
                           "a speed of " + approx(init.speed) +
                               (init.speedFace >= 0 ? std::string(" on ") + faceName(init.speedFace)
                                                    : std::string(" in the initial velocity")),
@@ -255,29 +271,35 @@ void checkTimeStep(NodeReader& root, const CaseConfig& c) {
     auto fartherFromOne = [](double a, const std::string& keyA, double b, const std::string& keyB) {
         return std::abs(std::log10(a)) >= std::abs(std::log10(b)) ? keyA : keyB;
     };
-    std::string nuKey = fartherFromOne(c.fluid.viscosity, "fluid.viscosity", c.fluid.density, "fluid.density");
+    std::string nuKey =
+        fartherFromOne(c.fluid.viscosity, "fluid.viscosity", c.fluid.density, "fluid.density");
     std::string nuText = "mu / rho = " + approx(init.nu) + " of the fluid";
     if (init.nuSolid >= 0) {
         const auto b = static_cast<std::size_t>(init.nuSolid);
         const MaterialConfig& m = c.solids[b].material;
         const std::string prefix = "solids." + std::to_string(b) + ".material.";
         const double damping = init.nu * m.density - m.viscosity;
-        const std::string muKey = m.viscosity >= damping ? prefix + "viscosity" : prefix + "shear_modulus";
-        nuKey = fartherFromOne(m.viscosity >= damping ? m.viscosity : m.shearModulus, muKey, m.density,
-                               prefix + "density");
-        nuText = "mu / rho = " + approx(init.nu) + " of " + describeSolid(c, b) + " (mu with the artificial damping)";
+        const std::string muKey =
+            m.viscosity >= damping ? prefix + "viscosity" : prefix + "shear_modulus";
+        nuKey = fartherFromOne(m.viscosity >= damping ? m.viscosity : m.shearModulus, muKey,
+                               m.density, prefix + "density");
+        nuText = "mu / rho = " + approx(init.nu) + " of " + describeSolid(c, b) +
+                 " (mu with the artificial damping)";
     }
     if (init.limits.viscous > 0.0) {
-        limits.push_back(
-            {init.limits.viscous, "explicit viscous limit h^2 / (4 (d+1) mu / rho)", "mu / rho", init.nu, nuText, nuKey});
+        limits.push_back({init.limits.viscous, "explicit viscous limit h^2 / (4 (d+1) mu / rho)",
+                          "mu / rho", init.nu, nuText, nuKey});
     }
     if (init.limits.elastic > 0.0) {
         const auto b = static_cast<std::size_t>(init.waveSolid);
         const MaterialConfig& m = c.solids[b].material;
         const std::string prefix = "solids." + std::to_string(b) + ".material.";
-        limits.push_back({init.limits.elastic, "elastic limit h / sqrt(G / rho_s)", "sqrt(G / rho_s)", init.waveSpeed,
-                          "a wave speed sqrt(G / rho_s) = " + approx(init.waveSpeed) + " of " + describeSolid(c, b),
-                          fartherFromOne(m.shearModulus, prefix + "shear_modulus", m.density, prefix + "density")});
+        limits.push_back({init.limits.elastic, "elastic limit h / sqrt(G / rho_s)",
+                          "sqrt(G / rho_s)", init.waveSpeed,
+                          "a wave speed sqrt(G / rho_s) = " + approx(init.waveSpeed) + " of " +
+                              describeSolid(c, b),
+                          fartherFromOne(m.shearModulus, prefix + "shear_modulus", m.density,
+                                         prefix + "density")});
     }
     const Limit* binding = nullptr;
     for (const Limit& l : limits) {
@@ -304,10 +326,12 @@ void checkTimeStep(NodeReader& root, const CaseConfig& c) {
         // the first step on (checkHealth would stop the run only once the
         // velocity has grown, if at all).
         failAt(root, "time.dt",
-               "dt = " + formatNumber(t.dt) + " exceeds the stability limit of the initial state, " +
-                   approx(binding->value) + " (" + binding->kind + ", " + hText + ", from " + binding->cause +
-                   ", " + binding->key + "), by a factor " + approx(t.dt / binding->value) +
-                   "; use dt <= " + approx(binding->value) + ", or cfl instead of dt for an adaptive step");
+               "dt = " + formatNumber(t.dt) +
+                   " exceeds the stability limit of the initial state, " + approx(binding->value) +
+                   " (" + binding->kind + ", " + hText + ", from " + binding->cause + ", " +
+                   binding->key + "), by a factor " + approx(t.dt / binding->value) +
+                   "; use dt <= " + approx(binding->value) +
+                   ", or cfl instead of dt for an adaptive step");
     }
 
     double steps = std::ceil(t.end / dt);
@@ -319,30 +343,32 @@ void checkTimeStep(NodeReader& root, const CaseConfig& c) {
                                  " steps allowed; shorten time.end or set time.max_steps";
         if (t.mode == TimeStepMode::Fixed) {
             failAt(root, "time.dt",
-                   "dt = " + formatNumber(t.dt) + " with time.end = " + formatNumber(t.end) + " makes " + approx(steps) +
-                       " steps" + tail + ", or use dt >= time.end / " + approx(kMaxSteps) + " = " +
-                       approx(t.end / kMaxSteps));
+                   "dt = " + formatNumber(t.dt) + " with time.end = " + formatNumber(t.end) +
+                       " makes " + approx(steps) + " steps" + tail + ", or use dt >= time.end / " +
+                       approx(kMaxSteps) + " = " + approx(t.end / kMaxSteps));
         }
         if (t.maxDt > 0.0 && (binding == nullptr || t.maxDt < t.cfl * binding->value)) {
             failAt(root, "time.max_dt",
-                   "max_dt = " + formatNumber(t.maxDt) + " with time.end = " + formatNumber(t.end) + " makes " +
-                       approx(steps) + " steps" + tail + ", or raise max_dt");
+                   "max_dt = " + formatNumber(t.maxDt) + " with time.end = " + formatNumber(t.end) +
+                       " makes " + approx(steps) + " steps" + tail + ", or raise max_dt");
         }
         // The limit that would make kMaxSteps steps, and the cause it allows.
         const double needed = t.end / (kMaxSteps * t.cfl);
         failAt(root, binding->key,
-               binding->cause + " limits the step to cfl times the " + binding->kind + " = " + approx(dt) +
-                   " (cfl = " + formatNumber(t.cfl) + ", " + hText + "), so time.end = " + formatNumber(t.end) +
-                   " takes about " + approx(steps) + " steps" + tail + ", or keep " + binding->what + " <= " +
-                   approx(binding->causeValue * binding->value / needed));
+               binding->cause + " limits the step to cfl times the " + binding->kind + " = " +
+                   approx(dt) + " (cfl = " + formatNumber(t.cfl) + ", " + hText +
+                   "), so time.end = " + formatNumber(t.end) + " takes about " + approx(steps) +
+                   " steps" + tail + ", or keep " + binding->what +
+                   " <= " + approx(binding->causeValue * binding->value / needed));
     }
 
     const double diffusion = init.nu * dt / (h * h);
     if (!(diffusion <= kMaxDiffusionNumber)) {
         failAt(root, nuKey,
                nuText + " gives with the first step dt = " + approx(dt) + " (" + hText +
-                   ") a diffusion number mu dt / (rho h^2) = " + approx(diffusion) + ", more than the " +
-                   approx(kMaxDiffusionNumber) + " allowed (beyond it a viscous step loses the flow's "
+                   ") a diffusion number mu dt / (rho h^2) = " + approx(diffusion) +
+                   ", more than the " + approx(kMaxDiffusionNumber) +
+                   " allowed (beyond it a viscous step loses the flow's "
                    "inertia to rounding); use mu / rho <= " +
                    approx(kMaxDiffusionNumber * h * h / dt));
     }

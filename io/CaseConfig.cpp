@@ -23,9 +23,9 @@ const char* const kAxisNames[3] = {"x", "y", "z"};
 constexpr EnumName<int> kAxisChoices[] = {{0, "x"}, {1, "y"}, {2, "z"}}; // a slab's axis
 
 const std::vector<std::string>& outputFieldNames() {
-    static const std::vector<std::string> names{"velocity",        "pressure",   "density",
-                                                "viscosity",       "volume_fraction", "divergence",
-                                                "reference_map",   "deformation",     "particles"};
+    static const std::vector<std::string> names{"velocity",      "pressure",        "density",
+                                                "viscosity",     "volume_fraction", "divergence",
+                                                "reference_map", "deformation",     "particles"};
     return names;
 }
 
@@ -60,10 +60,12 @@ void readMesh(NodeReader& r, CaseConfig& c) {
     r.recordAllowed("cells_per_cube", "4, 8, 16, 32, 64");
     if (hasCellsPerCube) {
         if (n < 4 || n > 64) {
-            r.fail("cells_per_cube", std::to_string(n) + " is out of range; must be a power of two in [4, 64]");
+            r.fail("cells_per_cube",
+                   std::to_string(n) + " is out of range; must be a power of two in [4, 64]");
         }
         if ((n & (n - 1)) != 0) {
-            r.fail("cells_per_cube", std::to_string(n) + " is not a power of two; must be 4, 8, 16, 32 or 64");
+            r.fail("cells_per_cube",
+                   std::to_string(n) + " is not a power of two; must be 4, 8, 16, 32 or 64");
         }
         c.mesh.cellsPerCube = n;
     }
@@ -74,7 +76,8 @@ void readMesh(NodeReader& r, CaseConfig& c) {
     for (int a = 0; a < dim; ++a) {
         total *= c.mesh.cubes[a];
         if (total > INT_MAX) {
-            r.fail(cubesKey, "too many cubes; the product of cubes must be at most " + std::to_string(INT_MAX));
+            r.fail(cubesKey, "too many cubes; the product of cubes must be at most " +
+                                 std::to_string(INT_MAX));
         }
     }
 
@@ -82,7 +85,8 @@ void readMesh(NodeReader& r, CaseConfig& c) {
     std::array<double, 3> h{};
     double hmax = 0.0;
     for (int a = 0; a < dim; ++a) {
-        h[a] = (c.domain.hi[a] - c.domain.lo[a]) / (static_cast<double>(c.mesh.cubes[a]) * c.mesh.cellsPerCube);
+        h[a] = (c.domain.hi[a] - c.domain.lo[a]) /
+               (static_cast<double>(c.mesh.cubes[a]) * c.mesh.cellsPerCube);
         hmax = std::max(hmax, std::abs(h[a]));
     }
     bool equal = true;
@@ -94,10 +98,12 @@ void readMesh(NodeReader& r, CaseConfig& c) {
     if (!equal) {
         std::string spacings;
         for (int a = 0; a < dim; ++a) {
-            spacings += std::string(a == 0 ? "" : ", ") + "d" + kAxisNames[a] + " = " + formatNumber(h[a]);
+            spacings +=
+                std::string(a == 0 ? "" : ", ") + "d" + kAxisNames[a] + " = " + formatNumber(h[a]);
         }
         r.fail(cubesKey, "cells are not cubic (" + spacings +
-                             "); (domain.hi - domain.lo) / (cubes * cells_per_cube) must be equal on every axis");
+                             "); (domain.hi - domain.lo) / (cubes * cells_per_cube) must be equal "
+                             "on every axis");
     }
 }
 
@@ -122,8 +128,8 @@ void readFace(NodeReader& r, FaceConfig& f, int face, int dim) {
         return;
     }
     if (hasOscillation && f.type != FaceType::Wall && f.type != FaceType::Inflow) {
-        r.fail("oscillation", std::string("an oscillation is not allowed for type ") + faceTypeName(f.type) +
-                                  "; only wall and inflow faces take one");
+        r.fail("oscillation", std::string("an oscillation is not allowed for type ") +
+                                  faceTypeName(f.type) + "; only wall and inflow faces take one");
     }
     if (hasOscillation && hasProfile && profile == "exact") {
         r.fail("oscillation", "oscillation and profile: exact exclude each other");
@@ -133,29 +139,31 @@ void readFace(NodeReader& r, FaceConfig& f, int face, int dim) {
             r.fail("profile", "'" + profile + "' is not a profile; allowed: constant, exact");
         }
         if (f.type != FaceType::Wall && f.type != FaceType::Inflow) {
-            r.fail("profile", std::string("a profile is not allowed for type ") + faceTypeName(f.type) +
-                                  "; only wall and inflow faces take one");
+            r.fail("profile", std::string("a profile is not allowed for type ") +
+                                  faceTypeName(f.type) + "; only wall and inflow faces take one");
         }
         f.exactProfile = profile == "exact";
     }
     if (hasVelocity && f.type != FaceType::Wall && f.type != FaceType::Inflow) {
-        r.fail("velocity", std::string("a velocity is not allowed for type ") + faceTypeName(f.type) +
+        r.fail("velocity", std::string("a velocity is not allowed for type ") +
+                               faceTypeName(f.type) +
                                "; only wall and inflow faces take a velocity");
     }
     const int axis = face / 2;
     if (f.type == FaceType::Wall && f.velocity[axis] != 0.0) {
         // A wall moves only within its own plane; flow through it is an inflow.
-        r.fail("velocity", std::string("the ") + kAxisNames[axis] + " component of a wall velocity on " +
-                               faceName(face) + " must be 0 (walls move tangentially); use type inflow for flow "
-                                                "through the face");
+        r.fail("velocity", std::string("the ") + kAxisNames[axis] +
+                               " component of a wall velocity on " + faceName(face) +
+                               " must be 0 (walls move tangentially); use type inflow for flow "
+                               "through the face");
     }
 }
 
 void readBoundary(NodeReader& r, BoundaryConfig& b, int dim) {
     if (r.recording()) {
         // The faces take the same keys: one placeholder stands for all six.
-        NodeReader face = r.recordPlaceholder("<face>", "map",
-                                              "x_lo, x_hi, y_lo, y_hi, z_lo, z_hi (z faces when dimension is 3)");
+        NodeReader face = r.recordPlaceholder(
+            "<face>", "map", "x_lo, x_hi, y_lo, y_hi, z_lo, z_hi (z faces when dimension is 3)");
         readFace(face, b.faces[0], 0, dim);
         return;
     }
@@ -165,7 +173,8 @@ void readBoundary(NodeReader& r, BoundaryConfig& b, int dim) {
             continue;
         }
         if (dim == 2 && f >= 4) {
-            r.fail(faceName(f), "z faces are not allowed when dimension is 2; allowed faces: x_lo, x_hi, y_lo, y_hi");
+            r.fail(faceName(f), "z faces are not allowed when dimension is 2; allowed faces: x_lo, "
+                                "x_hi, y_lo, y_hi");
         }
         readFace(*face, b.faces[f], f, dim);
     }
@@ -176,8 +185,9 @@ void readBoundary(NodeReader& r, BoundaryConfig& b, int dim) {
         if (lo != hi) {
             int set = lo ? 2 * a : 2 * a + 1;
             int other = lo ? 2 * a + 1 : 2 * a;
-            r.fail(faceName(set), std::string("type periodic on ") + faceName(set) + " but not on " +
-                                      faceName(other) + "; periodic must be set on both faces of the " +
+            r.fail(faceName(set), std::string("type periodic on ") + faceName(set) +
+                                      " but not on " + faceName(other) +
+                                      "; periodic must be set on both faces of the " +
                                       kAxisNames[a] + " axis");
         }
     }
@@ -186,8 +196,9 @@ void readBoundary(NodeReader& r, BoundaryConfig& b, int dim) {
 void checkBoxCorners(NodeReader& r, const ShapeConfig& s, int dim) {
     for (int a = 0; a < dim; ++a) {
         if (!(s.hi[a] > s.lo[a])) {
-            r.fail("hi", std::string("hi.") + kAxisNames[a] + " = " + formatNumber(s.hi[a]) + " is not above lo." +
-                             kAxisNames[a] + " = " + formatNumber(s.lo[a]) + "; need hi > lo on every axis");
+            r.fail("hi", std::string("hi.") + kAxisNames[a] + " = " + formatNumber(s.hi[a]) +
+                             " is not above lo." + kAxisNames[a] + " = " + formatNumber(s.lo[a]) +
+                             "; need hi > lo on every axis");
         }
     }
 }
@@ -213,8 +224,9 @@ void readShape(NodeReader& r, ShapeConfig& s, int dim) {
 void readShapeOfKind(NodeReader& r, ShapeConfig& s, int dim) {
     auto needDimension = [&](int want, const char* alternative) {
         if (dim != want && !r.recording()) {
-            r.fail("type", std::string(enumName(kShapeKindNames, s.kind)) + " needs dimension " + std::to_string(want) +
-                               " but dimension is " + std::to_string(dim) + "; use " + alternative);
+            r.fail("type", std::string(enumName(kShapeKindNames, s.kind)) + " needs dimension " +
+                               std::to_string(want) + " but dimension is " + std::to_string(dim) +
+                               "; use " + alternative);
         }
     };
     switch (s.kind) {
@@ -252,8 +264,8 @@ void readShapeOfKind(NodeReader& r, ShapeConfig& s, int dim) {
         r.require("to", s.to);
         r.finish();
         if (!r.recording() && !(s.to > s.from)) {
-            r.fail("to", "to = " + formatNumber(s.to) + " is not above from = " + formatNumber(s.from) +
-                             "; need from < to");
+            r.fail("to", "to = " + formatNumber(s.to) +
+                             " is not above from = " + formatNumber(s.from) + "; need from < to");
         }
         break;
     case ShapeKind::Union:
@@ -320,7 +332,8 @@ std::optional<PackRequest> readPack(NodeReader& solid, const SolidConfig& s, con
                                std::string(enumName(kShapeKindNames, s.shape.kind)));
     }
     if (byCount == byFraction) {
-        pack->fail(byCount ? "volume_fraction" : "count", "give exactly one of count and volume_fraction");
+        pack->fail(byCount ? "volume_fraction" : "count",
+                   "give exactly one of count and volume_fraction");
     }
     for (int a = 0; a < dim; ++a) {
         q.lo[a] = lo[static_cast<std::size_t>(a)];
@@ -337,7 +350,8 @@ std::optional<PackRequest> readPack(NodeReader& solid, const SolidConfig& s, con
         for (int a = 0; a < dim; ++a) {
             region *= q.hi[a] - q.lo[a];
         }
-        const double body = dim == 2 ? M_PI * q.radius * q.radius : 4.0 / 3.0 * M_PI * std::pow(q.radius, 3);
+        const double body =
+            dim == 2 ? M_PI * q.radius * q.radius : 4.0 / 3.0 * M_PI * std::pow(q.radius, 3);
         q.count = std::max(1, static_cast<int>(std::lround(fraction * region / body)));
     }
     pack->finish();
@@ -355,7 +369,8 @@ void readSolid(NodeReader& r, SolidConfig& s, int dim) {
     const YAML::Node ppc = r.value("particles_per_cell");
     if (ppc.IsDefined() && ppc.IsScalar()) {
         // A single number means the same count in every direction.
-        int n = static_cast<int>(readInteger(r.source(), ppc, r.pathOf("particles_per_cell"), ppcRange));
+        int n = static_cast<int>(
+            readInteger(r.source(), ppc, r.pathOf("particles_per_cell"), ppcRange));
         s.particlesPerCell = {n, n, dim == 2 ? 1 : n};
     } else {
         r.getVector("particles_per_cell", s.particlesPerCell, dim, 1, ppcRange);
@@ -386,8 +401,9 @@ void readSolids(NodeReader& root, CaseConfig& c) {
         return;
     }
     if (!list.IsSequence()) {
-        root.fail("solids", "got " + describeNode(list) + "; expected a list of solids (each a map with shape, "
-                                                          "material, ...)");
+        root.fail("solids", "got " + describeNode(list) +
+                                "; expected a list of solids (each a map with shape, "
+                                "material, ...)");
     }
     std::size_t i = 0;
     for (const YAML::Node& item : list) {
@@ -419,8 +435,8 @@ void readSolids(NodeReader& root, CaseConfig& c) {
                 if (c.solids[j].name == body.name) {
                     // Names label output and monitors, so two solids must not share one.
                     std::string key = r.has("name") ? "name" : "shape";
-                    r.fail(key, "duplicate solid name '" + body.name + "' (also solids." + std::to_string(j) +
-                                    "); give every solid a unique name");
+                    r.fail(key, "duplicate solid name '" + body.name + "' (also solids." +
+                                    std::to_string(j) + "); give every solid a unique name");
                 }
             }
             c.solids.push_back(std::move(body));
@@ -500,9 +516,11 @@ constexpr std::size_t kOutputFileNameRoom = 64;
 std::string pathLimitProblem(const std::string& dir) {
     const std::size_t maxLength = PATH_MAX - 1 - kOutputFileNameRoom;
     if (dir.size() > maxLength) {
-        return "is " + std::to_string(dir.size()) + " characters long; at most " + std::to_string(maxLength) +
+        return "is " + std::to_string(dir.size()) + " characters long; at most " +
+               std::to_string(maxLength) +
                " are allowed (the system limits a path to PATH_MAX = " + std::to_string(PATH_MAX) +
-               " bytes, and the files written inside it add up to " + std::to_string(kOutputFileNameRoom) + ")";
+               " bytes, and the files written inside it add up to " +
+               std::to_string(kOutputFileNameRoom) + ")";
     }
     for (std::size_t start = 0; start < dir.size();) {
         std::size_t end = dir.find('/', start);
@@ -510,8 +528,10 @@ std::string pathLimitProblem(const std::string& dir) {
             end = dir.size();
         }
         if (end - start > NAME_MAX) {
-            return "has a name of " + std::to_string(end - start) + " characters ('" + dir.substr(start, 16) +
-                   "...'); the system allows at most NAME_MAX = " + std::to_string(NAME_MAX) + " per name";
+            return "has a name of " + std::to_string(end - start) + " characters ('" +
+                   dir.substr(start, 16) +
+                   "...'); the system allows at most NAME_MAX = " + std::to_string(NAME_MAX) +
+                   " per name";
         }
         start = end + 1;
     }
@@ -541,12 +561,14 @@ void readOutput(NodeReader& r, OutputConfig& o) {
             if (std::find(allowed.begin(), allowed.end(), f) == allowed.end()) {
                 std::string hint = suggest(f, allowed);
                 r.source().fail(list[i], path,
-                                "unknown field '" + f + "'" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
+                                "unknown field '" + f + "'" +
+                                    (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
                                     "; allowed: " + joinNames(allowed));
             }
             if (std::find(o.fields.begin(), o.fields.begin() + static_cast<long>(i), f) !=
                 o.fields.begin() + static_cast<long>(i)) {
-                r.source().fail(list[i], path, "field '" + f + "' is listed twice; list each field once");
+                r.source().fail(list[i], path,
+                                "field '" + f + "' is listed twice; list each field once");
             }
         }
     }
@@ -639,7 +661,8 @@ std::vector<std::string> splitPath(const std::string& path, const std::string& o
     std::size_t start = 0;
     while (true) {
         std::size_t dot = path.find('.', start);
-        std::string part = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        std::string part =
+            path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
         if (part.empty()) {
             throw InputError("--set '" + original + "': empty name in key path '" + path +
                              "'; expected key.path=value, e.g. --set fluid.viscosity=0.01");
@@ -653,20 +676,20 @@ std::vector<std::string> splitPath(const std::string& path, const std::string& o
 }
 
 bool isIndex(const std::string& s) {
-    return !s.empty() && s.size() < 10 && std::all_of(s.begin(), s.end(), [](unsigned char ch) {
-        return std::isdigit(ch) != 0;
-    });
+    return !s.empty() && s.size() < 10 &&
+           std::all_of(s.begin(), s.end(), [](unsigned char ch) { return std::isdigit(ch) != 0; });
 }
 
 YAML::Node parseOverrideValue(const Override& o) {
     if (const std::optional<YamlTextProblem> p = findYamlTextProblem(o.value)) {
-        throw InputError("--set '" + o.path + "=" + o.value + "': line " + std::to_string(p->mark.line + 1) +
-                         " of the value: " + p->message);
+        throw InputError("--set '" + o.path + "=" + o.value + "': line " +
+                         std::to_string(p->mark.line + 1) + " of the value: " + p->message);
     }
     try {
         return YAML::Load(o.value);
     } catch (const YAML::Exception& e) {
-        throw InputError("--set '" + o.path + "=" + o.value + "': the value is not valid YAML (" + e.msg +
+        throw InputError("--set '" + o.path + "=" + o.value + "': the value is not valid YAML (" +
+                         e.msg +
                          "); write numbers, true/false, quoted strings or lists like [1, 2]");
     }
 }
@@ -719,7 +742,8 @@ void applyOverride(const YamlSource& src, YAML::Node& root, const Override& o) {
                 if (isIndex(parts[i + 1])) {
                     // An index into a list that is not there: nothing to override.
                     src.fail(YAML::Mark::null_mark(), here + "." + parts[i + 1],
-                             "index " + parts[i + 1] + " is out of range; " + here + " has no entries");
+                             "index " + parts[i + 1] + " is out of range; " + here +
+                                 " has no entries");
                 }
                 cur[part] = YAML::Node(YAML::NodeType::Map);
                 next.reset(cur[part]);
@@ -749,8 +773,9 @@ const char* faceTypeName(FaceType t) {
 Override parseOverride(const std::string& keyEqualsValue) {
     const std::size_t eq = keyEqualsValue.find('=');
     if (eq == std::string::npos) {
-        throw InputError("--set '" + keyEqualsValue +
-                         "': missing '='; expected key.path=value, e.g. --set fluid.viscosity=0.01");
+        throw InputError(
+            "--set '" + keyEqualsValue +
+            "': missing '='; expected key.path=value, e.g. --set fluid.viscosity=0.01");
     }
     Override o;
     o.path = trim(keyEqualsValue.substr(0, eq));
@@ -765,7 +790,8 @@ Override parseOverride(const std::string& keyEqualsValue) {
     return o;
 }
 
-CaseConfig parseCase(const std::string& yamlText, const std::string& source, const std::vector<Override>& overrides) {
+CaseConfig parseCase(const std::string& yamlText, const std::string& source,
+                     const std::vector<Override>& overrides) {
     const YamlSource src(source);
     if (const std::optional<YamlTextProblem> p = findYamlTextProblem(yamlText)) {
         src.fail(p->mark, "", p->message);
@@ -779,8 +805,9 @@ CaseConfig parseCase(const std::string& yamlText, const std::string& source, con
         src.fail(e.mark, "", "cannot parse YAML: " + e.msg);
     }
     if (docs.size() > 1) {
-        src.fail(docs[1].Mark(), "", "found " + std::to_string(docs.size()) +
-                                         " YAML documents; a case file holds exactly one");
+        src.fail(docs[1].Mark(), "",
+                 "found " + std::to_string(docs.size()) +
+                     " YAML documents; a case file holds exactly one");
     }
     YAML::Node root;
     if (docs.empty() || docs[0].IsNull()) {
@@ -792,7 +819,8 @@ CaseConfig parseCase(const std::string& yamlText, const std::string& source, con
     const YAML::Mark top;
     if (!root.IsMap()) {
         src.fail(root.Mark().is_null() ? top : root.Mark(), "",
-                 "got " + describeNode(root) + " at the top level; expected a map of sections (domain, mesh, ...)");
+                 "got " + describeNode(root) +
+                     " at the top level; expected a map of sections (domain, mesh, ...)");
     }
     for (const Override& o : overrides) {
         applyOverride(src, root, o);
@@ -842,7 +870,8 @@ void validateForRanks(const CaseConfig& config, int numRanks) {
     if (numRanks > cubes) {
         // Every rank owns at least one cube; an idle rank would break the decomposition.
         throw InputError(std::to_string(numRanks) + " ranks but only " + std::to_string(cubes) +
-                         " cubes; use at most " + std::to_string(cubes) + " ranks or more cubes (mesh.cubes)");
+                         " cubes; use at most " + std::to_string(cubes) +
+                         " ranks or more cubes (mesh.cubes)");
     }
 }
 
@@ -859,8 +888,7 @@ void emitNumber(YAML::Emitter& e, double v) {
     e << formatNumber(v);
 }
 
-template <class T>
-void emitVector(YAML::Emitter& e, const std::array<T, 3>& v, int dim) {
+template <class T> void emitVector(YAML::Emitter& e, const std::array<T, 3>& v, int dim) {
     e << YAML::Flow << YAML::BeginSeq;
     for (int a = 0; a < dim; ++a) {
         if constexpr (std::is_same_v<T, double>) {
@@ -1014,8 +1042,10 @@ std::string toYaml(const CaseConfig& c) {
     emitNumber(e, c.solidModel.artificialViscosity);
     e << YAML::Key << "volume_fraction_kernel" << YAML::Value
       << enumName(kVolumeFractionKernelNames, c.solidModel.volumeFractionKernel);
-    e << YAML::Key << "stress_transfer" << YAML::Value << enumName(kStressTransferNames, c.solidModel.stressTransfer);
-    e << YAML::Key << "deformation" << YAML::Value << enumName(kDeformationModelNames, c.solidModel.deformation);
+    e << YAML::Key << "stress_transfer" << YAML::Value
+      << enumName(kStressTransferNames, c.solidModel.stressTransfer);
+    e << YAML::Key << "deformation" << YAML::Value
+      << enumName(kDeformationModelNames, c.solidModel.deformation);
     e << YAML::Key << "edge_differences" << YAML::Value
       << enumName(kEdgeDifferencesNames, c.solidModel.edgeDifferences);
     e << YAML::EndMap;
@@ -1031,7 +1061,8 @@ std::string toYaml(const CaseConfig& c) {
     }
 
     e << YAML::Key << "initial" << YAML::Value << YAML::BeginMap;
-    e << YAML::Key << "velocity" << YAML::Value << enumName(kInitialVelocityNames, c.initial.velocity);
+    e << YAML::Key << "velocity" << YAML::Value
+      << enumName(kInitialVelocityNames, c.initial.velocity);
     e << YAML::Key << "amplitude" << YAML::Value;
     emitNumber(e, c.initial.amplitude);
     e << YAML::Key << "wavenumber" << YAML::Value;
@@ -1039,7 +1070,8 @@ std::string toYaml(const CaseConfig& c) {
     e << YAML::EndMap;
 
     e << YAML::Key << "poisson" << YAML::Value << YAML::BeginMap;
-    e << YAML::Key << "solver" << YAML::Value << enumName(kPoissonSolverKindNames, c.poisson.solver);
+    e << YAML::Key << "solver" << YAML::Value
+      << enumName(kPoissonSolverKindNames, c.poisson.solver);
     e << YAML::Key << "tolerance" << YAML::Value;
     emitNumber(e, c.poisson.tolerance);
     e << YAML::Key << "max_iterations" << YAML::Value << c.poisson.maxIterations;

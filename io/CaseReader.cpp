@@ -33,11 +33,13 @@ std::string YamlSource::where(const YAML::Mark& mark, const std::string& path) c
     return out;
 }
 
-void YamlSource::fail(const YAML::Mark& mark, const std::string& path, const std::string& message) const {
+void YamlSource::fail(const YAML::Mark& mark, const std::string& path,
+                      const std::string& message) const {
     throw InputError(where(mark, path) + message);
 }
 
-void YamlSource::fail(const YAML::Node& at, const std::string& path, const std::string& message) const {
+void YamlSource::fail(const YAML::Node& at, const std::string& path,
+                      const std::string& message) const {
     fail(at.Mark(), path, message);
 }
 
@@ -55,8 +57,8 @@ bool Range::contains(double v) const {
 
 std::string Range::describe() const {
     if (lo && hi) {
-        return std::string("in ") + (loOpen ? "(" : "[") + formatNumber(*lo) + ", " + formatNumber(*hi) +
-               (hiOpen ? ")" : "]");
+        return std::string("in ") + (loOpen ? "(" : "[") + formatNumber(*lo) + ", " +
+               formatNumber(*hi) + (hiOpen ? ")" : "]");
     }
     if (lo) {
         return (loOpen ? "> " : ">= ") + formatNumber(*lo);
@@ -154,7 +156,8 @@ std::string describeNode(const YAML::Node& node) {
     case YAML::NodeType::Scalar:
         return (isQuoted(node) ? "the quoted string '" : "'") + node.Scalar() + "'";
     case YAML::NodeType::Sequence:
-        return "a list of " + std::to_string(node.size()) + (node.size() == 1 ? " entry" : " entries");
+        return "a list of " + std::to_string(node.size()) +
+               (node.size() == 1 ? " entry" : " entries");
     case YAML::NodeType::Map:
         return "a map";
     default:
@@ -162,7 +165,8 @@ std::string describeNode(const YAML::Node& node) {
     }
 }
 
-double readNumber(const YamlSource& src, const YAML::Node& node, const std::string& path, const Range& range) {
+double readNumber(const YamlSource& src, const YAML::Node& node, const std::string& path,
+                  const Range& range) {
     std::string suffix = range.unbounded() ? "" : " " + range.describe();
     if (!node.IsScalar() || isQuoted(node)) {
         src.fail(node, path, "got " + describeNode(node) + "; expected a number" + suffix);
@@ -185,7 +189,8 @@ double readNumber(const YamlSource& src, const YAML::Node& node, const std::stri
     return value == 0.0 ? 0.0 : value;
 }
 
-long long readInteger(const YamlSource& src, const YAML::Node& node, const std::string& path, const Range& range) {
+long long readInteger(const YamlSource& src, const YAML::Node& node, const std::string& path,
+                      const Range& range) {
     std::string suffix = range.unbounded() ? "" : " " + range.describe();
     if (!node.IsScalar() || isQuoted(node)) {
         src.fail(node, path, "got " + describeNode(node) + "; expected an integer" + suffix);
@@ -202,8 +207,9 @@ long long readInteger(const YamlSource& src, const YAML::Node& node, const std::
         src.fail(node, path, "got '" + text + "'; expected an integer" + suffix);
     }
     if (res.ec == std::errc::result_out_of_range) {
-        src.fail(node, path, text + " is out of range; must be " +
-                                 (range.unbounded() ? std::string("a 64-bit integer") : range.describe()));
+        src.fail(node, path,
+                 text + " is out of range; must be " +
+                     (range.unbounded() ? std::string("a 64-bit integer") : range.describe()));
     }
     if (!range.contains(static_cast<double>(value))) {
         src.fail(node, path, text + " is out of range; must be " + range.describe());
@@ -244,7 +250,8 @@ public:
     void OnDocumentStart(const YAML::Mark&) override {}
     void OnDocumentEnd() override {}
     void OnNull(const YAML::Mark&, YAML::anchor_t anchor) override { leaf(anchor); }
-    void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t anchor, const std::string&) override {
+    void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t anchor,
+                  const std::string&) override {
         leaf(anchor);
     }
     void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
@@ -332,8 +339,9 @@ std::optional<YamlTextProblem> findYamlTextProblem(const std::string& text) {
         while (parser.HandleNextDocument(counter)) {
         }
     } catch (const AliasCounter::TooMany& e) {
-        return YamlTextProblem{e.mark, "YAML aliases here repeat more than " + std::to_string(kMaxAliasedNodes) +
-                                           " nodes in all; a case needs far fewer: write the values out"};
+        return YamlTextProblem{
+            e.mark, "YAML aliases here repeat more than " + std::to_string(kMaxAliasedNodes) +
+                        " nodes in all; a case needs far fewer: write the values out"};
     } catch (const YAML::Exception& e) {
         // The caller's own parse reports the syntax error, unless a tab in
         // the indentation up to the error's line explains it better.
@@ -411,10 +419,10 @@ void SchemaRecorder::setDefault(const std::string& path, const std::string& defa
 NodeReader::NodeReader(SchemaRecorder& recorder, const YamlSource& source, std::string path)
     : m_source(&source), m_path(std::move(path)), m_recorder(&recorder) {}
 
-void NodeReader::record(const std::string& key, std::string type, std::string defaultValue, std::string allowed,
-                        bool required) {
-    m_recorder->add(SchemaKey{pathOf(key), std::move(type), std::move(defaultValue), std::move(allowed), required,
-                              m_onlyWhen});
+void NodeReader::record(const std::string& key, std::string type, std::string defaultValue,
+                        std::string allowed, bool required) {
+    m_recorder->add(SchemaKey{pathOf(key), std::move(type), std::move(defaultValue),
+                              std::move(allowed), required, m_onlyWhen});
 }
 
 void NodeReader::recordAllowed(const std::string& key, const std::string& allowed) {
@@ -432,7 +440,8 @@ void NodeReader::recordDefault(const std::string& key, const std::string& defaul
 NodeReader NodeReader::recordPlaceholder(const std::string& name, const std::string& type,
                                          const std::string& allowed) {
     if (!recording()) {
-        throw InternalError("NodeReader::recordPlaceholder(" + pathOf(name) + ") outside recording mode");
+        throw InternalError("NodeReader::recordPlaceholder(" + pathOf(name) +
+                            ") outside recording mode");
     }
     record(name, type, "", allowed, false);
     return NodeReader(*m_recorder, *m_source, pathOf(name));
@@ -440,7 +449,8 @@ NodeReader NodeReader::recordPlaceholder(const std::string& name, const std::str
 
 void NodeReader::recordOnlyWhen(const std::string& key, const std::string& value) {
     if (!recording()) {
-        throw InternalError("NodeReader::recordOnlyWhen(" + pathOf(key) + ") outside recording mode");
+        throw InternalError("NodeReader::recordOnlyWhen(" + pathOf(key) +
+                            ") outside recording mode");
     }
     m_onlyWhen = key + " is " + value;
 }
@@ -468,7 +478,8 @@ NodeReader::NodeReader(const YamlSource& source, const YAML::Node& node, std::st
             std::string first = prev->keyNode.Mark().is_null()
                                     ? std::string("by --set")
                                     : "at line " + std::to_string(prev->keyNode.Mark().line + 1);
-            m_source->fail(k, pathOf(key), "duplicate key (first given " + first + "); give each key once");
+            m_source->fail(k, pathOf(key),
+                           "duplicate key (first given " + first + "); give each key once");
         }
         m_entries.push_back({key, k, v});
     }
@@ -513,7 +524,8 @@ YAML::Node NodeReader::value(const std::string& key) {
 YAML::Node NodeReader::requireValue(const std::string& key, const std::string& expected) {
     if (recording()) {
         const std::string prefix = "expected ";
-        record(key, expected.rfind(prefix, 0) == 0 ? expected.substr(prefix.size()) : expected, "", "", true);
+        record(key, expected.rfind(prefix, 0) == 0 ? expected.substr(prefix.size()) : expected, "",
+               "", true);
         return YAML::Node(YAML::NodeType::Undefined);
     }
     markAsked(key);
@@ -590,7 +602,8 @@ void NodeReader::failMissing(const std::string& key, const std::string& expected
     for (const Entry& e : m_entries) {
         bool asked = std::find(m_asked.begin(), m_asked.end(), e.key) != m_asked.end();
         if (!asked && !suggest(e.key, {key}).empty()) {
-            m_source->fail(e.keyNode.Mark(), pathOf(e.key), "unknown key (did you mean '" + key + "'?)");
+            m_source->fail(e.keyNode.Mark(), pathOf(e.key),
+                           "unknown key (did you mean '" + key + "'?)");
         }
     }
     m_source->fail(mark(), pathOf(key), "required key is missing; " + expected);

@@ -110,14 +110,14 @@ YAML::Node copyWithoutMarks(const YAML::Node& node);
 // ("boundary.<face>.type").
 struct SchemaKey {
     std::string path;
-    std::string type;         // "number", "integer", "name", "map", ...
+    std::string type; // "number", "integer", "name", "map", ...
     // The value get() leaves when the key is absent; "" when there is none:
     // a required key, a map, or a default outside the key's range (such as
     // 0 for "not given").
     std::string defaultValue;
-    std::string allowed;      // a range ("> 0") or the names allowed; "" for any value of the type
+    std::string allowed; // a range ("> 0") or the names allowed; "" for any value of the type
     bool required = false;
-    std::string onlyWhen;     // "type is circle, sphere" when only some variants take the key
+    std::string onlyWhen; // "type is circle, sphere" when only some variants take the key
 };
 
 // The keys recorded, in the order the schema asks for them. A key asked for
@@ -157,7 +157,8 @@ public:
     // Recording mode only: a reader for `name` below this one that stands
     // for several keys or list entries ("<face>", or "[]" appended to a list
     // key), recorded as a `type` with the names `allowed`.
-    NodeReader recordPlaceholder(const std::string& name, const std::string& type, const std::string& allowed);
+    NodeReader recordPlaceholder(const std::string& name, const std::string& type,
+                                 const std::string& allowed);
     // Recording mode only: the keys recorded from now on are taken only when
     // `key` is `value` (the variants of a shape).
     void recordOnlyWhen(const std::string& key, const std::string& value);
@@ -178,8 +179,7 @@ public:
     YAML::Node value(const std::string& key); // undefined node if absent
     YAML::Node requireValue(const std::string& key, const std::string& expected);
 
-    template <class T>
-    bool get(const std::string& key, T& out, const Range& range = Range::any());
+    template <class T> bool get(const std::string& key, T& out, const Range& range = Range::any());
     template <class T>
     void require(const std::string& key, T& out, const Range& range = Range::any());
 
@@ -225,14 +225,11 @@ private:
 
     template <class T>
     T convert(const YAML::Node& node, const std::string& path, const Range& range) const;
-    template <class T>
-    static std::string expectedText(const Range& range);
-    template <class T>
-    static std::string typeName();
-    template <class T>
-    static std::string valueText(const T& value);
-    void record(const std::string& key, std::string type, std::string defaultValue, std::string allowed,
-                bool required);
+    template <class T> static std::string expectedText(const Range& range);
+    template <class T> static std::string typeName();
+    template <class T> static std::string valueText(const T& value);
+    void record(const std::string& key, std::string type, std::string defaultValue,
+                std::string allowed, bool required);
 
     const YamlSource* m_source;
     YAML::Node m_node;
@@ -246,8 +243,7 @@ private:
 
 // ---- template implementations ----------------------------------------------
 
-template <class T>
-std::string NodeReader::expectedText(const Range& range) {
+template <class T> std::string NodeReader::expectedText(const Range& range) {
     std::string suffix = range.unbounded() ? "" : " " + range.describe();
     if constexpr (std::is_same_v<T, double>) {
         return "expected a number" + suffix;
@@ -262,8 +258,7 @@ std::string NodeReader::expectedText(const Range& range) {
     }
 }
 
-template <class T>
-std::string NodeReader::typeName() {
+template <class T> std::string NodeReader::typeName() {
     if constexpr (std::is_same_v<T, double>) {
         return "number";
     } else if constexpr (std::is_same_v<T, int> || std::is_same_v<T, long long>) {
@@ -277,8 +272,7 @@ std::string NodeReader::typeName() {
     }
 }
 
-template <class T>
-std::string NodeReader::valueText(const T& value) {
+template <class T> std::string NodeReader::valueText(const T& value) {
     if constexpr (std::is_same_v<T, double>) {
         return formatNumber(value);
     } else if constexpr (std::is_same_v<T, int> || std::is_same_v<T, long long>) {
@@ -301,7 +295,8 @@ T NodeReader::convert(const YAML::Node& node, const std::string& path, const Ran
     } else if constexpr (std::is_same_v<T, int>) {
         long long v = readInteger(*m_source, node, path, range);
         if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
-            m_source->fail(node, path, node.Scalar() + " is out of range; must fit in a 32-bit integer");
+            m_source->fail(node, path,
+                           node.Scalar() + " is out of range; must fit in a 32-bit integer");
         }
         return static_cast<int>(v);
     } else if constexpr (std::is_same_v<T, bool>) {
@@ -311,7 +306,8 @@ T NodeReader::convert(const YAML::Node& node, const std::string& path, const Ran
     } else {
         static_assert(std::is_same_v<T, std::vector<std::string>>, "unsupported type");
         if (!node.IsSequence()) {
-            m_source->fail(node, path, "got " + describeNode(node) + "; expected a list of strings");
+            m_source->fail(node, path,
+                           "got " + describeNode(node) + "; expected a list of strings");
         }
         std::vector<std::string> out;
         for (std::size_t i = 0; i < node.size(); ++i) {
@@ -321,8 +317,7 @@ T NodeReader::convert(const YAML::Node& node, const std::string& path, const Ran
     }
 }
 
-template <class T>
-bool NodeReader::get(const std::string& key, T& out, const Range& range) {
+template <class T> bool NodeReader::get(const std::string& key, T& out, const Range& range) {
     if (recording()) {
         std::string defaultText = valueText(out);
         if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
@@ -347,8 +342,7 @@ bool NodeReader::get(const std::string& key, T& out, const Range& range) {
     return true;
 }
 
-template <class T>
-void NodeReader::require(const std::string& key, T& out, const Range& range) {
+template <class T> void NodeReader::require(const std::string& key, T& out, const Range& range) {
     if (recording()) {
         record(key, typeName<T>(), "", range.unbounded() ? "" : range.describe(), true);
         return;
@@ -379,7 +373,8 @@ bool NodeReader::getEnum(const std::string& key, E& out, const EnumName<E> (&nam
         return true;
     }
     std::string hint = suggest(text, enumNameList(names));
-    fail(key, "unknown value '" + text + "'" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
+    fail(key, "unknown value '" + text + "'" +
+                  (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
                   "; allowed: " + joinedEnumNames(names));
 }
 
@@ -402,8 +397,8 @@ bool NodeReader::getVector(const std::string& key, std::array<T, 3>& out, int di
         // All three entries: a 2D case gives the first two.
         const std::string defaults =
             "[" + valueText(out[0]) + ", " + valueText(out[1]) + ", " + valueText(out[2]) + "]";
-        record(key, std::string("list of 2 or 3 ") + noun, defaults, range.unbounded() ? "" : range.describe(),
-               false);
+        record(key, std::string("list of 2 or 3 ") + noun, defaults,
+               range.unbounded() ? "" : range.describe(), false);
         return false;
     }
     markAsked(key);
@@ -459,11 +454,12 @@ bool NodeReader::getVector(const std::string& key, std::array<T, 3>& out, int di
 }
 
 template <class T>
-void NodeReader::requireVector(const std::string& key, std::array<T, 3>& out, int dimension, T zIn2d,
-                               const Range& range, bool ignoreZIn2d) {
+void NodeReader::requireVector(const std::string& key, std::array<T, 3>& out, int dimension,
+                               T zIn2d, const Range& range, bool ignoreZIn2d) {
     if (recording()) {
         const char* noun = std::is_same_v<T, double> ? "numbers" : "integers";
-        record(key, std::string("list of 2 or 3 ") + noun, "", range.unbounded() ? "" : range.describe(), true);
+        record(key, std::string("list of 2 or 3 ") + noun, "",
+               range.unbounded() ? "" : range.describe(), true);
         return;
     }
     if (!getVector(key, out, dimension, zIn2d, range, ignoreZIn2d)) {

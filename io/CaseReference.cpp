@@ -87,26 +87,32 @@ const std::vector<std::pair<std::string, std::string>>& caseKeyMeanings() {
                                         "single integer sets every direction (z is 1 in "
                                         "2D)."},
         {"solids[].velocity", "Initial velocity of the body."},
-        {"solids[].pack", "Repeats the body (a circle or sphere) as many equal bodies, named <name>0, "
-                          "<name>1, ..., at the centres of a lattice or a random packing in a region; the "
-                          "shape's center is replaced (docs/running.md, \"Many bodies\")."},
-        {"solids[].pack.arrangement", "`lattice`: evenly spread lattice points; `random`: random sequential "
-                                      "addition (reproducible from the seed)."},
+        {"solids[].pack",
+         "Repeats the body (a circle or sphere) as many equal bodies, named <name>0, "
+         "<name>1, ..., at the centres of a lattice or a random packing in a region; the "
+         "shape's center is replaced (docs/running.md, \"Many bodies\")."},
+        {"solids[].pack.arrangement",
+         "`lattice`: evenly spread lattice points; `random`: random sequential "
+         "addition (reproducible from the seed)."},
         {"solids[].pack.count", "How many bodies (give this or volume_fraction)."},
-        {"solids[].pack.volume_fraction", "The bodies' share of the region's volume: sets the count."},
+        {"solids[].pack.volume_fraction",
+         "The bodies' share of the region's volume: sets the count."},
         {"solids[].pack.region", "The box the bodies are placed in (default: the domain)."},
         {"solids[].pack.region.lo", "Low corner of the region."},
         {"solids[].pack.region.hi", "High corner of the region."},
-        {"solids[].pack.min_gap", "Smallest surface gap, in cells, between two bodies and to the region's faces "
-                                  "(half of it there)."},
+        {"solids[].pack.min_gap",
+         "Smallest surface gap, in cells, between two bodies and to the region's faces "
+         "(half of it there)."},
         {"solids[].pack.seed", "Seed of the random packing."},
 
         {"solid_model", "How the solids are coupled to the mesh (the same for every body)."},
         {"solid_model.particle_velocity",
          "`face`: each particle velocity component interpolated from the divergence-free face "
          "velocities; "
-         "`cell`: from the cell-centred velocity; `solid_face`: as `face`, each face's weight scaled by "
-         "its solid fraction (a surface particle moves with the solid side of its stencil; docs/method.md)."},
+         "`cell`: from the cell-centred velocity; `solid_face`: as `face`, each face's weight "
+         "scaled by "
+         "its solid fraction (a surface particle moves with the solid side of its stencil; "
+         "docs/method.md)."},
         {"solid_model.artificial_viscosity",
          "alpha of the numerical damping: each body's viscosity gains alpha rho_s c_s h, c_s = "
          "sqrt(G / rho_s)."},
@@ -118,9 +124,11 @@ const std::vector<std::pair<std::string, std::string>>& caseKeyMeanings() {
          "energy far better); `faces`: deposited at each face family directly."},
         {"contact", "Short-range repulsion between bodies and between a body and a wall; off when "
                     "absent (docs/method.md, \"Contact\")."},
-        {"contact.range", "Distance, in cells, from surface to surface within which particles repel."},
-        {"contact.stiffness", "Strength of the repulsion relative to the bodies' shear modulus: a particle "
-                              "pair at zero gap pushes with stiffness G s^(d-1), s the particle spacing."},
+        {"contact.range",
+         "Distance, in cells, from surface to surface within which particles repel."},
+        {"contact.stiffness",
+         "Strength of the repulsion relative to the bodies' shear modulus: a particle "
+         "pair at zero gap pushes with stiffness G s^(d-1), s the particle spacing."},
         {"contact.walls",
          "Where the wall contact is evaluated: `particles` (each particle near a wall pushes) or "
          "`cells` (each cell of the rows within the range pushes with its solid fraction; "

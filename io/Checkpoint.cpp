@@ -26,14 +26,15 @@ using namespace hdf5;
 
 namespace {
 
-std::string describeMesh(int dim, int n, const std::array<int, 3>& cubes, const std::array<double, 3>& lo,
-                         const std::array<double, 3>& hi) {
+std::string describeMesh(int dim, int n, const std::array<int, 3>& cubes,
+                         const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
     std::ostringstream s;
     s << dim << "D, cubes " << cubes[0] << "x" << cubes[1];
     if (dim == 3) {
         s << "x" << cubes[2];
     }
-    s << " of " << n << " cells, [" << lo[0] << ", " << hi[0] << "] x [" << lo[1] << ", " << hi[1] << "]";
+    s << " of " << n << " cells, [" << lo[0] << ", " << hi[0] << "] x [" << lo[1] << ", " << hi[1]
+      << "]";
     if (dim == 3) {
         s << " x [" << lo[2] << ", " << hi[2] << "]";
     }
@@ -64,18 +65,24 @@ std::string readHeader(hid_t file, const std::string& path, FileHeader& h) {
     bool ok = readStringAttribute(file, "cubefsi_version", h.header.version) &&
               readStringAttribute(file, "case_name", h.header.caseName) &&
               readStringAttribute(file, "case_yaml", h.header.caseText) &&
-              readAttribute(file, "step", &h.header.step, 1) && readAttribute(file, "time", &h.header.time, 1) &&
-              readAttribute(file, "ranks", &h.header.ranks, 1) && readAttribute(file, "dimension", &h.dim, 1) &&
+              readAttribute(file, "step", &h.header.step, 1) &&
+              readAttribute(file, "time", &h.header.time, 1) &&
+              readAttribute(file, "ranks", &h.header.ranks, 1) &&
+              readAttribute(file, "dimension", &h.dim, 1) &&
               readAttribute(file, "cells_per_cube", &h.cellsPerCube, 1) &&
-              readAttribute(file, "ghost_width", &h.ghost, 1) && readAttribute(file, "cubes", h.cubes.data(), 3) &&
-              readAttribute(file, "lo", h.lo.data(), 3) && readAttribute(file, "hi", h.hi.data(), 3) &&
-              readAttribute(file, "num_bodies", &h.bodies, 1) && readAttribute(file, "dt_prev", &h.dtPrev, 1) &&
+              readAttribute(file, "ghost_width", &h.ghost, 1) &&
+              readAttribute(file, "cubes", h.cubes.data(), 3) &&
+              readAttribute(file, "lo", h.lo.data(), 3) &&
+              readAttribute(file, "hi", h.hi.data(), 3) &&
+              readAttribute(file, "num_bodies", &h.bodies, 1) &&
+              readAttribute(file, "dt_prev", &h.dtPrev, 1) &&
               readAttribute(file, "particle_dt_prev", &h.particleDtPrev, 1) &&
               readAttribute(file, "has_rhs_history", &h.hasRhsHistory, 1);
     if (!ok) {
         return "'" + path + "' lacks a header attribute (a damaged or incomplete checkpoint)";
     }
-    if (H5Aexists(file, "deformation_model") > 0 && !readStringAttribute(file, "deformation_model", h.deformation)) {
+    if (H5Aexists(file, "deformation_model") > 0 &&
+        !readStringAttribute(file, "deformation_model", h.deformation)) {
         return "'" + path + "' has an unreadable deformation_model attribute";
     }
     return "";
@@ -94,8 +101,8 @@ std::string checkMatchesCase(const FileHeader& h, const CaseConfig& c, const std
     if (h.dim == 2) {
         fileCubes[2] = 1;
     }
-    const bool sameMesh = h.dim == dim && h.cellsPerCube == c.mesh.cellsPerCube && fileCubes == cubes &&
-                          h.lo == lo && h.hi == hi && h.ghost == kGhostWidth;
+    const bool sameMesh = h.dim == dim && h.cellsPerCube == c.mesh.cellsPerCube &&
+                          fileCubes == cubes && h.lo == lo && h.hi == hi && h.ghost == kGhostWidth;
     if (!sameMesh) {
         return "'" + path + "' is from another case: its mesh is " +
                describeMesh(h.dim, h.cellsPerCube, fileCubes, h.lo, h.hi) + ", the case's is " +
@@ -126,12 +133,14 @@ RowBlocks myCubeRows(const SimulationState& s) {
 void requireAscending(const SimulationState& s) {
     const std::vector<int>& mine = s.partition().myCubes();
     if (!std::is_sorted(mine.begin(), mine.end())) {
-        throw InternalError("checkpoint: the partition's local cubes are not in increasing id order");
+        throw InternalError(
+            "checkpoint: the partition's local cubes are not in increasing id order");
     }
 }
 
 // The header: what the case was and where the run stood (attributes).
-void writeHeader(hid_t root, const SimulationState& state, const CaseConfig& config, const Comm& comm) {
+void writeHeader(hid_t root, const SimulationState& state, const CaseConfig& config,
+                 const Comm& comm) {
     writeAttribute(root, "format_version", kCheckpointFormatVersion);
     writeStringAttribute(root, "cubefsi_version", cubefsiVersion());
     writeStringAttribute(root, "case_name", config.name);
@@ -141,7 +150,8 @@ void writeHeader(hid_t root, const SimulationState& state, const CaseConfig& con
     writeAttribute(root, "dt_prev", state.dtPrev);
     writeAttribute(root, "particle_dt_prev", state.particleDtPrev);
     writeAttribute(root, "has_rhs_history", state.hasRhsHistory ? 1 : 0);
-    writeStringAttribute(root, "deformation_model", enumName(kDeformationModelNames, config.solidModel.deformation));
+    writeStringAttribute(root, "deformation_model",
+                         enumName(kDeformationModelNames, config.solidModel.deformation));
     writeAttribute(root, "ranks", comm.size());
     writeAttribute(root, "dimension", config.domain.dimension);
     writeAttribute(root, "cells_per_cube", config.mesh.cellsPerCube);
@@ -157,8 +167,9 @@ void writeHeader(hid_t root, const SimulationState& state, const CaseConfig& con
 }
 
 IoError damaged(const std::string& path, const std::string& dataSet) {
-    return IoError("checkpoint '" + path + "': the data set " + dataSet +
-                   " is missing or damaged (absent, of the wrong shape, unreadable or failing its checksum)");
+    return IoError(
+        "checkpoint '" + path + "': the data set " + dataSet +
+        " is missing or damaged (absent, of the wrong shape, unreadable or failing its checksum)");
 }
 
 } // namespace
@@ -173,8 +184,8 @@ std::string checkpointPath(const CaseConfig& config, long long step) {
     return (std::filesystem::path(checkpointDirectory(config)) / name).string();
 }
 
-void writeCheckpoint(const std::string& path, const SimulationState& state, const CaseConfig& config,
-                     const Comm& comm) {
+void writeCheckpoint(const std::string& path, const SimulationState& state,
+                     const CaseConfig& config, const Comm& comm) {
     requireAscending(state);
     const hsize_t numCubes = static_cast<hsize_t>(state.grid().numCubes());
     const ParticleContainer& particles = state.particles;
@@ -183,9 +194,11 @@ void writeCheckpoint(const std::string& path, const SimulationState& state, cons
     // map's B is recomputed from X and is not written.
     const bool carriesB = config.solidModel.deformation == DeformationModel::VelocityGradient;
     const double particleWords = carriesB ? 27.0 : 15.0;
-    double bytes = static_cast<double>(layout.total()) * particleWords * sizeof(double) + 8.0 * (numCubes + 1);
+    double bytes =
+        static_cast<double>(layout.total()) * particleWords * sizeof(double) + 8.0 * (numCubes + 1);
     for (const Field* field : state.cellFields()) {
-        bytes += static_cast<double>(numCubes) * field->numComponents() * field->layout().blockSize() * sizeof(double);
+        bytes += static_cast<double>(numCubes) * field->numComponents() *
+                 field->layout().blockSize() * sizeof(double);
     }
     ParallelFile file(path, comm, "checkpoint", bytes, true);
     const hid_t root = file.get();
@@ -199,8 +212,10 @@ void writeCheckpoint(const std::string& path, const SimulationState& state, cons
         const RowBlocks cubeRows = myCubeRows(state);
         H5Id fields(H5Gcreate2(root, "fields", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
         for (const Field* field : state.cellFields()) {
-            const hsize_t width = static_cast<hsize_t>(field->numComponents()) * field->layout().blockSize();
-            writeRows(file, fields.get(), field->name().c_str(), numCubes, width, cubeRows, field->data());
+            const hsize_t width =
+                static_cast<hsize_t>(field->numComponents()) * field->layout().blockSize();
+            writeRows(file, fields.get(), field->name().c_str(), numCubes, width, cubeRows,
+                      field->data());
         }
     }
     {
@@ -265,8 +280,9 @@ CheckpointHeader readCheckpointHeader(const std::string& path, const Comm& comm)
             problem = "checkpoint '" + path + "' does not exist";
         } else {
             H5Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-            problem = file.valid() ? readHeader(file.get(), path, h)
-                                   : "cannot open checkpoint '" + path + "' (truncated or not an HDF5 file)";
+            problem = file.valid()
+                          ? readHeader(file.get(), path, h)
+                          : "cannot open checkpoint '" + path + "' (truncated or not an HDF5 file)";
         }
     }
     comm.broadcast(problem);
@@ -283,8 +299,8 @@ CheckpointHeader readCheckpointHeader(const std::string& path, const Comm& comm)
     return h.header;
 }
 
-CheckpointHeader readCheckpoint(const std::string& path, SimulationState& state, const CaseConfig& config,
-                                const Comm& comm) {
+CheckpointHeader readCheckpoint(const std::string& path, SimulationState& state,
+                                const CaseConfig& config, const Comm& comm) {
     silenceHdf5();
     requireAscending(state);
     readCheckpointHeader(path, comm); // existence, openable, format (same verdict everywhere)
@@ -317,7 +333,8 @@ CheckpointHeader readCheckpoint(const std::string& path, SimulationState& state,
         H5Id fields(H5Gopen2(file.get(), "fields", H5P_DEFAULT), H5Gclose);
         for (Field* field : state.cellFields()) {
             const std::string& name = field->name();
-            const hsize_t width = static_cast<hsize_t>(field->numComponents()) * field->layout().blockSize();
+            const hsize_t width =
+                static_cast<hsize_t>(field->numComponents()) * field->layout().blockSize();
             std::vector<double> values;
             const bool ok = readRows(fields.get(), name.c_str(), numCubes, width, cubeRows, values);
             verdict(ok, "/fields/" + name);
@@ -336,7 +353,8 @@ CheckpointHeader readCheckpoint(const std::string& path, SimulationState& state,
     RowBlocks all;
     all.first.push_back(0);
     all.count.push_back(numCubes + 1);
-    verdict(readRows(group.get(), "cube_offsets", numCubes + 1, 1, all, offsets), "/particles/cube_offsets");
+    verdict(readRows(group.get(), "cube_offsets", numCubes + 1, 1, all, offsets),
+            "/particles/cube_offsets");
     if (!missing.empty()) {
         throw damaged(path, missing);
     }
@@ -354,14 +372,17 @@ CheckpointHeader readCheckpoint(const std::string& path, SimulationState& state,
     verdict(readRows(group.get(), "id", total, 1, particleRows, ids), "/particles/id");
     verdict(readRows(group.get(), "body", total, 1, particleRows, bodies), "/particles/body");
     verdict(readRows(group.get(), "x", total, 3, particleRows, x), "/particles/x");
-    verdict(readRows(group.get(), "reference_map", total, 3, particleRows, X), "/particles/reference_map");
+    verdict(readRows(group.get(), "reference_map", total, 3, particleRows, X),
+            "/particles/reference_map");
     verdict(readRows(group.get(), "volume", total, 1, particleRows, volume), "/particles/volume");
     verdict(readRows(group.get(), "v_prev", total, 3, particleRows, vPrev), "/particles/v_prev");
-    verdict(readRows(group.get(), "wrap_shift", total, 3, particleRows, wrap), "/particles/wrap_shift");
+    verdict(readRows(group.get(), "wrap_shift", total, 3, particleRows, wrap),
+            "/particles/wrap_shift");
     const bool carriesB = config.solidModel.deformation == DeformationModel::VelocityGradient;
     std::vector<double> B, BRate;
     if (carriesB) {
-        verdict(readRows(group.get(), "left_cauchy_green", total, 6, particleRows, B), "/particles/left_cauchy_green");
+        verdict(readRows(group.get(), "left_cauchy_green", total, 6, particleRows, B),
+                "/particles/left_cauchy_green");
         verdict(readRows(group.get(), "cauchy_green_rate_prev", total, 6, particleRows, BRate),
                 "/particles/cauchy_green_rate_prev");
     }
@@ -401,7 +422,8 @@ std::string latestCheckpoint(const CaseConfig& config, const Comm& comm) {
     if (comm.isRoot()) {
         const std::regex pattern("checkpoint_([0-9]+)\\.h5");
         std::error_code ec;
-        for (const auto& entry : std::filesystem::directory_iterator(checkpointDirectory(config), ec)) {
+        for (const auto& entry :
+             std::filesystem::directory_iterator(checkpointDirectory(config), ec)) {
             if (std::regex_match(entry.path().filename().string(), pattern)) {
                 candidates.push_back(entry.path().string());
             }
@@ -422,7 +444,8 @@ std::string latestCheckpoint(const CaseConfig& config, const Comm& comm) {
             // an unreadable file: try the next older one
         }
     }
-    throw IoError("--restart latest: no readable checkpoint in '" + checkpointDirectory(config) + "'");
+    throw IoError("--restart latest: no readable checkpoint in '" + checkpointDirectory(config) +
+                  "'");
 }
 
 void pruneCheckpoints(const CaseConfig& config, int keep, const Comm& comm) {
@@ -430,7 +453,8 @@ void pruneCheckpoints(const CaseConfig& config, int keep, const Comm& comm) {
         const std::regex pattern("checkpoint_([0-9]+)\\.h5");
         std::vector<std::filesystem::path> files;
         std::error_code ec;
-        for (const auto& entry : std::filesystem::directory_iterator(checkpointDirectory(config), ec)) {
+        for (const auto& entry :
+             std::filesystem::directory_iterator(checkpointDirectory(config), ec)) {
             if (std::regex_match(entry.path().filename().string(), pattern)) {
                 files.push_back(entry.path());
             }

@@ -7,9 +7,9 @@
 // of each cube's range. All functions are collective.
 #pragma once
 
+#include "core/base/Comm.hpp"
 #include "core/state/CaseParameters.hpp"
 #include "core/state/SimulationState.hpp"
-#include "core/base/Comm.hpp"
 
 #include <string>
 
@@ -19,27 +19,27 @@ constexpr int kCheckpointFormatVersion = 1;
 
 struct CheckpointHeader {
     int formatVersion = 0;
-    std::string version;   // cubefsi version that wrote it
+    std::string version; // cubefsi version that wrote it
     std::string caseName;
-    std::string caseText;  // the case as run (YAML, overrides applied)
+    std::string caseText; // the case as run (YAML, overrides applied)
     long long step = 0;
     double time = 0.0;
-    int ranks = 0;         // rank count that wrote it
+    int ranks = 0; // rank count that wrote it
 };
 
 // Writes `path` atomically: data to path + ".tmp", flushed and closed, then
 // renamed (a run killed while writing leaves any previous file intact).
 // IoError (exit 4) if the file cannot be written.
-void writeCheckpoint(const std::string& path, const SimulationState& state, const CaseConfig& config,
-                     const Comm& comm);
+void writeCheckpoint(const std::string& path, const SimulationState& state,
+                     const CaseConfig& config, const Comm& comm);
 
 // Fills `state` (fields, particles, step, time, time-step history) from
 // `path`. The state must have been built for the same mesh. IoError naming
 // the problem for an unreadable or truncated file, a newer format, a file of
 // another case (mesh, bodies) or a missing data set; `state` is then unusable
 // but no file has been touched.
-CheckpointHeader readCheckpoint(const std::string& path, SimulationState& state, const CaseConfig& config,
-                                const Comm& comm);
+CheckpointHeader readCheckpoint(const std::string& path, SimulationState& state,
+                                const CaseConfig& config, const Comm& comm);
 
 // The header alone (rank 0 reads, every rank gets it). IoError as above.
 CheckpointHeader readCheckpointHeader(const std::string& path, const Comm& comm);

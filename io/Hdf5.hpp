@@ -48,32 +48,28 @@ inline void silenceHdf5() {
     }
 }
 
-template <class T>
-hid_t nativeType();
-template <>
-inline hid_t nativeType<int>() {
+template <class T> hid_t nativeType();
+template <> inline hid_t nativeType<int>() {
     return H5T_NATIVE_INT;
 }
-template <>
-inline hid_t nativeType<long long>() {
+template <> inline hid_t nativeType<long long>() {
     return H5T_NATIVE_LLONG;
 }
-template <>
-inline hid_t nativeType<double>() {
+template <> inline hid_t nativeType<double>() {
     return H5T_NATIVE_DOUBLE;
 }
 
 template <class T>
 void writeAttribute(hid_t where, const char* name, const T* values, hsize_t count) {
     H5Id space(H5Screate_simple(1, &count, nullptr), H5Sclose);
-    H5Id attr(H5Acreate2(where, name, nativeType<T>(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    H5Id attr(H5Acreate2(where, name, nativeType<T>(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose);
     if (!attr.valid() || H5Awrite(attr.get(), nativeType<T>(), values) < 0) {
         throw IoError(std::string("checkpoint: cannot write attribute ") + name);
     }
 }
 
-template <class T>
-void writeAttribute(hid_t where, const char* name, T value) {
+template <class T> void writeAttribute(hid_t where, const char* name, T value) {
     writeAttribute(where, name, &value, 1);
 }
 
@@ -90,8 +86,7 @@ inline void writeStringAttribute(hid_t where, const char* name, const std::strin
 }
 
 // Readers return false when the attribute is missing or of the wrong shape.
-template <class T>
-bool readAttribute(hid_t where, const char* name, T* values, hsize_t count) {
+template <class T> bool readAttribute(hid_t where, const char* name, T* values, hsize_t count) {
     if (H5Aexists(where, name) <= 0) {
         return false;
     }
@@ -146,15 +141,16 @@ inline void selectRows(hid_t fileSpace, const RowBlocks& blocks, hsize_t width) 
         }
         const hsize_t start[2] = {blocks.first[b], 0};
         const hsize_t count[2] = {blocks.count[b], width};
-        H5Sselect_hyperslab(fileSpace, H5S_SELECT_OR, start, nullptr, count, nullptr); // 1D: first entries only
+        H5Sselect_hyperslab(fileSpace, H5S_SELECT_OR, start, nullptr, count,
+                            nullptr); // 1D: first entries only
     }
 }
 
 // Reads rows of a data set independently; false on any failure (the caller
 // reduces the verdict over the ranks).
 template <class T>
-bool readRows(hid_t group, const char* name, hsize_t expectRows, hsize_t width, const RowBlocks& blocks,
-              std::vector<T>& local) {
+bool readRows(hid_t group, const char* name, hsize_t expectRows, hsize_t width,
+              const RowBlocks& blocks, std::vector<T>& local) {
     if (H5Lexists(group, name, H5P_DEFAULT) <= 0) {
         return false;
     }
@@ -163,7 +159,8 @@ bool readRows(hid_t group, const char* name, hsize_t expectRows, hsize_t width, 
     const int rankOfSpace = H5Sget_simple_extent_ndims(fileSpace.get());
     hsize_t dims[2] = {0, 1};
     H5Sget_simple_extent_dims(fileSpace.get(), dims, nullptr);
-    if (rankOfSpace != (width == 1 ? 1 : 2) || dims[0] != expectRows || (rankOfSpace == 2 && dims[1] != width)) {
+    if (rankOfSpace != (width == 1 ? 1 : 2) || dims[0] != expectRows ||
+        (rankOfSpace == 2 && dims[1] != width)) {
         return false;
     }
     const hsize_t mine = blocks.rows() * width;
@@ -176,7 +173,8 @@ bool readRows(hid_t group, const char* name, hsize_t expectRows, hsize_t width, 
     if (mine == 0) {
         H5Sselect_none(memSpace.get());
     }
-    return H5Dread(set.get(), nativeType<T>(), memSpace.get(), fileSpace.get(), H5P_DEFAULT, local.data()) >= 0;
+    return H5Dread(set.get(), nativeType<T>(), memSpace.get(), fileSpace.get(), H5P_DEFAULT,
+                   local.data()) >= 0;
 }
 
 } // namespace cubefsi::hdf5

@@ -63,8 +63,9 @@ DirectoryProblem usableDirectory(const std::filesystem::path& dir) {
         return {prefix + "'" + existing.string() + "' is not a directory", true};
     }
     if (::access(existing.c_str(), W_OK | X_OK) != 0) {
-        const std::string what = existing == dir ? "cannot write into '" + dir.string() + "'"
-                                                 : "cannot create '" + dir.string() + "' in '" + existing.string() + "'";
+        const std::string what =
+            existing == dir ? "cannot write into '" + dir.string() + "'"
+                            : "cannot create '" + dir.string() + "' in '" + existing.string() + "'";
         return {"output.directory: " + what + ": " + std::strerror(errno), true};
     }
     return {};
@@ -91,11 +92,12 @@ std::string removePreviousRun(const std::filesystem::path& dir) {
     std::error_code ec;
     for (const std::filesystem::path& folder : {dir, dir / "snapshots", dir / "checkpoints"}) {
         for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
-            if (entry.is_regular_file() && std::regex_match(entry.path().filename().string(), ours)) {
+            if (entry.is_regular_file() &&
+                std::regex_match(entry.path().filename().string(), ours)) {
                 std::error_code removed;
                 if (!std::filesystem::remove(entry.path(), removed) && removed) {
-                    return "output.overwrite: cannot remove '" + entry.path().string() + "' of the previous run: " +
-                           removed.message();
+                    return "output.overwrite: cannot remove '" + entry.path().string() +
+                           "' of the previous run: " + removed.message();
                 }
             }
         }
@@ -125,15 +127,19 @@ void prepareOutputDirectory(const CaseConfig& config, const Comm& comm, bool res
             problem = {removePreviousRun(config.output.directory), true};
         }
         std::error_code ec;
-        if (problem.message.empty() && !std::filesystem::create_directories(config.output.directory, ec) && ec) {
-            problem = {"output.directory: cannot create '" + config.output.directory + "': " + ec.message(), true};
+        if (problem.message.empty() &&
+            !std::filesystem::create_directories(config.output.directory, ec) && ec) {
+            problem = {"output.directory: cannot create '" + config.output.directory +
+                           "': " + ec.message(),
+                       true};
         }
     }
     throwIfAny(shareProblem(comm, problem));
 }
 
 MonitorWriter::MonitorWriter(const CaseConfig& config, const Comm& comm, long long resumeStep)
-    : m_comm(comm), m_path((std::filesystem::path(config.output.directory) / "monitors.csv").string()),
+    : m_comm(comm),
+      m_path((std::filesystem::path(config.output.directory) / "monitors.csv").string()),
       m_bodies(static_cast<int>(config.solids.size())), m_dim(config.domain.dimension),
       m_stressRoughness(config.monitors.stressRoughness), m_contact(config.contact.enabled) {
     std::string problem = comm.isRoot() ? open(config, resumeStep) : "";
@@ -152,7 +158,8 @@ std::string MonitorWriter::open(const CaseConfig& config, long long resumeStep) 
         for (bool header = true; std::getline(in, line); header = false) {
             if (!header) {
                 const std::size_t comma = line.find(',');
-                if (comma == std::string::npos || std::atoll(line.c_str() + comma + 1) > resumeStep) {
+                if (comma == std::string::npos ||
+                    std::atoll(line.c_str() + comma + 1) > resumeStep) {
                     break;
                 }
             }
@@ -176,8 +183,9 @@ std::string MonitorWriter::open(const CaseConfig& config, long long resumeStep) 
         for (int a = 0; a < m_dim; ++a) {
             m_out << "," << s.name << "_velocity_" << axes[a];
         }
-        m_out << "," << s.name << "_volume_particles," << s.name << "_volume_mesh," << s.name << "_detF_min,"
-              << s.name << "_detF_max," << s.name << "_max_stress," << s.name << "_gap_wall";
+        m_out << "," << s.name << "_volume_particles," << s.name << "_volume_mesh," << s.name
+              << "_detF_min," << s.name << "_detF_max," << s.name << "_max_stress," << s.name
+              << "_gap_wall";
         if (m_bodies > 1) {
             m_out << "," << s.name << "_gap_bodies";
         }
@@ -188,7 +196,8 @@ std::string MonitorWriter::open(const CaseConfig& config, long long resumeStep) 
         }
     }
     if (m_bodies > 0) {
-        m_out << ",solid_volume_mesh,solid_volume_mesh_clipped,detF_min,detF_max,detF_p01,detF_p99,max_stress"
+        m_out << ",solid_volume_mesh,solid_volume_mesh_clipped,detF_min,detF_max,detF_p01,detF_p99,"
+                 "max_stress"
                  ",detB_minus_1_p01,detB_minus_1_p50,detB_minus_1_p99";
         if (m_stressRoughness) {
             m_out << ",stress_roughness_interface,stress_roughness_interior";
@@ -227,11 +236,12 @@ void MonitorWriter::write(Simulation& simulation, const StepReport& report, doub
     }
 }
 
-void MonitorWriter::writeRow(const SimulationState& s, const StepReport& report, const SolidDiagnostics& d,
-                             const StressQuality& quality, double energy, double divergence,
-                             const std::vector<double>& wallShear, double wallSeconds) {
-    m_out << s.time << "," << s.step << "," << report.dt << "," << energy << "," << divergence << ","
-          << report.fluid.poisson.iterations;
+void MonitorWriter::writeRow(const SimulationState& s, const StepReport& report,
+                             const SolidDiagnostics& d, const StressQuality& quality, double energy,
+                             double divergence, const std::vector<double>& wallShear,
+                             double wallSeconds) {
+    m_out << s.time << "," << s.step << "," << report.dt << "," << energy << "," << divergence
+          << "," << report.fluid.poisson.iterations;
     for (const SolidBodyDiagnostics& b : d.bodies) {
         for (int a = 0; a < m_dim; ++a) {
             m_out << "," << b.centroid[a];
@@ -239,8 +249,8 @@ void MonitorWriter::writeRow(const SimulationState& s, const StepReport& report,
         for (int a = 0; a < m_dim; ++a) {
             m_out << "," << b.meanVelocity[a];
         }
-        m_out << "," << b.particleVolume << "," << b.clippedMeshVolume << "," << b.detFMin << "," << b.detFMax << ","
-              << b.maxStress << "," << b.wallGap;
+        m_out << "," << b.particleVolume << "," << b.clippedMeshVolume << "," << b.detFMin << ","
+              << b.detFMax << "," << b.maxStress << "," << b.wallGap;
         if (m_bodies > 1) {
             m_out << "," << b.bodyGap;
         }
@@ -251,9 +261,9 @@ void MonitorWriter::writeRow(const SimulationState& s, const StepReport& report,
         }
     }
     if (m_bodies > 0) {
-        m_out << "," << d.meshVolume << "," << d.clippedMeshVolume << "," << d.detFMin << "," << d.detFMax << ","
-              << d.detFP01 << "," << d.detFP99 << "," << d.maxStress << "," << d.detBMinus1P01 << ","
-              << d.detBMinus1P50 << "," << d.detBMinus1P99;
+        m_out << "," << d.meshVolume << "," << d.clippedMeshVolume << "," << d.detFMin << ","
+              << d.detFMax << "," << d.detFP01 << "," << d.detFP99 << "," << d.maxStress << ","
+              << d.detBMinus1P01 << "," << d.detBMinus1P50 << "," << d.detBMinus1P99;
         if (m_stressRoughness) {
             m_out << "," << quality.interfaceRoughness << "," << quality.interiorRoughness;
         }

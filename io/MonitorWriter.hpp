@@ -6,9 +6,9 @@
 // rank gets the same verdict); write() is collective (diagnostics reduce).
 #pragma once
 
-#include "core/state/CaseParameters.hpp"
 #include "core/Simulation.hpp"
 #include "core/base/Comm.hpp"
+#include "core/state/CaseParameters.hpp"
 
 #include <fstream>
 #include <string>

@@ -8,8 +8,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -40,7 +40,9 @@ herr_t collectReason(unsigned depth, const H5E_error2_t* error, void* data) {
 }
 
 // Data plus 10 % and 1 MiB for HDF5's metadata and chunk indexes.
-double reservedBytes(double expectedBytes) { return 1.1 * expectedBytes + 1024.0 * 1024.0; }
+double reservedBytes(double expectedBytes) {
+    return 1.1 * expectedBytes + 1024.0 * 1024.0;
+}
 
 // Allocates `bytes` for the file (its size grows; HDF5 trims it to what it
 // wrote when it closes the file). A file system without fallocate (some
@@ -53,8 +55,10 @@ std::string reserve(const std::string& path, double bytes) {
     struct stat before {};
     fstat(fd, &before);
     std::string problem;
-    if (fallocate(fd, 0, 0, static_cast<off_t>(bytes)) != 0 && errno != EOPNOTSUPP && errno != ENOSYS) {
-        problem = "cannot reserve " + megabytes(bytes) + " for '" + path + "': " + std::strerror(errno);
+    if (fallocate(fd, 0, 0, static_cast<off_t>(bytes)) != 0 && errno != EOPNOTSUPP &&
+        errno != ENOSYS) {
+        problem =
+            "cannot reserve " + megabytes(bytes) + " for '" + path + "': " + std::strerror(errno);
         // Give back what was reserved, so the close can still write the metadata.
         if (ftruncate(fd, before.st_size) != 0) {
             problem += std::string("; ") + std::strerror(errno);
@@ -98,8 +102,8 @@ double freeBytes(const std::string& path) {
     return static_cast<double>(fs.f_bavail) * static_cast<double>(fs.f_frsize);
 }
 
-ParallelFile::ParallelFile(const std::string& path, const Comm& comm, const std::string& kind, double expectedBytes,
-                           bool checksums)
+ParallelFile::ParallelFile(const std::string& path, const Comm& comm, const std::string& kind,
+                           double expectedBytes, bool checksums)
     : m_path(path), m_tmp(path + ".tmp"), m_kind(kind), m_comm(comm), m_checksums(checksums) {
     silenceHdf5();
     std::string problem;
@@ -112,8 +116,9 @@ ParallelFile::ParallelFile(const std::string& path, const Comm& comm, const std:
         if (ec) {
             problem = kind + ": cannot create the folder '" + dir.string() + "': " + ec.message();
         } else if (free >= 0.0 && free < need) {
-            problem = kind + ": not enough space for '" + path + "': it needs about " + megabytes(need) +
-                      ", the file system has " + megabytes(free) + " free (No space left on device)";
+            problem = kind + ": not enough space for '" + path + "': it needs about " +
+                      megabytes(need) + ", the file system has " + megabytes(free) +
+                      " free (No space left on device)";
         }
     }
     comm.broadcast(problem);
@@ -192,7 +197,8 @@ void ParallelFile::commit() {
         std::error_code ec;
         std::filesystem::rename(m_tmp, m_path, ec);
         if (ec) {
-            problem = m_kind + ": cannot rename '" + m_tmp + "' to '" + m_path + "': " + ec.message();
+            problem =
+                m_kind + ": cannot rename '" + m_tmp + "' to '" + m_path + "': " + ec.message();
             std::filesystem::remove(m_tmp, ec);
         }
     }
@@ -234,13 +240,14 @@ void writeRows(ParallelFile& file, hid_t group, const char* name, hsize_t totalR
     H5Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
     if (file.checksums() && totalRows > 0) {
         const double rowBytes = static_cast<double>(width) * sizeof(T);
-        const auto rows = static_cast<hsize_t>(std::clamp(std::floor(kChunkBytes / rowBytes), 1.0,
-                                                          static_cast<double>(totalRows)));
+        const auto rows = static_cast<hsize_t>(
+            std::clamp(std::floor(kChunkBytes / rowBytes), 1.0, static_cast<double>(totalRows)));
         const hsize_t chunk[2] = {rows, width};
         H5Pset_chunk(dcpl.get(), rankOfSpace, chunk);
         H5Pset_fletcher32(dcpl.get());
     }
-    H5Id set(H5Dcreate2(group, name, nativeType<T>(), fileSpace.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+    H5Id set(H5Dcreate2(group, name, nativeType<T>(), fileSpace.get(), H5P_DEFAULT, dcpl.get(),
+                        H5P_DEFAULT),
              H5Dclose);
     if (!set.valid()) {
         file.fail(std::string("cannot create the data set ") + name);
@@ -257,7 +264,8 @@ void writeRows(ParallelFile& file, hid_t group, const char* name, hsize_t totalR
     }
     H5Id dxpl(H5Pcreate(H5P_DATASET_XFER), H5Pclose);
     H5Pset_dxpl_mpio(dxpl.get(), H5FD_MPIO_COLLECTIVE);
-    if (H5Dwrite(set.get(), nativeType<T>(), memSpace.get(), fileSpace.get(), dxpl.get(), local.data()) < 0) {
+    if (H5Dwrite(set.get(), nativeType<T>(), memSpace.get(), fileSpace.get(), dxpl.get(),
+                 local.data()) < 0) {
         file.fail(std::string("cannot write the data set ") + name);
     }
     file.agree();

@@ -25,8 +25,8 @@ namespace cubefsi::hdf5 {
 class ParallelFile {
 public:
     // `kind` names the file in messages ("checkpoint", "snapshot").
-    ParallelFile(const std::string& path, const Comm& comm, const std::string& kind, double expectedBytes,
-                 bool checksums);
+    ParallelFile(const std::string& path, const Comm& comm, const std::string& kind,
+                 double expectedBytes, bool checksums);
     ParallelFile(const ParallelFile&) = delete;
     ParallelFile& operator=(const ParallelFile&) = delete;
     ~ParallelFile();

@@ -18,11 +18,13 @@ struct ParticleRows {
     long long total() const { return offsets.back(); }
 };
 
-inline ParticleRows particleRows(const ParticleContainer& particles, int numCubes, const Comm& comm) {
+inline ParticleRows particleRows(const ParticleContainer& particles, int numCubes,
+                                 const Comm& comm) {
     ParticleRows out;
     std::vector<long long> counts(static_cast<std::size_t>(numCubes), 0);
     for (int l = 0; l < particles.numSets(); ++l) {
-        counts[static_cast<std::size_t>(particles.cube(l))] = static_cast<long long>(particles.set(l).size());
+        counts[static_cast<std::size_t>(particles.cube(l))] =
+            static_cast<long long>(particles.set(l).size());
     }
     MPI_Allreduce(MPI_IN_PLACE, counts.data(), numCubes, MPI_LONG_LONG, MPI_SUM, comm.raw());
     out.offsets.assign(counts.size() + 1, 0);
@@ -30,7 +32,8 @@ inline ParticleRows particleRows(const ParticleContainer& particles, int numCube
         out.offsets[c + 1] = out.offsets[c] + counts[c];
     }
     for (int l = 0; l < particles.numSets(); ++l) {
-        out.rows.first.push_back(static_cast<hsize_t>(out.offsets[static_cast<std::size_t>(particles.cube(l))]));
+        out.rows.first.push_back(
+            static_cast<hsize_t>(out.offsets[static_cast<std::size_t>(particles.cube(l))]));
         out.rows.count.push_back(particles.set(l).size());
     }
     return out;

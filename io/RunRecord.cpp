@@ -94,8 +94,9 @@ std::string timingJson(const TimingRecord& timing, int ranks) {
     std::string stages = "[";
     for (std::size_t i = 0; i < timing.stages.size(); ++i) {
         const StageSeconds& st = timing.stages[i];
-        stages += std::string(i == 0 ? "\n" : ",\n") + "    {\"id\": " + quoted(st.id) + ", \"name\": " + quoted(st.name) +
-                  ", \"seconds_max\": " + number(st.max) + ", \"seconds_mean\": " + number(st.mean);
+        stages += std::string(i == 0 ? "\n" : ",\n") + "    {\"id\": " + quoted(st.id) +
+                  ", \"name\": " + quoted(st.name) + ", \"seconds_max\": " + number(st.max) +
+                  ", \"seconds_mean\": " + number(st.mean);
         if (st.calls >= 0) {
             stages += ", \"calls\": " + number(st.calls);
         }

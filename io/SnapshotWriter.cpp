@@ -33,7 +33,8 @@ std::string snapshotName(long long step) {
 }
 
 bool wants(const CaseConfig& c, const char* field) {
-    return std::find(c.output.fields.begin(), c.output.fields.end(), field) != c.output.fields.end();
+    return std::find(c.output.fields.begin(), c.output.fields.end(), field) !=
+           c.output.fields.end();
 }
 
 // Cell fields a snapshot can hold: name, components (1 scalar, 3 vector,
@@ -46,10 +47,10 @@ struct CellOutput {
 std::vector<CellOutput> cellOutputs(const CaseConfig& c) {
     std::vector<CellOutput> out;
     const bool solid = !c.solids.empty();
-    for (const CellOutput& o : {CellOutput{"velocity", 3}, CellOutput{"pressure", 1}, CellOutput{"density", 1},
-                                CellOutput{"viscosity", 1}, CellOutput{"volume_fraction", 1},
-                                CellOutput{"divergence", 1}, CellOutput{"reference_map", 3},
-                                CellOutput{"deformation", 9}}) {
+    for (const CellOutput& o :
+         {CellOutput{"velocity", 3}, CellOutput{"pressure", 1}, CellOutput{"density", 1},
+          CellOutput{"viscosity", 1}, CellOutput{"volume_fraction", 1}, CellOutput{"divergence", 1},
+          CellOutput{"reference_map", 3}, CellOutput{"deformation", 9}}) {
         const std::string n = o.name;
         if (wants(c, o.name) && (solid || (n != "reference_map" && n != "deformation"))) {
             out.push_back(o);
@@ -60,7 +61,8 @@ std::vector<CellOutput> cellOutputs(const CaseConfig& c) {
 
 // A global cell array [z][y][x][component] written block by block: each
 // cube's n^d cells (independent writes; the data set is created by all).
-void writeCells(ParallelFile& file, hid_t group, const char* name, const SimulationState& s, int comps,
+void writeCells(ParallelFile& file, hid_t group, const char* name, const SimulationState& s,
+                int comps,
                 const std::function<double(int cube, int i, int j, int k, int c)>& value) {
     const CubeGrid& g = s.grid();
     const int d = g.dimension();
@@ -76,7 +78,8 @@ void writeCells(ParallelFile& file, hid_t group, const char* name, const Simulat
         dims.push_back(static_cast<hsize_t>(comps));
     }
     H5Id space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
-    H5Id set(H5Dcreate2(group, name, H5T_NATIVE_DOUBLE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+    H5Id set(H5Dcreate2(group, name, H5T_NATIVE_DOUBLE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                        H5P_DEFAULT),
              H5Dclose);
     if (!set.valid()) {
         file.fail(std::string("cannot create the data set ") + name);
@@ -110,10 +113,12 @@ void writeCells(ParallelFile& file, hid_t group, const char* name, const Simulat
             count.push_back(static_cast<hsize_t>(comps));
         }
         H5Id fileSpace(H5Dget_space(set.get()), H5Sclose);
-        H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+        H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
+                            nullptr);
         const hsize_t size = block.size();
         H5Id memSpace(H5Screate_simple(1, &size, nullptr), H5Sclose);
-        if (H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, memSpace.get(), fileSpace.get(), H5P_DEFAULT, block.data()) < 0) {
+        if (H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, memSpace.get(), fileSpace.get(), H5P_DEFAULT,
+                     block.data()) < 0) {
             file.fail(std::string("cannot write the data set ") + name);
             break;
         }
@@ -130,7 +135,8 @@ std::string attributeType(int comps) {
 SnapshotWriter::SnapshotWriter(const CaseConfig& config, const Comm& comm, long long resumeStep)
     : m_config(config), m_comm(comm), m_everySteps(config.output.everySteps),
       m_everyTime(config.output.everyTime, 0.0) {
-    const std::filesystem::path index = std::filesystem::path(config.output.directory) / "snapshots.csv";
+    const std::filesystem::path index =
+        std::filesystem::path(config.output.directory) / "snapshots.csv";
     std::string kept;
     if (comm.isRoot() && resumeStep >= 0) {
         std::ifstream in(index);
@@ -139,7 +145,8 @@ SnapshotWriter::SnapshotWriter(const CaseConfig& config, const Comm& comm, long 
         while (std::getline(in, line)) {
             long long step = 0, count = 0;
             double time = 0.0;
-            if (std::sscanf(line.c_str(), "%lld,%lf,%lld", &step, &time, &count) == 3 && step <= resumeStep) {
+            if (std::sscanf(line.c_str(), "%lld,%lf,%lld", &step, &time, &count) == 3 &&
+                step <= resumeStep) {
                 kept += line + "\n";
             }
         }
@@ -189,8 +196,8 @@ void SnapshotWriter::write(const Simulation& simulation) {
     {
         double bytes = 20.0 * sizeof(double) * static_cast<double>(particleCount);
         for (const CellOutput& o : cellOutputs(m_config)) {
-            bytes += static_cast<double>(s.grid().numCubes()) * std::pow(s.grid().cellsPerCube(), d) *
-                     o.components * sizeof(double);
+            bytes += static_cast<double>(s.grid().numCubes()) *
+                     std::pow(s.grid().cellsPerCube(), d) * o.components * sizeof(double);
         }
         ParallelFile file(path, m_comm, "snapshot", bytes, false);
         try {
@@ -200,7 +207,8 @@ void SnapshotWriter::write(const Simulation& simulation) {
             file.fail(e.what());
         }
         file.agree();
-        H5Id cells(H5Gcreate2(file.get(), "cells", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+        H5Id cells(H5Gcreate2(file.get(), "cells", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                   H5Gclose);
         const Solid* solid = simulation.solid();
         Field referenceMap("reference_map", L, s.partition().numMyCubes(), d);
         if (solid != nullptr && wants(m_config, "reference_map")) {
@@ -214,9 +222,10 @@ void SnapshotWriter::write(const Simulation& simulation) {
                 value = [&](int cube, int i, int j, int k, int c) {
                     return c < d ? s.velocity.view(cube, c)(i, j, k) : 0.0;
                 };
-            } else if (name == "pressure" || name == "density" || name == "viscosity" || name == "volume_fraction") {
-                const Field& f = name == "pressure"  ? s.pressure
-                                 : name == "density" ? s.density
+            } else if (name == "pressure" || name == "density" || name == "viscosity" ||
+                       name == "volume_fraction") {
+                const Field& f = name == "pressure"    ? s.pressure
+                                 : name == "density"   ? s.density
                                  : name == "viscosity" ? s.viscosity
                                                        : s.volumeFraction;
                 value = [&f](int cube, int i, int j, int k, int) { return f.view(cube)(i, j, k); };
@@ -279,7 +288,8 @@ void SnapshotWriter::write(const Simulation& simulation) {
                 }
             }
             const hsize_t total = static_cast<hsize_t>(particleCount);
-            H5Id group(H5Gcreate2(file.get(), "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+            H5Id group(H5Gcreate2(file.get(), "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                       H5Gclose);
             writeRows(file, group.get(), "x", total, 3, rows, x);
             writeRows(file, group.get(), "reference_map", total, 3, rows, X);
             writeRows(file, group.get(), "id", total, 1, rows, ids);
@@ -311,7 +321,8 @@ void SnapshotWriter::write(const Simulation& simulation) {
 
 std::string SnapshotWriter::writeXdmf() const {
     const int d = m_config.domain.dimension;
-    const Int3 cubes{m_config.mesh.cubes[0], m_config.mesh.cubes[1], d == 3 ? m_config.mesh.cubes[2] : 1};
+    const Int3 cubes{m_config.mesh.cubes[0], m_config.mesh.cubes[1],
+                     d == 3 ? m_config.mesh.cubes[2] : 1};
     const int n = m_config.mesh.cellsPerCube;
     const double h = m_config.dx();
     const auto& lo = m_config.domain.lo;
@@ -331,8 +342,10 @@ std::string SnapshotWriter::writeXdmf() const {
     const std::string mesh = "3DCoRectMesh";
     const std::string geometry = "ORIGIN_DXDYDZ";
     auto header = [](std::ostream& o, const char* name) {
-        o << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"2.0\">\n <Domain>\n"
-          << "  <Grid Name=\"" << name << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+        o << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf "
+             "Version=\"2.0\">\n <Domain>\n"
+          << "  <Grid Name=\"" << name
+          << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     };
     auto footer = [](std::ostream& o) { o << "  </Grid>\n </Domain>\n</Xdmf>\n"; };
     const std::vector<CellOutput> outputs = cellOutputs(m_config);
@@ -342,17 +355,23 @@ std::string SnapshotWriter::writeXdmf() const {
         header(x, "fields");
         for (const Entry& e : m_series) {
             const std::string file = snapshotName(e.step);
-            x << "   <Grid Name=\"mesh\" GridType=\"Uniform\">\n    <Time Value=\"" << std::setprecision(17) << e.time
-              << "\"/>\n    <Topology TopologyType=\"" << mesh << "\" Dimensions=\"" << nodeDims.str() << "\"/>\n"
+            x << "   <Grid Name=\"mesh\" GridType=\"Uniform\">\n    <Time Value=\""
+              << std::setprecision(17) << e.time << "\"/>\n    <Topology TopologyType=\"" << mesh
+              << "\" Dimensions=\"" << nodeDims.str() << "\"/>\n"
               << "    <Geometry GeometryType=\"" << geometry << "\">\n"
-              << "     <DataItem Format=\"XML\" Dimensions=\"3\">" << origin.str() << "</DataItem>\n"
-              << "     <DataItem Format=\"XML\" Dimensions=\"3\">" << spacing.str() << "</DataItem>\n"
+              << "     <DataItem Format=\"XML\" Dimensions=\"3\">" << origin.str()
+              << "</DataItem>\n"
+              << "     <DataItem Format=\"XML\" Dimensions=\"3\">" << spacing.str()
+              << "</DataItem>\n"
               << "    </Geometry>\n";
             for (const CellOutput& o : outputs) {
-                x << "    <Attribute Name=\"" << o.name << "\" AttributeType=\"" << attributeType(o.components)
-                  << "\" Center=\"Cell\">\n     <DataItem Format=\"HDF\" NumberType=\"Float\" Precision=\"8\" "
-                  << "Dimensions=\"" << cellDims.str() << (o.components > 1 ? " " + std::to_string(o.components) : "")
-                  << "\">" << file << ":/cells/" << o.name << "</DataItem>\n    </Attribute>\n";
+                x << "    <Attribute Name=\"" << o.name << "\" AttributeType=\""
+                  << attributeType(o.components)
+                  << "\" Center=\"Cell\">\n     <DataItem Format=\"HDF\" NumberType=\"Float\" "
+                     "Precision=\"8\" "
+                  << "Dimensions=\"" << cellDims.str()
+                  << (o.components > 1 ? " " + std::to_string(o.components) : "") << "\">" << file
+                  << ":/cells/" << o.name << "</DataItem>\n    </Attribute>\n";
             }
             x << "   </Grid>\n";
         }
@@ -368,27 +387,32 @@ std::string SnapshotWriter::writeXdmf() const {
             // Precision 4 for the int data sets (body, vertex), 8 for the rest.
             auto item = [&](const char* name, int comps, const char* type, int precision) {
                 std::ostringstream o;
-                o << "<DataItem Format=\"HDF\" NumberType=\"" << type << "\" Precision=\"" << precision
-                  << "\" Dimensions=\"" << count << (comps > 1 ? " " + std::to_string(comps) : "") << "\">" << file
+                o << "<DataItem Format=\"HDF\" NumberType=\"" << type << "\" Precision=\""
+                  << precision << "\" Dimensions=\"" << count
+                  << (comps > 1 ? " " + std::to_string(comps) : "") << "\">" << file
                   << ":/particles/" << name << "</DataItem>";
                 return o.str();
             };
-            x << "   <Grid Name=\"particles\" GridType=\"Uniform\">\n    <Time Value=\"" << std::setprecision(17)
-              << e.time << "\"/>\n    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << count
+            x << "   <Grid Name=\"particles\" GridType=\"Uniform\">\n    <Time Value=\""
+              << std::setprecision(17) << e.time
+              << "\"/>\n    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << count
               << "\" NodesPerElement=\"1\">\n     " << item("vertex", 1, "Int", 4)
-              << "\n    </Topology>\n    <Geometry GeometryType=\"XYZ\">\n     " << item("x", 3, "Float", 8)
-              << "\n    </Geometry>\n";
+              << "\n    </Topology>\n    <Geometry GeometryType=\"XYZ\">\n     "
+              << item("x", 3, "Float", 8) << "\n    </Geometry>\n";
             const struct {
                 const char* name;
                 int comps;
                 const char* type;
                 int precision;
-            } attributes[] = {{"reference_map", 3, "Float", 8}, {"det_F", 1, "Float", 8}, {"sigma", 9, "Float", 8},
-                              {"body", 1, "Int", 4}, {"id", 1, "Int", 8}};
+            } attributes[] = {{"reference_map", 3, "Float", 8},
+                              {"det_F", 1, "Float", 8},
+                              {"sigma", 9, "Float", 8},
+                              {"body", 1, "Int", 4},
+                              {"id", 1, "Int", 8}};
             for (const auto& a : attributes) {
-                x << "    <Attribute Name=\"" << a.name << "\" AttributeType=\"" << attributeType(a.comps)
-                  << "\" Center=\"Node\">\n     " << item(a.name, a.comps, a.type, a.precision)
-                  << "\n    </Attribute>\n";
+                x << "    <Attribute Name=\"" << a.name << "\" AttributeType=\""
+                  << attributeType(a.comps) << "\" Center=\"Node\">\n     "
+                  << item(a.name, a.comps, a.type, a.precision) << "\n    </Attribute>\n";
             }
             x << "   </Grid>\n";
         }

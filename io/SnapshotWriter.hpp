@@ -11,10 +11,10 @@
 // Construction and write() are collective.
 #pragma once
 
-#include "core/state/CaseParameters.hpp"
 #include "core/Simulation.hpp"
 #include "core/base/Comm.hpp"
 #include "core/base/TimeSchedule.hpp"
+#include "core/state/CaseParameters.hpp"
 
 #include <string>
 #include <utility>

@@ -200,8 +200,9 @@ void placeRecords(ParticleContainer& particles, const Partition& partition, cons
 // `dest` (one entry per particle, sources in order) and returns the records
 // this rank receives, grouped by sending rank, each group in the senders'
 // order. Sources are emptied. Collective.
-MigrationStats exchangeRecords(const std::vector<ParticleSet*>& sources, const std::vector<int>& dest,
-                               const Partition& to, const Comm& comm, std::vector<std::int64_t>& received) {
+MigrationStats exchangeRecords(const std::vector<ParticleSet*>& sources,
+                               const std::vector<int>& dest, const Partition& to, const Comm& comm,
+                               std::vector<std::int64_t>& received) {
     const auto numRanks = static_cast<std::size_t>(comm.size());
     std::vector<std::size_t> perRank(numRanks, 0);
     for (int cube : dest) {

@@ -10,12 +10,11 @@
 // components, the stress order below) with the previous rate dB/dt (AB2
 // history), which the velocity-gradient model advances (the reference-map
 // model recomputes B every step; a new particle has B = I, rate 0): that is
-// the state a restart needs and what migration moves. The deformation gradient F (9, row-major) and stress
-// sigma (6: xx yy zz xy yz zx) are work arrays recomputed every step: they stay
-// the same length as the set and are permuted and compacted with it, but they
-// are never sent; a particle pushed or received starts with F = I, sigma = 0.
-// Every member function is local (no MPI). Indices are positions in the set;
-// they change with compact() and sortById(), only ids are stable.
+// the state a restart needs and what migration moves. The deformation gradient F (9, row-major) and
+// stress sigma (6: xx yy zz xy yz zx) are work arrays recomputed every step: they stay the same
+// length as the set and are permuted and compacted with it, but they are never sent; a particle
+// pushed or received starts with F = I, sigma = 0. Every member function is local (no MPI). Indices
+// are positions in the set; they change with compact() and sortById(), only ids are stable.
 #pragma once
 
 #include "core/base/Types.hpp"
@@ -38,8 +37,9 @@ struct Particle {
     Real volume = 0.0;
     Vec3 vPrev = Vec3::Zero();
     Vec3 wrapShift = Vec3::Zero();
-    std::array<Real, 6> leftCauchyGreen = {1.0, 1.0, 1.0, 0.0, 0.0, 0.0}; // B, StressComponent order
-    std::array<Real, 6> cauchyGreenRatePrev = {};                         // dB/dt of the last move
+    std::array<Real, 6> leftCauchyGreen = {1.0, 1.0, 1.0,
+                                           0.0, 0.0, 0.0}; // B, StressComponent order
+    std::array<Real, 6> cauchyGreenRatePrev = {};          // dB/dt of the last move
 };
 
 // Index of each component in the stress work array (symmetric tensor).
@@ -108,9 +108,13 @@ public:
     std::span<const Real> wrapShift(int axis) const { return m_wrapShift[idx(axis)]; }
     // B component c (StressComponent order) and its rate of the last move.
     std::span<Real> leftCauchyGreen(int component) { return m_cauchyGreen[idx(component)]; }
-    std::span<const Real> leftCauchyGreen(int component) const { return m_cauchyGreen[idx(component)]; }
+    std::span<const Real> leftCauchyGreen(int component) const {
+        return m_cauchyGreen[idx(component)];
+    }
     std::span<Real> cauchyGreenRatePrev(int component) { return m_cauchyGreenRate[idx(component)]; }
-    std::span<const Real> cauchyGreenRatePrev(int component) const { return m_cauchyGreenRate[idx(component)]; }
+    std::span<const Real> cauchyGreenRatePrev(int component) const {
+        return m_cauchyGreenRate[idx(component)];
+    }
     // Work arrays: F component defGradIndex(row, col), sigma component c.
     std::span<Real> defGrad(int component) { return m_defGrad[idx(component)]; }
     std::span<const Real> defGrad(int component) const { return m_defGrad[idx(component)]; }

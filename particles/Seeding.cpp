@@ -26,7 +26,8 @@ void clipRange(long long& first, long long& last, Real lo, Real spacing, Real bL
 
 } // namespace
 
-SeedLattice::SeedLattice(const CubeGrid& grid, const Shape& shape, const std::array<int, 3>& particlesPerCell)
+SeedLattice::SeedLattice(const CubeGrid& grid, const Shape& shape,
+                         const std::array<int, 3>& particlesPerCell)
     : m_grid(grid), m_shape(shape), m_dim(grid.dimension()) {
     for (int a = 0; a < m_dim; ++a) {
         const int v = particlesPerCell[static_cast<std::size_t>(a)];
@@ -41,7 +42,8 @@ SeedLattice::SeedLattice(const CubeGrid& grid, const Shape& shape, const std::ar
         m_extent[a] = static_cast<long long>(cells[a]) * m_ppc[a];
     }
     // Overflow-safe check that every sub-lattice index fits the body's range.
-    if (m_extent[0] > kIdsPerBody / m_extent[1] || m_extent[0] * m_extent[1] > kIdsPerBody / m_extent[2]) {
+    if (m_extent[0] > kIdsPerBody / m_extent[1] ||
+        m_extent[0] * m_extent[1] > kIdsPerBody / m_extent[2]) {
         throw InputError("seedBody: too many particles per body for 64-bit ids (at most 2^" +
                          std::to_string(kIdBodyShift) + " sub-lattice points)");
     }
@@ -65,7 +67,8 @@ SeedLattice::Range SeedLattice::range(int cube) const {
         if (a < m_dim) {
             r.first[ua] = static_cast<long long>(origin[ua]) * m_ppc[ua];
             r.last[ua] = r.first[ua] + static_cast<long long>(n) * m_ppc[ua];
-            clipRange(r.first[ua], r.last[ua], m_grid.lo()[a], m_spacing[ua], m_boundsLo[a], m_boundsHi[a]);
+            clipRange(r.first[ua], r.last[ua], m_grid.lo()[a], m_spacing[ua], m_boundsLo[a],
+                      m_boundsHi[a]);
         } else {
             r.first[ua] = 0;
             r.last[ua] = 1;

@@ -39,7 +39,8 @@ constexpr int bodyOfSeedingId(GlobalId id) {
 // range. Local; the shape must outlive it.
 class SeedLattice {
 public:
-    SeedLattice(const CubeGrid& grid, const Shape& shape, const std::array<int, 3>& particlesPerCell);
+    SeedLattice(const CubeGrid& grid, const Shape& shape,
+                const std::array<int, 3>& particlesPerCell);
 
     Real volume() const { return m_volume; } // of one particle
     // fn(x, sub-lattice index gx + Gx (gy + Gy gz)) for every point of `cube`

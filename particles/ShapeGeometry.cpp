@@ -12,7 +12,8 @@ namespace {
 constexpr Real kInf = std::numeric_limits<Real>::infinity();
 
 bool isPrimitive(const Shape& s) {
-    return s.kind == Shape::Kind::Sphere || s.kind == Shape::Kind::Box || s.kind == Shape::Kind::Slab;
+    return s.kind == Shape::Kind::Sphere || s.kind == Shape::Kind::Box ||
+           s.kind == Shape::Kind::Slab;
 }
 
 // A box or a slab as the region it fills.
@@ -67,15 +68,16 @@ bool anySample(const Region& region, int dim, const Sampling& sampling, Fn&& fn)
     std::array<double, 3> wanted{1.0, 1.0, 1.0};
     double total = 1.0;
     for (int a = 0; a < dim; ++a) {
-        wanted[static_cast<std::size_t>(a)] = std::max(1.0, std::ceil((r.hi[a] - r.lo[a]) / sampling.pitch));
+        wanted[static_cast<std::size_t>(a)] =
+            std::max(1.0, std::ceil((r.hi[a] - r.lo[a]) / sampling.pitch));
         total *= wanted[static_cast<std::size_t>(a)];
     }
     const double shrink = total > static_cast<double>(kMaxSamples)
                               ? std::pow(static_cast<double>(kMaxSamples) / total, 1.0 / dim)
                               : 1.0;
     for (int a = 0; a < dim; ++a) {
-        count[static_cast<std::size_t>(a)] =
-            std::max(1LL, static_cast<long long>(std::floor(wanted[static_cast<std::size_t>(a)] * shrink)));
+        count[static_cast<std::size_t>(a)] = std::max(
+            1LL, static_cast<long long>(std::floor(wanted[static_cast<std::size_t>(a)] * shrink)));
     }
     Vec3 step = Vec3::Zero();
     for (int a = 0; a < dim; ++a) {
@@ -84,7 +86,8 @@ bool anySample(const Region& region, int dim, const Sampling& sampling, Fn&& fn)
     for (long long k = 0; k < count[2]; ++k) {
         for (long long j = 0; j < count[1]; ++j) {
             for (long long i = 0; i < count[0]; ++i) {
-                Vec3 x(r.lo[0] + (static_cast<Real>(i) + 0.5) * step[0], r.lo[1] + (static_cast<Real>(j) + 0.5) * step[1],
+                Vec3 x(r.lo[0] + (static_cast<Real>(i) + 0.5) * step[0],
+                       r.lo[1] + (static_cast<Real>(j) + 0.5) * step[1],
                        dim == 3 ? r.lo[2] + (static_cast<Real>(k) + 0.5) * step[2] : 0.0);
                 if (fn(x)) {
                     return true;
@@ -177,12 +180,14 @@ bool covers(const Shape& s, const Region& region, int dim, const Sampling& sampl
     return false;
 }
 
-bool overlap(const Shape& a, const Shape& b, const Region& within, int dim, const Sampling& sampling) {
+bool overlap(const Shape& a, const Shape& b, const Region& within, int dim,
+             const Sampling& sampling) {
     if (a.kind == Shape::Kind::Union || b.kind == Shape::Kind::Union) {
         const Shape& u = a.kind == Shape::Kind::Union ? a : b;
         const Shape& other = &u == &a ? b : a;
-        return std::any_of(u.parts.begin(), u.parts.end(),
-                           [&](const Shape& p) { return overlap(p, other, within, dim, sampling); });
+        return std::any_of(u.parts.begin(), u.parts.end(), [&](const Shape& p) {
+            return overlap(p, other, within, dim, sampling);
+        });
     }
     if (a.kind == Shape::Kind::Difference || b.kind == Shape::Kind::Difference) {
         const Shape& d = a.kind == Shape::Kind::Difference ? a : b;
@@ -192,7 +197,8 @@ bool overlap(const Shape& a, const Shape& b, const Region& within, int dim, cons
         }
         // On a lattice over the common part of the two bounding boxes.
         const Region common = clip(clip(regionOf(a), regionOf(b)), within);
-        return anySample(common, dim, sampling, [&](const Vec3& x) { return a.contains(x) && b.contains(x); });
+        return anySample(common, dim, sampling,
+                         [&](const Vec3& x) { return a.contains(x) && b.contains(x); });
     }
     if (a.kind == Shape::Kind::Sphere && b.kind == Shape::Kind::Sphere) {
         return centreDistance(a, b, dim) < a.radius + b.radius && hasVolume(within, dim);
@@ -261,7 +267,9 @@ Real gap(const Shape& a, const Shape& b, int dim, const Sampling& sampling) {
             }
             return false;
         });
-        return std::isfinite(nearest) ? std::max(bound, nearest - 0.5 * sampling.pitch * std::sqrt(Real(dim))) : bound;
+        return std::isfinite(nearest)
+                   ? std::max(bound, nearest - 0.5 * sampling.pitch * std::sqrt(Real(dim)))
+                   : bound;
     }
     if (a.kind == Shape::Kind::Sphere && b.kind == Shape::Kind::Sphere) {
         return std::max(Real(0.0), centreDistance(a, b, dim) - a.radius - b.radius);

@@ -37,7 +37,8 @@ bool intersects(const Shape& shape, const Region& region, int dim, const Samplin
 // Every point of the bounded `region` lies in the shape.
 bool covers(const Shape& shape, const Region& region, int dim, const Sampling& sampling);
 // The two shapes share a region of positive measure inside `within`.
-bool overlap(const Shape& a, const Shape& b, const Region& within, int dim, const Sampling& sampling);
+bool overlap(const Shape& a, const Shape& b, const Region& within, int dim,
+             const Sampling& sampling);
 // The distance between the two shapes, 0 when they touch or overlap: exact
 // for spheres, boxes, slabs and their unions; with a difference, the
 // distance of its points on the sampling lattice less half a lattice

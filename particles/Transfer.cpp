@@ -114,13 +114,14 @@ void interpolateSet(const ParticleSet& set, const CubeGeometry& g, const std::ar
 // its two cells' phi, clipped to [0, 1]). Written as v0 + sum W (v - v0) /
 // sum W, so a constant field comes out bitwise.
 template <int Dim>
-void interpolateSolidWeightedSet(const ParticleSet& set, const CubeGeometry& g, int axis, ConstFieldView v,
-                                 ConstFieldView phi, std::span<Real> out) {
+void interpolateSolidWeightedSet(const ParticleSet& set, const CubeGeometry& g, int axis,
+                                 ConstFieldView v, ConstFieldView phi, std::span<Real> out) {
     constexpr int kCorners = 1 << Dim;
     const std::array<Real, 3> shift = nodeShift(axis);
     const std::array<const Real*, 3> x = positionArrays(set);
     const auto off = cornerOffsets<Dim>(v.sy, v.sz);
-    const std::ptrdiff_t across = axis == 0 ? 1 : (axis == 1 ? v.sy : v.sz); // to the face's lower cell
+    const std::ptrdiff_t across =
+        axis == 0 ? 1 : (axis == 1 ? v.sy : v.sz); // to the face's lower cell
     const std::size_t count = set.size();
     for (std::size_t p = 0; p < count; ++p) {
         const ParticleStencil<Dim> st = stencilOf<Dim>(x.data(), p, g, shift, v.sy, v.sz);
@@ -130,8 +131,8 @@ void interpolateSolidWeightedSet(const ParticleSet& set, const CubeGeometry& g, 
         Real sum = 0.0;
         for (std::size_t c = 0; c < static_cast<std::size_t>(kCorners); ++c) {
             const std::ptrdiff_t at = st.base + off[c];
-            const Real psi =
-                0.5 * (std::clamp(phi.origin[at], 0.0, 1.0) + std::clamp(phi.origin[at - across], 0.0, 1.0));
+            const Real psi = 0.5 * (std::clamp(phi.origin[at], 0.0, 1.0) +
+                                    std::clamp(phi.origin[at - across], 0.0, 1.0));
             const Real weight = w[c] * (psi + ParticleTransfer::kSolidFaceFloor);
             total += weight;
             sum += weight * (v.origin[at] - v0);
@@ -191,8 +192,8 @@ long long interpolateMaskedSet(const ParticleSet& set, const CubeGeometry& g, co
 // Adds V_p w (and V_p w q_p per component) of every particle of the set.
 template <int Dim>
 void depositSet(const ParticleSet& set, const CubeGeometry& g, const std::array<Real, 3>& shift,
-                const BodySelection& select, Real* weight, int sy, int sz, std::span<const Real* const> q,
-                std::span<Real* const> values) {
+                const BodySelection& select, Real* weight, int sy, int sz,
+                std::span<const Real* const> q, std::span<Real* const> values) {
     constexpr int kCorners = 1 << Dim;
     const std::array<const Real*, 3> x = positionArrays(set);
     const Real* volume = set.volume().data();
@@ -223,8 +224,8 @@ void depositSet(const ParticleSet& set, const CubeGeometry& g, const std::array<
 // Adds V_p w of every particle of the set with quadratic B-spline weights
 // (3^Dim cells, inside ghost layer 1).
 template <int Dim>
-void depositQuadraticSet(const ParticleSet& set, const CubeGeometry& g, const BodySelection& select, Real* weight,
-                         std::ptrdiff_t sy, std::ptrdiff_t sz) {
+void depositQuadraticSet(const ParticleSet& set, const CubeGeometry& g, const BodySelection& select,
+                         Real* weight, std::ptrdiff_t sy, std::ptrdiff_t sz) {
     const std::array<const Real*, 3> x = positionArrays(set);
     const Real* volume = set.volume().data();
     const int* bodies = set.bodies().data();
@@ -396,7 +397,8 @@ void ParticleTransfer::interpolateFaceVelocity(const Field& faceVelocity,
     }
 }
 
-void ParticleTransfer::interpolateFaceVelocitySolidWeighted(const Field& faceVelocity, const Field& solidFraction,
+void ParticleTransfer::interpolateFaceVelocitySolidWeighted(const Field& faceVelocity,
+                                                            const Field& solidFraction,
                                                             const ParticleContainer& particles,
                                                             ParticleValues& out) const {
     const int dim = m_grid.dimension();
@@ -404,8 +406,9 @@ void ParticleTransfer::interpolateFaceVelocitySolidWeighted(const Field& faceVel
     checkField(solidFraction, "interpolateFaceVelocitySolidWeighted", 1);
     checkParticles(particles, "interpolateFaceVelocitySolidWeighted");
     if (faceVelocity.layout().ghost != solidFraction.layout().ghost) {
-        throw InternalError("interpolateFaceVelocitySolidWeighted: the face velocity and the solid fraction "
-                            "must share a layout");
+        throw InternalError(
+            "interpolateFaceVelocitySolidWeighted: the face velocity and the solid fraction "
+            "must share a layout");
     }
     out.resize(particles, dim);
     for (int l = 0; l < particles.numSets(); ++l) {
@@ -414,9 +417,11 @@ void ParticleTransfer::interpolateFaceVelocitySolidWeighted(const Field& faceVel
         const ConstFieldView phi = solidFraction.view(l, 0);
         for (int a = 0; a < dim; ++a) {
             if (dim == 2) {
-                interpolateSolidWeightedSet<2>(set, g, a, faceVelocity.view(l, a), phi, out.values(l, a));
+                interpolateSolidWeightedSet<2>(set, g, a, faceVelocity.view(l, a), phi,
+                                               out.values(l, a));
             } else {
-                interpolateSolidWeightedSet<3>(set, g, a, faceVelocity.view(l, a), phi, out.values(l, a));
+                interpolateSolidWeightedSet<3>(set, g, a, faceVelocity.view(l, a), phi,
+                                               out.values(l, a));
             }
         }
     }
@@ -446,7 +451,8 @@ long long ParticleTransfer::interpolateCellsMasked(const Field& field, const Fie
                                                    const ParticleContainer& particles,
                                                    ParticleValues& out) const {
     out.resize(particles, field.numComponents());
-    return interpolateCellsMasked(field, mask, particles, [&](int l, int c) { return out.values(l, c); });
+    return interpolateCellsMasked(field, mask, particles,
+                                  [&](int l, int c) { return out.values(l, c); });
 }
 
 long long ParticleTransfer::interpolateCellsMasked(
@@ -465,7 +471,8 @@ long long ParticleTransfer::interpolateCellsMasked(
         for (int c = 0; c < ncomp; ++c) {
             outs[static_cast<std::size_t>(c)] = target(l, c);
             if (outs[static_cast<std::size_t>(c)].size() != set.size()) {
-                throw InternalError("ParticleTransfer::interpolateCellsMasked: a target does not match its set");
+                throw InternalError(
+                    "ParticleTransfer::interpolateCellsMasked: a target does not match its set");
             }
         }
         const Real* origin = field.view(l, 0).origin;
@@ -532,8 +539,8 @@ void ParticleTransfer::depositToCells(const ParticleContainer& particles,
     deposit(kCellCentred, particles, &columns, weight, &values, select);
 }
 
-void ParticleTransfer::depositToCells(const ParticleContainer& particles, Field& weight, BodySelection select,
-                                      CellKernel kernel) const {
+void ParticleTransfer::depositToCells(const ParticleContainer& particles, Field& weight,
+                                      BodySelection select, CellKernel kernel) const {
     if (kernel == CellKernel::Tent) {
         deposit(kCellCentred, particles, nullptr, weight, nullptr, select);
         return;
@@ -664,7 +671,8 @@ void ParticleTransfer::completeDeposits(HaloExchanger& halo,
                 return;
             }
             for (int c = 0; c <= ncomp; ++c) {
-                const FieldView from = c == 0 ? d.weight->view(cube.local, 0) : d.values->view(cube.local, c - 1);
+                const FieldView from =
+                    c == 0 ? d.weight->view(cube.local, 0) : d.values->view(cube.local, c - 1);
                 const FieldView to = scratch->view(cube.local, c);
                 forPlane(layout, axis, n, true, [&](int i, int j, int k) {
                     int ti = i;
@@ -691,7 +699,8 @@ void ParticleTransfer::completeDeposits(HaloExchanger& halo,
                 return;
             }
             for (int c = 0; c <= ncomp; ++c) {
-                const FieldView to = c == 0 ? d.weight->view(cube.local, 0) : d.values->view(cube.local, c - 1);
+                const FieldView to =
+                    c == 0 ? d.weight->view(cube.local, 0) : d.values->view(cube.local, c - 1);
                 const ConstFieldView from = w.scratch->cview(cube.local, c);
                 // Tangential interior only: the owned wall faces.
                 forPlane(layout, axis, n, false, [&](int i, int j, int k) {

@@ -88,7 +88,8 @@ struct BodySelection {
     BodySelection(int body = kAllBodies) : id(body) {} // implicit: a body index or kAllBodies
     BodySelection(std::span<const int> groupOfBody, int group) : id(group), groupOf(groupOfBody) {}
     bool takes(int body) const {
-        return id == kAllBodies || (groupOf.empty() ? body : groupOf[static_cast<std::size_t>(body)]) == id;
+        return id == kAllBodies ||
+               (groupOf.empty() ? body : groupOf[static_cast<std::size_t>(body)]) == id;
     }
     int id;
     std::span<const int> groupOf;
@@ -144,7 +145,7 @@ public:
     // Each appends `count` components (axes / stress indices 0..count-1).
     void addPositions(int count);
     void addReferenceMap(int count);
-    void addStress(int component);  // one StressComponent
+    void addStress(int component); // one StressComponent
     // Component `comp` of per-particle results of the same container.
     void addValues(const ParticleValues& values, int comp);
 
@@ -188,7 +189,8 @@ public:
     // stencil without solid a plain interpolation.
     static constexpr Real kSolidFaceFloor = 1e-3;
     void interpolateFaceVelocitySolidWeighted(const Field& faceVelocity, const Field& solidFraction,
-                                              const ParticleContainer& particles, ParticleValues& out) const;
+                                              const ParticleContainer& particles,
+                                              ParticleValues& out) const;
     // Every component of a cell-centred field from the cell centres (the
     // paper's velocity interpolation when field = cell velocity). out gets
     // field.numComponents() components.
@@ -205,8 +207,10 @@ public:
     // The same into arrays the caller names: component c of set l goes to
     // target(l, c), a span as long as the set (e.g. a ParticleSet work array,
     // so no per-particle copy is held twice).
-    long long interpolateCellsMasked(const Field& field, const Field& mask, const ParticleContainer& particles,
-                                     const std::function<std::span<Real>(int set, int comp)>& target) const;
+    long long
+    interpolateCellsMasked(const Field& field, const Field& mask,
+                           const ParticleContainer& particles,
+                           const std::function<std::span<Real>(int set, int comp)>& target) const;
 
     // --- Deposition, step 1: local; zeroes the targets, writes interior and
     //     ghost layer 1 (see the header paragraph). ---
@@ -216,7 +220,8 @@ public:
     void depositToCells(const ParticleContainer& particles, const ParticleColumns& columns,
                         Field& weight, Field& values, BodySelection select = kAllBodies) const;
     void depositToCells(const ParticleContainer& particles, Field& weight,
-                        BodySelection select = kAllBodies, CellKernel kernel = CellKernel::Tent) const;
+                        BodySelection select = kAllBodies,
+                        CellKernel kernel = CellKernel::Tent) const;
     // The same at the faces normal to `axis` (< dimension), nodes at the face
     // positions of that family.
     void depositToFaces(int axis, const ParticleContainer& particles,

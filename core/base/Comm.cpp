@@ -31,7 +31,9 @@ Comm::Comm(MPI_Comm comm) : m_comm(comm) {
     MPI_Comm_size(m_comm, &m_size);
 }
 
-void Comm::barrier() const { MPI_Barrier(m_comm); }
+void Comm::barrier() const {
+    MPI_Barrier(m_comm);
+}
 
 double Comm::sum(double local) const {
     double global = 0.0;
@@ -50,7 +52,8 @@ long long Comm::sum(long long local) const {
 std::vector<long long> Comm::sumEach(const std::vector<long long>& local) const {
     std::vector<long long> global(local.size(), 0);
     countCollective(local.size() * sizeof(long long));
-    MPI_Allreduce(local.data(), global.data(), static_cast<int>(local.size()), MPI_LONG_LONG, MPI_SUM, m_comm);
+    MPI_Allreduce(local.data(), global.data(), static_cast<int>(local.size()), MPI_LONG_LONG,
+                  MPI_SUM, m_comm);
     return global;
 }
 
@@ -87,15 +90,20 @@ namespace {
 std::vector<double> reduceEach(const std::vector<double>& local, MPI_Op op, MPI_Comm comm) {
     std::vector<double> global(local.size(), 0.0);
     countCollective(static_cast<double>(local.size() * sizeof(double)));
-    MPI_Allreduce(local.data(), global.data(), static_cast<int>(local.size()), MPI_DOUBLE, op, comm);
+    MPI_Allreduce(local.data(), global.data(), static_cast<int>(local.size()), MPI_DOUBLE, op,
+                  comm);
     return global;
 }
 
 } // namespace
 
-std::vector<double> Comm::minEach(const std::vector<double>& local) const { return reduceEach(local, MPI_MIN, m_comm); }
+std::vector<double> Comm::minEach(const std::vector<double>& local) const {
+    return reduceEach(local, MPI_MIN, m_comm);
+}
 
-std::vector<double> Comm::maxEach(const std::vector<double>& local) const { return reduceEach(local, MPI_MAX, m_comm); }
+std::vector<double> Comm::maxEach(const std::vector<double>& local) const {
+    return reduceEach(local, MPI_MAX, m_comm);
+}
 
 bool Comm::anyTrue(bool local) const {
     int l = local ? 1 : 0;
@@ -121,8 +129,8 @@ double Comm::sumReproducible(const std::vector<double>& values) const {
     sum.normalise(); // each limb in [0, 2^32): an allreduce over < 2^31 ranks cannot overflow
     ExactSum total;
     countCollective(8.0 * static_cast<double>(sum.limbs().size()));
-    MPI_Allreduce(sum.limbs().data(), total.limbs().data(), static_cast<int>(sum.limbs().size()), MPI_INT64_T,
-                  MPI_SUM, m_comm);
+    MPI_Allreduce(sum.limbs().data(), total.limbs().data(), static_cast<int>(sum.limbs().size()),
+                  MPI_INT64_T, MPI_SUM, m_comm);
     return total.toDouble();
 }
 
@@ -132,15 +140,17 @@ std::vector<double> Comm::sumExactly(std::vector<ExactSum>& partials) const {
     std::vector<std::int64_t> limbs(partials.size() * kWords);
     for (std::size_t q = 0; q < partials.size(); ++q) {
         partials[q].normalise();
-        std::copy(partials[q].limbs().begin(), partials[q].limbs().end(), limbs.begin() + static_cast<long>(q * kWords));
+        std::copy(partials[q].limbs().begin(), partials[q].limbs().end(),
+                  limbs.begin() + static_cast<long>(q * kWords));
     }
     countCollective(8.0 * static_cast<double>(limbs.size()));
-    MPI_Allreduce(MPI_IN_PLACE, limbs.data(), static_cast<int>(limbs.size()), MPI_INT64_T, MPI_SUM, m_comm);
+    MPI_Allreduce(MPI_IN_PLACE, limbs.data(), static_cast<int>(limbs.size()), MPI_INT64_T, MPI_SUM,
+                  m_comm);
     std::vector<double> totals(partials.size());
     for (std::size_t q = 0; q < partials.size(); ++q) {
         ExactSum total;
-        std::copy(limbs.begin() + static_cast<long>(q * kWords), limbs.begin() + static_cast<long>((q + 1) * kWords),
-                  total.limbs().begin());
+        std::copy(limbs.begin() + static_cast<long>(q * kWords),
+                  limbs.begin() + static_cast<long>((q + 1) * kWords), total.limbs().begin());
         totals[q] = total.toDouble();
     }
     return totals;

@@ -15,8 +15,7 @@
 
 namespace cubefsi {
 
-template <class E>
-struct EnumName {
+template <class E> struct EnumName {
     E value;
     const char* name;
 };
@@ -55,8 +54,7 @@ std::vector<std::string> enumNameList(const EnumName<E> (&names)[N]) {
 }
 
 // The names joined as "a, b, c", for messages.
-template <class E, std::size_t N>
-std::string joinedEnumNames(const EnumName<E> (&names)[N]) {
+template <class E, std::size_t N> std::string joinedEnumNames(const EnumName<E> (&names)[N]) {
     std::string out;
     for (std::size_t i = 0; i < N; ++i) {
         out += (i == 0 ? "" : ", ") + std::string(names[i].name);

@@ -8,7 +8,13 @@
 
 namespace cubefsi {
 
-enum ExitCode : int { ExitOk = 0, ExitInternal = 1, ExitBadInput = 2, ExitNumerical = 3, ExitIo = 4 };
+enum ExitCode : int {
+    ExitOk = 0,
+    ExitInternal = 1,
+    ExitBadInput = 2,
+    ExitNumerical = 3,
+    ExitIo = 4
+};
 
 class Error : public std::runtime_error {
 public:

@@ -19,6 +19,8 @@ std::ostream& nullStream() {
     return stream;
 }
 
-std::ostream& rootOut(const Comm& comm) { return comm.isRoot() ? std::cout : nullStream(); }
+std::ostream& rootOut(const Comm& comm) {
+    return comm.isRoot() ? std::cout : nullStream();
+}
 
 } // namespace cubefsi

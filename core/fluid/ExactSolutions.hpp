@@ -3,8 +3,8 @@
 // functions of (x, t); nu is the kinematic viscosity.
 #pragma once
 
-#include "core/state/CaseParameters.hpp"
 #include "core/base/Types.hpp"
+#include "core/state/CaseParameters.hpp"
 
 #include <cmath>
 
@@ -18,7 +18,8 @@ struct TaylorGreenVortex {
     double nu = 0.0;
     Vec3 velocity(const Vec3& x, double t) const {
         const double e = std::exp(-2.0 * nu * k * k * t);
-        return Vec3(-A * std::cos(k * x[0]) * std::sin(k * x[1]) * e, A * std::sin(k * x[0]) * std::cos(k * x[1]) * e, 0.0);
+        return Vec3(-A * std::cos(k * x[0]) * std::sin(k * x[1]) * e,
+                    A * std::sin(k * x[0]) * std::cos(k * x[1]) * e, 0.0);
     }
     double pressure(const Vec3& x, double t) const {
         const double e = std::exp(-4.0 * nu * k * k * t);
@@ -34,9 +35,18 @@ struct EthierSteinmanFlow {
     Vec3 velocity(const Vec3& x, double t) const {
         const double e = std::exp(-nu * d * d * t);
         const double X = x[0], Y = x[1], Z = x[2];
-        return Vec3(-a * (std::exp(a * X) * std::sin(a * Y + d * Z) + std::exp(a * Z) * std::cos(a * X + d * Y)) * e,
-                    -a * (std::exp(a * Y) * std::sin(a * Z + d * X) + std::exp(a * X) * std::cos(a * Y + d * Z)) * e,
-                    -a * (std::exp(a * Z) * std::sin(a * X + d * Y) + std::exp(a * Y) * std::cos(a * Z + d * X)) * e);
+        return Vec3(-a *
+                        (std::exp(a * X) * std::sin(a * Y + d * Z) +
+                         std::exp(a * Z) * std::cos(a * X + d * Y)) *
+                        e,
+                    -a *
+                        (std::exp(a * Y) * std::sin(a * Z + d * X) +
+                         std::exp(a * X) * std::cos(a * Y + d * Z)) *
+                        e,
+                    -a *
+                        (std::exp(a * Z) * std::sin(a * X + d * Y) +
+                         std::exp(a * Y) * std::cos(a * Z + d * X)) *
+                        e);
     }
     double pressure(const Vec3& x, double t) const {
         const double e = std::exp(-2.0 * nu * d * d * t);

@@ -16,7 +16,8 @@ namespace {
 // that prescribes the normal velocity (wall, slip, inflow); (i, j, k) indexes
 // the face (low-face convention), inward is +1 or -1 along the axis.
 template <class Fn>
-void forEachPrescribedBoundaryFace(const SimulationState& state, const BoundaryFill& boundary, Fn&& fn) {
+void forEachPrescribedBoundaryFace(const SimulationState& state, const BoundaryFill& boundary,
+                                   Fn&& fn) {
     const CubeLayout& L = state.layout();
     for (int face = 0; face < 2 * L.dim; ++face) {
         const FaceType type = boundary.face(face).type;
@@ -50,14 +51,18 @@ void forEachPrescribedBoundaryFace(const SimulationState& state, const BoundaryF
 FluidSolver::FluidSolver(SimulationState& state, const Comm& comm, HaloExchanger& halo,
                          BoundaryFill& boundary, PoissonSolver& poisson, const Vec3& gravity,
                          ViscousSolver* viscous)
-    : m_state(state), m_comm(comm), m_halo(halo), m_boundary(boundary), m_poisson(poisson), m_viscous(viscous),
-      m_gravity(gravity),
+    : m_state(state), m_comm(comm), m_halo(halo), m_boundary(boundary), m_poisson(poisson),
+      m_viscous(viscous), m_gravity(gravity),
       m_rhs("momentum_rhs", state.layout(), state.partition().numMyCubes(), state.dimension()),
-      m_predicted("predicted_velocity", state.layout(), state.partition().numMyCubes(), state.dimension()),
+      m_predicted("predicted_velocity", state.layout(), state.partition().numMyCubes(),
+                  state.dimension()),
       m_poissonRhs("poisson_rhs", state.layout(), state.partition().numMyCubes(), 1),
-      m_faceAccel("face_acceleration", state.layout(), state.partition().numMyCubes(), state.dimension()),
-      m_faceAccelNew("face_acceleration_new", state.layout(), state.partition().numMyCubes(), state.dimension()),
-      m_viscousWork("viscous_rhs", state.layout(), viscous ? state.partition().numMyCubes() : 0, state.dimension()) {
+      m_faceAccel("face_acceleration", state.layout(), state.partition().numMyCubes(),
+                  state.dimension()),
+      m_faceAccelNew("face_acceleration_new", state.layout(), state.partition().numMyCubes(),
+                     state.dimension()),
+      m_viscousWork("viscous_rhs", state.layout(), viscous ? state.partition().numMyCubes() : 0,
+                    state.dimension()) {
     m_poisson.setDensity(m_state.density);
 }
 
@@ -73,8 +78,7 @@ struct MomentumViews {
 // What crosses the low face (along axis a) of cell (ri, rj, rk), between
 // L = r - e_a and r: the mass flux and, per momentum component m, the viscous
 // and solid stress minus the advected momentum (the face's flux G_m).
-template <int D>
-struct FaceFlux {
+template <int D> struct FaceFlux {
     Real mass;
     Real g[D];
     Real compact[D]; // Split only: the compact viscous flux mu_f c (u_R - u_L) / h, not in g
@@ -106,8 +110,10 @@ inline FaceFlux<D> faceFlux(const MomentumViews& v, int a, int ri, int rj, int r
         if (m != a) {
             const Axis t(m);
             const ConstFieldView& ua = v.u[a];
-            const Real dRight = ua(ri + t.di, rj + t.dj, rk + t.dk) - ua(ri - t.di, rj - t.dj, rk - t.dk);
-            const Real dLeft = ua(li + t.di, lj + t.dj, lk + t.dk) - ua(li - t.di, lj - t.dj, lk - t.dk);
+            const Real dRight =
+                ua(ri + t.di, rj + t.dj, rk + t.dk) - ua(ri - t.di, rj - t.dj, rk - t.dk);
+            const Real dLeft =
+                ua(li + t.di, lj + t.dj, lk + t.dk) - ua(li - t.di, lj - t.dj, lk - t.dk);
             cross = 0.25 * (dRight + dLeft) * invH;
         }
         // Fluid and solid stresses act through the face.
@@ -180,7 +186,9 @@ void momentumRhsCube(const MomentumViews& v, int n, Real invH, std::vector<FaceF
 
 } // namespace
 
-void FluidSolver::momentumRhs(Field& out) const { momentumRhs(out, nullptr); }
+void FluidSolver::momentumRhs(Field& out) const {
+    momentumRhs(out, nullptr);
+}
 
 void FluidSolver::momentumRhs(Field& out, Field* compact) const {
     const CubeLayout& L = m_state.layout();
@@ -248,7 +256,8 @@ void FluidSolver::predictCells(double dt, ViscousStats& viscous) {
             if (!implicit) {
                 forEachCell(L, [&](int i, int j, int k) {
                     const Real cellAccel = 0.5 * (af(i, j, k) + af(i + e.di, j + e.dj, k + e.dk));
-                    us(i, j, k) = u(i, j, k) + dt / rho(i, j, k) * (b0 * r(i, j, k) - b1 * rPrev(i, j, k)) +
+                    us(i, j, k) = u(i, j, k) +
+                                  dt / rho(i, j, k) * (b0 * r(i, j, k) - b1 * rPrev(i, j, k)) +
                                   dt * cellAccel;
                 });
                 continue;
@@ -258,9 +267,12 @@ void FluidSolver::predictCells(double dt, ViscousStats& viscous) {
             const FieldView rhs = m_viscousWork.view(cube.local, m);
             forEachCell(L, [&](int i, int j, int k) {
                 const Real cellAccel = 0.5 * (af(i, j, k) + af(i + e.di, j + e.dj, k + e.dk));
-                const Real advance = b0 * r(i, j, k) - b1 * rPrev(i, j, k) + rho(i, j, k) * cellAccel;
-                us(i, j, k) = u(i, j, k) + dt / rho(i, j, k) * (advance + guessViscous * rhs(i, j, k));
-                rhs(i, j, k) = rho(i, j, k) / dt * u(i, j, k) + advance + explicitViscous * rhs(i, j, k);
+                const Real advance =
+                    b0 * r(i, j, k) - b1 * rPrev(i, j, k) + rho(i, j, k) * cellAccel;
+                us(i, j, k) =
+                    u(i, j, k) + dt / rho(i, j, k) * (advance + guessViscous * rhs(i, j, k));
+                rhs(i, j, k) =
+                    rho(i, j, k) / dt * u(i, j, k) + advance + explicitViscous * rhs(i, j, k);
             });
         }
     });
@@ -290,11 +302,13 @@ void FluidSolver::faceAccelerations(const Field& p, const Vec3& gravity, Field& 
             const Axis e(a);
             const FieldView af = out.view(cube.local, a);
             const Real g = gravity[a];
-            const ConstFieldView f = bodyForce ? m_state.bodyForce.view(cube.local, a) : ConstFieldView{};
+            const ConstFieldView f =
+                bodyForce ? m_state.bodyForce.view(cube.local, a) : ConstFieldView{};
             // Faces -1..n+1 along a (one beyond each end, for the neighbours'
             // cell accelerations in the Rhie-Chow interpolation).
             const int lo[3] = {-e.di, -e.dj, L.dim == 3 ? -e.dk : 0};
-            const int hi[3] = {L.n + 2 * e.di, L.n + 2 * e.dj, L.nz() + (L.dim == 3 ? 2 * e.dk : 0)};
+            const int hi[3] = {L.n + 2 * e.di, L.n + 2 * e.dj,
+                               L.nz() + (L.dim == 3 ? 2 * e.dk : 0)};
             for (int k = lo[2]; k < hi[2]; ++k) {
                 for (int j = lo[1]; j < hi[1]; ++j) {
                     for (int i = lo[0]; i < hi[0]; ++i) {
@@ -312,11 +326,12 @@ void FluidSolver::faceAccelerations(const Field& p, const Vec3& gravity, Field& 
     // A wall, slip or inflow face prescribes the normal velocity: no force acts
     // through it. The wall cell takes the acceleration of its inner face, which
     // keeps a hydrostatic pressure exactly in balance with gravity.
-    forEachPrescribedBoundaryFace(m_state, m_boundary, [&](int cube, int a, int i, int j, int k, int inward) {
-        const Axis e(a);
-        const FieldView af = out.view(cube, a);
-        af(i, j, k) = af(i + inward * e.di, j + inward * e.dj, k + inward * e.dk);
-    });
+    forEachPrescribedBoundaryFace(
+        m_state, m_boundary, [&](int cube, int a, int i, int j, int k, int inward) {
+            const Axis e(a);
+            const FieldView af = out.view(cube, a);
+            af(i, j, k) = af(i + inward * e.di, j + inward * e.dj, k + inward * e.dk);
+        });
 }
 
 void FluidSolver::faceVelocitiesFrom(const Field& cellVelocity, double dt) {
@@ -341,11 +356,13 @@ void FluidSolver::faceVelocitiesFrom(const Field& cellVelocity, double dt) {
     });
     // Where the boundary prescribes the normal velocity, U*_f is the face
     // average of u* and its ghost, i.e. u_b . n.
-    forEachPrescribedBoundaryFace(m_state, m_boundary, [&](int cube, int a, int i, int j, int k, int) {
-        const Axis e(a);
-        const ConstFieldView us = cellVelocity.view(cube, a);
-        m_state.faceVelocity.view(cube, a)(i, j, k) = 0.5 * (us(i - e.di, j - e.dj, k - e.dk) + us(i, j, k));
-    });
+    forEachPrescribedBoundaryFace(m_state, m_boundary,
+                                  [&](int cube, int a, int i, int j, int k, int) {
+                                      const Axis e(a);
+                                      const ConstFieldView us = cellVelocity.view(cube, a);
+                                      m_state.faceVelocity.view(cube, a)(i, j, k) =
+                                          0.5 * (us(i - e.di, j - e.dj, k - e.dk) + us(i, j, k));
+                                  });
 }
 
 void FluidSolver::divergenceRhs(double dt) {
@@ -381,9 +398,10 @@ FluidStepStats FluidSolver::balanceBodyForce() {
     // viscous solve (crank_nicolson) as well as outside it.
     m_state.pressure.fill(0.0);
     faceAccelerations(m_state.pressure, m_gravity, m_faceAccel); // g on every face
-    forEachPrescribedBoundaryFace(m_state, m_boundary, [&](int cube, int a, int i, int j, int k, int) {
-        m_faceAccel.view(cube, a)(i, j, k) = 0.0;
-    });
+    forEachPrescribedBoundaryFace(m_state, m_boundary,
+                                  [&](int cube, int a, int i, int j, int k, int) {
+                                      m_faceAccel.view(cube, a)(i, j, k) = 0.0;
+                                  });
     faceDivergence(m_faceAccel, 1.0 / m_state.grid().dx(), m_poissonRhs);
     stats.poisson = m_poisson.solve(m_state.pressure, m_poissonRhs);
     return stats;
@@ -426,8 +444,9 @@ void FluidSolver::correct(double dt, const Vec3& gravity) {
             const FieldView u = m_state.velocity.view(cube.local, a);
             forEachCell(L, [&](int i, int j, int k) {
                 const int ri = i + e.di, rj = j + e.dj, rk = k + e.dk;
-                u(i, j, k) = us(i, j, k) + 0.5 * dt * (newA(i, j, k) + newA(ri, rj, rk) - oldA(i, j, k) -
-                                                       oldA(ri, rj, rk));
+                u(i, j, k) = us(i, j, k) + 0.5 * dt *
+                                               (newA(i, j, k) + newA(ri, rj, rk) - oldA(i, j, k) -
+                                                oldA(ri, rj, rk));
             });
         }
     });
@@ -456,7 +475,7 @@ double FluidSolver::maxFaceDivergence() const {
 ViscousStats FluidSolver::predict(double dt) {
     ViscousStats viscous;
     try {
-        predictCells(dt, viscous);           // u*: AB2 on advection, (viscous stress,) body force; CN viscous
+        predictCells(dt, viscous); // u*: AB2 on advection, (viscous stress,) body force; CN viscous
         faceVelocitiesFrom(m_predicted, dt); // Rhie-Chow: U*_f from u* and p^n
         divergenceRhs(dt);                   // div U*_f / dt
     } catch (const NumericalError&) {
@@ -475,10 +494,14 @@ PoissonStats FluidSolver::solvePressure() {
     }
 }
 
-void FluidSolver::correct(double dt) { correct(dt, m_gravity); }
+void FluidSolver::correct(double dt) {
+    correct(dt, m_gravity);
+}
 
 // The failure state shows how far the step got: u = u*.
-void FluidSolver::showPredicted() { m_state.velocity.data() = m_predicted.data(); }
+void FluidSolver::showPredicted() {
+    m_state.velocity.data() = m_predicted.data();
+}
 
 FluidStepStats FluidSolver::projectVelocity() {
     // A unit pseudo-step from p = 0: u* = u, then the usual projection. The

@@ -37,11 +37,11 @@
 // ghosts and U_f holds every face of every owned cell.
 #pragma once
 
-#include "core/poisson/PoissonSolver.hpp"
-#include "core/state/SimulationState.hpp"
-#include "core/fluid/ViscousSolver.hpp"
 #include "core/base/Timer.hpp"
 #include "core/base/Types.hpp"
+#include "core/fluid/ViscousSolver.hpp"
+#include "core/poisson/PoissonSolver.hpp"
+#include "core/state/SimulationState.hpp"
 #include "cube/BoundaryFill.hpp"
 #include "cube/HaloExchanger.hpp"
 
@@ -58,8 +58,9 @@ class FluidSolver {
 public:
     // viscous: the implicit viscous solve (crank_nicolson), or null for the
     // explicit step; it must outlive the FluidSolver.
-    FluidSolver(SimulationState& state, const Comm& comm, HaloExchanger& halo, BoundaryFill& boundary,
-                PoissonSolver& poisson, const Vec3& gravity, ViscousSolver* viscous = nullptr);
+    FluidSolver(SimulationState& state, const Comm& comm, HaloExchanger& halo,
+                BoundaryFill& boundary, PoissonSolver& poisson, const Vec3& gravity,
+                ViscousSolver* viscous = nullptr);
 
     // One step from t^n to t^n + dt is three calls, the stages of the method
     // in this order. The boundary must already hold the wall velocities of
@@ -130,9 +131,9 @@ private:
     Field m_rhs;       // R^n
     Field m_predicted; // u*
     Field m_poissonRhs;
-    Field m_faceAccel;         // a_f(p^n)
-    Field m_faceAccelNew;      // a_f(p^{n+1})
-    Field m_viscousWork;       // crank_nicolson: D u^n, then the Helmholtz rhs (no cubes otherwise)
+    Field m_faceAccel;    // a_f(p^n)
+    Field m_faceAccelNew; // a_f(p^{n+1})
+    Field m_viscousWork;  // crank_nicolson: D u^n, then the Helmholtz rhs (no cubes otherwise)
     bool m_mixtureChanged = true; // rho or mu changed since the viscous operator was set
 };
 

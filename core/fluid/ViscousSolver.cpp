@@ -14,26 +14,31 @@
 namespace cubefsi {
 
 struct ViscousSolver::Component {
-    Component(const CubeGrid& grid, const Partition& partition, const Comm& comm, const BoundaryFill& fill,
-              const MultigridOptions& options, int m)
-        : level(grid, partition, comm, fill, grid.cellsPerCube(), 1, grid.dx(), velocityComponentBoundary(m)),
+    Component(const CubeGrid& grid, const Partition& partition, const Comm& comm,
+              const BoundaryFill& fill, const MultigridOptions& options, int m)
+        : level(grid, partition, comm, fill, grid.cellsPerCube(), 1, grid.dx(),
+                velocityComponentBoundary(m)),
           multigrid(level, comm, fill, false, options) {}
     PoissonLevel level;
     Multigrid multigrid;
 };
 
 ViscousSolver::ViscousSolver(const CubeGrid& grid, const Partition& partition, const Comm& comm,
-                             const BoundaryFill& fill, const PoissonConfig& poisson, double tolerance, double theta)
+                             const BoundaryFill& fill, const PoissonConfig& poisson,
+                             double tolerance, double theta)
     : m_grid(grid), m_partition(partition), m_comm(comm), m_tolerance(tolerance),
       m_maxIterations(poisson.maxIterations), m_theta(theta),
-      m_delta("viscous_correction", CubeLayout{grid.dimension(), grid.cellsPerCube(), 1}, partition.numMyCubes()),
-      m_defect("viscous_defect", CubeLayout{grid.dimension(), grid.cellsPerCube(), 1}, partition.numMyCubes()) {
+      m_delta("viscous_correction", CubeLayout{grid.dimension(), grid.cellsPerCube(), 1},
+              partition.numMyCubes()),
+      m_defect("viscous_defect", CubeLayout{grid.dimension(), grid.cellsPerCube(), 1},
+               partition.numMyCubes()) {
     if (!(theta > 0.0 && theta <= 1.0) || !(tolerance > 0.0)) {
         throw InternalError("ViscousSolver: theta must be in (0, 1] and the tolerance positive");
     }
     const MultigridOptions options = MultigridOptions::fromConfig(poisson);
     for (int m = 0; m < grid.dimension(); ++m) {
-        m_components.push_back(std::make_unique<Component>(grid, partition, comm, fill, options, m));
+        m_components.push_back(
+            std::make_unique<Component>(grid, partition, comm, fill, options, m));
     }
 }
 
@@ -44,7 +49,8 @@ bool ViscousSolver::stiff() const {
                        [](double c) { return c > kSmootherOnlyContraction; });
 }
 
-void ViscousSolver::setCoefficients(const Field& density, const Field& viscosity, double dt, bool mixtureChanged) {
+void ViscousSolver::setCoefficients(const Field& density, const Field& viscosity, double dt,
+                                    bool mixtureChanged) {
     if (!mixtureChanged && dt == m_dt && m_density == &density && m_viscosity == &viscosity) {
         return;
     }
@@ -125,7 +131,8 @@ ViscousStats ViscousSolver::solve(Field& u, const Field& rhs) {
         m_delta.fill(0.0);
         double residual = std::sqrt(c.level.globalSum(c.level.squares(m_defect, 0.0)));
         int cycles = 0;
-        const bool sweepsOnly = m_contraction[static_cast<std::size_t>(m)] <= kSmootherOnlyContraction;
+        const bool sweepsOnly =
+            m_contraction[static_cast<std::size_t>(m)] <= kSmootherOnlyContraction;
         while (residual > limit && cycles < m_maxIterations) {
             if (sweepsOnly) {
                 // Gauss-Seidel order (no over-relaxation: the contraction is
@@ -138,16 +145,18 @@ ViscousStats ViscousSolver::solve(Field& u, const Field& rhs) {
                 c.multigrid.vcycle(m_delta, m_defect);
             }
             ++cycles;
-            residual = std::sqrt(c.level.globalSum(c.level.residualSquares(m_delta, m_defect, 0.0)));
+            residual =
+                std::sqrt(c.level.globalSum(c.level.residualSquares(m_delta, m_defect, 0.0)));
             if (!std::isfinite(residual)) {
                 break;
             }
         }
         if (!(residual <= limit)) {
             std::ostringstream s;
-            s << "viscous solver: velocity component " << "xyz"[m] << " "
-              << (std::isfinite(residual) ? "not converged" : "NaN/Inf") << " after " << cycles
-              << (sweepsOnly ? " red-black sweeps" : " V-cycles") << " (relative residual " << residual / std::max(rhsNorm, 1e-300) << ", tolerance "
+            s << "viscous solver: velocity component "
+              << "xyz"[m] << " " << (std::isfinite(residual) ? "not converged" : "NaN/Inf")
+              << " after " << cycles << (sweepsOnly ? " red-black sweeps" : " V-cycles")
+              << " (relative residual " << residual / std::max(rhsNorm, 1e-300) << ", tolerance "
               << m_tolerance << ")";
             if (!std::isfinite(residual)) {
                 // A right-hand side beyond double range, or a correction that blew up.
@@ -159,7 +168,8 @@ ViscousStats ViscousSolver::solve(Field& u, const Field& rhs) {
             throw NumericalError(s.str());
         }
         stats.iterations += cycles;
-        stats.relativeResidual = std::max(stats.relativeResidual, rhsNorm > 0.0 ? residual / rhsNorm : 0.0);
+        stats.relativeResidual =
+            std::max(stats.relativeResidual, rhsNorm > 0.0 ? residual / rhsNorm : 0.0);
         if (cycles == 0) {
             continue;
         }

@@ -37,11 +37,11 @@
 // partition, comm and boundary fill must outlive the solver.
 #pragma once
 
-#include "core/state/CaseParameters.hpp"
-#include "core/poisson/Multigrid.hpp"
-#include "core/poisson/PoissonLevel.hpp"
 #include "core/base/Comm.hpp"
 #include "core/base/Types.hpp"
+#include "core/poisson/Multigrid.hpp"
+#include "core/poisson/PoissonLevel.hpp"
+#include "core/state/CaseParameters.hpp"
 #include "cube/Field.hpp"
 
 #include <memory>
@@ -54,7 +54,7 @@ class CubeGrid;
 class Partition;
 
 struct ViscousStats {
-    int iterations = 0;            // V-cycles (or pairs of red-black sweeps), summed over the components
+    int iterations = 0; // V-cycles (or pairs of red-black sweeps), summed over the components
     double relativeResidual = 0.0; // the largest over the components
 };
 
@@ -63,8 +63,9 @@ public:
     // theta in (0, 1]: 1/2 for Crank-Nicolson. The multigrid takes the
     // sweeps and relaxation factor of `poisson`; maxIterations is per
     // component.
-    ViscousSolver(const CubeGrid& grid, const Partition& partition, const Comm& comm, const BoundaryFill& fill,
-                  const PoissonConfig& poisson, double tolerance, double theta);
+    ViscousSolver(const CubeGrid& grid, const Partition& partition, const Comm& comm,
+                  const BoundaryFill& fill, const PoissonConfig& poisson, double tolerance,
+                  double theta);
     ~ViscousSolver();
     ViscousSolver(const ViscousSolver&) = delete;
     ViscousSolver& operator=(const ViscousSolver&) = delete;
@@ -74,7 +75,8 @@ public:
     // Collective. The operator for the step dt from the mixture density and
     // viscosity (state layout, first ghost layer valid). Skipped when dt is
     // the last call's and mixtureChanged is false (the same operator).
-    void setCoefficients(const Field& density, const Field& viscosity, double dt, bool mixtureChanged = true);
+    void setCoefficients(const Field& density, const Field& viscosity, double dt,
+                         bool mixtureChanged = true);
 
     // True when some component's Jacobi contraction exceeds
     // kSmootherOnlyContraction (the solve runs V-cycles there).

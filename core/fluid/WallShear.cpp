@@ -22,8 +22,10 @@ std::vector<WallShearComponent> wallShearComponents(const BoundaryConfig& bounda
     return components;
 }
 
-std::vector<double> wallShear(const SimulationState& state, const BoundaryConfig& boundary, const Comm& comm) {
-    const std::vector<WallShearComponent> components = wallShearComponents(boundary, state.dimension());
+std::vector<double> wallShear(const SimulationState& state, const BoundaryConfig& boundary,
+                              const Comm& comm) {
+    const std::vector<WallShearComponent> components =
+        wallShearComponents(boundary, state.dimension());
     const CubeLayout& L = state.layout();
     const CubeGrid& grid = state.grid();
     const Real h = grid.dx();
@@ -57,7 +59,8 @@ std::vector<double> wallShear(const SimulationState& state, const BoundaryConfig
             int hi[3] = {L.n, L.n, L.nz()};
             lo[a] = inside;
             hi[a] = inside + 1;
-            const int gi = (ghost - inside) * e.di, gj = (ghost - inside) * e.dj, gk = (ghost - inside) * e.dk;
+            const int gi = (ghost - inside) * e.di, gj = (ghost - inside) * e.dj,
+                      gk = (ghost - inside) * e.dk;
             double sum = 0.0;
             forEachCellInBox(lo, hi, [&](int i, int j, int k) {
                 const Real muF = 0.5 * (mu(i, j, k) + mu(i + gi, j + gj, k + gk));

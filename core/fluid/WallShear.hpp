@@ -12,17 +12,17 @@
 // also transmit its elastic stress; that is not included.
 #pragma once
 
-#include "core/state/SimulationState.hpp"
-#include "core/state/CaseParameters.hpp"
 #include "core/base/Comm.hpp"
+#include "core/state/CaseParameters.hpp"
+#include "core/state/SimulationState.hpp"
 
 #include <vector>
 
 namespace cubefsi {
 
 struct WallShearComponent {
-    int face;     // x_lo .. z_hi
-    int axis;     // the tangential axis of the traction component
+    int face; // x_lo .. z_hi
+    int axis; // the tangential axis of the traction component
 };
 
 // The components reported, in column order: every wall face (x_lo first),
@@ -31,6 +31,7 @@ std::vector<WallShearComponent> wallShearComponents(const BoundaryConfig& bounda
 
 // Their mean over each face, in the order of wallShearComponents(). The
 // velocity's and viscosity's ghosts must be valid. Collective.
-std::vector<double> wallShear(const SimulationState& state, const BoundaryConfig& boundary, const Comm& comm);
+std::vector<double> wallShear(const SimulationState& state, const BoundaryConfig& boundary,
+                              const Comm& comm);
 
 } // namespace cubefsi

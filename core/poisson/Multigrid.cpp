@@ -1,8 +1,8 @@
 #include "core/poisson/Multigrid.hpp"
 
+#include "core/base/Error.hpp"
 #include "core/poisson/PoissonTransfer.hpp"
 #include "core/poisson/ReplicatedCoarseSolver.hpp"
-#include "core/base/Error.hpp"
 #include "cube/BoundaryFill.hpp"
 #include "cube/CubeGrid.hpp"
 #include "cube/Partition.hpp"
@@ -61,8 +61,8 @@ Multigrid::Multigrid(PoissonLevel& fine, const Comm& comm, const BoundaryFill& f
     for (int l = 1; l <= coarse; ++l) {
         const int n = fine.n() >> l;
         h *= 2.0;
-        m_coarse.push_back(
-            std::make_unique<PoissonLevel>(fine.grid(), fine.partition(), comm, fill, n, 1, h, fine.kind()));
+        m_coarse.push_back(std::make_unique<PoissonLevel>(fine.grid(), fine.partition(), comm, fill,
+                                                          n, 1, h, fine.kind()));
         const CubeLayout L{dim, n, 1};
         m_x.emplace_back("mg_x" + std::to_string(l), L, cubes);
         m_b.emplace_back("mg_b" + std::to_string(l), L, cubes);
@@ -80,8 +80,9 @@ Multigrid::Multigrid(PoissonLevel& fine, const Comm& comm, const BoundaryFill& f
             // The finest level itself is gathered: its solve must be exact.
             copy.maxDirectCells = std::numeric_limits<int>::max();
         }
-        m_replicated = std::make_unique<ReplicatedCoarseSolver>(
-            fine.grid(), fine.partition(), comm, fill, fine.kind(), singular, last.layout(), last.h(), copy);
+        m_replicated = std::make_unique<ReplicatedCoarseSolver>(fine.grid(), fine.partition(), comm,
+                                                                fill, fine.kind(), singular,
+                                                                last.layout(), last.h(), copy);
     }
 }
 

@@ -27,10 +27,10 @@
 // finest PoissonLevel is owned by the caller and must outlive the Multigrid.
 #pragma once
 
-#include "core/state/CaseParameters.hpp"
+#include "core/base/Types.hpp"
 #include "core/poisson/PoissonCoarseSolver.hpp"
 #include "core/poisson/PoissonLevel.hpp"
-#include "core/base/Types.hpp"
+#include "core/state/CaseParameters.hpp"
 #include "cube/Field.hpp"
 
 #include <memory>
@@ -51,7 +51,8 @@ struct MultigridOptions {
 
     // Defaults: the case keys poisson.multigrid_sweeps and multigrid_omega
     // (CaseParameters.hpp says why these values).
-    int preSmoothing = PoissonConfig{}.multigridSweeps;  // nu1: red-black sweeps before the coarse correction
+    int preSmoothing =
+        PoissonConfig{}.multigridSweeps; // nu1: red-black sweeps before the coarse correction
     int postSmoothing = PoissonConfig{}.multigridSweeps; // nu2: sweeps after it
     Real omega = PoissonConfig{}.multigridOmega;         // relaxation factor of the smoother
     Restriction restriction = Restriction::Average;
@@ -122,10 +123,10 @@ private:
 
     PoissonLevel& m_fine;
     MultigridOptions m_options;
-    std::vector<std::unique_ptr<PoissonLevel>> m_coarse; // levels 1..L
-    std::vector<Field> m_x;                              // levels 1..L: corrections
-    std::vector<Field> m_b;                              // levels 1..L: restricted residuals
-    std::vector<Field> m_r;                              // levels 0..L-1: residuals
+    std::vector<std::unique_ptr<PoissonLevel>> m_coarse;  // levels 1..L
+    std::vector<Field> m_x;                               // levels 1..L: corrections
+    std::vector<Field> m_b;                               // levels 1..L: restricted residuals
+    std::vector<Field> m_r;                               // levels 0..L-1: residuals
     std::unique_ptr<ReplicatedCoarseSolver> m_replicated; // Coarsest::Replicated
     std::unique_ptr<PoissonCoarseSolver> m_direct;        // Coarsest::Direct
 };

@@ -21,8 +21,8 @@ struct PoissonCoarseSolver::Factor {
 };
 
 PoissonCoarseSolver::PoissonCoarseSolver(const CubeGrid& grid, const Partition& partition,
-                                         const Comm& comm, const BoundaryFill& fill, ScalarBoundary kind,
-                                         bool singular)
+                                         const Comm& comm, const BoundaryFill& fill,
+                                         ScalarBoundary kind, bool singular)
     : m_grid(grid), m_partition(partition), m_fill(fill), m_kind(kind), m_singular(singular),
       m_gather(grid, partition, comm), m_factor(std::make_unique<Factor>()) {}
 

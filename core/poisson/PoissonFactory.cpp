@@ -1,14 +1,16 @@
 #include "core/poisson/PoissonFactory.hpp"
 
+#include "core/base/Error.hpp"
 #include "core/poisson/MgCg.hpp"
 #include "core/poisson/PoissonMultigrid.hpp"
 #include "core/poisson/RedBlackSor.hpp"
-#include "core/base/Error.hpp"
 
 namespace cubefsi {
 
-std::unique_ptr<PoissonSolver> makePoissonSolver(const PoissonConfig& config, const CubeGrid& grid, const Partition& partition,
-                      const Comm& comm, HaloExchanger& halo, const BoundaryFill& pressureFill) {
+std::unique_ptr<PoissonSolver> makePoissonSolver(const PoissonConfig& config, const CubeGrid& grid,
+                                                 const Partition& partition, const Comm& comm,
+                                                 HaloExchanger& halo,
+                                                 const BoundaryFill& pressureFill) {
     switch (config.solver) {
     case PoissonSolverKind::RbSor:
         return std::make_unique<RedBlackSor>(config, grid, partition, comm, halo, pressureFill);

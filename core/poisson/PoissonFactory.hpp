@@ -17,6 +17,7 @@ namespace cubefsi {
 // power of two).
 std::unique_ptr<PoissonSolver> makePoissonSolver(const PoissonConfig& config, const CubeGrid& grid,
                                                  const Partition& partition, const Comm& comm,
-                                                 HaloExchanger& halo, const BoundaryFill& pressureFill);
+                                                 HaloExchanger& halo,
+                                                 const BoundaryFill& pressureFill);
 
 } // namespace cubefsi

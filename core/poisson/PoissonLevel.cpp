@@ -47,7 +47,8 @@ void relaxCube(const FieldView& x, const ConstFieldView& b, const ConstFieldView
             const Real* __restrict br = &b(0, j, k);
             const Real* __restrict dr = &invd(0, j, k);
             for (int i = (first + j + k) & 1; i < n; i += 2) {
-                Real s = cxr[i] * xr[i - 1] + cxr[i + 1] * xr[i + 1] + cyr[i] * xs[i] + cyn[i] * xn[i];
+                Real s =
+                    cxr[i] * xr[i - 1] + cxr[i + 1] * xr[i + 1] + cyr[i] * xs[i] + cyn[i] * xn[i];
                 if constexpr (D == 3) {
                     s += czr[i] * xb[i] + czt[i] * xt[i];
                 }
@@ -70,8 +71,8 @@ void applyCube(const CubeLayout& L, const ConstFieldView& x, const ConstFieldVie
 }
 
 // Sum of the couplings of cell (i, j, k)'s 2*D faces.
-inline Real couplingSum(int d, const ConstFieldView& cx, const ConstFieldView& cy, const ConstFieldView& cz, int i,
-                        int j, int k) {
+inline Real couplingSum(int d, const ConstFieldView& cx, const ConstFieldView& cy,
+                        const ConstFieldView& cz, int i, int j, int k) {
     Real s = cx(i, j, k) + cx(i + 1, j, k) + cy(i, j, k) + cy(i, j + 1, k);
     if (d == 3) {
         s += cz(i, j, k) + cz(i, j, k + 1);
@@ -84,8 +85,8 @@ inline Real couplingSum(int d, const ConstFieldView& cx, const ConstFieldView& c
 PoissonLevel::PoissonLevel(const CubeGrid& grid, const Partition& partition, const Comm& comm,
                            const BoundaryFill& fill, int n, int fieldGhost, Real h,
                            ScalarBoundary kind)
-    : m_grid(grid), m_partition(partition), m_comm(comm),
-      m_fill(fill), m_kind(kind), m_layout{grid.dimension(), n, fieldGhost}, m_h(h),
+    : m_grid(grid), m_partition(partition), m_comm(comm), m_fill(fill),
+      m_kind(kind), m_layout{grid.dimension(), n, fieldGhost}, m_h(h),
       m_numCubes(partition.numMyCubes()),
       m_coupling("poisson_coupling", CubeLayout{grid.dimension(), n, 1}, partition.numMyCubes(),
                  grid.dimension()),
@@ -271,8 +272,9 @@ namespace {
 
 // Runs applyCube<D> on every local cube with a per-cube output functor maker.
 template <class MakeOut>
-void forEachApplied(const CubeGrid& grid, const Partition& partition, const CubeLayout& L, Real invH2,
-                    const Field& x, const Field& coupling, const Field& diagonal, MakeOut&& makeOut) {
+void forEachApplied(const CubeGrid& grid, const Partition& partition, const CubeLayout& L,
+                    Real invH2, const Field& x, const Field& coupling, const Field& diagonal,
+                    MakeOut&& makeOut) {
     forEachOwnedCube(grid, partition, [&](const OwnedCube& cube) {
         const int lc = cube.local;
         const ConstFieldView cx = coupling.view(lc, 0);
@@ -294,11 +296,12 @@ void PoissonLevel::residual(const Field& x, const Field& b, Field& r) const {
     if (!(b.layout() == r.layout()) || b.layout().n != n()) {
         throw InternalError("PoissonLevel::residual: b and r must share a layout with n cells");
     }
-    forEachApplied(m_grid, m_partition, m_layout, 1.0 / (m_h * m_h), x, m_coupling, m_diagonal, [&](int lc) {
-        const ConstFieldView bv = b.view(lc);
-        const FieldView rv = r.view(lc);
-        return [bv, rv](int i, int j, int k, Real ax) { rv(i, j, k) = bv(i, j, k) - ax; };
-    });
+    forEachApplied(
+        m_grid, m_partition, m_layout, 1.0 / (m_h * m_h), x, m_coupling, m_diagonal, [&](int lc) {
+            const ConstFieldView bv = b.view(lc);
+            const FieldView rv = r.view(lc);
+            return [bv, rv](int i, int j, int k, Real ax) { rv(i, j, k) = bv(i, j, k) - ax; };
+        });
 }
 
 void PoissonLevel::apply(const Field& x, Field& q) const {
@@ -306,10 +309,11 @@ void PoissonLevel::apply(const Field& x, Field& q) const {
     if (q.layout().n != n() || q.layout().dim != dim()) {
         throw InternalError("PoissonLevel::apply: q must have n cells");
     }
-    forEachApplied(m_grid, m_partition, m_layout, 1.0 / (m_h * m_h), x, m_coupling, m_diagonal, [&](int lc) {
-        const FieldView qv = q.view(lc);
-        return [qv](int i, int j, int k, Real ax) { qv(i, j, k) = ax; };
-    });
+    forEachApplied(m_grid, m_partition, m_layout, 1.0 / (m_h * m_h), x, m_coupling, m_diagonal,
+                   [&](int lc) {
+                       const FieldView qv = q.view(lc);
+                       return [qv](int i, int j, int k, Real ax) { qv(i, j, k) = ax; };
+                   });
 }
 
 std::vector<double> PoissonLevel::residualSquares(const Field& x, const Field& b,
@@ -319,14 +323,15 @@ std::vector<double> PoissonLevel::residualSquares(const Field& x, const Field& b
         throw InternalError("PoissonLevel::residualSquares: b must have n cells");
     }
     std::vector<double> out(static_cast<std::size_t>(m_numCubes), 0.0);
-    forEachApplied(m_grid, m_partition, m_layout, 1.0 / (m_h * m_h), x, m_coupling, m_diagonal, [&](int lc) {
-        const ConstFieldView bv = b.view(lc);
-        double* acc = &out[static_cast<std::size_t>(lc)];
-        return [bv, acc, shift](int i, int j, int k, Real ax) {
-            const Real r = bv(i, j, k) - shift - ax;
-            *acc += r * r;
-        };
-    });
+    forEachApplied(m_grid, m_partition, m_layout, 1.0 / (m_h * m_h), x, m_coupling, m_diagonal,
+                   [&](int lc) {
+                       const ConstFieldView bv = b.view(lc);
+                       double* acc = &out[static_cast<std::size_t>(lc)];
+                       return [bv, acc, shift](int i, int j, int k, Real ax) {
+                           const Real r = bv(i, j, k) - shift - ax;
+                           *acc += r * r;
+                       };
+                   });
     return out;
 }
 
@@ -360,6 +365,8 @@ void PoissonLevel::exchange(Field& x) {
     fillBoundary(x);
 }
 
-void PoissonLevel::fillBoundary(Field& x) const { m_fill.fillScalar(x, m_kind, 1); }
+void PoissonLevel::fillBoundary(Field& x) const {
+    m_fill.fillScalar(x, m_kind, 1);
+}
 
 } // namespace cubefsi

@@ -71,7 +71,8 @@ void PoissonSolverBase::throwNonFinite(const Field& f, const char* fieldName, in
     throw NumericalError(s.str());
 }
 
-void PoissonSolverBase::checkFinite(double relative, int iterations, const Field& f, const char* fieldName) const {
+void PoissonSolverBase::checkFinite(double relative, int iterations, const Field& f,
+                                    const char* fieldName) const {
     if (!std::isfinite(relative)) {
         std::ostringstream s;
         s << " (relative residual " << relative << ")";

@@ -11,9 +11,9 @@
 // leave p's interior as the solution (ghosts are refreshed afterwards).
 #pragma once
 
+#include "core/base/Comm.hpp"
 #include "core/poisson/PoissonLevel.hpp"
 #include "core/poisson/PoissonSolver.hpp"
-#include "core/base/Comm.hpp"
 #include "cube/Field.hpp"
 
 namespace cubefsi {

@@ -47,7 +47,9 @@ struct Parent {
     int index;
     int side;
 };
-inline Parent parentOf(int f) { return Parent{f >> 1, 2 * (f & 1) - 1}; }
+inline Parent parentOf(int f) {
+    return Parent{f >> 1, 2 * (f & 1) - 1};
+}
 
 // Every fine cell from -1 to 2 nc per axis: the interior and the first ghost
 // layer, which the neighbour cube's interior computes by the same expression

@@ -73,10 +73,13 @@ ReplicatedCoarseSolver::ReplicatedCoarseSolver(const CubeGrid& grid, const Parti
     : m_grid(grid), m_partition(partition), m_fill(fill), m_kind(kind), m_layout(layout),
       m_coarseCycles(1), m_gather(grid, partition, comm), m_self(MPI_COMM_SELF),
       m_copyGrid(makeCopyGrid(grid, layout.n, h)),
-      m_copyPartition(m_copyGrid, std::vector<int>(static_cast<std::size_t>(m_copyGrid.numCubes()), 0), 1, 0),
+      m_copyPartition(m_copyGrid,
+                      std::vector<int>(static_cast<std::size_t>(m_copyGrid.numCubes()), 0), 1, 0),
       m_copyFill(m_copyGrid, m_copyPartition, facesOf(fill)),
-      m_copyFine(m_copyGrid, m_copyPartition, m_self, m_copyFill, m_copyGrid.cellsPerCube(), 1, h, kind),
-      m_copy(std::make_unique<Multigrid>(m_copyFine, m_self, m_copyFill, singular, directCopy(options))),
+      m_copyFine(m_copyGrid, m_copyPartition, m_self, m_copyFill, m_copyGrid.cellsPerCube(), 1, h,
+                 kind),
+      m_copy(std::make_unique<Multigrid>(m_copyFine, m_self, m_copyFill, singular,
+                                         directCopy(options))),
       m_copyB("mg_copy_b", m_copyFine.layout(), m_copyGrid.numCubes()),
       m_copyX("mg_copy_x", m_copyFine.layout(), m_copyGrid.numCubes()) {
     if (layout.dim != grid.dimension() || layout.ghost < 1 || options.coarseCycles < 1) {
@@ -92,7 +95,9 @@ ReplicatedCoarseSolver::ReplicatedCoarseSolver(const CubeGrid& grid, const Parti
 
 ReplicatedCoarseSolver::~ReplicatedCoarseSolver() = default;
 
-int ReplicatedCoarseSolver::numLevels() const { return m_copy->numLevels(); }
+int ReplicatedCoarseSolver::numLevels() const {
+    return m_copy->numLevels();
+}
 
 void ReplicatedCoarseSolver::buildIndexMaps() {
     const int dim = m_grid.dimension();
@@ -158,7 +163,8 @@ void ReplicatedCoarseSolver::buildIndexMaps() {
                         m_faceDst.push_back(flatIndex(coupling, C, a, i, j, k));
                         m_faceSrc.push_back(static_cast<std::size_t>(
                             m_grid.id(cube) * perCube + a * facesPerAxis + local[0] +
-                            static_cast<long long>(nhi[0]) * (local[1] + static_cast<long long>(nhi[1]) * local[2])));
+                            static_cast<long long>(nhi[0]) *
+                                (local[1] + static_cast<long long>(nhi[1]) * local[2])));
                     }
                 }
             }
@@ -192,7 +198,8 @@ void ReplicatedCoarseSolver::buildIndexMaps() {
                     }
                     // x (one component, m_layout) is checked against the layout in solve().
                     m_scatterDst.push_back(cellOffset(
-                        m_layout, static_cast<std::size_t>(cube.local) * m_layout.blockSize(), i, j, k));
+                        m_layout, static_cast<std::size_t>(cube.local) * m_layout.blockSize(), i, j,
+                        k));
                     m_scatterSrc.push_back(copyIndex(m_copyX, g, 0));
                 }
             }

@@ -36,10 +36,10 @@
 // ghosts beyond domain faces boundary-filled).
 #pragma once
 
-#include "core/poisson/Multigrid.hpp"
-#include "core/poisson/PoissonLevel.hpp"
 #include "core/base/Comm.hpp"
 #include "core/base/Types.hpp"
+#include "core/poisson/Multigrid.hpp"
+#include "core/poisson/PoissonLevel.hpp"
 #include "cube/BoundaryFill.hpp"
 #include "cube/CubeGather.hpp"
 #include "cube/CubeGrid.hpp"
@@ -57,8 +57,7 @@ public:
     // `layout` and `h`: the gathered level's field layout and cell size.
     ReplicatedCoarseSolver(const CubeGrid& grid, const Partition& partition, const Comm& comm,
                            const BoundaryFill& fill, ScalarBoundary kind, bool singular,
-                           const CubeLayout& layout,
-                           Real h, const MultigridOptions& options);
+                           const CubeLayout& layout, Real h, const MultigridOptions& options);
     ~ReplicatedCoarseSolver();
     ReplicatedCoarseSolver(const ReplicatedCoarseSolver&) = delete;
     ReplicatedCoarseSolver& operator=(const ReplicatedCoarseSolver&) = delete;

@@ -16,10 +16,11 @@ namespace cubefsi {
 BodyContact::BodyContact(const std::vector<SolidConfig>& solids, const ContactConfig& contact,
                          const BoundaryConfig& boundary, const SimulationState& state)
     : m_state(state), m_boundaryParticles(solids, state.dimension(), 2.0 * state.grid().dx()),
-      m_forcesOn(contact.enabled), m_wallForcesOn(contact.enabled && contact.walls == WallContact::Particles),
+      m_forcesOn(contact.enabled),
+      m_wallForcesOn(contact.enabled && contact.walls == WallContact::Particles),
       m_dim(state.dimension()), m_range(contact.range * state.grid().dx()),
-      m_reach((2.0 + contact.range) * state.grid().dx()),
-      m_stiffness(contact.stiffness), m_lo(state.grid().lo()), m_hi(state.grid().hi()) {
+      m_reach((2.0 + contact.range) * state.grid().dx()), m_stiffness(contact.stiffness),
+      m_lo(state.grid().lo()), m_hi(state.grid().hi()) {
     const double h = state.grid().dx();
     for (const SolidConfig& s : solids) {
         double spacing = 0.0;
@@ -28,7 +29,8 @@ BodyContact::BodyContact(const std::vector<SolidConfig>& solids, const ContactCo
         }
         m_spacing.push_back(spacing / m_dim);
         m_shear.push_back(s.material.shearModulus);
-        m_wallStiffness.push_back(m_stiffness * m_shear.back() * std::pow(m_spacing.back(), m_dim - 1));
+        m_wallStiffness.push_back(m_stiffness * m_shear.back() *
+                                  std::pow(m_spacing.back(), m_dim - 1));
     }
     for (int a = 0; a < m_dim; ++a) {
         m_periodic[static_cast<std::size_t>(a)] = state.grid().periodic(a);
@@ -42,7 +44,8 @@ BodyContact::BodyContact(const std::vector<SolidConfig>& solids, const ContactCo
     m_force.assign(bodies, Vec3::Zero());
 }
 
-std::vector<BodyContact::Point> BodyContact::gather(const Comm& comm, const ParticleValues& solidFraction) const {
+std::vector<BodyContact::Point> BodyContact::gather(const Comm& comm,
+                                                    const ParticleValues& solidFraction) const {
     // id, body, x: five words each (doubles as their bit patterns).
     std::vector<std::int64_t> mine;
     const ParticleContainer& particles = m_state.particles;
@@ -67,7 +70,8 @@ std::vector<BodyContact::Point> BodyContact::gather(const Comm& comm, const Part
     const std::size_t count = all.size() / 5;
     std::vector<std::size_t> order(count);
     std::iota(order.begin(), order.end(), std::size_t{0});
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return all[5 * a] < all[5 * b]; });
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return all[5 * a] < all[5 * b]; });
     std::vector<Point> points;
     points.reserve(count);
     for (const std::size_t k : order) {
@@ -128,7 +132,8 @@ void BodyContact::wallTerms(const Comm& comm, const ParticleValues& solidFractio
                 const double gap = (low ? x - m_lo[a] : m_hi[a] - x) - 0.5 * m_spacing[b];
                 m_wallGap[b] = std::min(m_wallGap[b], gap);
                 if (m_wallForcesOn && gap < m_range) {
-                    sums[3 * b + static_cast<std::size_t>(a)].add((low ? 1.0 : -1.0) * push(gap, k));
+                    sums[3 * b + static_cast<std::size_t>(a)].add((low ? 1.0 : -1.0) *
+                                                                  push(gap, k));
                 }
             }
         }
@@ -161,7 +166,8 @@ void BodyContact::pairTerms(const std::vector<Point>& points) {
     // a: through the nearest image along a periodic axis (a body straddling
     // the seam has a box as long as the domain, and meets everything there).
     const auto apart = [&](int a, double lo1, double hi1, double lo2, double hi2) {
-        return intervalGap(lo1, hi1, lo2, hi2, m_hi[a] - m_lo[a], m_periodic[static_cast<std::size_t>(a)]);
+        return intervalGap(lo1, hi1, lo2, hi2, m_hi[a] - m_lo[a],
+                           m_periodic[static_cast<std::size_t>(a)]);
     };
     const auto near = [&](const Vec3& x, std::size_t b) {
         for (int a = 0; a < m_dim; ++a) {
@@ -179,7 +185,8 @@ void BodyContact::pairTerms(const std::vector<Point>& points) {
             }
             bool overlap = true;
             for (int e = 0; e < m_dim; ++e) {
-                overlap = overlap && apart(e, boxLo[a][e], boxHi[a][e], boxLo[b][e], boxHi[b][e]) <= m_reach;
+                overlap = overlap &&
+                          apart(e, boxLo[a][e], boxHi[a][e], boxLo[b][e], boxHi[b][e]) <= m_reach;
             }
             if (!overlap) {
                 continue;
@@ -197,7 +204,8 @@ void BodyContact::pairTerms(const std::vector<Point>& points) {
                 }
             }
             const double spacing = 0.5 * (m_spacing[a] + m_spacing[b]);
-            const double k = m_stiffness * 0.5 * (m_shear[a] + m_shear[b]) * std::pow(spacing, m_dim - 1);
+            const double k =
+                m_stiffness * 0.5 * (m_shear[a] + m_shear[b]) * std::pow(spacing, m_dim - 1);
             const auto pairUp = [&](const Vec3& d) {
                 const double distance = d.norm();
                 const double gap = distance - spacing;
@@ -216,7 +224,8 @@ void BodyContact::pairTerms(const std::vector<Point>& points) {
             // to look in instead of the whole cap.
             const double side = m_reach + spacing;
             if (capA.empty() || !m_bins.build(points, capA, capB, side, *this)) {
-                for (const std::size_t n : capA) { // caps too long to bin through the periodic images
+                for (const std::size_t n :
+                     capA) { // caps too long to bin through the periodic images
                     for (const std::size_t m : capB) {
                         pairUp(separation(points[n].x, points[m].x));
                     }
@@ -231,13 +240,17 @@ void BodyContact::pairTerms(const std::vector<Point>& points) {
     }
 }
 
-bool BodyContact::CapBins::build(const std::vector<Point>& points, const std::vector<std::size_t>& first,
-                                 const std::vector<std::size_t>& cap, double side, const BodyContact& contact) {
+bool BodyContact::CapBins::build(const std::vector<Point>& points,
+                                 const std::vector<std::size_t>& first,
+                                 const std::vector<std::size_t>& cap, double side,
+                                 const BodyContact& contact) {
     m_dim = contact.m_dim;
     m_side = side;
     m_reference = points[first.front()].x;
     for (int a = 0; a < 3; ++a) {
-        m_length[a] = contact.m_periodic[static_cast<std::size_t>(a)] ? contact.m_hi[a] - contact.m_lo[a] : 0.0;
+        m_length[a] = contact.m_periodic[static_cast<std::size_t>(a)]
+                          ? contact.m_hi[a] - contact.m_lo[a]
+                          : 0.0;
     }
     // A pair closer than `side` is seen at its true images when the first
     // cap's images lie within half a period, less `side`, of each other.
@@ -301,14 +314,14 @@ Vec3 BodyContact::CapBins::image(const Vec3& x) const {
 std::size_t BodyContact::CapBins::cellIndex(const Vec3& y) const {
     std::size_t index = 0;
     for (int a = m_dim - 1; a >= 0; --a) {
-        const int c = std::clamp(static_cast<int>(std::floor((y[a] - m_lo[a]) / m_side)), 0, m_n[a] - 1);
+        const int c =
+            std::clamp(static_cast<int>(std::floor((y[a] - m_lo[a]) / m_side)), 0, m_n[a] - 1);
         index = index * static_cast<std::size_t>(m_n[a]) + static_cast<std::size_t>(c);
     }
     return index;
 }
 
-template <class Fn>
-void BodyContact::CapBins::forEachNear(const Vec3& y, Fn&& fn) const {
+template <class Fn> void BodyContact::CapBins::forEachNear(const Vec3& y, Fn&& fn) const {
     int cell[3] = {0, 0, 0};
     for (int a = 0; a < m_dim; ++a) {
         cell[a] = static_cast<int>(std::floor((y[a] - m_lo[a]) / m_side));
@@ -322,7 +335,8 @@ void BodyContact::CapBins::forEachNear(const Vec3& y, Fn&& fn) const {
                 std::size_t index = 0;
                 for (int a = m_dim - 1; a >= 0 && inside; --a) {
                     inside = c[a] >= 0 && c[a] < m_n[a];
-                    index = index * static_cast<std::size_t>(m_n[a]) + static_cast<std::size_t>(inside ? c[a] : 0);
+                    index = index * static_cast<std::size_t>(m_n[a]) +
+                            static_cast<std::size_t>(inside ? c[a] : 0);
                 }
                 if (!inside) {
                     continue;

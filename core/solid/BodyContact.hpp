@@ -15,11 +15,10 @@
 // of bodies (several bodies only): the bodies' boundary particles
 // (ReferenceBoundary, within 2h of the reference boundary), gathered to every
 // rank in id order, so every rank evaluates the same pairs in the same
-// order. Either way the result does not depend on the partition. The surface of a body lies half a particle
-// spacing s outside its outermost particles, so the gap of a particle pair
-// of bodies a and b is |x_p - x_q| - (s_a + s_b) / 2, and that of a particle
-// and a wall its distance to the wall minus s_a / 2 (Wall and Slip faces;
-// periodic axes use the nearest image).
+// order. Either way the result does not depend on the partition. The surface of a body lies half a
+// particle spacing s outside its outermost particles, so the gap of a particle pair of bodies a and
+// b is |x_p - x_q| - (s_a + s_b) / 2, and that of a particle and a wall its distance to the wall
+// minus s_a / 2 (Wall and Slip faces; periodic axes use the nearest image).
 //
 // Force: a pair closer than r = contact.range h repels along x_p - x_q with
 // k (1 - gap / r)^2, k = contact.stiffness (G_a + G_b) / 2 s^(d-1), s the
@@ -45,8 +44,8 @@ namespace cubefsi {
 
 class BodyContact {
 public:
-    BodyContact(const std::vector<SolidConfig>& solids, const ContactConfig& contact, const BoundaryConfig& boundary,
-                const SimulationState& state);
+    BodyContact(const std::vector<SolidConfig>& solids, const ContactConfig& contact,
+                const BoundaryConfig& boundary, const SimulationState& state);
 
     // Gathers the boundary particles and evaluates gaps and forces.
     // solidFraction: phi at every particle (one component). Collective.
@@ -115,11 +114,11 @@ private:
     bool m_forcesOn;
     bool m_wallForcesOn; // contact.walls: particles
     int m_dim;
-    double m_range;                  // r, length
-    double m_reach;                  // search reach of the body gaps
-    double m_stiffness;              // contact.stiffness
-    std::vector<double> m_spacing;   // per body: mean particle spacing s_b
-    std::vector<double> m_shear;     // per body: G_b
+    double m_range;                      // r, length
+    double m_reach;                      // search reach of the body gaps
+    double m_stiffness;                  // contact.stiffness
+    std::vector<double> m_spacing;       // per body: mean particle spacing s_b
+    std::vector<double> m_shear;         // per body: G_b
     std::vector<double> m_wallStiffness; // per body: contact.stiffness G_b s_b^(d-1)
     std::array<bool, 3> m_periodic{};
     std::array<bool, kNumFaces> m_wall{};

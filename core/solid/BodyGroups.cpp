@@ -70,7 +70,8 @@ void BodyGroups::update(const ParticleContainer& particles, const Comm& comm) {
                 taken[static_cast<std::size_t>(m_groupOf[c])] = 1;
             }
         }
-        const auto group = static_cast<std::size_t>(std::find(taken.begin(), taken.end(), 0) - taken.begin());
+        const auto group =
+            static_cast<std::size_t>(std::find(taken.begin(), taken.end(), 0) - taken.begin());
         if (group == m_members.size()) {
             m_members.emplace_back();
         }
@@ -82,8 +83,8 @@ void BodyGroups::update(const ParticleContainer& particles, const Comm& comm) {
 bool BodyGroups::withinWidened(int body, const Vec3& x) const {
     const auto b = static_cast<std::size_t>(body);
     for (int a = 0; a < m_dim; ++a) {
-        if (intervalGap(x[a], x[a], m_lo[b][a], m_hi[b][a], m_length[a], m_periodic[static_cast<std::size_t>(a)]) >
-            m_reach) {
+        if (intervalGap(x[a], x[a], m_lo[b][a], m_hi[b][a], m_length[a],
+                        m_periodic[static_cast<std::size_t>(a)]) > m_reach) {
             return false;
         }
     }
@@ -109,9 +110,10 @@ int BodyGroups::depositingBody(int group, const Vec3& x, int hint) const {
     }
     const int body = bodyAt(group, x, hint);
     if (body < 0) {
-        throw InternalError("BodyGroups: a deposit of group " + std::to_string(group) + " at (" + std::to_string(x[0]) +
-                            ", " + std::to_string(x[1]) + ", " + std::to_string(x[2]) +
-                            ") lies outside its bodies' widened boxes (the reach is below a kernel's)");
+        throw InternalError(
+            "BodyGroups: a deposit of group " + std::to_string(group) + " at (" +
+            std::to_string(x[0]) + ", " + std::to_string(x[1]) + ", " + std::to_string(x[2]) +
+            ") lies outside its bodies' widened boxes (the reach is below a kernel's)");
     }
     return body;
 }

@@ -44,7 +44,9 @@ public:
     // groupOfBody()[b]: b's group (for BodySelection).
     std::span<const int> groupOfBody() const { return m_groupOf; }
     // The bodies of group g, in index order.
-    std::span<const int> members(int group) const { return m_members[static_cast<std::size_t>(group)]; }
+    std::span<const int> members(int group) const {
+        return m_members[static_cast<std::size_t>(group)];
+    }
     // The body of group g whose widened box holds x, or -1 (see above);
     // `hint` (a body, e.g. the last answer) is tried first.
     int bodyAt(int group, const Vec3& x, int hint = -1) const;

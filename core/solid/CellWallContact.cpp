@@ -13,8 +13,9 @@ double CellWallContact::pushFraction(double phi) {
     return s * s * (3.0 - 2.0 * s);
 }
 
-CellWallContact::CellWallContact(const std::vector<SolidConfig>& solids, const ContactConfig& contact,
-                                 const BoundaryConfig& boundary, const SimulationState& state)
+CellWallContact::CellWallContact(const std::vector<SolidConfig>& solids,
+                                 const ContactConfig& contact, const BoundaryConfig& boundary,
+                                 const SimulationState& state)
     : m_state(state), m_range(contact.range * state.grid().dx()) {
     const double h = state.grid().dx();
     for (const SolidConfig& s : solids) {

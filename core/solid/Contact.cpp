@@ -11,8 +11,9 @@ namespace cubefsi {
 Contact::Contact(const std::vector<SolidConfig>& solids, const ContactConfig& contact,
                  const BoundaryConfig& boundary, const SimulationState& state, const Comm& comm,
                  SolidWorkspace& work, BoundaryFill& fill)
-    : m_state(state), m_comm(comm), m_work(work), m_fill(fill), m_numBodies(static_cast<int>(solids.size())),
-      m_forcesOn(contact.enabled), m_cellWalls(contact.enabled && contact.walls == WallContact::Cells),
+    : m_state(state), m_comm(comm), m_work(work), m_fill(fill),
+      m_numBodies(static_cast<int>(solids.size())), m_forcesOn(contact.enabled),
+      m_cellWalls(contact.enabled && contact.walls == WallContact::Cells),
       m_bodies(solids, contact, boundary, state), m_cellWall(solids, contact, boundary, state),
       m_fraction("contact_fraction", work.layout, state.partition().numMyCubes(), 1),
       m_groupFraction("contact_group_fraction", work.layout,
@@ -54,8 +55,9 @@ std::vector<Vec3> Contact::cellWallForces() {
         const BodyGroups& groups = m_work.groups;
         for (int g = 0; g < groups.numGroups(); ++g) {
             const std::span<const int> members = groups.members(g);
-            if (std::none_of(members.begin(), members.end(),
-                             [&](int b) { return m_cellWall.reachesRows(groups.boxLo(b), groups.boxHi(b)); })) {
+            if (std::none_of(members.begin(), members.end(), [&](int b) {
+                    return m_cellWall.reachesRows(groups.boxLo(b), groups.boxHi(b));
+                })) {
                 continue;
             }
             depositFraction(BodySelection(groups.groupOfBody(), g), m_groupFraction);

@@ -25,8 +25,9 @@ namespace cubefsi {
 
 class Contact {
 public:
-    Contact(const std::vector<SolidConfig>& solids, const ContactConfig& contact, const BoundaryConfig& boundary,
-            const SimulationState& state, const Comm& comm, SolidWorkspace& work, BoundaryFill& fill);
+    Contact(const std::vector<SolidConfig>& solids, const ContactConfig& contact,
+            const BoundaryConfig& boundary, const SimulationState& state, const Comm& comm,
+            SolidWorkspace& work, BoundaryFill& fill);
 
     bool forcesOn() const { return m_forcesOn; }
     // Gaps and forces of the particles now (collective). `moves` names the

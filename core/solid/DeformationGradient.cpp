@@ -11,9 +11,10 @@
 
 namespace cubefsi {
 
-DeformationGradient::DeformationGradient(int bodies, EdgeDifferences edgeDifferences, SimulationState& state,
-                                         const CubeLayout& layout, HaloExchanger& halo,
-                                         BoundaryFill& boundary, const ParticleTransfer& transfer)
+DeformationGradient::DeformationGradient(int bodies, EdgeDifferences edgeDifferences,
+                                         SimulationState& state, const CubeLayout& layout,
+                                         HaloExchanger& halo, BoundaryFill& boundary,
+                                         const ParticleTransfer& transfer)
     : m_state(state), m_halo(halo), m_boundary(boundary), m_transfer(transfer),
       m_dim(state.dimension()), m_bodies(bodies),
       m_centralOnly(edgeDifferences == EdgeDifferences::Extend),
@@ -61,8 +62,8 @@ void DeformationGradient::depositBodies(BodySelection select, Field& weight, Fie
     m_halo.accumulate({&weight, &moments});
 }
 
-void DeformationGradient::keepHeaviestBody(const BodyGroups& groups, int group, const Field& groupWeight,
-                                           const Field& groupMoments) {
+void DeformationGradient::keepHeaviestBody(const BodyGroups& groups, int group,
+                                           const Field& groupWeight, const Field& groupMoments) {
     const CubeLayout& L = m_state.layout();
     const Real h = m_state.grid().dx();
     const int ncomp = m_moments.numComponents();
@@ -176,8 +177,7 @@ void DeformationGradient::differenceCells(Field& nextMask) {
         const ConstFieldView mask = m_mask.cview(cube.local);
         // One body: every valid cell holds its map (no owner field).
         const bool severalBodies = m_bodies > 1;
-        const ConstFieldView owner =
-            severalBodies ? m_owner.cview(cube.local) : ConstFieldView{};
+        const ConstFieldView owner = severalBodies ? m_owner.cview(cube.local) : ConstFieldView{};
         const FieldView next = nextMask.view(cube.local);
         ConstFieldView disp[3];
         ConstFieldView offset[3];
@@ -280,8 +280,8 @@ void DeformationGradient::extend(Field& scratch) {
                     bool nearKnown = false;
                     for (int dk = -kr; dk <= kr; ++dk) {
                         for (int dj = -1; dj <= 1; ++dj) {
-                            nearKnown = nearKnown ||
-                                        rowKnown[static_cast<std::size_t>((j + dj + 1) + rows * (k + dk + kr))] != 0;
+                            nearKnown = nearKnown || rowKnown[static_cast<std::size_t>(
+                                                         (j + dj + 1) + rows * (k + dk + kr))] != 0;
                         }
                     }
                     for (int i = 0; i < L.n; ++i) {

@@ -39,7 +39,6 @@
 #include "cube/HaloExchanger.hpp"
 #include "particles/Transfer.hpp"
 
-
 namespace cubefsi {
 
 class DeformationGradient {
@@ -73,7 +72,8 @@ public:
 
 private:
     void depositBodies(BodySelection select, Field& weight, Field& moments);
-    void keepHeaviestBody(const BodyGroups& groups, int group, const Field& groupWeight, const Field& groupMoments);
+    void keepHeaviestBody(const BodyGroups& groups, int group, const Field& groupWeight,
+                          const Field& groupMoments);
     void differenceCells(Field& nextMask);
     void extend(Field& scratch);
 

@@ -7,8 +7,9 @@
 
 namespace cubefsi {
 
-std::unique_ptr<Kinematics> makeKinematics(const SolidModelConfig& model, int bodies, SimulationState& state,
-                                           const Comm& comm, SolidWorkspace& work, BoundaryFill& boundary) {
+std::unique_ptr<Kinematics> makeKinematics(const SolidModelConfig& model, int bodies,
+                                           SimulationState& state, const Comm& comm,
+                                           SolidWorkspace& work, BoundaryFill& boundary) {
     switch (model.deformation) {
     case DeformationModel::ReferenceMap:
         return std::make_unique<ReferenceMapKinematics>(model, bodies, state, comm, work, boundary);

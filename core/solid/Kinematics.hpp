@@ -37,8 +37,8 @@ enum class KinematicsPlace {
 
 struct KinematicsStage {
     KinematicsPlace place;
-    std::string id;                  // stable, for timing.json and scripts
-    std::string label;               // for people
+    std::string id;    // stable, for timing.json and scripts
+    std::string label; // for people
     std::function<void(double dt)> run;
 };
 
@@ -62,7 +62,8 @@ public:
 };
 
 // The model of solid_model.deformation. It keeps references to its arguments.
-std::unique_ptr<Kinematics> makeKinematics(const SolidModelConfig& model, int bodies, SimulationState& state,
-                                           const Comm& comm, SolidWorkspace& work, BoundaryFill& boundary);
+std::unique_ptr<Kinematics> makeKinematics(const SolidModelConfig& model, int bodies,
+                                           SimulationState& state, const Comm& comm,
+                                           SolidWorkspace& work, BoundaryFill& boundary);
 
 } // namespace cubefsi

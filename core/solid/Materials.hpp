@@ -31,8 +31,10 @@ inline double elasticWaveSpeed(const MaterialConfig& material) {
 // particle quadrature; docs/method.md has the measured rates). The damping
 // removes them; it vanishes as O(h) and, relative to the elastic stress, is
 // alpha (omega h / c_s) for a motion of frequency omega.
-inline double dampedSolidViscosity(const MaterialConfig& material, double artificialViscosity, double h) {
-    return material.viscosity + artificialViscosity * material.density * elasticWaveSpeed(material) * h;
+inline double dampedSolidViscosity(const MaterialConfig& material, double artificialViscosity,
+                                   double h) {
+    return material.viscosity +
+           artificialViscosity * material.density * elasticWaveSpeed(material) * h;
 }
 
 // One body's material as the mixture uses it.
@@ -44,8 +46,8 @@ struct Material {
 };
 
 // The table of every body's material, in body order; h: the cell size.
-inline std::vector<Material> makeMaterials(const std::vector<SolidConfig>& solids, double artificialViscosity,
-                                           double h) {
+inline std::vector<Material> makeMaterials(const std::vector<SolidConfig>& solids,
+                                           double artificialViscosity, double h) {
     std::vector<Material> table;
     for (const SolidConfig& s : solids) {
         table.push_back(Material{s.material.density, s.material.shearModulus,
@@ -65,7 +67,8 @@ inline double maxWaveSpeed(const std::vector<Material>& materials) {
 
 // The neo-Hookean stress sigma = G (B - I) of particle p into its stress
 // work array (B = F F^T, symmetric).
-inline void storeNeoHookeanStress(ParticleSet& set, std::size_t p, double G, const Eigen::Matrix3d& B) {
+inline void storeNeoHookeanStress(ParticleSet& set, std::size_t p, double G,
+                                  const Eigen::Matrix3d& B) {
     set.sigma(SigmaXX)[p] = G * (B(0, 0) - 1.0);
     set.sigma(SigmaYY)[p] = G * (B(1, 1) - 1.0);
     set.sigma(SigmaZZ)[p] = G * (B(2, 2) - 1.0);

@@ -6,8 +6,9 @@
 
 namespace cubefsi {
 
-ParticleMotion::ParticleMotion(ParticleVelocity kind, SimulationState& state, const Comm& comm, HaloExchanger& halo,
-                               BoundaryFill& boundary, const ParticleTransfer& transfer)
+ParticleMotion::ParticleMotion(ParticleVelocity kind, SimulationState& state, const Comm& comm,
+                               HaloExchanger& halo, BoundaryFill& boundary,
+                               const ParticleTransfer& transfer)
     : m_kind(kind), m_state(state), m_halo(halo), m_boundary(boundary), m_transfer(transfer),
       m_migration(state.grid(), state.partition(), comm) {}
 
@@ -17,8 +18,8 @@ void ParticleMotion::sampleVelocity() {
         m_halo.exchange(m_state.faceVelocity);
         m_boundary.fillFaceVector(m_state.faceVelocity);
         if (m_kind == ParticleVelocity::SolidFace) { // phi's ghosts are valid (SolidToMesh)
-            m_transfer.interpolateFaceVelocitySolidWeighted(m_state.faceVelocity, m_state.volumeFraction, particles,
-                                                            m_velocity);
+            m_transfer.interpolateFaceVelocitySolidWeighted(
+                m_state.faceVelocity, m_state.volumeFraction, particles, m_velocity);
         } else {
             m_transfer.interpolateFaceVelocity(m_state.faceVelocity, particles, m_velocity);
         }
@@ -57,6 +58,8 @@ void ParticleMotion::move(double dt) {
     ++m_moves;
 }
 
-void ParticleMotion::migrate() { cubefsi::migrate(m_state.particles, m_migration); }
+void ParticleMotion::migrate() {
+    cubefsi::migrate(m_state.particles, m_migration);
+}
 
 } // namespace cubefsi

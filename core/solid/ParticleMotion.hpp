@@ -27,8 +27,8 @@ namespace cubefsi {
 class ParticleMotion {
 public:
     // halo: the state's halo plan (U_f's ghosts); transfer: the solid's.
-    ParticleMotion(ParticleVelocity kind, SimulationState& state, const Comm& comm, HaloExchanger& halo,
-                   BoundaryFill& boundary, const ParticleTransfer& transfer);
+    ParticleMotion(ParticleVelocity kind, SimulationState& state, const Comm& comm,
+                   HaloExchanger& halo, BoundaryFill& boundary, const ParticleTransfer& transfer);
 
     void sampleVelocity();
     void move(double dt);

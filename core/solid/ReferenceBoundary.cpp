@@ -4,7 +4,8 @@
 
 namespace cubefsi {
 
-ReferenceBoundary::ReferenceBoundary(const std::vector<SolidConfig>& solids, int dim, double reach) {
+ReferenceBoundary::ReferenceBoundary(const std::vector<SolidConfig>& solids, int dim,
+                                     double reach) {
     for (const SolidConfig& s : solids) {
         m_shapes.push_back(shapeFromConfig(s.shape));
     }

@@ -4,10 +4,12 @@
 
 namespace cubefsi {
 
-ReferenceMapKinematics::ReferenceMapKinematics(const SolidModelConfig& model, int bodies, SimulationState& state,
-                                               const Comm& comm, SolidWorkspace& work, BoundaryFill& boundary)
+ReferenceMapKinematics::ReferenceMapKinematics(const SolidModelConfig& model, int bodies,
+                                               SimulationState& state, const Comm& comm,
+                                               SolidWorkspace& work, BoundaryFill& boundary)
     : m_state(state), m_comm(comm), m_work(work),
-      m_deformation(bodies, model.edgeDifferences, state, work.layout, work.halo, boundary, work.transfer) {}
+      m_deformation(bodies, model.edgeDifferences, state, work.layout, work.halo, boundary,
+                    work.transfer) {}
 
 std::vector<KinematicsStage> ReferenceMapKinematics::stages() {
     return {
@@ -24,8 +26,9 @@ void ReferenceMapKinematics::particleStress(const std::vector<Material>& materia
     const int d = m_state.dimension();
     // F straight into the particles' work arrays (row-major d x d components).
     const long long unsupported = m_work.transfer.interpolateCellsMasked(
-        m_deformation.values(), m_deformation.mask(), particles,
-        [&](int l, int c) { return particles.set(l).defGrad(ParticleSet::defGradIndex(c / d, c % d)); });
+        m_deformation.values(), m_deformation.mask(), particles, [&](int l, int c) {
+            return particles.set(l).defGrad(ParticleSet::defGradIndex(c / d, c % d));
+        });
     m_unsupported = m_comm.sum(unsupported);
     for (int l = 0; l < particles.numSets(); ++l) {
         ParticleSet& set = particles.set(l);
@@ -51,7 +54,8 @@ void ReferenceMapKinematics::particleStress(const std::vector<Material>& materia
                     set.leftCauchyGreen(stressIndex(r, c))[p] = B(r, c);
                 }
             }
-            storeNeoHookeanStress(set, p, materials[static_cast<std::size_t>(body[p])].shearModulus, B);
+            storeNeoHookeanStress(set, p, materials[static_cast<std::size_t>(body[p])].shearModulus,
+                                  B);
         }
     }
 }

@@ -13,8 +13,8 @@ namespace cubefsi {
 
 class ReferenceMapKinematics final : public Kinematics {
 public:
-    ReferenceMapKinematics(const SolidModelConfig& model, int bodies, SimulationState& state, const Comm& comm,
-                           SolidWorkspace& work, BoundaryFill& boundary);
+    ReferenceMapKinematics(const SolidModelConfig& model, int bodies, SimulationState& state,
+                           const Comm& comm, SolidWorkspace& work, BoundaryFill& boundary);
 
     std::vector<KinematicsStage> stages() override;
     void particleStress(const std::vector<Material>& materials) override;

@@ -5,23 +5,28 @@
 
 namespace cubefsi {
 
-Solid::Solid(const SolidSections& sections, SimulationState& state, const Comm& comm, HaloExchanger& halo,
-             BoundaryFill& boundary)
+Solid::Solid(const SolidSections& sections, SimulationState& state, const Comm& comm,
+             HaloExchanger& halo, BoundaryFill& boundary)
     : m_state(state), m_comm(comm), m_solids(sections.solids),
-      m_materials(makeMaterials(sections.solids, sections.model.artificialViscosity, state.grid().dx())),
-      m_work(state, comm, static_cast<int>(sections.solids.size()), sections.model.volumeFractionKernel),
+      m_materials(
+          makeMaterials(sections.solids, sections.model.artificialViscosity, state.grid().dx())),
+      m_work(state, comm, static_cast<int>(sections.solids.size()),
+             sections.model.volumeFractionKernel),
       m_motion(sections.model.particleVelocity, state, comm, halo, boundary, m_work.transfer),
-      m_kinematics(makeKinematics(sections.model, static_cast<int>(sections.solids.size()), state, comm, m_work,
-                                  boundary)),
-      m_contact(sections.solids, sections.contact, sections.boundary, state, comm, m_work, boundary),
-      m_toMesh(sections.model, sections.fluid, sections.contact.enabled, state, halo, boundary, m_work, m_materials),
+      m_kinematics(makeKinematics(sections.model, static_cast<int>(sections.solids.size()), state,
+                                  comm, m_work, boundary)),
+      m_contact(sections.solids, sections.contact, sections.boundary, state, comm, m_work,
+                boundary),
+      m_toMesh(sections.model, sections.fluid, sections.contact.enabled, state, halo, boundary,
+               m_work, m_materials),
       m_roughness(sections.solids, state, m_work.layout, m_work.halo, boundary, m_work.transfer) {}
 
 void Solid::initialise() {
     seedSolids(m_solids, m_state.grid(), m_state.partition(), m_state.particles);
     if (m_state.particles.globalCount(m_comm) == 0) {
-        throw InputError("solids: no particle was seeded; every body lies outside the domain or is thinner "
-                         "than the particle spacing");
+        throw InputError(
+            "solids: no particle was seeded; every body lies outside the domain or is thinner "
+            "than the particle spacing");
     }
     update();
 }
@@ -37,21 +42,22 @@ std::vector<SolidStage> Solid::stages(SolidPhase phase) {
         }
     };
     if (phase == SolidPhase::BeforeFluid) {
-        list.push_back({"particle_velocity", "particle velocity (v^n at x^n)", [this](double) {
-                            m_motion.sampleVelocity();
-                        }});
+        list.push_back({"particle_velocity", "particle velocity (v^n at x^n)",
+                        [this](double) { m_motion.sampleVelocity(); }});
         addModel(KinematicsPlace::AfterParticleVelocity);
         return list;
     }
     addModel(KinematicsPlace::BeforeParticleMove);
-    list.push_back({"particle_move", "particle move (AB2)", [this](double dt) { m_motion.move(dt); }});
+    list.push_back(
+        {"particle_move", "particle move (AB2)", [this](double dt) { m_motion.move(dt); }});
     list.push_back({"migration", "particle migration", [this](double) { migrateParticles(); }});
     addModel(KinematicsPlace::AfterMigration);
     list.push_back({"particle_stress", "sigma on particles", [this](double) { particleStress(); }});
     if (m_contact.forcesOn()) {
         list.push_back({"contact", "contact gaps and forces", [this](double) { contact(); }});
     }
-    list.push_back({"solid_to_mesh", "stress and phi to the mesh", [this](double) { solidToMesh(); }});
+    list.push_back(
+        {"solid_to_mesh", "stress and phi to the mesh", [this](double) { solidToMesh(); }});
     return list;
 }
 
@@ -81,7 +87,9 @@ void Solid::update() {
     solidToMesh();
 }
 
-void Solid::solidToMesh() { m_toMesh.write(m_contact.forcePerVolume()); }
+void Solid::solidToMesh() {
+    m_toMesh.write(m_contact.forcePerVolume());
+}
 
 void Solid::imposeBodyVelocities(Field& velocity) {
     std::vector<std::array<double, 3>> velocities;

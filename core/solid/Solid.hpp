@@ -70,8 +70,8 @@ enum class SolidPhase { BeforeFluid, AfterFluid };
 class Solid {
 public:
     // halo and boundary: the state's.
-    Solid(const SolidSections& sections, SimulationState& state, const Comm& comm, HaloExchanger& halo,
-          BoundaryFill& boundary);
+    Solid(const SolidSections& sections, SimulationState& state, const Comm& comm,
+          HaloExchanger& halo, BoundaryFill& boundary);
 
     // Seeds every body (deterministic, rank-independent), then update().
     void initialise();

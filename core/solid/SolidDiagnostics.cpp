@@ -11,7 +11,8 @@
 
 namespace cubefsi {
 
-SolidDiagnostics diagnoseSolid(const SimulationState& state, const Comm& comm, const Contact& contact,
+SolidDiagnostics diagnoseSolid(const SimulationState& state, const Comm& comm,
+                               const Contact& contact,
                                const std::vector<std::vector<double>>& bodyClippedVolume) {
     SolidDiagnostics out;
     const ParticleContainer& particles = state.particles;
@@ -33,7 +34,8 @@ SolidDiagnostics diagnoseSolid(const SimulationState& state, const Comm& comm, c
             const double V = set.volume()[p];
             sums[b * kSums + 0].add(V);
             for (int a = 0; a < 3; ++a) {
-                sums[b * kSums + 1 + static_cast<std::size_t>(a)].add(V * (set.x(a)[p] - set.wrapShift(a)[p]));
+                sums[b * kSums + 1 + static_cast<std::size_t>(a)].add(
+                    V * (set.x(a)[p] - set.wrapShift(a)[p]));
                 sums[b * kSums + 4 + static_cast<std::size_t>(a)].add(V * set.vPrev(a)[p]);
             }
             ++bodyCounts[b];
@@ -67,15 +69,19 @@ SolidDiagnostics diagnoseSolid(const SimulationState& state, const Comm& comm, c
         d.particleVolume = global[b * kSums];
         d.particles = bodyCounts[b];
         if (d.particleVolume > 0.0) {
-            d.centroid = Vec3(global[b * kSums + 1], global[b * kSums + 2], global[b * kSums + 3]) / d.particleVolume;
-            d.meanVelocity = Vec3(global[b * kSums + 4], global[b * kSums + 5], global[b * kSums + 6]) / d.particleVolume;
+            d.centroid = Vec3(global[b * kSums + 1], global[b * kSums + 2], global[b * kSums + 3]) /
+                         d.particleVolume;
+            d.meanVelocity =
+                Vec3(global[b * kSums + 4], global[b * kSums + 5], global[b * kSums + 6]) /
+                d.particleVolume;
         }
         if (d.particles > 0) {
             d.detFMin = -bodyExtremes[b * 3 + 0];
             d.detFMax = bodyExtremes[b * 3 + 1];
             d.maxStress = bodyExtremes[b * 3 + 2];
         }
-        d.clippedMeshVolume = b < bodyClippedVolume.size() ? comm.sumReproducible(bodyClippedVolume[b]) : 0.0;
+        d.clippedMeshVolume =
+            b < bodyClippedVolume.size() ? comm.sumReproducible(bodyClippedVolume[b]) : 0.0;
         out.bodies.push_back(d);
     }
     // Mesh volumes.
@@ -113,10 +119,12 @@ SolidDiagnostics diagnoseSolid(const SimulationState& state, const Comm& comm, c
         out.detFMax = all.back();
         out.detFP01 = all[static_cast<std::size_t>(0.01 * static_cast<double>(all.size() - 1))];
         out.detFP99 = all[static_cast<std::size_t>(0.99 * static_cast<double>(all.size() - 1))];
-        out.detFOutside = std::count_if(all.begin(), all.end(), [](double v) { return v < 0.5 || v > 2.0; });
+        out.detFOutside =
+            std::count_if(all.begin(), all.end(), [](double v) { return v < 0.5 || v > 2.0; });
         // (det F)^2 - 1 increases with det F >= 0: its percentiles are those of det F.
         const auto detBMinus1 = [&](double q) {
-            const double detF = all[static_cast<std::size_t>(q * static_cast<double>(all.size() - 1))];
+            const double detF =
+                all[static_cast<std::size_t>(q * static_cast<double>(all.size() - 1))];
             return detF * detF - 1.0;
         };
         out.detBMinus1P01 = detBMinus1(0.01);

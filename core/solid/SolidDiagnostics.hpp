@@ -14,13 +14,13 @@
 namespace cubefsi {
 
 struct SolidBodyDiagnostics {
-    Vec3 centroid = Vec3::Zero();      // volume-weighted mean of x - wrapShift
-    Vec3 meanVelocity = Vec3::Zero();  // volume-weighted mean of vPrev
-    double particleVolume = 0.0;       // sum V_p
+    Vec3 centroid = Vec3::Zero();     // volume-weighted mean of x - wrapShift
+    Vec3 meanVelocity = Vec3::Zero(); // volume-weighted mean of vPrev
+    double particleVolume = 0.0;      // sum V_p
     long long particles = 0;
-    double clippedMeshVolume = 0.0;    // sum min(phi_body, 1) V_cell of the last update
+    double clippedMeshVolume = 0.0;      // sum min(phi_body, 1) V_cell of the last update
     double detFMin = 0.0, detFMax = 0.0; // over the body's particles
-    double maxStress = 0.0;            // max |sigma_p| (Frobenius) over them
+    double maxStress = 0.0;              // max |sigma_p| (Frobenius) over them
     // Smallest surface gap to a wall and to another body (BodyContact;
     // infinity when none is within reach), and the contact force on it.
     double wallGap = BodyContact::kNone, bodyGap = BodyContact::kNone;
@@ -43,7 +43,8 @@ struct SolidDiagnostics {
 
 // The diagnostics of the state now; contact must be current for the
 // particles, bodyClippedVolume is SolidToMesh::bodyClippedVolume().
-SolidDiagnostics diagnoseSolid(const SimulationState& state, const Comm& comm, const Contact& contact,
+SolidDiagnostics diagnoseSolid(const SimulationState& state, const Comm& comm,
+                               const Contact& contact,
                                const std::vector<std::vector<double>>& bodyClippedVolume);
 
 } // namespace cubefsi

@@ -27,26 +27,30 @@ int cubesFor(StressTransfer user, StressTransfer used, const SimulationState& st
 } // namespace
 
 SolidToMesh::SolidToMesh(const SolidModelConfig& model, const FluidConfig& fluid, bool contact,
-                         SimulationState& state, HaloExchanger& halo, BoundaryFill& boundary, SolidWorkspace& work,
-                         const std::vector<Material>& materials)
-    : m_stressTransfer(model.stressTransfer), m_fluidDensity(fluid.density), m_fluidViscosity(fluid.viscosity),
-      m_contact(contact), m_state(state), m_halo(halo), m_boundary(boundary), m_work(work), m_materials(materials),
-      m_dim(state.dimension()),
+                         SimulationState& state, HaloExchanger& halo, BoundaryFill& boundary,
+                         SolidWorkspace& work, const std::vector<Material>& materials)
+    : m_stressTransfer(model.stressTransfer), m_fluidDensity(fluid.density),
+      m_fluidViscosity(fluid.viscosity), m_contact(contact), m_state(state), m_halo(halo),
+      m_boundary(boundary), m_work(work), m_materials(materials), m_dim(state.dimension()),
       // Only the face transfer needs these (4 components in 3D).
-      m_faceWeight("face_weight", work.layout, cubesFor(StressTransfer::Faces, model.stressTransfer, state), 1),
-      m_faceValues("face_values", work.layout, cubesFor(StressTransfer::Faces, model.stressTransfer, state),
-                   state.dimension()),
+      m_faceWeight("face_weight", work.layout,
+                   cubesFor(StressTransfer::Faces, model.stressTransfer, state), 1),
+      m_faceValues("face_values", work.layout,
+                   cubesFor(StressTransfer::Faces, model.stressTransfer, state), state.dimension()),
       // Only the cell transfer needs it (6 components in 3D).
-      m_cellStress("cell_stress", work.layout, cubesFor(StressTransfer::Cells, model.stressTransfer, state),
+      m_cellStress("cell_stress", work.layout,
+                   cubesFor(StressTransfer::Cells, model.stressTransfer, state),
                    state.dimension() * (state.dimension() + 1) / 2) {
     if (contact) {
-        m_state.bodyForce = Field("body_force", state.layout(), state.partition().numMyCubes(), state.dimension());
+        m_state.bodyForce =
+            Field("body_force", state.layout(), state.partition().numMyCubes(), state.dimension());
     }
 }
 
 void SolidToMesh::write(const std::vector<Vec3>& contactPerVolume) {
     if (m_stressTransfer == StressTransfer::Cells) {
-        cellStressToFaces(); // sigma_c = (sum w sigma / sum w) min(phi_c, 1); faces: mean of two cells
+        cellStressToFaces(); // sigma_c = (sum w sigma / sum w) min(phi_c, 1); faces: mean of two
+                             // cells
     } else {
         faceStress(); // sigma_f = (sum w sigma / sum w) min(phi_f, 1)
     }
@@ -64,7 +68,8 @@ void SolidToMesh::faceStress() {
             columns.addStress(stressIndex(a, m));
         }
         m_work.transfer.depositToFaces(a, particles, columns, m_faceWeight, m_faceValues);
-        m_work.transfer.completeDeposit(m_work.halo, DepositFields{&m_faceWeight, &m_faceValues, a});
+        m_work.transfer.completeDeposit(m_work.halo,
+                                        DepositFields{&m_faceWeight, &m_faceValues, a});
         const Axis e(a);
         forEachOwnedCube(m_state.grid(), m_state.partition(), [&](const OwnedCube& cube) {
             const bool lowWall = cube.isBoundaryFace(2 * a);
@@ -79,8 +84,8 @@ void SolidToMesh::faceStress() {
                     const int along = e.di * i + e.dj * j + e.dk * k;
                     // A wall face has half a control volume in the domain.
                     const bool wallFace = (along == 0 && lowWall) || (along == L.n && highWall);
-                    out(i, j, k) =
-                        normalisedInSolid(q(i, j, k), w(i, j, k), wallFace ? 0.5 * fullCell : fullCell);
+                    out(i, j, k) = normalisedInSolid(q(i, j, k), w(i, j, k),
+                                                     wallFace ? 0.5 * fullCell : fullCell);
                 });
             }
         });
@@ -105,12 +110,15 @@ void SolidToMesh::cellStressToFaces() {
         }
     }
     m_work.transfer.depositToCells(particles, columns, weight, m_cellStress);
-    m_work.transfer.completeDeposit(m_work.halo, DepositFields{&weight, &m_cellStress, kCellCentred});
+    m_work.transfer.completeDeposit(m_work.halo,
+                                    DepositFields{&weight, &m_cellStress, kCellCentred});
     forEachOwnedCube(m_state.grid(), m_state.partition(), [&](const OwnedCube& cube) {
         const ConstFieldView w = weight.cview(cube.local);
         for (int c = 0; c < unique; ++c) {
             const FieldView q = m_cellStress.view(cube.local, c);
-            forEachCell(L, [&](int i, int j, int k) { q(i, j, k) = normalisedInSolid(q(i, j, k), w(i, j, k), fullCell); });
+            forEachCell(L, [&](int i, int j, int k) {
+                q(i, j, k) = normalisedInSolid(q(i, j, k), w(i, j, k), fullCell);
+            });
         }
     });
     // Beyond a wall the stress mirrors evenly: a wall face carries the stress
@@ -157,7 +165,8 @@ void SolidToMesh::volumeFractionAndMixture(const std::vector<Vec3>& contactPerVo
     Field& weight = m_work.cellScratch;
     for (int g = 0; g < numGroups; ++g) {
         m_work.depositVolume(m_state.particles,
-                             severalBodies ? BodySelection(groups.groupOfBody(), g) : BodySelection(kAllBodies),
+                             severalBodies ? BodySelection(groups.groupOfBody(), g)
+                                           : BodySelection(kAllBodies),
                              weight);
         forEachOwnedCube(m_state.grid(), m_state.partition(), [&](const OwnedCube& cube) {
             const ConstFieldView w = weight.cview(cube.local);
@@ -174,7 +183,8 @@ void SolidToMesh::volumeFractionAndMixture(const std::vector<Vec3>& contactPerVo
                     return;
                 }
                 if (severalBodies) {
-                    body = groups.depositingBody(g, cube.lo + Vec3(i + 0.5, j + 0.5, k + 0.5) * h, body);
+                    body = groups.depositingBody(g, cube.lo + Vec3(i + 0.5, j + 0.5, k + 0.5) * h,
+                                                 body);
                 }
                 const auto b = static_cast<std::size_t>(body);
                 const Material& mat = m_materials[b];
@@ -182,7 +192,8 @@ void SolidToMesh::volumeFractionAndMixture(const std::vector<Vec3>& contactPerVo
                 phi(i, j, k) += phiB;
                 rho(i, j, k) += phiB * mat.density;
                 mu(i, j, k) += phiB * mat.viscosity;
-                m_bodyClippedVolume[b][static_cast<std::size_t>(cube.local)] += std::min(phiB, 1.0) * fullCell;
+                m_bodyClippedVolume[b][static_cast<std::size_t>(cube.local)] +=
+                    std::min(phiB, 1.0) * fullCell;
                 // The body's contact force with the shape of its excess
                 // weight (rho - rho_f = phi_b (rho_b - rho_f)): a body held
                 // up by it is in hydrostatic balance cell by cell.
@@ -214,7 +225,8 @@ void SolidToMesh::volumeFractionAndMixture(const std::vector<Vec3>& contactPerVo
     }
 }
 
-void SolidToMesh::imposeBodyVelocities(const std::vector<std::array<double, 3>>& bodyVelocity, Field& velocity) {
+void SolidToMesh::imposeBodyVelocities(const std::vector<std::array<double, 3>>& bodyVelocity,
+                                       Field& velocity) {
     const CubeLayout& L = m_state.layout();
     const Real fullCell = std::pow(m_state.grid().dx(), m_dim);
     const double rhoF = m_fluidDensity;

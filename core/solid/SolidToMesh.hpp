@@ -35,9 +35,9 @@ namespace cubefsi {
 class SolidToMesh {
 public:
     // halo: the state's halo plan; materials: the bodies' table (kept by reference).
-    SolidToMesh(const SolidModelConfig& model, const FluidConfig& fluid, bool contact, SimulationState& state,
-                HaloExchanger& halo, BoundaryFill& boundary, SolidWorkspace& work,
-                const std::vector<Material>& materials);
+    SolidToMesh(const SolidModelConfig& model, const FluidConfig& fluid, bool contact,
+                SimulationState& state, HaloExchanger& halo, BoundaryFill& boundary,
+                SolidWorkspace& work, const std::vector<Material>& materials);
 
     // The particles' stress to the faces, then phi, rho, mu and (contact on)
     // the body force from each body's contact force per unit volume (one
@@ -47,10 +47,13 @@ public:
     // in the cells they cover: u becomes the mixture's mass-averaged velocity
     // ((1 - phi) rho_f u + sum_b phi_b rho_b u_b) / rho, with phi clipped at
     // 1 as in rho. Interior cells only; after write().
-    void imposeBodyVelocities(const std::vector<std::array<double, 3>>& bodyVelocity, Field& velocity);
+    void imposeBodyVelocities(const std::vector<std::array<double, 3>>& bodyVelocity,
+                              Field& velocity);
 
     // Per body, per local cube: sum min(phi_b, 1) V_cell of the last write().
-    const std::vector<std::vector<double>>& bodyClippedVolume() const { return m_bodyClippedVolume; }
+    const std::vector<std::vector<double>>& bodyClippedVolume() const {
+        return m_bodyClippedVolume;
+    }
 
 private:
     void faceStress();

@@ -18,13 +18,17 @@ namespace cubefsi {
 
 struct SolidWorkspace {
     // phiKernel: solid_model.volume_fraction_kernel.
-    SolidWorkspace(const SimulationState& state, const Comm& comm, int bodies, VolumeFractionKernel phiKernel)
+    SolidWorkspace(const SimulationState& state, const Comm& comm, int bodies,
+                   VolumeFractionKernel phiKernel)
         : transfer(state.grid(), state.partition()),
-          volumeKernel(phiKernel == VolumeFractionKernel::Quadratic ? CellKernel::QuadraticBSpline : CellKernel::Tent), layout{state.dimension(), state.layout().n, 1},
+          volumeKernel(phiKernel == VolumeFractionKernel::Quadratic ? CellKernel::QuadraticBSpline
+                                                                    : CellKernel::Tent),
+          layout{state.dimension(), state.layout().n, 1},
           halo(state.grid(), state.partition(), comm, layout, 1),
           // Two cells: beyond the quadratic B-spline's 1.5 (BodyGroups' contract).
           groups(state.grid(), bodies, 2.0 * state.grid().dx()),
-          cellScratch("cell_scratch", layout, state.partition().numMyCubes(), 1), m_bodies(bodies) {}
+          cellScratch("cell_scratch", layout, state.partition().numMyCubes(), 1), m_bodies(bodies) {
+    }
 
     // The deposit groups as of the particles now (collective; several bodies
     // only: one body needs no groups). Run after every migration.

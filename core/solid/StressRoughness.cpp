@@ -7,9 +7,12 @@
 
 namespace cubefsi {
 
-StressRoughness::StressRoughness(const std::vector<SolidConfig>& solids, const SimulationState& state, const CubeLayout& layout,
-                                 HaloExchanger& halo, BoundaryFill& boundary, ParticleTransfer& transfer)
-    : m_state(state), m_halo(halo), m_boundary(boundary), m_transfer(transfer), m_dim(state.dimension()),
+StressRoughness::StressRoughness(const std::vector<SolidConfig>& solids,
+                                 const SimulationState& state, const CubeLayout& layout,
+                                 HaloExchanger& halo, BoundaryFill& boundary,
+                                 ParticleTransfer& transfer)
+    : m_state(state), m_halo(halo), m_boundary(boundary), m_transfer(transfer),
+      m_dim(state.dimension()),
       m_boundaryParticles(solids, state.dimension(), 2.0 * state.grid().dx()),
       m_weight("roughness_weight", layout, state.partition().numMyCubes(), 1),
       m_mean("roughness_mean", layout, state.partition().numMyCubes(),
@@ -58,7 +61,8 @@ StressQuality StressRoughness::measure(const Comm& comm) {
             for (int c = 0; c < numComponents; ++c) {
                 const int component = m_components[static_cast<std::size_t>(c)];
                 const double difference = set.sigma(component)[p] - m_smooth.values(l, c)[p];
-                squared += (component < 3 ? 1.0 : 2.0) * difference * difference; // off-diagonals twice
+                squared +=
+                    (component < 3 ? 1.0 : 2.0) * difference * difference; // off-diagonals twice
             }
             const int group = m_boundaryParticles.near(set, p) ? 0 : 1;
             sums[static_cast<std::size_t>(group)].add(squared);
@@ -69,7 +73,9 @@ StressQuality StressRoughness::measure(const Comm& comm) {
     StressQuality out;
     out.interfaceParticles = comm.sum(counts[0]);
     out.interiorParticles = comm.sum(counts[1]);
-    const auto rms = [](double sum, long long n) { return n > 0 ? std::sqrt(sum / static_cast<double>(n)) : 0.0; };
+    const auto rms = [](double sum, long long n) {
+        return n > 0 ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
+    };
     out.interfaceRoughness = rms(totals[0], out.interfaceParticles);
     out.interiorRoughness = rms(totals[1], out.interiorParticles);
     return out;

@@ -41,8 +41,9 @@ struct StressQuality {
 class StressRoughness {
 public:
     // layout and halo: the solid model's one-ghost work layout and its halo.
-    StressRoughness(const std::vector<SolidConfig>& solids, const SimulationState& state, const CubeLayout& layout,
-                    HaloExchanger& halo, BoundaryFill& boundary, ParticleTransfer& transfer);
+    StressRoughness(const std::vector<SolidConfig>& solids, const SimulationState& state,
+                    const CubeLayout& layout, HaloExchanger& halo, BoundaryFill& boundary,
+                    ParticleTransfer& transfer);
 
     // From the particles' current sigma (collective).
     StressQuality measure(const Comm& comm);
@@ -54,7 +55,7 @@ private:
     ParticleTransfer& m_transfer;
     int m_dim;
     ReferenceBoundary m_boundaryParticles; // within 2h of the reference boundary
-    std::vector<int> m_components;    // the stress components compared (StressComponent)
+    std::vector<int> m_components;         // the stress components compared (StressComponent)
     Field m_weight, m_mean, m_mask;
     ParticleValues m_smooth;
 };

@@ -38,14 +38,16 @@ void VelocityGradientKinematics::particleStress(const std::vector<Material>& mat
             // positive definite while the motion is); zero otherwise, so
             // det F = 0 in the diagnostics flags the particle.
             const Eigen::LLT<Eigen::Matrix3d> factor(B);
-            const Eigen::Matrix3d F =
-                factor.info() == Eigen::Success ? Eigen::Matrix3d(factor.matrixL()) : Eigen::Matrix3d::Zero();
+            const Eigen::Matrix3d F = factor.info() == Eigen::Success
+                                          ? Eigen::Matrix3d(factor.matrixL())
+                                          : Eigen::Matrix3d::Zero();
             for (int r = 0; r < 3; ++r) {
                 for (int c = 0; c < 3; ++c) {
                     set.defGrad(ParticleSet::defGradIndex(r, c))[p] = F(r, c);
                 }
             }
-            storeNeoHookeanStress(set, p, materials[static_cast<std::size_t>(body[p])].shearModulus, B);
+            storeNeoHookeanStress(set, p, materials[static_cast<std::size_t>(body[p])].shearModulus,
+                                  B);
         }
     }
 }

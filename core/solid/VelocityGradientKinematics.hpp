@@ -14,7 +14,8 @@ namespace cubefsi {
 
 class VelocityGradientKinematics final : public Kinematics {
 public:
-    VelocityGradientKinematics(SimulationState& state, SolidWorkspace& work, BoundaryFill& boundary);
+    VelocityGradientKinematics(SimulationState& state, SolidWorkspace& work,
+                               BoundaryFill& boundary);
 
     std::vector<KinematicsStage> stages() override;
     void particleStress(const std::vector<Material>& materials) override;

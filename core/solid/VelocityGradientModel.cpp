@@ -6,9 +6,11 @@
 
 namespace cubefsi {
 
-VelocityGradientModel::VelocityGradientModel(SimulationState& state, const CubeLayout& layout, HaloExchanger& halo,
-                                             BoundaryFill& boundary, const ParticleTransfer& transfer)
-    : m_state(state), m_halo(halo), m_boundary(boundary), m_transfer(transfer), m_dim(state.dimension()),
+VelocityGradientModel::VelocityGradientModel(SimulationState& state, const CubeLayout& layout,
+                                             HaloExchanger& halo, BoundaryFill& boundary,
+                                             const ParticleTransfer& transfer)
+    : m_state(state), m_halo(halo), m_boundary(boundary), m_transfer(transfer),
+      m_dim(state.dimension()),
       m_cellGradient("velocity_gradient", layout, state.partition().numMyCubes(),
                      state.dimension() * state.dimension()) {}
 
@@ -31,7 +33,8 @@ void VelocityGradientModel::sampleGradient() {
                 } else {
                     forEachCell(L, [&](int i, int j, int k) {
                         out(i, j, k) =
-                            0.5 * invH * (u(i + e.di, j + e.dj, k + e.dk) - u(i - e.di, j - e.dj, k - e.dk));
+                            0.5 * invH *
+                            (u(i + e.di, j + e.dj, k + e.dk) - u(i - e.di, j - e.dj, k - e.dk));
                     });
                 }
             }

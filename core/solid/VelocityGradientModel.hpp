@@ -52,7 +52,8 @@ private:
     BoundaryFill& m_boundary;
     const ParticleTransfer& m_transfer;
     int m_dim;
-    Field m_cellGradient; // L at the cells of the last sample, row-major dim x dim (L_ab = d u_a / d x_b)
+    Field m_cellGradient; // L at the cells of the last sample, row-major dim x dim (L_ab = d u_a /
+                          // d x_b)
     ParticleValues m_particleGradient; // dim x dim per particle, row-major
 };
 

@@ -17,7 +17,9 @@ std::uint64_t splitmix(std::uint64_t& state) {
 }
 
 // Uniform in [0, 1), 53 bits.
-double uniform(std::uint64_t& state) { return static_cast<double>(splitmix(state) >> 11) * 0x1.0p-53; }
+double uniform(std::uint64_t& state) {
+    return static_cast<double>(splitmix(state) >> 11) * 0x1.0p-53;
+}
 
 std::string text(double v) {
     std::ostringstream s;
@@ -54,7 +56,8 @@ std::vector<Vec3> packCentres(const PackRequest& q) {
             fit *= per[a];
         }
         if (fit < q.count) {
-            throw InputError(std::to_string(q.count) + " bodies do not fit on a lattice in the region (at most " +
+            throw InputError(std::to_string(q.count) +
+                             " bodies do not fit on a lattice in the region (at most " +
                              std::to_string(fit) + " with radius " + text(q.radius) + " and gap " +
                              text(q.minGap) + ")");
         }
@@ -109,10 +112,11 @@ std::vector<Vec3> packCentres(const PackRequest& q) {
         }
     }
     if (static_cast<int>(centres.size()) < q.count) {
-        throw InputError("random packing placed only " + std::to_string(centres.size()) + " of " +
-                         std::to_string(q.count) + " bodies in " + std::to_string(attempts) +
-                         " attempts (the volume fraction is too high for random sequential addition; use "
-                         "arrangement: lattice or fewer bodies)");
+        throw InputError(
+            "random packing placed only " + std::to_string(centres.size()) + " of " +
+            std::to_string(q.count) + " bodies in " + std::to_string(attempts) +
+            " attempts (the volume fraction is too high for random sequential addition; use "
+            "arrangement: lattice or fewer bodies)");
     }
     return centres;
 }

@@ -15,8 +15,8 @@
 namespace cubefsi {
 
 enum class PackArrangement { Lattice, Random };
-inline constexpr EnumName<PackArrangement> kPackArrangementNames[] = {{PackArrangement::Lattice, "lattice"},
-                                                                       {PackArrangement::Random, "random"}};
+inline constexpr EnumName<PackArrangement> kPackArrangementNames[] = {
+    {PackArrangement::Lattice, "lattice"}, {PackArrangement::Random, "random"}};
 
 struct PackRequest {
     PackArrangement arrangement = PackArrangement::Lattice;

@@ -17,14 +17,15 @@ namespace cubefsi {
 struct FaceConfig {
     FaceType type = FaceType::Wall;
     std::array<double, 3> velocity{0.0, 0.0, 0.0}; // wall (tangential) / inflow velocity
-    bool exactProfile = false; // wall/inflow: velocity from the exact solution of `initial` at time t
-    double oscillation = 0.0;  // wall/inflow: omega > 0 makes the velocity velocity * sin(omega t)
+    bool exactProfile =
+        false; // wall/inflow: velocity from the exact solution of `initial` at time t
+    double oscillation = 0.0; // wall/inflow: omega > 0 makes the velocity velocity * sin(omega t)
     bool operator==(const FaceConfig&) const = default;
 };
 
 struct DomainConfig {
-    int dimension = 3;                          // 2 or 3
-    std::array<double, 3> lo{0.0, 0.0, 0.0};    // in 2D the z entry is ignored (may be omitted)
+    int dimension = 3;                       // 2 or 3
+    std::array<double, 3> lo{0.0, 0.0, 0.0}; // in 2D the z entry is ignored (may be omitted)
     std::array<double, 3> hi{1.0, 1.0, 1.0};
     bool operator==(const DomainConfig&) const = default;
 };
@@ -43,7 +44,8 @@ struct MeshConfig {
 // gives the bound that part keeps: none where mu is uniform).
 enum class ViscousIntegration { Explicit, CrankNicolson };
 inline constexpr EnumName<ViscousIntegration> kViscousIntegrationNames[] = {
-    {ViscousIntegration::Explicit, "explicit"}, {ViscousIntegration::CrankNicolson, "crank_nicolson"}};
+    {ViscousIntegration::Explicit, "explicit"},
+    {ViscousIntegration::CrankNicolson, "crank_nicolson"}};
 
 struct FluidConfig {
     double density = 1.0;                         // > 0
@@ -68,19 +70,22 @@ struct BoundaryConfig {
 };
 
 enum class ShapeKind { Circle, Sphere, Rectangle, Box, Slab, Union, Difference };
-inline constexpr EnumName<ShapeKind> kShapeKindNames[] = {
-    {ShapeKind::Circle, "circle"}, {ShapeKind::Sphere, "sphere"}, {ShapeKind::Rectangle, "rectangle"},
-    {ShapeKind::Box, "box"},       {ShapeKind::Slab, "slab"},     {ShapeKind::Union, "union"},
-    {ShapeKind::Difference, "difference"}};
+inline constexpr EnumName<ShapeKind> kShapeKindNames[] = {{ShapeKind::Circle, "circle"},
+                                                          {ShapeKind::Sphere, "sphere"},
+                                                          {ShapeKind::Rectangle, "rectangle"},
+                                                          {ShapeKind::Box, "box"},
+                                                          {ShapeKind::Slab, "slab"},
+                                                          {ShapeKind::Union, "union"},
+                                                          {ShapeKind::Difference, "difference"}};
 struct ShapeConfig {
     ShapeKind kind = ShapeKind::Circle;
     std::array<double, 3> center{0.0, 0.0, 0.0}; // circle / sphere
-    double radius = 0.0;                          // circle / sphere, > 0
-    std::array<double, 3> lo{0.0, 0.0, 0.0};      // rectangle / box
+    double radius = 0.0;                         // circle / sphere, > 0
+    std::array<double, 3> lo{0.0, 0.0, 0.0};     // rectangle / box
     std::array<double, 3> hi{0.0, 0.0, 0.0};
-    int axis = 1;                                 // slab: normal axis (0 x, 1 y, 2 z)
-    double from = 0.0, to = 0.0;                  // slab: extent along axis (from < to)
-    std::vector<ShapeConfig> parts;               // union / difference (first minus the rest)
+    int axis = 1;                   // slab: normal axis (0 x, 1 y, 2 z)
+    double from = 0.0, to = 0.0;    // slab: extent along axis (from < to)
+    std::vector<ShapeConfig> parts; // union / difference (first minus the rest)
     bool operator==(const ShapeConfig&) const = default;
 };
 
@@ -98,20 +103,22 @@ struct MaterialConfig {
 // a surface particle moves with the solid side of its stencil.
 enum class ParticleVelocity { Face, Cell, SolidFace };
 inline constexpr EnumName<ParticleVelocity> kParticleVelocityNames[] = {
-    {ParticleVelocity::Face, "face"}, {ParticleVelocity::Cell, "cell"}, {ParticleVelocity::SolidFace, "solid_face"}};
+    {ParticleVelocity::Face, "face"},
+    {ParticleVelocity::Cell, "cell"},
+    {ParticleVelocity::SolidFace, "solid_face"}};
 
 // Where F cannot be differenced centrally at a body's edge (key
 // solid_model.edge_differences): `one_sided` differences there, `extend`
 // leaves those cells to the extension from the interior.
 enum class EdgeDifferences { OneSided, Extend };
-inline constexpr EnumName<EdgeDifferences> kEdgeDifferencesNames[] = {{EdgeDifferences::OneSided, "one_sided"},
-                                                                       {EdgeDifferences::Extend, "extend"}};
+inline constexpr EnumName<EdgeDifferences> kEdgeDifferencesNames[] = {
+    {EdgeDifferences::OneSided, "one_sided"}, {EdgeDifferences::Extend, "extend"}};
 
 // Where a body's wall contact is evaluated (key contact.walls): at its
 // particles, or at the cell rows along the wall from its volume fraction.
 enum class WallContact { Particles, Cells };
 inline constexpr EnumName<WallContact> kWallContactNames[] = {{WallContact::Particles, "particles"},
-                                                               {WallContact::Cells, "cells"}};
+                                                              {WallContact::Cells, "cells"}};
 
 // Kernel of the volume-fraction deposit (key solid_model.volume_fraction_kernel):
 // the quadratic B-spline (default) or the tent of the other transfers.
@@ -127,8 +134,8 @@ inline constexpr EnumName<VolumeFractionKernel> kVolumeFractionKernelNames[] = {
 // `cells` conserves the discrete energy far better (S4) and gives S1 its
 // order and S3 a run with the default damping (docs/method.md, "The solid").
 enum class StressTransfer { Cells, Faces };
-inline constexpr EnumName<StressTransfer> kStressTransferNames[] = {{StressTransfer::Cells, "cells"},
-                                                                     {StressTransfer::Faces, "faces"}};
+inline constexpr EnumName<StressTransfer> kStressTransferNames[] = {
+    {StressTransfer::Cells, "cells"}, {StressTransfer::Faces, "faces"}};
 
 // What the particles' stress is computed from (key solid_model.deformation):
 // `reference_map` (default, the method of docs/method.md) differentiates the
@@ -138,10 +145,11 @@ inline constexpr EnumName<StressTransfer> kStressTransferNames[] = {{StressTrans
 // dB/dt = L B + B L^T with L = grad u interpolated from the mesh.
 enum class DeformationModel { ReferenceMap, VelocityGradient };
 inline constexpr EnumName<DeformationModel> kDeformationModelNames[] = {
-    {DeformationModel::ReferenceMap, "reference_map"}, {DeformationModel::VelocityGradient, "velocity_gradient"}};
+    {DeformationModel::ReferenceMap, "reference_map"},
+    {DeformationModel::VelocityGradient, "velocity_gradient"}};
 
 struct SolidConfig {
-    std::string name;                             // default "solid<index>"
+    std::string name; // default "solid<index>"
     ShapeConfig shape;
     MaterialConfig material;
     std::array<int, 3> particlesPerCell{2, 2, 2}; // per direction; a scalar sets all
@@ -167,13 +175,13 @@ struct InitialConfig {
 // Not named in YAML (no table): the mode is which of time.dt and time.cfl is given.
 enum class TimeStepMode { Fixed, Cfl };
 struct TimeConfig {
-    double end = 0.0;            // t_end > 0, required
+    double end = 0.0; // t_end > 0, required
     TimeStepMode mode = TimeStepMode::Fixed;
-    double dt = 0.0;             // fixed mode (key dt)
-    double cfl = 0.5;            // cfl mode (key cfl), in (0, 1]
-    double maxDt = 0.0;          // cfl mode upper bound, 0 = none
-    long long maxSteps = 0;      // 0 = no limit
-    double walltimeLimit = 0.0;  // seconds, 0 = none
+    double dt = 0.0;            // fixed mode (key dt)
+    double cfl = 0.5;           // cfl mode (key cfl), in (0, 1]
+    double maxDt = 0.0;         // cfl mode upper bound, 0 = none
+    long long maxSteps = 0;     // 0 = no limit
+    double walltimeLimit = 0.0; // seconds, 0 = none
     bool operator==(const TimeConfig&) const = default;
 };
 
@@ -184,14 +192,14 @@ inline constexpr EnumName<PoissonSolverKind> kPoissonSolverKindNames[] = {
     {PoissonSolverKind::MgCg, "mgcg"}};
 struct PoissonConfig {
     PoissonSolverKind solver = PoissonSolverKind::Multigrid;
-    double tolerance = 1e-8;   // relative residual, in (0, 1)
-    int maxIterations = 200;   // > 0
-    double sorOmega = 0.0;     // 0 = automatic; else in (0, 2)
+    double tolerance = 1e-8; // relative residual, in (0, 1)
+    int maxIterations = 200; // > 0
+    double sorOmega = 0.0;   // 0 = automatic; else in (0, 2)
     // Red-black sweeps before and after each coarse correction of the
     // multigrid V-cycle (`multigrid` and `mgcg`), and their relaxation factor
     // (the defaults keep the V-cycle count flat as the mesh is refined:
     // docs/method.md, multigrid smoother).
-    int multigridSweeps = 3;    // >= 1
+    int multigridSweeps = 3;      // >= 1
     double multigridOmega = 1.15; // in (0, 2)
     bool operator==(const PoissonConfig&) const = default;
 };
@@ -214,7 +222,7 @@ struct CheckpointConfig {
 };
 
 struct MonitorsConfig {
-    long long everySteps = 1;  // >= 1
+    long long everySteps = 1;     // >= 1
     long long progressEvery = 10; // progress line every k steps, >= 1
     // The solid stress roughness columns (stress_roughness): a deposit and an
     // interpolation per row, so off unless asked for.
@@ -251,10 +259,11 @@ struct SolidModelConfig {
     // Numerical Kelvin-Voigt damping of the solids (artificial_viscosity):
     // each body's viscosity gains alpha rho_s c_s h (c_s = sqrt(G / rho_s)), O(h).
     double artificialViscosity = 0.1;
-    VolumeFractionKernel volumeFractionKernel = VolumeFractionKernel::Quadratic; // volume_fraction_kernel
-    StressTransfer stressTransfer = StressTransfer::Cells;                       // stress_transfer
-    DeformationModel deformation = DeformationModel::ReferenceMap;               // deformation
-    EdgeDifferences edgeDifferences = EdgeDifferences::OneSided;                 // edge_differences
+    VolumeFractionKernel volumeFractionKernel =
+        VolumeFractionKernel::Quadratic;                           // volume_fraction_kernel
+    StressTransfer stressTransfer = StressTransfer::Cells;         // stress_transfer
+    DeformationModel deformation = DeformationModel::ReferenceMap; // deformation
+    EdgeDifferences edgeDifferences = EdgeDifferences::OneSided;   // edge_differences
     bool operator==(const SolidModelConfig&) const = default;
 };
 
@@ -266,8 +275,8 @@ struct SolidModelConfig {
 // (docs/method.md, "Contact").
 struct ContactConfig {
     bool enabled = false;
-    double range = 1.0;     // cells, > 0
-    double stiffness = 1.0; // > 0, relative to the shear modulus
+    double range = 1.0;                         // cells, > 0
+    double stiffness = 1.0;                     // > 0, relative to the shear modulus
     WallContact walls = WallContact::Particles; // walls
     bool operator==(const ContactConfig&) const = default;
 };
@@ -292,7 +301,8 @@ struct CaseConfig {
 
     // Cell size, identical in every direction (validated).
     double dx() const {
-        return (domain.hi[0] - domain.lo[0]) / (static_cast<double>(mesh.cubes[0]) * mesh.cellsPerCube);
+        return (domain.hi[0] - domain.lo[0]) /
+               (static_cast<double>(mesh.cubes[0]) * mesh.cellsPerCube);
     }
     int numCubes() const {
         return mesh.cubes[0] * mesh.cubes[1] * (domain.dimension == 3 ? mesh.cubes[2] : 1);

@@ -8,7 +8,8 @@
 
 namespace cubefsi {
 
-CellLocation agreeOnFirstCell(const Partition& partition, const Comm& comm, int cube, const Int3& cell) {
+CellLocation agreeOnFirstCell(const Partition& partition, const Comm& comm, int cube,
+                              const Int3& cell) {
     const int lowest = comm.min(cube);
     CellLocation where;
     if (lowest == INT_MAX) {
@@ -24,15 +25,15 @@ CellLocation agreeOnFirstCell(const Partition& partition, const Comm& comm, int 
     return where;
 }
 
-CellLocation findNonFinite(const CubeGrid& grid, const Partition& partition, const Comm& comm, const Field& f,
-                           int component) {
+CellLocation findNonFinite(const CubeGrid& grid, const Partition& partition, const Comm& comm,
+                           const Field& f, int component) {
     return findFirstCell(grid, partition, comm, [&](int lc, int i, int j, int k) {
         return !std::isfinite(f.view(lc, component)(i, j, k));
     });
 }
 
-std::string describeWorstValue(const CubeGrid& grid, const Partition& partition, const Comm& comm, const Field& f,
-                               int component) {
+std::string describeWorstValue(const CubeGrid& grid, const Partition& partition, const Comm& comm,
+                               const Field& f, int component) {
     auto value = [&](int lc, int i, int j, int k) { return f.view(lc, component)(i, j, k); };
     CellLocation where = findNonFinite(grid, partition, comm, f, component);
     const bool finite = !where.found();
@@ -42,8 +43,9 @@ std::string describeWorstValue(const CubeGrid& grid, const Partition& partition,
             largest = std::max(largest, std::abs(value(lc, i, j, k)));
         });
         largest = comm.max(largest);
-        where = findFirstCell(grid, partition, comm,
-                              [&](int lc, int i, int j, int k) { return std::abs(value(lc, i, j, k)) == largest; });
+        where = findFirstCell(grid, partition, comm, [&](int lc, int i, int j, int k) {
+            return std::abs(value(lc, i, j, k)) == largest;
+        });
     } else if (comm.rank() == where.owner) {
         largest = value(where.localCube, where.cell[0], where.cell[1], where.cell[2]);
     }

@@ -19,20 +19,22 @@
 namespace cubefsi {
 
 struct CellLocation {
-    int cube = -1;          // global cube id; -1: the test held nowhere
-    Int3 cell{0, 0, 0};     // (i, j, k) within the cube
-    int owner = -1;         // the rank that holds the cube
-    int localCube = -1;     // its local index there; -1 on the other ranks
+    int cube = -1;      // global cube id; -1: the test held nowhere
+    Int3 cell{0, 0, 0}; // (i, j, k) within the cube
+    int owner = -1;     // the rank that holds the cube
+    int localCube = -1; // its local index there; -1 on the other ranks
     bool found() const { return cube >= 0; }
 };
 
 // Collective. Every rank passes its own lowest candidate (cube INT_MAX: none).
-CellLocation agreeOnFirstCell(const Partition& partition, const Comm& comm, int cube, const Int3& cell);
+CellLocation agreeOnFirstCell(const Partition& partition, const Comm& comm, int cube,
+                              const Int3& cell);
 
 // Collective. test(localCube, i, j, k) is evaluated on the interior cells of
 // this rank's cubes, in global order, until it first holds.
 template <class Test>
-CellLocation findFirstCell(const CubeGrid& grid, const Partition& partition, const Comm& comm, Test&& test) {
+CellLocation findFirstCell(const CubeGrid& grid, const Partition& partition, const Comm& comm,
+                           Test&& test) {
     const int n = grid.cellsPerCube();
     const int nz = grid.dimension() == 3 ? n : 1;
     int bestCube = INT_MAX;
@@ -60,14 +62,14 @@ CellLocation findFirstCell(const CubeGrid& grid, const Partition& partition, con
 
 // Collective. The first interior cell where component `component` of f (a
 // field in the partition's local cube order) is NaN or infinite.
-CellLocation findNonFinite(const CubeGrid& grid, const Partition& partition, const Comm& comm, const Field& f,
-                           int component = 0);
+CellLocation findNonFinite(const CubeGrid& grid, const Partition& partition, const Comm& comm,
+                           const Field& f, int component = 0);
 
 // Collective. What went wrong with component `component` of f, and where:
 // "first non-finite value (nan) at <cell>", or when every value is finite
 // (a norm overflowed) "largest |value| 2.1e+306 at <cell>".
-std::string describeWorstValue(const CubeGrid& grid, const Partition& partition, const Comm& comm, const Field& f,
-                               int component = 0);
+std::string describeWorstValue(const CubeGrid& grid, const Partition& partition, const Comm& comm,
+                               const Field& f, int component = 0);
 
 // "cube 3, cell (1, 2) of the cube = global cell (9, 2), x = (0.59, 0.16)":
 // the cube, the cell in it and in the whole mesh, and the cell centre.

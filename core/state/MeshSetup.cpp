@@ -1,7 +1,7 @@
 #include "core/state/MeshSetup.hpp"
 
-#include "core/state/SolidSeeding.hpp"
 #include "core/base/Comm.hpp"
+#include "core/state/SolidSeeding.hpp"
 
 #include <numeric>
 
@@ -14,7 +14,8 @@ CubeGrid makeGrid(const CaseConfig& config) {
         periodic[static_cast<std::size_t>(a)] = a < d.dimension && config.boundary.periodic(a);
     }
     return CubeGrid(d.dimension, config.mesh.cubes, config.mesh.cellsPerCube,
-                    Vec3(d.lo[0], d.lo[1], d.dimension == 3 ? d.lo[2] : 0.0), config.dx(), periodic);
+                    Vec3(d.lo[0], d.lo[1], d.dimension == 3 ? d.lo[2] : 0.0), config.dx(),
+                    periodic);
 }
 
 std::array<FaceBoundary, kNumFaces> makeFaceBoundaries(const CaseConfig& config) {
@@ -35,7 +36,8 @@ std::vector<int> partitionOwners(const CaseConfig& config, const CubeGrid& grid,
         std::iota(all.begin(), all.end(), 0);
         particles = seededParticlesPerCube(config, grid, all);
     }
-    std::vector<int> owners = Partition::computeOwners(grid, ranks, {}, ranks > 1 ? particles : std::vector<long long>{});
+    std::vector<int> owners =
+        Partition::computeOwners(grid, ranks, {}, ranks > 1 ? particles : std::vector<long long>{});
     if (particlesPerCube != nullptr) {
         *particlesPerCube = std::move(particles);
     }
@@ -52,8 +54,10 @@ Partition buildPartition(const CaseConfig& config, const CubeGrid& grid, const C
     }
     // Count in parallel over a cells-only partition, then partition both.
     const Partition cellsOnly = Partition::build(grid, comm);
-    std::vector<long long> particles = comm.sumEach(seededParticlesPerCube(config, grid, cellsOnly.myCubes()));
-    Partition partition = comm.size() == 1 ? cellsOnly : Partition::build(grid, comm, {}, particles);
+    std::vector<long long> particles =
+        comm.sumEach(seededParticlesPerCube(config, grid, cellsOnly.myCubes()));
+    Partition partition =
+        comm.size() == 1 ? cellsOnly : Partition::build(grid, comm, {}, particles);
     if (particlesPerCube != nullptr) {
         *particlesPerCube = std::move(particles);
     }

@@ -18,11 +18,12 @@ SimulationState::SimulationState(CubeGrid grid, Partition partition)
       viscosity("viscosity", layoutFor(grid), partition.numMyCubes()),
       volumeFraction("volume_fraction", layoutFor(grid), partition.numMyCubes()),
       faceVelocity("face_velocity", layoutFor(grid), partition.numMyCubes(), grid.dimension()),
-      momentumRhsPrev("momentum_rhs_prev", layoutFor(grid), partition.numMyCubes(), grid.dimension()),
+      momentumRhsPrev("momentum_rhs_prev", layoutFor(grid), partition.numMyCubes(),
+                      grid.dimension()),
       pressureIncrement("pressure_increment", layoutFor(grid), partition.numMyCubes(), 1),
-      solidStress("solid_stress", layoutFor(grid), partition.numMyCubes(), grid.dimension() * grid.dimension()),
-      bodyForce("body_force", layoutFor(grid), 0, grid.dimension()),
-      particles(partition),
+      solidStress("solid_stress", layoutFor(grid), partition.numMyCubes(),
+                  grid.dimension() * grid.dimension()),
+      bodyForce("body_force", layoutFor(grid), 0, grid.dimension()), particles(partition),
       m_grid(std::move(grid)), m_partition(std::move(partition)), m_layout(layoutFor(m_grid)) {}
 
 std::vector<Field*> SimulationState::cellFields() {
@@ -40,7 +41,8 @@ int SimulationState::repartition(Partition to, const Comm& comm) {
     for (Field* field : cellFields()) {
         Field moved(field->name(), field->layout(), to.numMyCubes(), field->numComponents());
         plan.move(*field, moved);
-        *field = std::move(moved); // one field at a time: the old copy goes before the next is built
+        *field =
+            std::move(moved); // one field at a time: the old copy goes before the next is built
     }
     moveSets(particles, m_partition, to, comm);
     m_partition = std::move(to);

@@ -35,13 +35,13 @@ public:
     const CubeLayout& layout() const { return m_layout; }
     int dimension() const { return m_grid.dimension(); }
 
-    Field velocity;       // cell-centred u (dimension components)
-    Field pressure;       // p
-    Field density;        // mixture rho
-    Field viscosity;      // mixture mu
-    Field volumeFraction; // solid phi
-    Field faceVelocity;   // face-normal U_f (dimension components, low faces)
-    Field momentumRhsPrev; // AB2 history: R^{n-1} of the predictor (dimension components)
+    Field velocity;          // cell-centred u (dimension components)
+    Field pressure;          // p
+    Field density;           // mixture rho
+    Field viscosity;         // mixture mu
+    Field volumeFraction;    // solid phi
+    Field faceVelocity;      // face-normal U_f (dimension components, low faces)
+    Field momentumRhsPrev;   // AB2 history: R^{n-1} of the predictor (dimension components)
     Field pressureIncrement; // the last step's dp: the next Poisson solve's initial guess
     // Solid stress on faces: component a * dim + m at the low face of family a
     // is sigma_{a m} (the traction components a face of family a transmits).
@@ -56,8 +56,8 @@ public:
 
     long long step = 0;
     double time = 0.0;
-    double dtPrev = 0.0;        // the step that produced R^{n-1}; 0 before the first step
-    bool hasRhsHistory = false; // false: the next predictor is forward Euler
+    double dtPrev = 0.0;         // the step that produced R^{n-1}; 0 before the first step
+    bool hasRhsHistory = false;  // false: the next predictor is forward Euler
     double particleDtPrev = 0.0; // the step of the particles' vPrev; 0: next update is Euler
 
     // Every cell field of the state, in checkpoint order; Field::name() is

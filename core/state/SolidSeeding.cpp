@@ -30,8 +30,8 @@ Shape shapeFromConfig(const ShapeConfig& c) {
     throw InternalError("shapeFromConfig: unknown shape kind");
 }
 
-long long seedSolids(const std::vector<SolidConfig>& solids, const CubeGrid& grid, const Partition& partition,
-                     ParticleContainer& particles) {
+long long seedSolids(const std::vector<SolidConfig>& solids, const CubeGrid& grid,
+                     const Partition& partition, ParticleContainer& particles) {
     long long seeded = 0;
     for (std::size_t b = 0; b < solids.size(); ++b) {
         const SolidConfig& s = solids[b];

@@ -18,8 +18,8 @@ Shape shapeFromConfig(const ShapeConfig& config);
 
 // Seeds every body into the cubes this rank owns (local, deterministic,
 // rank-independent ids and positions; body b is solids[b]); returns the count.
-long long seedSolids(const std::vector<SolidConfig>& solids, const CubeGrid& grid, const Partition& partition,
-                     ParticleContainer& particles);
+long long seedSolids(const std::vector<SolidConfig>& solids, const CubeGrid& grid,
+                     const Partition& partition, ParticleContainer& particles);
 
 // Particles every body puts into each of `cubes` (all bodies summed; one entry
 // per cube of the grid, zero for cubes not listed). Local, no storage of

@@ -22,7 +22,8 @@ TEST_CASE("Comm reductions and broadcast", "[base][mpi]") {
     comm.broadcast(text);
     CHECK(text == "hello from rank 0");
     CHECK(comm.min(comm.rank() + 3) == 3);
-    const std::vector<double> mine{static_cast<double>(comm.rank()), -static_cast<double>(comm.rank()), 2.5};
+    const std::vector<double> mine{static_cast<double>(comm.rank()),
+                                   -static_cast<double>(comm.rank()), 2.5};
     CHECK(comm.minEach(mine) == std::vector<double>{0.0, -(comm.size() - 1.0), 2.5});
     CHECK(comm.maxEach(mine) == std::vector<double>{comm.size() - 1.0, 0.0, 2.5});
     const int last = comm.size() - 1;
@@ -37,7 +38,8 @@ TEST_CASE("Comm reductions and broadcast", "[base][mpi]") {
     CHECK(all.back() == 10 * (comm.size() - 1));
 }
 
-TEST_CASE("sumReproducible gives the exact sum's bits on any rank count and distribution", "[base][mpi]") {
+TEST_CASE("sumReproducible gives the exact sum's bits on any rank count and distribution",
+          "[base][mpi]") {
     const Comm comm;
     const int numValues = 120;
     // Large terms that cancel exactly between them (+-1e16) next to small
@@ -66,7 +68,7 @@ TEST_CASE("sumReproducible gives the exact sum's bits on any rank count and dist
     for (int layout = 0; layout < 3; ++layout) {
         std::vector<double> mine;
         for (int c = 0; c < numValues; ++c) {
-            const int owner = layout == 0 ? c % comm.size()
+            const int owner = layout == 0   ? c % comm.size()
                               : layout == 1 ? c * comm.size() / numValues
                                             : comm.size() - 1;
             if (owner == comm.rank()) {

@@ -51,7 +51,8 @@ double checkerboardAmplitude(int dim, double factor, int steps, const Comm& comm
     // The controller's limit is the one derived here.
     CHECK(timeStepLimits(sim.state(), comm).viscous == Approx(limit).epsilon(1e-14));
     sim.setVelocity([h, dim](const Vec3& x) {
-        int parity = static_cast<int>(std::floor(x[0] / h)) + static_cast<int>(std::floor(x[1] / h));
+        int parity =
+            static_cast<int>(std::floor(x[0] / h)) + static_cast<int>(std::floor(x[1] / h));
         if (dim == 3) {
             parity += static_cast<int>(std::floor(x[2] / h));
         }
@@ -76,7 +77,8 @@ TEST_CASE("Viscous time-step limit: stable below, unstable above", "[fluid][mpi]
         const double below = checkerboardAmplitude(dim, 0.97, 100, comm);
         const double above = checkerboardAmplitude(dim, 1.05, 100, comm);
         if (comm.isRoot()) {
-            std::printf("viscous limit %dD: checkerboard 1e-6 after 100 steps at 0.97 / 1.05 x the limit: %.3e / %.3e\n",
+            std::printf("viscous limit %dD: checkerboard 1e-6 after 100 steps at 0.97 / 1.05 x the "
+                        "limit: %.3e / %.3e\n",
                         dim, below, above);
         }
         // Measured in 2D and 3D: 5.5e-9 below, 2.3e-4 above.
@@ -93,10 +95,12 @@ namespace {
 double noiseAmplitude(int dim, double factor, int steps, const Comm& comm) {
     const double h = kH;
     const double limit = h * h / ((dim - 1) * kNu);
-    Simulation sim(periodicBox(dim, ViscousIntegration::CrankNicolson, factor * limit, steps), comm);
+    Simulation sim(periodicBox(dim, ViscousIntegration::CrankNicolson, factor * limit, steps),
+                   comm);
     CHECK(timeStepLimits(sim.state(), comm, 0.0, ViscousIntegration::CrankNicolson).viscous == 0.0);
     sim.setVelocity([h](const Vec3& x) {
-        const int i = static_cast<int>(std::floor(x[0] / h)), j = static_cast<int>(std::floor(x[1] / h)),
+        const int i = static_cast<int>(std::floor(x[0] / h)),
+                  j = static_cast<int>(std::floor(x[1] / h)),
                   k = static_cast<int>(std::floor(x[2] / h));
         auto hash = [](unsigned v) { // an integer hash: reproducible noise in [-1/2, 1/2]
             v ^= v >> 16;
@@ -129,7 +133,8 @@ double noiseAmplitude(int dim, double factor, int steps, const Comm& comm) {
 
 } // namespace
 
-TEST_CASE("Crank-Nicolson viscosity: constant mu has no viscous time-step bound", "[fluid][mpi][viscous]") {
+TEST_CASE("Crank-Nicolson viscosity: constant mu has no viscous time-step bound",
+          "[fluid][mpi][viscous]") {
     const Comm comm;
     for (int dim : {2, 3}) {
         INFO("dimension " << dim);
@@ -139,12 +144,14 @@ TEST_CASE("Crank-Nicolson viscosity: constant mu has no viscous time-step bound"
         // The bounds of the amplitude after 200 steps, twice the larger of the
         // 2D and 3D measurements (1.9e-15 / 5.9e-15, 2.1e-11 / 2.1e-13,
         // 8.5e-8 / 9.9e-8).
-        for (const auto& [factor, bound] : {std::pair{1.0, 1.2e-14}, std::pair{8.0, 5e-11}, std::pair{128.0, 2e-7}}) {
+        for (const auto& [factor, bound] :
+             {std::pair{1.0, 1.2e-14}, std::pair{8.0, 5e-11}, std::pair{128.0, 2e-7}}) {
             INFO("factor " << factor);
             const double amplitude = noiseAmplitude(dim, factor, 200, comm);
             if (comm.isRoot()) {
-                std::printf("crank_nicolson %dD: noise 1e-6 after 200 steps at %g x the bound: %.3e\n", dim, factor,
-                            amplitude);
+                std::printf(
+                    "crank_nicolson %dD: noise 1e-6 after 200 steps at %g x the bound: %.3e\n", dim,
+                    factor, amplitude);
             }
             CHECK(amplitude < bound);
         }

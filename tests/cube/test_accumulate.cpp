@@ -17,7 +17,8 @@ namespace {
 
 // Small integers, so every sum is exact whatever the order.
 Real ghostDeposit(int cube, int i, int j, int k, int comp) {
-    return 1.0 + static_cast<Real>((cube * 7 + (i + 3) * 5 + (j + 3) * 3 + (k + 3) * 11 + comp) % 13);
+    return 1.0 +
+           static_cast<Real>((cube * 7 + (i + 3) * 5 + (j + 3) * 3 + (k + 3) * 11 + comp) % 13);
 }
 
 struct Expected {
@@ -74,9 +75,9 @@ Expected expectedSums(const CubeGrid& grid, const CubeLayout& L, int ncomp, int 
 TEST_CASE("accumulate sums ghost deposits into the mirrored interior cells", "[cube][mpi]") {
     const Comm comm;
     const std::vector<LatticeCase> cases = {
-        {3, {1, 1, 1}, 4, {true, true, true}}, {3, {3, 2, 1}, 4, {true, false, true}},
-        {3, {4, 4, 4}, 4, {true, true, true}}, {3, {5, 3, 2}, 4, {false, true, false}},
-        {2, {1, 1, 1}, 4, {true, true, false}}, {2, {5, 3, 1}, 4, {true, false, false}},
+        {3, {1, 1, 1}, 4, {true, true, true}},    {3, {3, 2, 1}, 4, {true, false, true}},
+        {3, {4, 4, 4}, 4, {true, true, true}},    {3, {5, 3, 2}, 4, {false, true, false}},
+        {2, {1, 1, 1}, 4, {true, true, false}},   {2, {5, 3, 1}, 4, {true, false, false}},
         {2, {4, 4, 1}, 8, {false, false, false}},
     };
     for (const LatticeCase& lc : cases) {
@@ -98,7 +99,8 @@ TEST_CASE("accumulate sums ghost deposits into the mirrored interior cells", "[c
                     for (int k = -L.gz(); k < L.nz() + L.gz(); ++k) {
                         for (int j = -L.ghost; j < L.n + L.ghost; ++j) {
                             for (int i = -L.ghost; i < L.n + L.ghost; ++i) {
-                                const bool interior = i >= 0 && i < L.n && j >= 0 && j < L.n && k >= 0 && k < L.nz();
+                                const bool interior =
+                                    i >= 0 && i < L.n && j >= 0 && j < L.n && k >= 0 && k < L.nz();
                                 v(i, j, k) = interior ? 0.0 : ghostDeposit(cube, i, j, k, c);
                             }
                         }
@@ -171,7 +173,8 @@ TEST_CASE("accumulate is bitwise independent of the partition", "[cube][mpi]") {
             }
         }
         std::vector<Real> out(global.size());
-        MPI_Allreduce(global.data(), out.data(), static_cast<int>(global.size()), MPI_DOUBLE, MPI_SUM, comm.raw());
+        MPI_Allreduce(global.data(), out.data(), static_cast<int>(global.size()), MPI_DOUBLE,
+                      MPI_SUM, comm.raw());
         return out;
     };
     const Partition metis = Partition::build(grid, comm);

@@ -15,7 +15,9 @@ using namespace cubefsi;
 namespace {
 
 // A smooth function of the global cell centre, per component.
-Real smooth(const Vec3& x, int c) { return std::sin(1.3 * x[0] + 0.7 * c) + std::cos(0.9 * x[1]) * (1.0 + 0.2 * x[2]); }
+Real smooth(const Vec3& x, int c) {
+    return std::sin(1.3 * x[0] + 0.7 * c) + std::cos(0.9 * x[1]) * (1.0 + 0.2 * x[2]);
+}
 
 struct Setup {
     CubeGrid grid;
@@ -32,7 +34,8 @@ void fillSmooth(const Setup& s, Field& f) {
             for (int k = 0; k < s.layout.nz(); ++k) {
                 for (int j = 0; j < s.layout.n; ++j) {
                     for (int i = 0; i < s.layout.n; ++i) {
-                        const Vec3 x = lo + dx * Vec3(i + 0.5, j + 0.5, s.layout.dim == 3 ? k + 0.5 : 0.0);
+                        const Vec3 x =
+                            lo + dx * Vec3(i + 0.5, j + 0.5, s.layout.dim == 3 ? k + 0.5 : 0.0);
                         v(i, j, k) = smooth(x, c);
                     }
                 }
@@ -123,7 +126,8 @@ TEST_CASE("BoundaryFill: face values of walls, slip, inflow, outflow in 3D", "[c
                         }
                         const ConstFieldView pv = p.cview(local);
                         if (type == FaceType::Outflow) {
-                            expectNear(pv(g[0], g[1], g[2]) + pv(in[0], in[1], in[2]), 0.0); // p = 0
+                            expectNear(pv(g[0], g[1], g[2]) + pv(in[0], in[1], in[2]),
+                                       0.0); // p = 0
                         } else {
                             expectNear(pv(g[0], g[1], g[2]), pv(in[0], in[1], in[2])); // dp/dn = 0
                         }

@@ -238,7 +238,8 @@ TEST_CASE("dot has the same bits on any number of ranks", "[cube][mpi]") {
     }
 }
 
-TEST_CASE("forEachOwnedCube hands every owned cube once, in local order, with its id, corner and boundary faces") {
+TEST_CASE("forEachOwnedCube hands every owned cube once, in local order, with its id, corner and "
+          "boundary faces") {
     const Comm comm(MPI_COMM_WORLD);
     for (const LatticeCase& c : {LatticeCase{2, {4, 3, 1}, 4, {false, true, false}},
                                  LatticeCase{3, {3, 2, 2}, 2, {true, false, false}}}) {
@@ -263,7 +264,8 @@ TEST_CASE("forEachOwnedCube hands every owned cube once, in local order, with it
         int expected = 0;
         for (int a = 0; a < c.dim; ++a) {
             if (!c.periodic[static_cast<std::size_t>(a)]) {
-                expected += 2 * c.cubes[0] * c.cubes[1] * c.cubes[2] / c.cubes[static_cast<std::size_t>(a)];
+                expected +=
+                    2 * c.cubes[0] * c.cubes[1] * c.cubes[2] / c.cubes[static_cast<std::size_t>(a)];
             }
         }
         CHECK(comm.sum(static_cast<long long>(boundaryFaces)) == expected);

@@ -42,8 +42,8 @@ bool mirroredCell(const CubeGrid& grid, int cube, int i, int j, int k, Int3& out
 }
 
 // Counts ghost cells (within `width`) that do not hold the expected value.
-long long checkGhosts(const CubeGrid& grid, const Partition& part, const std::vector<Field*>& fields,
-                      int width) {
+long long checkGhosts(const CubeGrid& grid, const Partition& part,
+                      const std::vector<Field*>& fields, int width) {
     long long bad = 0;
     for (int cube : part.myCubes()) {
         const int local = part.localIndex(cube);
@@ -57,8 +57,9 @@ long long checkGhosts(const CubeGrid& grid, const Partition& part, const std::ve
                             const bool inX = i >= 0 && i < L.n;
                             const bool inY = j >= 0 && j < L.n;
                             const bool inZ = k >= 0 && k < L.nz();
-                            const int depth = std::max({i < 0 ? -i : i - L.n + 1, j < 0 ? -j : j - L.n + 1,
-                                                        L.dim == 3 ? (k < 0 ? -k : k - L.n + 1) : 0});
+                            const int depth =
+                                std::max({i < 0 ? -i : i - L.n + 1, j < 0 ? -j : j - L.n + 1,
+                                          L.dim == 3 ? (k < 0 ? -k : k - L.n + 1) : 0});
                             if (inX && inY && inZ) {
                                 continue;
                             }
@@ -90,7 +91,8 @@ void fillInteriors(const CubeGrid& grid, const Partition& part, const std::vecto
                 for (int k = 0; k < L.nz(); ++k) {
                     for (int j = 0; j < L.n; ++j) {
                         for (int i = 0; i < L.n; ++i) {
-                            v(i, j, k) = cellValue(Int3{o[0] + i, o[1] + j, o[2] + k}, c, static_cast<int>(f));
+                            v(i, j, k) = cellValue(Int3{o[0] + i, o[1] + j, o[2] + k}, c,
+                                                   static_cast<int>(f));
                         }
                     }
                 }
@@ -101,11 +103,11 @@ void fillInteriors(const CubeGrid& grid, const Partition& part, const std::vecto
 
 const std::vector<LatticeCase>& lattices() {
     static const std::vector<LatticeCase> all = {
-        {3, {1, 1, 1}, 4, {true, true, true}},   {3, {3, 2, 1}, 4, {true, false, true}},
-        {3, {4, 4, 4}, 4, {true, true, true}},   {3, {5, 3, 2}, 4, {false, true, false}},
-        {3, {2, 2, 2}, 4, {false, false, false}}, {3, {2, 1, 3}, 8, {true, true, true}},
-        {2, {1, 1, 1}, 4, {true, true, false}},  {2, {3, 2, 1}, 8, {true, false, false}},
-        {2, {4, 4, 1}, 4, {true, true, false}},  {2, {5, 3, 1}, 4, {false, true, false}},
+        {3, {1, 1, 1}, 4, {true, true, true}},     {3, {3, 2, 1}, 4, {true, false, true}},
+        {3, {4, 4, 4}, 4, {true, true, true}},     {3, {5, 3, 2}, 4, {false, true, false}},
+        {3, {2, 2, 2}, 4, {false, false, false}},  {3, {2, 1, 3}, 8, {true, true, true}},
+        {2, {1, 1, 1}, 4, {true, true, false}},    {2, {3, 2, 1}, 8, {true, false, false}},
+        {2, {4, 4, 1}, 4, {true, true, false}},    {2, {5, 3, 1}, 4, {false, true, false}},
         {2, {2, 2, 1}, 16, {false, false, false}},
     };
     return all;
@@ -157,5 +159,6 @@ TEST_CASE("Halo exchange: one message per neighbour rank", "[cube][mpi]") {
     const CubeLayout layout{3, 4, 2};
     HaloExchanger halo(grid, part, comm, layout, 2);
     const PartitionStats stats = part.stats(grid);
-    CHECK(halo.numPeers() == static_cast<int>(stats.neighbourRanks[static_cast<std::size_t>(comm.rank())].size()));
+    CHECK(halo.numPeers() ==
+          static_cast<int>(stats.neighbourRanks[static_cast<std::size_t>(comm.rank())].size()));
 }

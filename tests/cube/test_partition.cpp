@@ -96,7 +96,8 @@ TEST_CASE("Partition: extra per-cube weight moves cubes between parts", "[cube]"
     CHECK(std::min(s.cubesPerRank[0], s.cubesPerRank[1]) == 2);
 }
 
-TEST_CASE("Partition: a second constraint (particles) is balanced separately from the cells", "[cube]") {
+TEST_CASE("Partition: a second constraint (particles) is balanced separately from the cells",
+          "[cube]") {
     // Particles only in a disc in the right half of a 16 x 16 lattice: a
     // cells-only partition may give them all to one part; with the second
     // constraint every part gets its share of both (cells within cube
@@ -122,7 +123,8 @@ TEST_CASE("Partition: a second constraint (particles) is balanced separately fro
         CHECK(s.imbalance <= granularity(grid.numCubes(), parts) + 0.01);
         std::vector<long long> load(static_cast<std::size_t>(parts), 0);
         for (int c = 0; c < grid.numCubes(); ++c) {
-            load[static_cast<std::size_t>(owners[static_cast<std::size_t>(c)])] += particles[static_cast<std::size_t>(c)];
+            load[static_cast<std::size_t>(owners[static_cast<std::size_t>(c)])] +=
+                particles[static_cast<std::size_t>(c)];
         }
         const double mean = static_cast<double>(total) / parts;
         for (const long long l : load) {

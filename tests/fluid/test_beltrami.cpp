@@ -2,8 +2,8 @@
 // from the exact solution on every face: velocity errors at 16^3, 32^3, 48^3
 // converge at second order (dt proportional to h).
 #include "core/Simulation.hpp"
-#include "cube/CellLoops.hpp"
 #include "core/fluid/ExactSolutions.hpp"
+#include "cube/CellLoops.hpp"
 #include "tests/support/CaseFiles.hpp"
 
 #include <catch2/catch.hpp>
@@ -26,9 +26,9 @@ double runBeltrami(int cubes, const Comm& comm) {
     // Advective CFL about 0.3 (sum |u_a| < 6), half the viscous limit h^2/(16 nu).
     const double dt = end / std::ceil(end / std::min(0.05 * h, 0.5 * h * h / (16.0 * nu)));
     const std::string c3 = std::to_string(cubes);
-    const CaseConfig c =
-        test::loadCaseFile("beltrami3d.yaml", {"mesh.cubes=[" + c3 + "," + c3 + "," + c3 + "]", "time.cfl=null",
-                                               test::setting("time.dt", dt), "poisson.tolerance=1e-10"});
+    const CaseConfig c = test::loadCaseFile(
+        "beltrami3d.yaml", {"mesh.cubes=[" + c3 + "," + c3 + "," + c3 + "]", "time.cfl=null",
+                            test::setting("time.dt", dt), "poisson.tolerance=1e-10"});
     REQUIRE(c.time.end == end);
     REQUIRE(c.fluid.viscosity == nu);
     REQUIRE(c.mesh.cellsPerCube == 8);
@@ -70,8 +70,8 @@ TEST_CASE("Ethier-Steinman Beltrami flow converges at second order", "[fluid][mp
     const double order1 = std::log2(e16 / e32);
     const double order2 = std::log(e32 / e48) / std::log(1.5);
     if (comm.isRoot()) {
-        std::cout << "Beltrami L2 velocity error 16/32/48: " << e16 << " " << e32 << " " << e48 << "  order "
-                  << order1 << " " << order2 << "\n";
+        std::cout << "Beltrami L2 velocity error 16/32/48: " << e16 << " " << e32 << " " << e48
+                  << "  order " << order1 << " " << order2 << "\n";
     }
     CHECK(order1 >= 1.8); // measured 2.00
     CHECK(order2 >= 1.8); // measured 1.96

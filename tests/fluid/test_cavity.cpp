@@ -51,8 +51,9 @@ struct CavityResult {
 
 // cases/cavity2d_re100.yaml with n^2 cells per cube, to t = end.
 CavityResult runCavity(int n, double end, const Comm& comm) {
-    const CaseConfig c = test::loadCaseFile(
-        "cavity2d_re100.yaml", {"mesh.cells_per_cube=" + std::to_string(n), test::setting("time.end", end)});
+    const CaseConfig c =
+        test::loadCaseFile("cavity2d_re100.yaml", {"mesh.cells_per_cube=" + std::to_string(n),
+                                                   test::setting("time.end", end)});
     const int cubes = c.mesh.cubes[0];
     const int ghiaColumn = 1; // Re 100
     Simulation sim(c, comm);
@@ -73,7 +74,8 @@ CavityResult runCavity(int n, double end, const Comm& comm) {
         const int cube = (gi / n) + cubes * (gj / n);
         return f[static_cast<std::size_t>(cube * n * n + (gi % n) + n * (gj % n))];
     };
-    std::vector<double> uMid(static_cast<std::size_t>(cells)), vMid(static_cast<std::size_t>(cells));
+    std::vector<double> uMid(static_cast<std::size_t>(cells)),
+        vMid(static_cast<std::size_t>(cells));
     for (int m = 0; m < cells; ++m) {
         uMid[static_cast<std::size_t>(m)] = 0.5 * (at(u, cells / 2 - 1, m) + at(u, cells / 2, m));
         vMid[static_cast<std::size_t>(m)] = 0.5 * (at(v, m, cells / 2 - 1) + at(v, m, cells / 2));
@@ -82,15 +84,19 @@ CavityResult runCavity(int n, double end, const Comm& comm) {
     const Profile gv = readGhia("ghia1982_v_horizontal_centreline.csv", ghiaColumn);
     CavityResult r;
     for (std::size_t m = 0; m < gu.position.size(); ++m) {
-        r.maxDevU = std::max(r.maxDevU, std::abs(test::interpolateCellProfile(uMid, 0.0, 1.0, gu.position[m]) - gu.value[m]));
+        r.maxDevU = std::max(
+            r.maxDevU,
+            std::abs(test::interpolateCellProfile(uMid, 0.0, 1.0, gu.position[m]) - gu.value[m]));
     }
     for (std::size_t m = 0; m < gv.position.size(); ++m) {
-        r.maxDevV = std::max(r.maxDevV, std::abs(test::interpolateCellProfile(vMid, 0.0, 0.0, gv.position[m]) - gv.value[m]));
+        r.maxDevV = std::max(
+            r.maxDevV,
+            std::abs(test::interpolateCellProfile(vMid, 0.0, 0.0, gv.position[m]) - gv.value[m]));
     }
     if (comm.isRoot()) {
         std::cout << "cavity Re 100 " << cells << "^2 t=" << end << ": max |u - Ghia| " << r.maxDevU
-                  << ", max |v - Ghia| " << r.maxDevV << ", max |div U_f| over steps " << worstDivergence
-                  << "\n";
+                  << ", max |v - Ghia| " << r.maxDevV << ", max |div U_f| over steps "
+                  << worstDivergence << "\n";
     }
     return r;
 }

@@ -24,7 +24,8 @@ std::vector<double> centreline(const Simulation& sim, int comp, int axis, const 
     const int cells = g.globalCells()[0];
     auto at = [&](int gi, int gj, int gk) {
         const int cube = g.id({gi / n, gj / n, gk / n});
-        return f[static_cast<std::size_t>(cube) * n * n * n + (gi % n) + n * (gj % n) + n * n * (gk % n)];
+        return f[static_cast<std::size_t>(cube) * n * n * n + (gi % n) + n * (gj % n) +
+                 n * n * (gk % n)];
     };
     std::vector<double> line(static_cast<std::size_t>(cells));
     const int mid = cells / 2;
@@ -56,15 +57,17 @@ std::vector<double> centreline(const Simulation& sim, int comp, int axis, const 
 TEST_CASE("Lid-driven cube: the lid drags the top fluid in +x, return flow below", "[fluid][mpi]") {
     const Comm comm;
     // 2^3 cubes of 8^3 cells to t = 1.
-    Simulation sim(test::loadCaseFile("cavity3d_re1000.yaml", {"mesh.cubes=[2,2,2]", "time.end=1"}), comm);
+    Simulation sim(test::loadCaseFile("cavity3d_re1000.yaml", {"mesh.cubes=[2,2,2]", "time.end=1"}),
+                   comm);
     while (!sim.finished()) {
         sim.step();
     }
     const std::vector<double> u = centreline(sim, 0, 2, comm); // u(z) at x = y = 0.5
     const double divergence = sim.fluid().maxFaceDivergence();
     if (comm.isRoot()) {
-        std::cout << "cavity3d 16^3 t=1: u(z) top cell " << u.back() << ", min " << *std::min_element(u.begin(), u.end())
-                  << ", max |div U_f| " << divergence << "\n";
+        std::cout << "cavity3d 16^3 t=1: u(z) top cell " << u.back() << ", min "
+                  << *std::min_element(u.begin(), u.end()) << ", max |div U_f| " << divergence
+                  << "\n";
     }
     // Measured at 1-4 ranks: u 0.311 in the top cell and -0.0432 at the
     // strongest return flow; max |div U_f| 1.4e-11 after the last projection.

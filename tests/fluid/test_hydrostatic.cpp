@@ -14,10 +14,10 @@ TEST_CASE("Hydrostatic balance in a closed box", "[fluid][mpi]") {
     const Comm comm;
     // cases/heavy_disc_settling.yaml without its disc, 16 x 32 cells, the
     // default (crank_nicolson) viscous step, 100 fixed steps of 0.005.
-    const CaseConfig c = test::loadCaseFile(
-        "heavy_disc_settling.yaml", {"solids=null", "mesh.cells_per_cube=8",
-                                     "fluid.viscous_time_integration=crank_nicolson", "time.cfl=null",
-                                     "time.dt=0.005", "time.end=0.5"});
+    const CaseConfig c = test::loadCaseFile("heavy_disc_settling.yaml",
+                                            {"solids=null", "mesh.cells_per_cube=8",
+                                             "fluid.viscous_time_integration=crank_nicolson",
+                                             "time.cfl=null", "time.dt=0.005", "time.end=0.5"});
     Simulation sim(c, comm);
     while (!sim.finished()) {
         sim.step();
@@ -33,11 +33,14 @@ TEST_CASE("Hydrostatic balance in a closed box", "[fluid][mpi]") {
     const double h = 1.0 / 16;
     double worstSlope = 0.0;
     for (int gj = 0; gj + 1 < 32; ++gj) {
-        auto at = [&](int row) { return p[static_cast<std::size_t>((row / 8) * 2 * 64 + 3 + 8 * (row % 8))]; };
+        auto at = [&](int row) {
+            return p[static_cast<std::size_t>((row / 8) * 2 * 64 + 3 + 8 * (row % 8))];
+        };
         worstSlope = std::max(worstSlope, std::abs((at(gj + 1) - at(gj)) / h + 1.0));
     }
     if (comm.isRoot()) {
-        std::cout << "hydrostatic: max |u| " << maxSpeed << ", max |dp/dy - rho g| " << worstSlope << "\n";
+        std::cout << "hydrostatic: max |u| " << maxSpeed << ", max |dp/dy - rho g| " << worstSlope
+                  << "\n";
     }
     // Both are round-off (at 1-4 ranks: 1.2e-15 and 1.8e-15; the slope's own
     // scale is eps max|p| / h ~ 7e-15).

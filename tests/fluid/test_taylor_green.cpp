@@ -20,9 +20,10 @@ namespace {
 // cases/taylor_green2d.yaml (4 x 4 cubes, nu = 0.05) with n^2 cells per cube
 // and a fixed step dt to t = end, the pressure solved to 1e-10.
 CaseConfig taylorGreenCase(int n, double dt, double end) {
-    return test::loadCaseFile("taylor_green2d.yaml", {"mesh.cells_per_cube=" + std::to_string(n),
-                                                      test::setting("time.dt", dt), test::setting("time.end", end),
-                                                      "poisson.tolerance=1e-10"});
+    return test::loadCaseFile("taylor_green2d.yaml",
+                              {"mesh.cells_per_cube=" + std::to_string(n),
+                               test::setting("time.dt", dt), test::setting("time.end", end),
+                               "poisson.tolerance=1e-10"});
 }
 
 struct Errors {
@@ -32,8 +33,8 @@ struct Errors {
 };
 
 // dt: 0 for CFL 0.25 (|u|+|v| <= 2), ending on t = 0.2.
-Errors runTaylorGreen(int n, const Comm& comm, ViscousIntegration viscous = ViscousIntegration::Explicit,
-                      double dt = 0.0) {
+Errors runTaylorGreen(int n, const Comm& comm,
+                      ViscousIntegration viscous = ViscousIntegration::Explicit, double dt = 0.0) {
     const double h = 2.0 * M_PI / (4 * n);
     if (dt <= 0.0) {
         dt = 0.2 / std::ceil(0.2 / (0.125 * h));
@@ -115,7 +116,8 @@ std::vector<double> shearWave(double dt, const Comm& comm) {
 }
 
 // Max over cells of |u_a - u_b| between two runs' velocity fields.
-double velocityDistance(int n, double dtA, double dtB, const Comm& comm, ViscousIntegration viscous) {
+double velocityDistance(int n, double dtA, double dtB, const Comm& comm,
+                        ViscousIntegration viscous) {
     auto velocities = [&](double dt) {
         CaseConfig c = taylorGreenCase(n, dt, 0.4);
         c.fluid.viscousIntegration = viscous;
@@ -144,21 +146,24 @@ TEST_CASE("Taylor-Green vortex converges at second order", "[fluid][mpi]") {
     const double orderU2 = std::log2(e64.velocity / e128.velocity);
     const double orderP = std::log2(e64.pressure / e128.pressure);
     if (comm.isRoot()) {
-        std::cout << "Taylor-Green L2 velocity error 32/64/128: " << e32.velocity << " " << e64.velocity << " "
-                  << e128.velocity << "  order " << orderU1 << " " << orderU2 << "\n"
-                  << "Taylor-Green L2 pressure error 32/64/128: " << e32.pressure << " " << e64.pressure << " "
-                  << e128.pressure << "  order " << std::log2(e32.pressure / e64.pressure) << " " << orderP
-                  << "\nmax |div U_f| " << e128.maxDivergence << "\n";
+        std::cout << "Taylor-Green L2 velocity error 32/64/128: " << e32.velocity << " "
+                  << e64.velocity << " " << e128.velocity << "  order " << orderU1 << " " << orderU2
+                  << "\n"
+                  << "Taylor-Green L2 pressure error 32/64/128: " << e32.pressure << " "
+                  << e64.pressure << " " << e128.pressure << "  order "
+                  << std::log2(e32.pressure / e64.pressure) << " " << orderP << "\nmax |div U_f| "
+                  << e128.maxDivergence << "\n";
     }
-    CHECK(orderU1 >= 1.9); // measured 2.91
-    CHECK(orderU2 >= 1.9); // measured 2.92
-    CHECK(orderP >= 1.0);  // measured 1.56
-    CHECK(e128.velocity < 1.5e-5);       // measured 7.5e-6
+    CHECK(orderU1 >= 1.9);             // measured 2.91
+    CHECK(orderU2 >= 1.9);             // measured 2.92
+    CHECK(orderP >= 1.0);              // measured 1.56
+    CHECK(e128.velocity < 1.5e-5);     // measured 7.5e-6
     CHECK(e128.maxDivergence < 3e-13); // measured 1.4e-13 (the largest over the run's steps)
 }
 
-TEST_CASE("Taylor-Green vortex with Crank-Nicolson viscosity at CFL 0.5: second order in space and time",
-          "[fluid][mpi][viscous]") {
+TEST_CASE(
+    "Taylor-Green vortex with Crank-Nicolson viscosity at CFL 0.5: second order in space and time",
+    "[fluid][mpi][viscous]") {
     const Comm comm;
     // The step of CFL 0.5 (|u| + |v| <= 2), rounded down to end on t = 0.2: the
     // controller's own steps would leave a partial last step whose size
@@ -185,11 +190,14 @@ TEST_CASE("Taylor-Green vortex with Crank-Nicolson viscosity at CFL 0.5: second 
     const double dCoarse = velocityDistance(8, 0.04, 0.02, comm, ViscousIntegration::CrankNicolson);
     const double dFine = velocityDistance(16, 0.04, 0.02, comm, ViscousIntegration::CrankNicolson);
     if (comm.isRoot()) {
-        std::cout << "Taylor-Green (crank_nicolson, cfl 0.5) L2 velocity error 32/64/128: " << e32.velocity << " "
-                  << e64.velocity << " " << e128.velocity << "  order " << orderU1 << " " << orderU2
-                  << "\nshear wave (crank_nicolson) differences dt 0.1/0.05/0.025: " << s1 << " " << s2
-                  << "  ratio " << s1 / s2 << "\nTaylor-Green dt 0.04 vs 0.02 at 32^2 / 64^2: " << dCoarse << " "
-                  << dFine << "  ratio " << dCoarse / dFine << "\nmax |div U_f| " << e128.maxDivergence << "\n";
+        std::cout << "Taylor-Green (crank_nicolson, cfl 0.5) L2 velocity error 32/64/128: "
+                  << e32.velocity << " " << e64.velocity << " " << e128.velocity << "  order "
+                  << orderU1 << " " << orderU2
+                  << "\nshear wave (crank_nicolson) differences dt 0.1/0.05/0.025: " << s1 << " "
+                  << s2 << "  ratio " << s1 / s2
+                  << "\nTaylor-Green dt 0.04 vs 0.02 at 32^2 / 64^2: " << dCoarse << " " << dFine
+                  << "  ratio " << dCoarse / dFine << "\nmax |div U_f| " << e128.maxDivergence
+                  << "\n";
     }
     CHECK(orderU1 >= 1.9);
     CHECK(orderU2 >= 1.9);

@@ -5,8 +5,8 @@
 //   - the homogeneous rule of each component (velocityComponentBoundary) is
 //     the ghost rule BoundaryFill applies to the velocity, for every face type;
 //   - the same solution bit for bit on any rank count (against a serial solve).
-#include "core/fluid/ViscousSolver.hpp"
 #include "core/base/Comm.hpp"
+#include "core/fluid/ViscousSolver.hpp"
 #include "cube/BoundaryFill.hpp"
 #include "cube/CellLoops.hpp"
 #include "cube/HaloExchanger.hpp"
@@ -34,7 +34,9 @@ struct Exact {
     int dim;
     bool periodicX;
     // u_m = sin(k . x + phase_m); k_x a whole number of periods when x is periodic.
-    Vec3 k() const { return Vec3(periodicX ? 2.0 * kPi : 1.3 * kPi, 0.7 * kPi, dim == 3 ? 1.1 * kPi : 0.0); }
+    Vec3 k() const {
+        return Vec3(periodicX ? 2.0 * kPi : 1.3 * kPi, 0.7 * kPi, dim == 3 ? 1.1 * kPi : 0.0);
+    }
     double u(int m, const Vec3& x) const { return std::sin(k().dot(x) + 0.4 * m); }
     double mu(const Vec3& x) const {
         const double z = dim == 3 ? std::cos(kPi * x[2]) : 1.0;
@@ -44,8 +46,8 @@ struct Exact {
         const double z = dim == 3 ? std::cos(kPi * x[2]) : 1.0;
         const double dz = dim == 3 ? -kPi * std::sin(kPi * x[2]) : 0.0;
         const double sx = std::sin(2 * kPi * x[0]), sy = std::sin(2 * kPi * x[1]);
-        return 0.01 * Vec3(2 * kPi * std::cos(2 * kPi * x[0]) * sy * z, 2 * kPi * sx * std::cos(2 * kPi * x[1]) * z,
-                           sx * sy * dz);
+        return 0.01 * Vec3(2 * kPi * std::cos(2 * kPi * x[0]) * sy * z,
+                           2 * kPi * sx * std::cos(2 * kPi * x[1]) * z, sx * sy * dz);
     }
     double rho(const Vec3& x) const { return 1.0 + 0.5 * x[1]; }
     double rhs(int m, const Vec3& x) const {
@@ -64,8 +66,8 @@ struct Exact {
 struct Setup {
     Setup(int dim, int cells, int n, bool periodicX, const Comm& c)
         : comm(c), exact{dim, periodicX},
-          grid(dim, Int3{cells / n, cells / n, dim == 3 ? cells / n : 1}, n, Vec3::Zero(), 1.0 / cells,
-               {periodicX, false, false}),
+          grid(dim, Int3{cells / n, cells / n, dim == 3 ? cells / n : 1}, n, Vec3::Zero(),
+               1.0 / cells, {periodicX, false, false}),
           part(Partition::build(grid, comm)), layout{dim, n, 2}, halo(grid, part, comm, layout, 2),
           fill(grid, part, faces(dim, periodicX)), u("u", layout, part.numMyCubes(), dim),
           rhs("rhs", layout, part.numMyCubes(), dim), rho("rho", layout, part.numMyCubes()),
@@ -85,7 +87,8 @@ struct Setup {
             for (int k = -layout.gz(); k < layout.nz() + layout.gz(); ++k) {
                 for (int j = -g; j < n + g; ++j) {
                     for (int i = -g; i < n + g; ++i) {
-                        const Vec3 x = lo + grid.dx() * Vec3(i + 0.5, j + 0.5, dim == 3 ? k + 0.5 : 0.0);
+                        const Vec3 x =
+                            lo + grid.dx() * Vec3(i + 0.5, j + 0.5, dim == 3 ? k + 0.5 : 0.0);
                         rho.view(lc)(i, j, k) = exact.rho(x);
                         mu.view(lc)(i, j, k) = exact.mu(x);
                         for (int m = 0; m < dim; ++m) {
@@ -103,7 +106,8 @@ struct Setup {
     static std::array<FaceBoundary, kNumFaces> faces(int dim, bool periodicX) {
         std::array<FaceBoundary, kNumFaces> f{};
         for (int face = 0; face < 2 * dim; ++face) {
-            f[static_cast<std::size_t>(face)].type = periodicX && face < 2 ? FaceType::Periodic : FaceType::Wall;
+            f[static_cast<std::size_t>(face)].type =
+                periodicX && face < 2 ? FaceType::Periodic : FaceType::Wall;
         }
         return f;
     }
@@ -124,9 +128,11 @@ struct Setup {
             for (int k = 0; k < layout.nz(); ++k) {
                 for (int j = 0; j < n; ++j) {
                     for (int i = 0; i < n; ++i) {
-                        const Vec3 x = lo + grid.dx() * Vec3(i + 0.5, j + 0.5, layout.dim == 3 ? k + 0.5 : 0.0);
+                        const Vec3 x = lo + grid.dx() * Vec3(i + 0.5, j + 0.5,
+                                                             layout.dim == 3 ? k + 0.5 : 0.0);
                         for (int m = 0; m < layout.dim; ++m) {
-                            worst = std::max(worst, std::abs(u.view(lc, m)(i, j, k) - exact.u(m, x)));
+                            worst =
+                                std::max(worst, std::abs(u.view(lc, m)(i, j, k) - exact.u(m, x)));
                         }
                     }
                 }
@@ -153,8 +159,8 @@ struct Setup {
             }
         });
         std::vector<double> global(local.size());
-        MPI_Allreduce(local.data(), global.data(), static_cast<int>(local.size()), MPI_DOUBLE, MPI_SUM,
-                      comm.raw());
+        MPI_Allreduce(local.data(), global.data(), static_cast<int>(local.size()), MPI_DOUBLE,
+                      MPI_SUM, comm.raw());
         return global;
     }
 
@@ -183,14 +189,15 @@ TEST_CASE("Viscous solve: manufactured solution converges at second order", "[vi
             const double ea = a.maxError();
             const double eb = b.maxError();
             if (comm.isRoot()) {
-                std::printf("viscous %dD %s: max error %.3e / %.3e, order %.2f, V-cycles %d / %d\n", dim,
-                            periodicX ? "periodic x" : "walls", ea, eb, std::log2(ea / eb), sa.iterations,
-                            sb.iterations);
+                std::printf("viscous %dD %s: max error %.3e / %.3e, order %.2f, V-cycles %d / %d\n",
+                            dim, periodicX ? "periodic x" : "walls", ea, eb, std::log2(ea / eb),
+                            sa.iterations, sb.iterations);
             }
             // The wall cells' ghost mirror costs a little of the order at
             // these sizes (1.89 / 1.90 measured with walls, 2.00 periodic).
             CHECK(std::log2(ea / eb) > (periodicX ? 1.95 : 1.85));
-            CHECK(eb < (dim == 2 ? 1e-3 : 2.5e-3)); // measured 4.7e-4 / 5.0e-4 (2D), 1.9e-3 / 2.0e-3 (3D)
+            CHECK(eb < (dim == 2 ? 1e-3
+                                 : 2.5e-3)); // measured 4.7e-4 / 5.0e-4 (2D), 1.9e-3 / 2.0e-3 (3D)
             CHECK(sb.relativeResidual <= 1e-12);
             // From a zero guess to 1e-12: measured 11-12 V-cycles per component.
             CHECK(sb.iterations <= 13 * dim);
@@ -198,10 +205,12 @@ TEST_CASE("Viscous solve: manufactured solution converges at second order", "[vi
     }
 }
 
-TEST_CASE("Viscous solve: each component's homogeneous rule is the velocity's ghost rule", "[viscous]") {
+TEST_CASE("Viscous solve: each component's homogeneous rule is the velocity's ghost rule",
+          "[viscous]") {
     const Comm self(MPI_COMM_SELF);
     for (int dim : {2, 3}) {
-        for (FaceType type : {FaceType::Wall, FaceType::Slip, FaceType::Inflow, FaceType::Outflow}) {
+        for (FaceType type :
+             {FaceType::Wall, FaceType::Slip, FaceType::Inflow, FaceType::Outflow}) {
             const CubeGrid grid(dim, Int3{1, 1, 1}, 4, Vec3::Zero(), 0.25, {false, false, false});
             const Partition part(grid, std::vector<int>{0}, 1, 0);
             std::array<FaceBoundary, kNumFaces> faces{};
@@ -219,7 +228,8 @@ TEST_CASE("Viscous solve: each component's homogeneous rule is the velocity's gh
                 Field s("s", L, 1, 1);
                 std::copy(u.block(0, m), u.block(0, m) + L.blockSize(), s.block(0));
                 fill.fillScalar(s, velocityComponentBoundary(m));
-                INFO("dimension " << dim << ", face type " << static_cast<int>(type) << ", component " << m);
+                INFO("dimension " << dim << ", face type " << static_cast<int>(type)
+                                  << ", component " << m);
                 CHECK(std::equal(s.block(0), s.block(0) + L.blockSize(), u.block(0, m)));
             }
         }
@@ -229,32 +239,33 @@ TEST_CASE("Viscous solve: each component's homogeneous rule is the velocity's gh
 TEST_CASE("Viscous solve: the same solution on any rank count", "[viscous][mpi]") {
     const Comm world;
     for (int dim : {2, 3}) {
-      for (double dt : {1.0, 1e-3}) { // V-cycles; red-black sweeps alone
-        kDt = dt;
-        INFO("dimension " << dim << ", dt " << dt);
-        struct Result {
-            int iterations;
-            std::vector<double> solution;
-            double maxError;
-        };
-        const auto [parallel, serial] = test::parallelAndSerial(world, [&](const Comm& comm) {
-            Setup setup(dim, dim == 3 ? 16 : 32, 8, false, comm);
-            const ViscousStats stats = setup.solve();
-            return Result{stats.iterations, setup.gathered(), setup.maxError()};
-        });
-        CHECK(serial.iterations == parallel.iterations);
-        CHECK(serial.solution == parallel.solution);
-        if (dt < 1.0) {
-            // mu dt / (rho h^2) ~ 0.02: the sweeps converge in a few pairs, and
-            // the error is the wall cells' (the ghost mirror), O(mu dt / rho).
-            if (world.isRoot()) {
-                std::printf("viscous %dD dt 1e-3: max error %.3e, iterations %d\n", dim, parallel.maxError,
-                            parallel.iterations);
+        for (double dt : {1.0, 1e-3}) { // V-cycles; red-black sweeps alone
+            kDt = dt;
+            INFO("dimension " << dim << ", dt " << dt);
+            struct Result {
+                int iterations;
+                std::vector<double> solution;
+                double maxError;
+            };
+            const auto [parallel, serial] = test::parallelAndSerial(world, [&](const Comm& comm) {
+                Setup setup(dim, dim == 3 ? 16 : 32, 8, false, comm);
+                const ViscousStats stats = setup.solve();
+                return Result{stats.iterations, setup.gathered(), setup.maxError()};
+            });
+            CHECK(serial.iterations == parallel.iterations);
+            CHECK(serial.solution == parallel.solution);
+            if (dt < 1.0) {
+                // mu dt / (rho h^2) ~ 0.02: the sweeps converge in a few pairs, and
+                // the error is the wall cells' (the ghost mirror), O(mu dt / rho).
+                if (world.isRoot()) {
+                    std::printf("viscous %dD dt 1e-3: max error %.3e, iterations %d\n", dim,
+                                parallel.maxError, parallel.iterations);
+                }
+                CHECK(parallel.iterations <= 6 * dim);
+                CHECK(parallel.maxError <
+                      (dim == 2 ? 1.5e-4 : 2.5e-4)); // measured 7.2e-5 (2D), 1.2e-4 (3D)
             }
-            CHECK(parallel.iterations <= 6 * dim);
-            CHECK(parallel.maxError < (dim == 2 ? 1.5e-4 : 2.5e-4)); // measured 7.2e-5 (2D), 1.2e-4 (3D)
         }
-      }
     }
     kDt = 1.0;
 }

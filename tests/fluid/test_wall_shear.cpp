@@ -19,8 +19,8 @@ using namespace cubefsi;
 namespace {
 
 CaseConfig couetteCell() {
-    return test::loadCaseFile("suspension_couette.yaml",
-                              {"solids=null", "contact=null", "mesh.cells_per_cube=4", "time.end=10"});
+    return test::loadCaseFile("suspension_couette.yaml", {"solids=null", "contact=null",
+                                                          "mesh.cells_per_cube=4", "time.end=10"});
 }
 
 } // namespace
@@ -54,7 +54,8 @@ TEST_CASE("Wall shear stress of Couette flow", "[fluid][mpi]") {
         }
         const std::vector<double> tau = sim.wallShear();
         if (comm.isRoot()) {
-            std::cout << "wall shear at t = 10 from rest: " << tau[0] / mu << ", " << tau[2] / mu << " (mu gamma)\n";
+            std::cout << "wall shear at t = 10 from rest: " << tau[0] / mu << ", " << tau[2] / mu
+                      << " (mu gamma)\n";
         }
         // Impulsive start: the wall cells at rest against walls at -+0.5.
         CHECK(atStart == Approx(mu / sim.state().grid().dx()).epsilon(1e-12));

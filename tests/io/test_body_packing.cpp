@@ -17,16 +17,21 @@ using namespace cubefsi;
 namespace {
 
 // A 2D unit box of 64^2 cells (h = 1/64) with one packed disc entry.
-std::string caseText(const std::string& pack, const std::string& shape = "{type: circle, center: [0, 0], radius: 0.05}") {
+std::string caseText(const std::string& pack,
+                     const std::string& shape = "{type: circle, center: [0, 0], radius: 0.05}") {
     return "name: packing\n"
            "domain: {dimension: 2, lo: [0, 0], hi: [1, 1]}\n"
            "mesh: {cubes: [4, 4], cells_per_cube: 16}\n"
            "fluid: {density: 1, viscosity: 0.01}\n"
            "solids:\n"
            "  - name: cell\n"
-           "    shape: " + shape + "\n"
+           "    shape: " +
+           shape +
+           "\n"
            "    material: {shear_modulus: 1}\n"
-           "    pack: " + pack + "\n"
+           "    pack: " +
+           pack +
+           "\n"
            "time: {end: 1, cfl: 0.5}\n";
 }
 
@@ -36,7 +41,8 @@ std::pair<double, double> closest(const CaseConfig& c, double lo, double hi) {
     for (std::size_t i = 0; i < c.solids.size(); ++i) {
         const auto& x = c.solids[i].shape.center;
         for (int a = 0; a < 2; ++a) {
-            face = std::min({face, x[static_cast<std::size_t>(a)] - lo, hi - x[static_cast<std::size_t>(a)]});
+            face = std::min(
+                {face, x[static_cast<std::size_t>(a)] - lo, hi - x[static_cast<std::size_t>(a)]});
         }
         for (std::size_t j = i + 1; j < c.solids.size(); ++j) {
             const auto& y = c.solids[j].shape.center;
@@ -49,8 +55,9 @@ std::pair<double, double> closest(const CaseConfig& c, double lo, double hi) {
 } // namespace
 
 TEST_CASE("A lattice packing places count bodies in the region with the gap") {
-    const CaseConfig c = parseCase(caseText("{arrangement: lattice, count: 10, region: {lo: [0.1, 0.2], hi: [0.9, 0.8]}}"),
-                                   "test");
+    const CaseConfig c = parseCase(
+        caseText("{arrangement: lattice, count: 10, region: {lo: [0.1, 0.2], hi: [0.9, 0.8]}}"),
+        "test");
     REQUIRE(c.solids.size() == 10);
     CHECK(c.solids[0].name == "cell0");
     CHECK(c.solids[9].name == "cell9");
@@ -100,7 +107,8 @@ TEST_CASE("What a packing cannot meet is an input error naming the key") {
     CHECK_THAT(jammed, Catch::Contains("solids.0.pack") && Catch::Contains("too high"));
     const std::string both = message(caseText("{count: 3, volume_fraction: 0.1}"));
     CHECK_THAT(both, Catch::Contains("exactly one of count and volume_fraction"));
-    const std::string box = message(caseText("{count: 3}", "{type: rectangle, lo: [0, 0], hi: [0.1, 0.1]}"));
+    const std::string box =
+        message(caseText("{count: 3}", "{type: rectangle, lo: [0, 0], hi: [0.1, 0.1]}"));
     CHECK_THAT(box, Catch::Contains("circles (2D) or spheres (3D) only"));
 }
 

@@ -143,8 +143,7 @@ bool isEnumerator(PoissonSolverKind v) {
 // enumerator is below this.
 constexpr int kEnumeratorBound = 64;
 
-template <class E, std::size_t N>
-void checkTable(const EnumName<E> (&names)[N]) {
+template <class E, std::size_t N> void checkTable(const EnumName<E> (&names)[N]) {
     for (std::size_t i = 0; i < N; ++i) {
         const std::string name = names[i].name;
         INFO("entry " << i << " '" << name << "'");
@@ -225,9 +224,12 @@ TEST_CASE("the case reader takes every name of a table and toYaml writes it back
               [](const CaseConfig& c) { return c.solidModel.deformation; });
     roundTrip("solid_model.edge_differences", kEdgeDifferencesNames,
               [](const CaseConfig& c) { return c.solidModel.edgeDifferences; });
-    roundTrip("contact.walls", kWallContactNames, [](const CaseConfig& c) { return c.contact.walls; });
-    roundTrip("initial.velocity", kInitialVelocityNames, [](const CaseConfig& c) { return c.initial.velocity; });
-    roundTrip("poisson.solver", kPoissonSolverKindNames, [](const CaseConfig& c) { return c.poisson.solver; });
+    roundTrip("contact.walls", kWallContactNames,
+              [](const CaseConfig& c) { return c.contact.walls; });
+    roundTrip("initial.velocity", kInitialVelocityNames,
+              [](const CaseConfig& c) { return c.initial.velocity; });
+    roundTrip("poisson.solver", kPoissonSolverKindNames,
+              [](const CaseConfig& c) { return c.poisson.solver; });
 }
 
 TEST_CASE("an unknown name is refused with the table's names, in table order") {
@@ -235,8 +237,9 @@ TEST_CASE("an unknown name is refused with the table's names, in table order") {
         parseCase(kBase2d, "t.yaml", {parseOverride("solid_model.stress_transfer=cels")});
         FAIL("no error");
     } catch (const std::exception& e) {
-        CHECK(std::string(e.what()) == "t.yaml: --set solid_model.stress_transfer: unknown value 'cels' (did you "
-                                       "mean 'cells'?); allowed: " +
-                                           joinedEnumNames(kStressTransferNames));
+        CHECK(std::string(e.what()) ==
+              "t.yaml: --set solid_model.stress_transfer: unknown value 'cels' (did you "
+              "mean 'cells'?); allowed: " +
+                  joinedEnumNames(kStressTransferNames));
     }
 }

@@ -29,12 +29,14 @@ namespace {
 
 // cases/soft_disc_cavity.yaml on 32^2 cells to t = 0.1, writing into `dir`.
 CaseConfig discCase(const std::string& dir) {
-    CaseConfig c = test::loadCaseFile("soft_disc_cavity.yaml", {"mesh.cells_per_cube=8", "time.end=0.1"});
+    CaseConfig c =
+        test::loadCaseFile("soft_disc_cavity.yaml", {"mesh.cells_per_cube=8", "time.end=0.1"});
     c.name = "snapshot_test";
     c.output.directory = dir;
     c.output.everyTime = 0.0;
     c.output.everySteps = 2; // several snapshots in the few steps to t = 0.1
-    c.output.fields = {"velocity", "pressure", "volume_fraction", "reference_map", "deformation", "particles"};
+    c.output.fields = {"velocity",      "pressure",    "volume_fraction",
+                       "reference_map", "deformation", "particles"};
     return c;
 }
 
@@ -42,7 +44,8 @@ CaseConfig discCase(const std::string& dir) {
 std::map<long long, Vec3> particlePositions(const Simulation& sim, const Comm& comm) {
     std::vector<double> mine;
     test::forEachParticle(sim.state().particles, [&](const ParticleSet& set, std::size_t p) {
-        mine.insert(mine.end(), {static_cast<double>(set.ids()[p]), set.x(0)[p], set.x(1)[p], set.x(2)[p]});
+        mine.insert(mine.end(),
+                    {static_cast<double>(set.ids()[p]), set.x(0)[p], set.x(1)[p], set.x(2)[p]});
     });
     const std::vector<double> all = test::allGatherv(mine, MPI_DOUBLE, comm);
     std::map<long long, Vec3> out;
@@ -69,8 +72,9 @@ double cellValue(const std::vector<double>& cubeOrder, const CubeGrid& g, int gi
 
 TEST_CASE("Snapshots are read back by the XDMF library with the in-memory values", "[io][mpi]") {
     const Comm comm;
-    const std::string dir =
-        (std::filesystem::temp_directory_path() / ("cubefsi_snapshots_np" + std::to_string(comm.size()))).string();
+    const std::string dir = (std::filesystem::temp_directory_path() /
+                             ("cubefsi_snapshots_np" + std::to_string(comm.size())))
+                                .string();
     if (comm.isRoot()) {
         std::filesystem::remove_all(dir);
     }
@@ -108,7 +112,8 @@ TEST_CASE("Snapshots are read back by the XDMF library with the in-memory values
     const int ny = g.globalCells()[1];
 
     shared_ptr<XdmfReader> reader = XdmfReader::New();
-    shared_ptr<XdmfDomain> fields = shared_dynamic_cast<XdmfDomain>(reader->read(writer.fieldsXdmfPath()));
+    shared_ptr<XdmfDomain> fields =
+        shared_dynamic_cast<XdmfDomain>(reader->read(writer.fieldsXdmfPath()));
     REQUIRE(fields);
     REQUIRE(fields->getNumberGridCollections() == 1);
     shared_ptr<XdmfGridCollection> series = fields->getGridCollection(0);
@@ -130,7 +135,8 @@ TEST_CASE("Snapshots are read back by the XDMF library with the in-memory values
         CHECK(grid->getOrigin()->getValue<double>(0) == -g.dx());
         CHECK(grid->getOrigin()->getValue<double>(1) == 0.0);
         CHECK(grid->getOrigin()->getValue<double>(2) == 0.0);
-        for (const char* name : {"velocity", "pressure", "volume_fraction", "reference_map", "deformation"}) {
+        for (const char* name :
+             {"velocity", "pressure", "volume_fraction", "reference_map", "deformation"}) {
             INFO("attribute " << name);
             CHECK(grid->getAttribute(name) != nullptr);
         }
@@ -148,16 +154,21 @@ TEST_CASE("Snapshots are read back by the XDMF library with the in-memory values
         for (int gj = 0; gj < ny; ++gj) {
             for (int gi = 0; gi < nx; ++gi) {
                 const unsigned at = static_cast<unsigned>(gi + nx * gj);
-                worst = std::max(worst, std::abs(p->getValue<double>(at) - cellValue(e.pressure, g, gi, gj)));
-                worst = std::max(worst, std::abs(u->getValue<double>(3 * at) - cellValue(e.u, g, gi, gj)));
-                worst = std::max(worst, std::abs(u->getValue<double>(3 * at + 1) - cellValue(e.v, g, gi, gj)));
-                worst = std::max(worst, std::abs(phi->getValue<double>(at) - cellValue(e.phi, g, gi, gj)));
+                worst = std::max(
+                    worst, std::abs(p->getValue<double>(at) - cellValue(e.pressure, g, gi, gj)));
+                worst = std::max(worst,
+                                 std::abs(u->getValue<double>(3 * at) - cellValue(e.u, g, gi, gj)));
+                worst = std::max(
+                    worst, std::abs(u->getValue<double>(3 * at + 1) - cellValue(e.v, g, gi, gj)));
+                worst = std::max(worst,
+                                 std::abs(phi->getValue<double>(at) - cellValue(e.phi, g, gi, gj)));
             }
         }
         CHECK(worst == 0.0);
     }
 
-    shared_ptr<XdmfDomain> particles = shared_dynamic_cast<XdmfDomain>(reader->read(writer.particlesXdmfPath()));
+    shared_ptr<XdmfDomain> particles =
+        shared_dynamic_cast<XdmfDomain>(reader->read(writer.particlesXdmfPath()));
     REQUIRE(particles);
     shared_ptr<XdmfGridCollection> pseries = particles->getGridCollection(0);
     REQUIRE(pseries->getNumberUnstructuredGrids() == expected.size());
@@ -188,7 +199,8 @@ TEST_CASE("Snapshots are read back by the XDMF library with the in-memory values
             const auto it = e.particles.find(ids->getValue<long long>(n));
             REQUIRE(it != e.particles.end());
             for (int a = 0; a < 3; ++a) {
-                worst = std::max(worst, std::abs(geometry->getValue<double>(3 * n + a) - it->second[a]));
+                worst = std::max(worst,
+                                 std::abs(geometry->getValue<double>(3 * n + a) - it->second[a]));
             }
         }
         CHECK(worst == 0.0);

@@ -76,12 +76,14 @@ TEST_CASE("--set values are checked the same way") {
         parseOverride("fluid={" + flow + "}");
         FAIL("no error");
     } catch (const InputError& e) {
-        CHECK(std::string(e.what()).find("YAML aliases here repeat more than") != std::string::npos);
+        CHECK(std::string(e.what()).find("YAML aliases here repeat more than") !=
+              std::string::npos);
     }
     try {
         parseOverride("fluid=\n  density: 1\n\tviscosity: 0.1");
         FAIL("no error");
     } catch (const InputError& e) {
-        CHECK(std::string(e.what()).find("line 3 of the value: tab character in indentation") != std::string::npos);
+        CHECK(std::string(e.what()).find("line 3 of the value: tab character in indentation") !=
+              std::string::npos);
     }
 }

@@ -56,7 +56,8 @@ bool consistent(const ParticleSet& s) {
         const Particle q = s.particle(p);
         const Particle e = makeParticle(id);
         if (q.body != e.body || q.x != e.x || q.X != e.X || q.volume != e.volume ||
-            q.vPrev != e.vPrev || q.wrapShift != e.wrapShift || q.leftCauchyGreen != e.leftCauchyGreen ||
+            q.vPrev != e.vPrev || q.wrapShift != e.wrapShift ||
+            q.leftCauchyGreen != e.leftCauchyGreen ||
             q.cauchyGreenRatePrev != e.cauchyGreenRatePrev) {
             return false;
         }

@@ -32,8 +32,9 @@ using namespace cubefsi::test;
 TEST_CASE("floorToInt is std::floor on the stencils' range") {
     // The stencils see t in [-1/2, n]: negative fractions, integers (a
     // particle on a node), the next double below an integer.
-    for (const double t : {-0.5, -0.25, -1e-300, -0.0, 0.0, 1e-300, 0.5, 1.0, std::nextafter(1.0, 0.0),
-                           std::nextafter(1.0, 2.0), 15.999999999, 16.0, 63.5, 64.0}) {
+    for (const double t :
+         {-0.5, -0.25, -1e-300, -0.0, 0.0, 1e-300, 0.5, 1.0, std::nextafter(1.0, 0.0),
+          std::nextafter(1.0, 2.0), 15.999999999, 16.0, 63.5, 64.0}) {
         INFO("t = " << t);
         CHECK(floorToInt(t) == static_cast<int>(std::floor(t)));
     }

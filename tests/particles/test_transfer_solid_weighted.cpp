@@ -19,7 +19,8 @@
 using namespace cubefsi;
 using namespace cubefsi::test;
 
-TEST_CASE("The solid-weighted face interpolation: plain without solid, the solid side at a surface") {
+TEST_CASE(
+    "The solid-weighted face interpolation: plain without solid, the solid side at a surface") {
     const Comm comm;
     for (const TransferCase& tc : transferCases()) {
         INFO(tc.name << " on " << comm.size() << " ranks");
@@ -28,8 +29,9 @@ TEST_CASE("The solid-weighted face interpolation: plain without solid, the solid
         const Real h = grid.dx();
         const Partition part = Partition::build(grid, comm);
         ParticleContainer particles(part);
-        seedBody(particles, grid, part, Shape::box(grid.lo() - Vec3::Ones(), grid.hi() + Vec3::Ones()), 0,
-                 {3, 3, 3}, Vec3::Zero());
+        seedBody(particles, grid, part,
+                 Shape::box(grid.lo() - Vec3::Ones(), grid.hi() + Vec3::Ones()), 0, {3, 3, 3},
+                 Vec3::Zero());
         addProbes(particles, grid);
         ParticleTransfer transfer(grid, part);
         const CubeLayout layout = layoutOf(grid);
@@ -55,7 +57,8 @@ TEST_CASE("The solid-weighted face interpolation: plain without solid, the solid
         };
 
         // No solid anywhere: the plain interpolation, to round-off.
-        fillGeometric(v, grid, part, faces, [](const Vec3& x, int c) { return 0.3 + (c + 1) * x[0] - 0.7 * x[1]; });
+        fillGeometric(v, grid, part, faces,
+                      [](const Vec3& x, int c) { return 0.3 + (c + 1) * x[0] - 0.7 * x[1]; });
         fillGeometric(phi, grid, part, {kCellCentred}, [](const Vec3&, int) { return 0.0; });
         transfer.interpolateFaceVelocity(v, particles, plain);
         transfer.interpolateFaceVelocitySolidWeighted(v, phi, particles, weighted);
@@ -65,19 +68,23 @@ TEST_CASE("The solid-weighted face interpolation: plain without solid, the solid
 
         // A constant whatever phi is: bitwise.
         fillGeometric(v, grid, part, faces, [](const Vec3&, int c) { return 1.25 - c; });
-        fillGeometric(phi, grid, part, {kCellCentred},
-                      [](const Vec3& x, int) { return 0.5 + 0.5 * std::sin(17.0 * x[0] + 5.0 * x[1]); });
+        fillGeometric(phi, grid, part, {kCellCentred}, [](const Vec3& x, int) {
+            return 0.5 + 0.5 * std::sin(17.0 * x[0] + 5.0 * x[1]);
+        });
         transfer.interpolateFaceVelocitySolidWeighted(v, phi, particles, weighted);
-        CHECK(worst([&](int l, int c, std::size_t p) { return std::abs(weighted.values(l, c)[p] - (1.25 - c)); }) ==
-              0.0);
+        CHECK(worst([&](int l, int c, std::size_t p) {
+                  return std::abs(weighted.values(l, c)[p] - (1.25 - c));
+              }) == 0.0);
 
         // Solid (phi = 1, velocity 1) below the cell face x = xs, fluid
         // (phi = 0, velocity 0) above. The tangential component of a particle
         // within half a cell below xs blends a solid and a fluid cell row:
         // plainly (down to 1/2 at xs - h / 2); weighted, within the floor of 1.
         const Real xs = grid.lo()[0] + h * std::floor(0.5 * (grid.hi()[0] - grid.lo()[0]) / h);
-        fillGeometric(v, grid, part, faces, [&](const Vec3& x, int) { return x[0] < xs ? 1.0 : 0.0; });
-        fillGeometric(phi, grid, part, {kCellCentred}, [&](const Vec3& x, int) { return x[0] < xs ? 1.0 : 0.0; });
+        fillGeometric(v, grid, part, faces,
+                      [&](const Vec3& x, int) { return x[0] < xs ? 1.0 : 0.0; });
+        fillGeometric(phi, grid, part, {kCellCentred},
+                      [&](const Vec3& x, int) { return x[0] < xs ? 1.0 : 0.0; });
         transfer.interpolateFaceVelocity(v, particles, plain);
         transfer.interpolateFaceVelocitySolidWeighted(v, phi, particles, weighted);
         long long surface = 0;
@@ -95,8 +102,8 @@ TEST_CASE("The solid-weighted face interpolation: plain without solid, the solid
             }
         }
         REQUIRE(comm.sum(surface) > 0);
-        INFO("tangential velocity of the surface particles: plain >= " << -comm.max(-plainLowest)
-                                                                          << ", weighted >= " << -comm.max(-weightedLowest));
+        INFO("tangential velocity of the surface particles: plain >= "
+             << -comm.max(-plainLowest) << ", weighted >= " << -comm.max(-weightedLowest));
         CHECK(-comm.max(-plainLowest) < 0.7); // 2/3 at a particle a sixth of a cell below xs
         CHECK(-comm.max(-weightedLowest) >= 1.0 - 1.01 * ParticleTransfer::kSolidFaceFloor);
     }

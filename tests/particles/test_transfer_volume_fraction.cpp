@@ -210,7 +210,8 @@ TEST_CASE("The quadratic B-spline deposit conserves, fills a box to 1 and matche
                         for (int a = 0; a < dim; ++a) {
                             expect *= factor(a, m[a]);
                         }
-                        err = std::max(err, std::abs(phi[globalIndex(cells, Int3{i, j, k})] / vCell - expect));
+                        err = std::max(
+                            err, std::abs(phi[globalIndex(cells, Int3{i, j, k})] / vCell - expect));
                     }
                 }
             }
@@ -219,7 +220,8 @@ TEST_CASE("The quadratic B-spline deposit conserves, fills a box to 1 and matche
     }
 }
 
-TEST_CASE("A stretched particle lattice: the B-spline volume fraction ripples far less than the tent") {
+TEST_CASE(
+    "A stretched particle lattice: the B-spline volume fraction ripples far less than the tent") {
     // 2 particles per cell, stretched by 1.25 along x and 0.8 along y (area
     // kept), as an elongated soft body is. Measured on the cells at least 3
     // cells inside the stretched block: the tent gives phi from about 0.93
@@ -278,8 +280,8 @@ TEST_CASE("A stretched particle lattice: the B-spline volume fraction ripples fa
         clipLoss[k] = loss / count;
         ++k;
     }
-    INFO("ripple tent " << ripple[0] << ", B-spline " << ripple[1] << "; clipped loss tent " << clipLoss[0]
-                        << ", B-spline " << clipLoss[1]);
+    INFO("ripple tent " << ripple[0] << ", B-spline " << ripple[1] << "; clipped loss tent "
+                        << clipLoss[0] << ", B-spline " << clipLoss[1]);
     CHECK(ripple[0] > 0.04);
     CHECK(ripple[1] < 0.025);
     CHECK(clipLoss[1] < clipLoss[0] / 3.0);

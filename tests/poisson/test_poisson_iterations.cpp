@@ -75,7 +75,8 @@ TEST_CASE("Poisson: multigrid V-cycles to 1e-8 stay bounded under refinement in 
         INFO((d == DensityKind::Constant ? "constant rho" : "rho ratio 1000")
              << ": " << list(counts));
         CHECK(spread(counts) <= 3);
-        CHECK(*std::max_element(counts.begin(), counts.end()) <= 10); // benchmark B4's target (docs/benchmarks.md)
+        CHECK(*std::max_element(counts.begin(), counts.end()) <=
+              10); // benchmark B4's target (docs/benchmarks.md)
     }
 }
 
@@ -89,7 +90,8 @@ TEST_CASE("Poisson: multigrid V-cycles to 1e-8 stay bounded under refinement in 
         INFO((d == DensityKind::Constant ? "constant rho" : "rho ratio 1000")
              << ": " << list(counts));
         CHECK(spread(counts) <= 3);
-        CHECK(*std::max_element(counts.begin(), counts.end()) <= 10); // benchmark B4's target (docs/benchmarks.md)
+        CHECK(*std::max_element(counts.begin(), counts.end()) <=
+              10); // benchmark B4's target (docs/benchmarks.md)
     }
 }
 
@@ -162,8 +164,8 @@ TEST_CASE("Poisson: large sweeps and report", "[.large][poisson]") {
         pr.setDensity(blobDensity(s, kRatio, 2.0));
         setNoisyRhs(pr);
         for (PoissonSolverKind kind : {PoissonSolverKind::Multigrid, PoissonSolverKind::MgCg}) {
-            auto solver = makePoissonSolver(config(kind, 1e-8, 50), pr.grid, pr.part, comm,
-                                                pr.halo, pr.fill);
+            auto solver =
+                makePoissonSolver(config(kind, 1e-8, 50), pr.grid, pr.part, comm, pr.halo, pr.fill);
             const double t0 = MPI_Wtime();
             solver->setDensity(pr.rho);
             const double t1 = MPI_Wtime();

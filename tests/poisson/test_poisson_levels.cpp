@@ -148,7 +148,8 @@ TEST_CASE("Poisson: coarse face coefficients are the mean of the fine faces they
     }
 }
 
-TEST_CASE("Poisson: the coarsest-level direct solve inverts the operator exactly (1, 2, 4 cells per cube)",
+TEST_CASE("Poisson: the coarsest-level direct solve inverts the operator exactly (1, 2, 4 cells "
+          "per cube)",
           "[poisson][mpi]") {
     const Comm comm;
     struct Case {
@@ -163,37 +164,38 @@ TEST_CASE("Poisson: the coarsest-level direct solve inverts the operator exactly
         {3, {3, 2, 4}, kAllWalls}, {3, {2, 3, 2}, kMixed}, {3, {1, 2, 3}, kPeriodicOutflow},
     };
     for (const int n : {1, 2, 4}) {
-    for (const Case& c : cases) {
-        LevelSetup set(c.dim, c.cubes, n, c.faces, comm);
-        set.roughDensity();
-        const bool singular = !hasOutflow(c.faces, c.dim);
-        PoissonLevel level(set.grid, set.part, comm, set.fill, n, 1, 0.1);
-        level.setRawFromDensity(set.rho);
-        level.finalise();
-        PoissonCoarseSolver coarse(set.grid, set.part, comm, set.fill, ScalarBoundary::Pressure, singular);
-        coarse.factorise(level);
-        Field b("b", set.layout, set.part.numMyCubes());
-        Field x("x", set.layout, set.part.numMyCubes());
-        Field r("r", set.layout, set.part.numMyCubes());
-        set.noisy(b, 17);
-        if (singular) {
-            removeMean(level, b);
+        for (const Case& c : cases) {
+            LevelSetup set(c.dim, c.cubes, n, c.faces, comm);
+            set.roughDensity();
+            const bool singular = !hasOutflow(c.faces, c.dim);
+            PoissonLevel level(set.grid, set.part, comm, set.fill, n, 1, 0.1);
+            level.setRawFromDensity(set.rho);
+            level.finalise();
+            PoissonCoarseSolver coarse(set.grid, set.part, comm, set.fill, ScalarBoundary::Pressure,
+                                       singular);
+            coarse.factorise(level);
+            Field b("b", set.layout, set.part.numMyCubes());
+            Field x("x", set.layout, set.part.numMyCubes());
+            Field r("r", set.layout, set.part.numMyCubes());
+            set.noisy(b, 17);
+            if (singular) {
+                removeMean(level, b);
+            }
+            coarse.solve(b, x);
+            // The coarse solver writes x's ghosts itself: they must be what the
+            // halo exchange and boundary fill give.
+            Field y = x;
+            level.exchange(y);
+            CHECK(comm.allTrue(y.data() == x.data()));
+            level.residual(x, b, r);
+            const double rel = std::sqrt(level.globalSum(level.squares(r, 0.0)) /
+                                         level.globalSum(level.squares(b, 0.0)));
+            INFO(c.dim << "D, " << n << " cells per cube, lattice " << c.cubes[0] << "x"
+                       << c.cubes[1] << "x" << c.cubes[2] << ": relative residual " << rel);
+            CHECK(rel < 1e-12);
+            if (singular) {
+                CHECK(std::abs(level.globalSum(level.sums(x))) < 1e-12 * set.grid.numCells());
+            }
         }
-        coarse.solve(b, x);
-        // The coarse solver writes x's ghosts itself: they must be what the
-        // halo exchange and boundary fill give.
-        Field y = x;
-        level.exchange(y);
-        CHECK(comm.allTrue(y.data() == x.data()));
-        level.residual(x, b, r);
-        const double rel = std::sqrt(level.globalSum(level.squares(r, 0.0)) /
-                                     level.globalSum(level.squares(b, 0.0)));
-        INFO(c.dim << "D, " << n << " cells per cube, lattice " << c.cubes[0] << "x" << c.cubes[1] << "x" << c.cubes[2]
-                   << ": relative residual " << rel);
-        CHECK(rel < 1e-12);
-        if (singular) {
-            CHECK(std::abs(level.globalSum(level.sums(x))) < 1e-12 * set.grid.numCells());
-        }
-    }
     }
 }

@@ -126,8 +126,8 @@ TEST_CASE("Poisson: non-convergence and NaN throw NumericalError", "[poisson][mp
     if (pr.part.isMine(0)) {
         pr.rhs.view(pr.part.localIndex(0))(1, 2) = std::numeric_limits<double>::quiet_NaN();
     }
-    auto solver = makePoissonSolver(config(PoissonSolverKind::MgCg, 1e-10, 50), pr.grid,
-                                        pr.part, comm, pr.halo, pr.fill);
+    auto solver = makePoissonSolver(config(PoissonSolverKind::MgCg, 1e-10, 50), pr.grid, pr.part,
+                                    comm, pr.halo, pr.fill);
     solver->setDensity(pr.rho);
     REQUIRE_THROWS_AS(solver->solve(pr.p, pr.rhs), NumericalError);
 }
@@ -139,8 +139,8 @@ TEST_CASE("Poisson: zero rhs, converged guesses and valid ghosts on return", "[p
     pr.setDensity(blobDensity(s, kRatio, 2.0));
     for (PoissonSolverKind kind :
          {PoissonSolverKind::RbSor, PoissonSolverKind::Multigrid, PoissonSolverKind::MgCg}) {
-        auto solver = makePoissonSolver(config(kind, 1e-8, 5000), pr.grid, pr.part, comm,
-                                            pr.halo, pr.fill);
+        auto solver =
+            makePoissonSolver(config(kind, 1e-8, 5000), pr.grid, pr.part, comm, pr.halo, pr.fill);
         solver->setDensity(pr.rho);
         // Zero rhs: p = 0 at once, whatever the guess.
         pr.rhs.fill(0.0);
@@ -183,7 +183,7 @@ TEST_CASE("Poisson: a constant rhs of a singular problem is the zero rhs", "[poi
     pr.setDensity([](const Vec3&) { return 1.0; });
     pr.rhs.fill(0.7);
     auto solver = makePoissonSolver(config(PoissonSolverKind::Multigrid, 1e-8, 20), pr.grid,
-                                        pr.part, comm, pr.halo, pr.fill);
+                                    pr.part, comm, pr.halo, pr.fill);
     solver->setDensity(pr.rho);
     pr.p.fill(1.0);
     REQUIRE(solver->singular());

@@ -23,9 +23,9 @@
 //               recorded as a cross-check of the cell-centred one.
 // The smoke test bounds the drift of the sum (cell-centred kinetic energy)
 // with either dissipation.
-#include "cube/CellLoops.hpp"
 #include "core/TimeStepControl.hpp"
 #include "core/solid/DeformationGradient.hpp"
+#include "cube/CellLoops.hpp"
 #include "tests/support/CaseFiles.hpp"
 #include "tests/support/CellFields.hpp"
 #include "tests/support/ParticleTestUtil.hpp"
@@ -51,7 +51,8 @@ namespace {
 // Advances to time t exactly with the controller's steps. Instead of leaving a
 // sliver the last two steps share what remains (AB2's variable-step weights
 // blow up after a tiny step). afterStep(dt) runs after every step.
-void advanceTo(Simulation& sim, double t, const Comm& comm, const std::function<void(double)>& afterStep = {}) {
+void advanceTo(Simulation& sim, double t, const Comm& comm,
+               const std::function<void(double)>& afterStep = {}) {
     SimulationState& s = sim.state();
     const double wave = sim.solid() != nullptr ? sim.solid()->maxWaveSpeed() : 0.0;
     while (s.time < t - 1e-12 * std::max(1.0, std::abs(t))) {
@@ -106,11 +107,14 @@ ParticleExtent particleExtent(const Simulation& sim, const Comm& comm) {
 
 // S2: cases/soft_disc_cavity.yaml (Zhao, Freund & Moser 2008) on 32^2 cells.
 CaseConfig s2Case(double end) {
-    return test::loadCaseFile("soft_disc_cavity.yaml", {"mesh.cells_per_cube=8", test::setting("time.end", end)});
+    return test::loadCaseFile("soft_disc_cavity.yaml",
+                              {"mesh.cells_per_cube=8", test::setting("time.end", end)});
 }
 
 // S3: cases/soft_sphere_cube.yaml (lid z = 1 moving in +x) on 16^3 cells.
-CaseConfig s3Case() { return test::loadCaseFile("soft_sphere_cube.yaml", {"mesh.cubes=[2,2,2]"}); }
+CaseConfig s3Case() {
+    return test::loadCaseFile("soft_sphere_cube.yaml", {"mesh.cubes=[2,2,2]"});
+}
 
 // S4: cases/disc_taylor_green.yaml (Jain, Kamrin & Mani 2019) on 32^2 cells,
 // in the benchmark's own box [0, 1]^2 with the disc at its centre, and the
@@ -121,8 +125,9 @@ constexpr double kS4K = 2.0 * M_PI;
 
 CaseConfig s4Case(double end) {
     return test::loadCaseFile("disc_taylor_green.yaml",
-                              {"mesh.cells_per_cube=8", test::setting("time.end", end), "domain.lo=[0,0]",
-                               "domain.hi=[1,1]", "solids.0.shape.center=[0.5,0.5]", "initial.velocity=rest"});
+                              {"mesh.cells_per_cube=8", test::setting("time.end", end),
+                               "domain.lo=[0,0]", "domain.hi=[1,1]",
+                               "solids.0.shape.center=[0.5,0.5]", "initial.velocity=rest"});
 }
 
 Vec3 s4Velocity(const Vec3& x) {
@@ -132,7 +137,8 @@ Vec3 s4Velocity(const Vec3& x) {
 
 // S5: cases/heavy_disc_settling.yaml on 32 x 64 cells.
 CaseConfig s5Case(double end) {
-    return test::loadCaseFile("heavy_disc_settling.yaml", {"mesh.cells_per_cube=16", test::setting("time.end", end)});
+    return test::loadCaseFile("heavy_disc_settling.yaml",
+                              {"mesh.cells_per_cube=16", test::setting("time.end", end)});
 }
 
 // ---------------------------------------------------------------- S4 energy
@@ -171,7 +177,9 @@ Energy energy(const Simulation& sim, const Comm& comm) {
                         u2 += u[a](i, j, k) * u[a](i, j, k);
                         for (int b = 0; b < d; ++b) {
                             const int di = b == 0, dj = b == 1, dk = b == 2;
-                            grad[a][b] = (u[a](i + di, j + dj, k + dk) - u[a](i - di, j - dj, k - dk)) / (2.0 * h);
+                            grad[a][b] =
+                                (u[a](i + di, j + dj, k + dk) - u[a](i - di, j - dj, k - dk)) /
+                                (2.0 * h);
                         }
                     }
                     double dd = 0.0;
@@ -188,7 +196,8 @@ Energy energy(const Simulation& sim, const Comm& comm) {
                     for (int a = 0; a < d; ++a) {
                         const int ea[3] = {a == 0, a == 1, a == 2};
                         for (int side = 0; side < 2; ++side) {
-                            const int ri = i + side * ea[0], rj = j + side * ea[1], rk = k + side * ea[2];
+                            const int ri = i + side * ea[0], rj = j + side * ea[1],
+                                      rk = k + side * ea[2];
                             const int li = ri - ea[0], lj = rj - ea[1], lk = rk - ea[2];
                             const double muF = 0.5 * (mu(li, lj, lk) + mu(ri, rj, rk));
                             for (int m = 0; m < d; ++m) {
@@ -198,8 +207,10 @@ Energy energy(const Simulation& sim, const Comm& comm) {
                                 } else {
                                     const int t[3] = {m == 0, m == 1, m == 2};
                                     tau += 0.25 / h *
-                                           (u[a](ri + t[0], rj + t[1], rk + t[2]) - u[a](ri - t[0], rj - t[1], rk - t[2]) +
-                                            u[a](li + t[0], lj + t[1], lk + t[2]) - u[a](li - t[0], lj - t[1], lk - t[2]));
+                                           (u[a](ri + t[0], rj + t[1], rk + t[2]) -
+                                            u[a](ri - t[0], rj - t[1], rk - t[2]) +
+                                            u[a](li + t[0], lj + t[1], lk + t[2]) -
+                                            u[a](li - t[0], lj - t[1], lk - t[2]));
                                 }
                                 divTau[m] += (side == 0 ? -1.0 : 1.0) * muF * tau / h;
                             }
@@ -252,7 +263,8 @@ Energy energy(const Simulation& sim, const Comm& comm) {
     });
     double strain = 0.0;
     test::forEachParticle(s.particles, [&](const ParticleSet& set, std::size_t p) {
-        const double G = sim.config().solids[static_cast<std::size_t>(set.bodies()[p])].material.shearModulus;
+        const double G =
+            sim.config().solids[static_cast<std::size_t>(set.bodies()[p])].material.shearModulus;
         double trB = 0.0; // tr(F F^T) = sum of F_rc^2 over the d x d block
         for (int r = 0; r < d; ++r) {
             for (int c = 0; c < d; ++c) {
@@ -262,18 +274,19 @@ Energy energy(const Simulation& sim, const Comm& comm) {
         }
         strain += set.volume()[p] * 0.5 * G * (trB - d);
     });
-    return Energy{comm.sum(kinetic),     comm.sum(strain),     comm.sum(rate),
-                  comm.sum(strainCells), comm.sum(validCells), comm.sum(extendedCells),
+    return Energy{comm.sum(kinetic),     comm.sum(strain),      comm.sum(rate),
+                  comm.sum(strainCells), comm.sum(validCells),  comm.sum(extendedCells),
                   comm.sum(power),       comm.sum(kineticFaces)};
 }
 
 struct EnergyBudget {
-    // t, kinetic, strain, dissipated, total, kinetic from U_f, dissipated and total with the scheme's power
+    // t, kinetic, strain, dissipated, total, kinetic from U_f, dissipated and total with the
+    // scheme's power
     std::vector<std::array<double, 8>> rows;
-    double maxRelativeDrift = 0.0;            // max |total - total(0)| / total(0)
+    double maxRelativeDrift = 0.0; // max |total - total(0)| / total(0)
     double timeOfMaxDrift = 0.0;
-    double maxRelativeDriftFaces = 0.0;       // the same with the kinetic energy of U_f
-    double maxRelativeDriftScheme = 0.0;      // the same with the scheme's viscous power
+    double maxRelativeDriftFaces = 0.0;  // the same with the kinetic energy of U_f
+    double maxRelativeDriftScheme = 0.0; // the same with the scheme's viscous power
     double finalRelativeDrift = 0.0;
     double maxStepError = 0.0; // max over steps of |change of the total in one step| / total(0)
     double timeOfMaxStepError = 0.0;
@@ -284,7 +297,8 @@ struct EnergyBudget {
 
 // Runs S4 to `end`, evaluating the energies after every step into `budget`
 // (filled as it goes, so a run that fails keeps what it had).
-void runS4(Simulation& sim, const Comm& comm, double end, double sampleEvery, EnergyBudget& budget) {
+void runS4(Simulation& sim, const Comm& comm, double end, double sampleEvery,
+           EnergyBudget& budget) {
     sim.setVelocity(s4Velocity);
     Energy e = energy(sim, comm);
     double dissipated = 0.0, dissipatedScheme = 0.0;
@@ -292,8 +306,9 @@ void runS4(Simulation& sim, const Comm& comm, double end, double sampleEvery, En
     const double total0 = e.kinetic + e.strain;
     auto push = [&]() {
         const double total = e.kinetic + e.strain + dissipated;
-        budget.rows.push_back({sim.state().time, e.kinetic, e.strain, dissipated, total, e.kineticFaces,
-                               dissipatedScheme, e.kinetic + e.strain + dissipatedScheme});
+        budget.rows.push_back({sim.state().time, e.kinetic, e.strain, dissipated, total,
+                               e.kineticFaces, dissipatedScheme,
+                               e.kinetic + e.strain + dissipatedScheme});
         budget.finalRelativeDrift = (total - total0) / total0;
     };
     push();
@@ -315,14 +330,15 @@ void runS4(Simulation& sim, const Comm& comm, double end, double sampleEvery, En
                 budget.maxStepError = std::abs(total - totalBefore) / total0;
                 budget.timeOfMaxStepError = sim.state().time;
             }
-            budget.stepRows.push_back(
-                {sim.state().time, e.kinetic, e.strain, e.strainCells, e.validCells, e.extendedCells});
+            budget.stepRows.push_back({sim.state().time, e.kinetic, e.strain, e.strainCells,
+                                       e.validCells, e.extendedCells});
             if (std::abs(total - total0) / total0 > budget.maxRelativeDrift) {
                 budget.maxRelativeDrift = std::abs(total - total0) / total0;
                 budget.timeOfMaxDrift = sim.state().time;
             }
             const double totalFaces = e.kineticFaces + e.strain + dissipated;
-            budget.maxRelativeDriftFaces = std::max(budget.maxRelativeDriftFaces, std::abs(totalFaces - total0) / total0);
+            budget.maxRelativeDriftFaces =
+                std::max(budget.maxRelativeDriftFaces, std::abs(totalFaces - total0) / total0);
             ++budget.steps;
         });
         push();
@@ -344,8 +360,9 @@ TEST_CASE("S2 smoke: soft disc in the lid cavity, 32^2 to t = 0.5", "[solid][mpi
     const Vec3 c = d.bodies[0].centroid;
     const double areaChange = (d.clippedMeshVolume - area0) / area0;
     if (comm.isRoot()) {
-        std::cout << std::setprecision(8) << "s2 smoke: centroid (" << c[0] << ", " << c[1] << "), det F [" << d.detFMin << ", "
-                  << d.detFMax << "], area change " << areaChange << "\n";
+        std::cout << std::setprecision(8) << "s2 smoke: centroid (" << c[0] << ", " << c[1]
+                  << "), det F [" << d.detFMin << ", " << d.detFMax << "], area change "
+                  << areaChange << "\n";
     }
     // Measured: centroid (0.5774, 0.4951) from (0.6, 0.5), det F in
     // [0.9924, 1.0041], area change -2.6e-5. The bounds: half the
@@ -369,9 +386,10 @@ TEST_CASE("S3 smoke: soft sphere in the lid cube, 16^3, 10 steps", "[solid][mpi]
     const Vec3 x = d.bodies[0].centroid;
     const double volumeChange = (d.clippedMeshVolume - volume0) / volume0;
     if (comm.isRoot()) {
-        std::cout << std::setprecision(8) << "s3 smoke: t " << sim.state().time << ", centroid (" << x[0] << ", " << x[1] << ", " << x[2]
-                  << "), mean velocity (" << d.bodies[0].meanVelocity.transpose() << "), det F [" << d.detFMin
-                  << ", " << d.detFMax << "], volume change " << volumeChange << "\n";
+        std::cout << std::setprecision(8) << "s3 smoke: t " << sim.state().time << ", centroid ("
+                  << x[0] << ", " << x[1] << ", " << x[2] << "), mean velocity ("
+                  << d.bodies[0].meanVelocity.transpose() << "), det F [" << d.detFMin << ", "
+                  << d.detFMax << "], volume change " << volumeChange << "\n";
     }
     // Ten full CFL steps of the lid: dt = cfl h / U_lid = 0.5 / 16 (the
     // sphere's wave speed, sqrt(G / rho) = 0.32, is below the lid's 1).
@@ -383,7 +401,8 @@ TEST_CASE("S3 smoke: soft sphere in the lid cube, 16^3, 10 steps", "[solid][mpi]
     CHECK(d.detFMin >= 0.993);
     CHECK(d.detFMax <= 1.0035);
     CHECK(std::abs(volumeChange) < 1e-5);
-    CHECK(x[0] < 0.595); // the lid flow starts near the top, the return flow below pushes the sphere to -x
+    CHECK(x[0] <
+          0.595); // the lid flow starts near the top, the return flow below pushes the sphere to -x
 }
 
 TEST_CASE("S4 smoke: disc in a Taylor-Green vortex, 32^2 to t = 0.1, energy budget within 0.3 %",
@@ -394,8 +413,9 @@ TEST_CASE("S4 smoke: disc in a Taylor-Green vortex, 32^2 to t = 0.1, energy budg
     runS4(sim, comm, 0.1, 0.02, b);
     const auto& last = b.rows.back();
     if (comm.isRoot()) {
-        std::cout << std::setprecision(8) << "s4 smoke: kinetic " << b.rows.front()[1] << " -> " << last[1] << ", strain " << last[2]
-                  << ", dissipated " << last[3] << ", max drift " << b.maxRelativeDrift << ", with the scheme's power "
+        std::cout << std::setprecision(8) << "s4 smoke: kinetic " << b.rows.front()[1] << " -> "
+                  << last[1] << ", strain " << last[2] << ", dissipated " << last[3]
+                  << ", max drift " << b.maxRelativeDrift << ", with the scheme's power "
                   << b.maxRelativeDriftScheme << "\n";
     }
     // Measured: kinetic energy 0.02467 -> 0.02052, strain energy 0.00366 at
@@ -415,8 +435,10 @@ TEST_CASE("S5 smoke: heavy disc settling, 32 x 64 to t = 0.5", "[solid][mpi][ben
     const Vec3 c = d.bodies[0].centroid;
     const ParticleExtent e = particleExtent(sim, comm);
     if (comm.isRoot()) {
-        std::cout << std::setprecision(8) << "s5 smoke: centroid (" << c[0] << " (" << c[0] - 0.5 << " off the axis)" << ", " << c[1] << "), velocity y " << d.bodies[0].meanVelocity[1]
-                  << ", det F [" << d.detFMin << ", " << d.detFMax << "], particles outside " << e.outside << "\n";
+        std::cout << std::setprecision(8) << "s5 smoke: centroid (" << c[0] << " (" << c[0] - 0.5
+                  << " off the axis)"
+                  << ", " << c[1] << "), velocity y " << d.bodies[0].meanVelocity[1] << ", det F ["
+                  << d.detFMin << ", " << d.detFMax << "], particles outside " << e.outside << "\n";
     }
     // Measured: the centroid drops by 0.0197 to y = 1.4803 and stays on the
     // axis to 1.1e-16, mean velocity y -0.068, det F in [0.9977, 1.0056].

@@ -20,8 +20,9 @@ using namespace cubefsi;
 namespace {
 
 std::string disc(const std::string& name, double x, double y, double r) {
-    return "{name: " + name + ", shape: {type: circle, center: [" + test::exactText(x) + ", " + test::exactText(y) +
-           "], radius: " + test::exactText(r) + "}, material: {density: 1, shear_modulus: 0.1}, particles_per_cell: 2}";
+    return "{name: " + name + ", shape: {type: circle, center: [" + test::exactText(x) + ", " +
+           test::exactText(y) + "], radius: " + test::exactText(r) +
+           "}, material: {density: 1, shear_modulus: 0.1}, particles_per_cell: 2}";
 }
 
 } // namespace
@@ -39,9 +40,11 @@ TEST_CASE("Bodies apart share a group, and a group's deposit is each body's own"
     const double h = 1.0 / 64.0, r = 0.1;
     // 0 and 1 half a cell apart; 2 far from both; 3 three cells beside 2
     // (within the widened boxes' 2 x 2 cells).
-    const std::string solids = "solids=[" + disc("a", 0.25, 0.25, r) + ", " + disc("b", 0.25 + 2 * r + 0.5 * h, 0.25, r) +
-                               ", " + disc("c", 0.3, 0.75, r) + ", " + disc("d", 0.5 + 3 * h, 0.75, r) + "]";
-    const CaseConfig c = test::loadCaseFile("soft_disc_cavity.yaml", {"mesh.cells_per_cube=16", solids});
+    const std::string solids =
+        "solids=[" + disc("a", 0.25, 0.25, r) + ", " + disc("b", 0.25 + 2 * r + 0.5 * h, 0.25, r) +
+        ", " + disc("c", 0.3, 0.75, r) + ", " + disc("d", 0.5 + 3 * h, 0.75, r) + "]";
+    const CaseConfig c =
+        test::loadCaseFile("soft_disc_cavity.yaml", {"mesh.cells_per_cube=16", solids});
     Simulation sim(c, comm);
     const SimulationState& s = sim.state();
     const double reach = 2.0 * h;
@@ -74,7 +77,8 @@ TEST_CASE("Bodies apart share a group, and a group's deposit is each body's own"
             transfer.depositToCells(s.particles, bodyWeight, b, CellKernel::QuadraticBSpline);
             transfer.completeDeposit(halo, DepositFields{&bodyWeight, nullptr, kCellCentred});
             for (int cube = 0; cube < cubes; ++cube) {
-                const Vec3 lo = s.grid().cubeLo(s.partition().myCubes()[static_cast<std::size_t>(cube)]);
+                const Vec3 lo =
+                    s.grid().cubeLo(s.partition().myCubes()[static_cast<std::size_t>(cube)]);
                 const ConstFieldView wg = groupWeight.cview(cube);
                 const ConstFieldView wb = bodyWeight.cview(cube);
                 forEachCell(s.layout(), [&](int i, int j, int k) {

@@ -29,8 +29,9 @@ using namespace cubefsi;
 namespace {
 
 std::string disc(const std::string& name, double x, double y, double r) {
-    return "{name: " + name + ", shape: {type: circle, center: [" + test::exactText(x) + ", " + test::exactText(y) +
-           "], radius: " + test::exactText(r) + "}, material: {density: 1, shear_modulus: 0.1, viscosity: 0.01}, "
+    return "{name: " + name + ", shape: {type: circle, center: [" + test::exactText(x) + ", " +
+           test::exactText(y) + "], radius: " + test::exactText(r) +
+           "}, material: {density: 1, shear_modulus: 0.1, viscosity: 0.01}, "
            "particles_per_cell: 2}";
 }
 
@@ -59,7 +60,8 @@ Vec3 meshForce(const Simulation& sim, const Comm& comm) {
 
 } // namespace
 
-TEST_CASE("Two discs in contact push each other apart; the mesh force sums to zero", "[solid][mpi]") {
+TEST_CASE("Two discs in contact push each other apart; the mesh force sums to zero",
+          "[solid][mpi]") {
     const Comm comm;
     const double h = 1.0 / 64.0, r = 0.15;
     // Surfaces half a cell apart, the range 1.5 cells.
@@ -70,10 +72,10 @@ TEST_CASE("Two discs in contact push each other apart; the mesh force sums to ze
     Simulation sim(c, comm);
     const SolidDiagnostics d = sim.solid()->diagnostics();
     const Vec3 left = d.bodies[0].contactForce, right = d.bodies[1].contactForce;
-    INFO("forces " << left.transpose() << " / " << right.transpose() << ", gaps " << d.bodies[0].bodyGap << ", "
-                   << d.bodies[1].bodyGap);
-    CHECK(left[0] < 0.0);             // pushed to the left
-    CHECK(right[0] == -left[0]);      // exactly opposite
+    INFO("forces " << left.transpose() << " / " << right.transpose() << ", gaps "
+                   << d.bodies[0].bodyGap << ", " << d.bodies[1].bodyGap);
+    CHECK(left[0] < 0.0);        // pushed to the left
+    CHECK(right[0] == -left[0]); // exactly opposite
     CHECK(right[1] == -left[1]);
     CHECK(std::abs(left[1]) < 1e-12 * std::abs(left[0])); // symmetric about y = 0.5
     // The outermost particles lie 0 to s = h/2 inside the surface, so the
@@ -87,7 +89,8 @@ TEST_CASE("Two discs in contact push each other apart; the mesh force sums to ze
     CHECK(d.bodies[0].wallGap == Approx(0.5 - 2 * r - 0.5 * gapWanted).margin(0.5 * h));
 }
 
-TEST_CASE("No contact force beyond the range; a disc pressed on the floor is pushed up", "[solid][mpi]") {
+TEST_CASE("No contact force beyond the range; a disc pressed on the floor is pushed up",
+          "[solid][mpi]") {
     const Comm comm;
     const double h = 1.0 / 64.0;
     const std::string walls = GENERATE(std::string("particles"), std::string("cells"));
@@ -105,7 +108,8 @@ TEST_CASE("No contact force beyond the range; a disc pressed on the floor is pus
         c.contact.walls = walls == "cells" ? WallContact::Cells : WallContact::Particles;
         Simulation sim(c, comm);
         const SolidDiagnostics d = sim.solid()->diagnostics();
-        INFO("force " << d.bodies[0].contactForce.transpose() << ", wall gap " << d.bodies[0].wallGap);
+        INFO("force " << d.bodies[0].contactForce.transpose() << ", wall gap "
+                      << d.bodies[0].wallGap);
         CHECK(d.bodies[0].contactForce[1] > 0.0);
         CHECK(std::abs(d.bodies[0].contactForce[0]) < 1e-12 * d.bodies[0].contactForce[1]);
         CHECK(d.bodies[0].wallGap < h);
@@ -122,7 +126,8 @@ TEST_CASE("No contact force beyond the range; a disc pressed on the floor is pus
             worst = std::max(worst, std::abs(f[n] - perVolume * phi[n]));
             cells += phi[n] > 0.0 ? 1 : 0;
         }
-        INFO("max |f - F phi / V| " << worst << " over " << cells << " cells with solid, F / V " << perVolume);
+        INFO("max |f - F phi / V| " << worst << " over " << cells << " cells with solid, F / V "
+                                    << perVolume);
         CHECK(cells > 100);
         CHECK(worst <= 1e-12 * perVolume);
     }
@@ -134,17 +139,20 @@ TEST_CASE("Bodies touch across a periodic face as they do inside the domain", "[
     // Two discs half a cell apart across x = 0 = 1 of a domain periodic in
     // x, and the same pair shifted by half the domain (32 cells) inside it.
     auto pair = [&](double shift) {
-        CaseConfig c = withBodies({disc("left", std::fmod(1.0 - r - 0.5 * gap + shift, 1.0), 0.5, r),
-                                   disc("right", std::fmod(r + 0.5 * gap + shift, 1.0), 0.5, r)},
-                                  1.5);
+        CaseConfig c =
+            withBodies({disc("left", std::fmod(1.0 - r - 0.5 * gap + shift, 1.0), 0.5, r),
+                        disc("right", std::fmod(r + 0.5 * gap + shift, 1.0), 0.5, r)},
+                       1.5);
         c.boundary.faces[0].type = FaceType::Periodic;
         c.boundary.faces[1].type = FaceType::Periodic;
         Simulation sim(c, comm);
         return sim.solid()->diagnostics().bodies;
     };
     const std::vector<SolidBodyDiagnostics> seam = pair(0.0), inside = pair(0.5);
-    INFO("across the seam " << seam[0].contactForce.transpose() << ", inside " << inside[0].contactForce.transpose());
-    CHECK(seam[0].contactForce[0] < 0.0); // the disc left of the gap is pushed left, through the seam
+    INFO("across the seam " << seam[0].contactForce.transpose() << ", inside "
+                            << inside[0].contactForce.transpose());
+    CHECK(seam[0].contactForce[0] <
+          0.0); // the disc left of the gap is pushed left, through the seam
     CHECK(seam[1].contactForce[0] == -seam[0].contactForce[0]);
     CHECK(seam[0].contactForce[0] == Approx(inside[0].contactForce[0]).epsilon(1e-12));
     CHECK(seam[0].bodyGap == Approx(inside[0].bodyGap).epsilon(1e-12));
@@ -197,7 +205,8 @@ TEST_CASE("A marker left behind by its body neither touches nor sets the gap", "
     CHECK(after.bodies[0].wallGap > 0.3);
 }
 
-TEST_CASE("Contact forces, gaps and the run with them do not depend on the rank count", "[solid][mpi]") {
+TEST_CASE("Contact forces, gaps and the run with them do not depend on the rank count",
+          "[solid][mpi]") {
     const double h = 1.0 / 64.0, r = 0.12;
     // Surfaces about 0.7 h apart, off centre: the contact has a tangential
     // part. With the wall contact on the cells, both discs also touch the
@@ -207,7 +216,8 @@ TEST_CASE("Contact forces, gaps and the run with them do not depend on the rank 
     const bool cells = walls == "cells";
     const double yLeft = cells ? r + 0.4 * h : 0.48, yRight = cells ? r + 0.6 * h : 0.52;
     CaseConfig c = withBodies(
-        {disc("left", 0.5 - r - 0.25 * h, yLeft, r), disc("right", 0.5 + r + 0.25 * h, yRight, r)}, 1.5);
+        {disc("left", 0.5 - r - 0.25 * h, yLeft, r), disc("right", 0.5 + r + 0.25 * h, yRight, r)},
+        1.5);
     c.contact.walls = cells ? WallContact::Cells : WallContact::Particles;
     c.time.maxSteps = 20;
     struct Result {
@@ -220,7 +230,8 @@ TEST_CASE("Contact forces, gaps and the run with them do not depend on the rank 
             sim.step();
         }
         return Result{test::gatherCells(sim, sim.state().velocity, 0, comm),
-                      test::gatherCells(sim, sim.state().bodyForce, 1, comm), sim.solid()->diagnostics().bodies};
+                      test::gatherCells(sim, sim.state().bodyForce, 1, comm),
+                      sim.solid()->diagnostics().bodies};
     });
     CHECK(test::maxAbs(serial.u) > 0.0);
     CHECK(test::maxAbs(serial.force) > 0.0);
@@ -239,7 +250,8 @@ TEST_CASE("Contact forces, gaps and the run with them do not depend on the rank 
     }
 }
 
-TEST_CASE("A heavy disc put down just above the floor stays at rest there with contact", "[solid][mpi]") {
+TEST_CASE("A heavy disc put down just above the floor stays at rest there with contact",
+          "[solid][mpi]") {
     // cases/heavy_disc_settling.yaml at 32 x 64 with the default damping (its
     // case file sets 0.5), the disc's surface 0.015 above the floor, inside
     // the contact range of one cell (h = 1/32), at rest.
@@ -250,7 +262,8 @@ TEST_CASE("A heavy disc put down just above the floor stays at rest there with c
     const bool s5 = GENERATE(false, true);
     INFO((s5 ? "S5's reference-map settings" : "default settings"));
     std::vector<std::string> sets = {"mesh.cells_per_cube=16", "solids.0.shape.center=[0.5, 0.14]",
-                                     "solid_model.artificial_viscosity=0.1", "contact.range=1", "time.end=4"};
+                                     "solid_model.artificial_viscosity=0.1", "contact.range=1",
+                                     "time.end=4"};
     if (s5) {
         sets.insert(sets.end(), {"contact.walls=cells", "solid_model.particle_velocity=solid_face",
                                  "solid_model.edge_differences=extend"});
@@ -268,8 +281,8 @@ TEST_CASE("A heavy disc put down just above the floor stays at rest there with c
     }
     if (comm.isRoot()) {
         std::cout << "resting disc" << (s5 ? " (S5's reference-map settings)" : "")
-                  << ": largest mean speed over 2 <= t <= 4 " << fastest << ", smallest gap to the floor "
-                  << lowestGap << "\n";
+                  << ": largest mean speed over 2 <= t <= 4 " << fastest
+                  << ", smallest gap to the floor " << lowestGap << "\n";
     }
     // Measured 1.5e-4 and 0.024 (0.77 h): the contact carries the disc's
     // weight. Without contact the disc also rests here, but sinks to 0.42 h.
@@ -277,7 +290,8 @@ TEST_CASE("A heavy disc put down just above the floor stays at rest there with c
     CHECK(lowestGap > 0.6 / 32.0);
 }
 
-TEST_CASE("The wall contact on the cells grows continuously as a disc is lowered onto the floor", "[solid][mpi]") {
+TEST_CASE("The wall contact on the cells grows continuously as a disc is lowered onto the floor",
+          "[solid][mpi]") {
     // A disc lowered rigidly in steps of h / 32, from a surface 1.5 h above
     // the floor down to the floor (a body may not be seeded through a wall):
     // the force (contact.walls: cells) starts
@@ -300,7 +314,8 @@ TEST_CASE("The wall contact on the cells grows continuously as a disc is lowered
             sim.solid()->update();
         }
         const SolidDiagnostics d = sim.solid()->diagnostics();
-        CHECK(std::abs(d.bodies[0].contactForce[0]) <= 1e-12 * std::abs(d.bodies[0].contactForce[1]) + 1e-300);
+        CHECK(std::abs(d.bodies[0].contactForce[0]) <=
+              1e-12 * std::abs(d.bodies[0].contactForce[1]) + 1e-300);
         force.push_back(d.bodies[0].contactForce[1]);
     }
     const double largest = *std::max_element(force.begin(), force.end());
@@ -314,8 +329,8 @@ TEST_CASE("The wall contact on the cells grows continuously as a disc is lowered
             jump = std::max(jump, std::abs(force[n] - 2.0 * force[n - 1] + force[n - 2]));
         }
     }
-    INFO("force from " << force.front() << " to " << force.back() << ", largest change of step " << jump << ", largest drop "
-                       << drop);
+    INFO("force from " << force.front() << " to " << force.back() << ", largest change of step "
+                       << jump << ", largest drop " << drop);
     CHECK(force.front() == 0.0);
     CHECK(largest > 0.0);
     CHECK(drop <= 1e-12 * largest);
@@ -335,16 +350,20 @@ TEST_CASE("The wall contact on the cells of several bodies is each body's own", 
     const std::string onFloor = disc("floor", 0.2, r + 0.3 * h, r);
     CaseConfig alone = withBodies({onFloor}, 1.0);
     alone.contact.walls = WallContact::Cells;
-    CaseConfig three = withBodies({onFloor, disc("b", 0.6, 0.5, r), disc("c", 0.6 + 2.0 * r + 0.5 * h, 0.5, r)}, 1.0);
+    CaseConfig three = withBodies(
+        {onFloor, disc("b", 0.6, 0.5, r), disc("c", 0.6 + 2.0 * r + 0.5 * h, 0.5, r)}, 1.0);
     three.contact.walls = WallContact::Cells;
     const Vec3 single = Simulation(alone, comm).solid()->diagnostics().bodies[0].contactForce;
-    const std::vector<SolidBodyDiagnostics> bodies = Simulation(three, comm).solid()->diagnostics().bodies;
-    INFO("alone " << single.transpose() << ", with the pair " << bodies[0].contactForce.transpose() << "; pair "
-                  << bodies[1].contactForce.transpose() << ", " << bodies[2].contactForce.transpose());
+    const std::vector<SolidBodyDiagnostics> bodies =
+        Simulation(three, comm).solid()->diagnostics().bodies;
+    INFO("alone " << single.transpose() << ", with the pair " << bodies[0].contactForce.transpose()
+                  << "; pair " << bodies[1].contactForce.transpose() << ", "
+                  << bodies[2].contactForce.transpose());
     CHECK(single[1] > 0.0);
     CHECK(bodies[0].contactForce[1] == Approx(single[1]).epsilon(1e-14));
     CHECK(bodies[0].contactForce[0] == Approx(single[0]).margin(1e-14 * single[1]));
-    CHECK(std::abs(bodies[1].contactForce[1]) <= 1e-12 * std::abs(bodies[1].contactForce[0])); // along x only
+    CHECK(std::abs(bodies[1].contactForce[1]) <=
+          1e-12 * std::abs(bodies[1].contactForce[0])); // along x only
     CHECK(bodies[1].contactForce[0] < 0.0);
     CHECK(bodies[2].contactForce[0] == -bodies[1].contactForce[0]);
 }
@@ -383,6 +402,7 @@ TEST_CASE("A stretched sphere's outermost markers still touch", "[solid][mpi]") 
     sim.solid()->update();
     lowest = comm.min(lowest);
     const SolidDiagnostics d = sim.solid()->diagnostics();
-    INFO("stretch " << lambda << ": wall gap " << d.bodies[0].wallGap << ", outermost marker at " << lowest);
+    INFO("stretch " << lambda << ": wall gap " << d.bodies[0].wallGap << ", outermost marker at "
+                    << lowest);
     CHECK(d.bodies[0].wallGap == lowest - 0.5 * s);
 }

@@ -40,7 +40,7 @@ double exactCouette(double y, double t) {
 }
 
 struct Profile {
-    double maxError = 0.0;  // max over cells of |mean_x u - u_exact|
+    double maxError = 0.0;   // max over cells of |mean_x u - u_exact|
     double maxXSpread = 0.0; // max over rows of (max_x u - min_x u): an x-mode shows here
 };
 
@@ -87,9 +87,9 @@ TEST_CASE("Couette sandwich starts up stably with the slab in place", "[solid][m
     const SolidDiagnostics d = sim.solid()->diagnostics();
     const Profile p = compare(sim, comm);
     if (comm.isRoot()) {
-        std::cout << std::setprecision(10) << "couette start-up t=0.5: det F - 1 in [" << d.detFMin - 1.0 << ", " << d.detFMax - 1.0
-                  << "], x-spread "
-                  << p.maxXSpread << "\n";
+        std::cout << std::setprecision(10) << "couette start-up t=0.5: det F - 1 in ["
+                  << d.detFMin - 1.0 << ", " << d.detFMax - 1.0 << "], x-spread " << p.maxXSpread
+                  << "\n";
     }
     // The slab shears (det F = 1 exactly) and stays uniform in x: at 1-4
     // ranks det F - 1 within [-1.4e-15, 2.2e-15], x-spread 1.9e-10.

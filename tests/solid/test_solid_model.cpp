@@ -6,8 +6,8 @@
 // the rank count, bodies in contact do not mix their reference maps, and
 // both stress transfers (faces, cells) carry a uniform stress exactly, the
 // cell transfer without forcing the odd-even velocity mode.
-#include "cube/CellLoops.hpp"
 #include "core/solid/DeformationGradient.hpp"
+#include "cube/CellLoops.hpp"
 #include "tests/support/CaseFiles.hpp"
 #include "tests/support/CellFields.hpp"
 #include "tests/support/ParticleTestUtil.hpp"
@@ -35,8 +35,9 @@ CaseConfig discCase(double lid, int n, const std::vector<std::string>& more = {}
 
 // The disc at rest on 64^2 cells with the given stress transfer.
 CaseConfig discWithTransfer(StressTransfer transfer) {
-    return discCase(0.0, 16, {std::string("solid_model.stress_transfer=") +
-                              (transfer == StressTransfer::Cells ? "cells" : "faces")});
+    return discCase(0.0, 16,
+                    {std::string("solid_model.stress_transfer=") +
+                     (transfer == StressTransfer::Cells ? "cells" : "faces")});
 }
 
 // Replaces every particle's reference map by X = A^-1 (x - c) + c, so F = A.
@@ -52,15 +53,18 @@ void setAffineReferenceMap(Simulation& sim, const Eigen::Matrix2d& A) {
 
 // Max over particles of |F_p - A| and |sigma_p - G (A A^T - I)|, all 3 x 3
 // components (in 2D, A(2, 2) = 1: F_zz = 1 and sigma_zz = 0).
-std::pair<double, double> affineErrors(const Simulation& sim, const Eigen::Matrix3d& A, double G, const Comm& comm) {
+std::pair<double, double> affineErrors(const Simulation& sim, const Eigen::Matrix3d& A, double G,
+                                       const Comm& comm) {
     const Eigen::Matrix3d sigma = G * (A * A.transpose() - Eigen::Matrix3d::Identity());
-    const int components[3][3] = {{SigmaXX, SigmaXY, SigmaZX}, {SigmaXY, SigmaYY, SigmaYZ}, {SigmaZX, SigmaYZ, SigmaZZ}};
+    const int components[3][3] = {
+        {SigmaXX, SigmaXY, SigmaZX}, {SigmaXY, SigmaYY, SigmaYZ}, {SigmaZX, SigmaYZ, SigmaZZ}};
     double errF = 0.0;
     double errS = 0.0;
     test::forEachParticle(sim.state().particles, [&](const ParticleSet& set, std::size_t p) {
         for (int r = 0; r < 3; ++r) {
             for (int c = 0; c < 3; ++c) {
-                errF = std::max(errF, std::abs(set.defGrad(ParticleSet::defGradIndex(r, c))[p] - A(r, c)));
+                errF = std::max(
+                    errF, std::abs(set.defGrad(ParticleSet::defGradIndex(r, c))[p] - A(r, c)));
                 errS = std::max(errS, std::abs(set.sigma(components[r][c])[p] - sigma(r, c)));
             }
         }
@@ -82,7 +86,8 @@ struct FaceStressCheck {
     double fullError = 0.0, emptyValue = 0.0;
     double fullFaces = 0.0;
 };
-FaceStressCheck faceStressAgainst(const Simulation& sim, const Eigen::Matrix2d& sigma, const Comm& comm) {
+FaceStressCheck faceStressAgainst(const Simulation& sim, const Eigen::Matrix2d& sigma,
+                                  const Comm& comm) {
     const SimulationState& s = sim.state();
     const CubeLayout& L = s.layout();
     FaceStressCheck r;
@@ -160,7 +165,8 @@ TEST_CASE("F from the reference map is exact for a rigid rotation and a stretch"
     CHECK(errS < 1e-12);
 }
 
-TEST_CASE("A cell's F is kept only inside the volume-change band 1/1.5 < det F < 1.5", "[solid][mpi]") {
+TEST_CASE("A cell's F is kept only inside the volume-change band 1/1.5 < det F < 1.5",
+          "[solid][mpi]") {
     // The mixture is incompressible, so a cell whose reconstructed F changes
     // the volume by more than the band is a failed reconstruction and is
     // discarded; an affine map just inside the band is still exact.
@@ -210,7 +216,8 @@ TEST_CASE("A cell's F is kept only inside the volume-change band 1/1.5 < det F <
     }
 }
 
-TEST_CASE("A uniform particle stress reaches the faces inside the body, nothing outside", "[solid][mpi]") {
+TEST_CASE("A uniform particle stress reaches the faces inside the body, nothing outside",
+          "[solid][mpi]") {
     // Both transfers (solid_model.stress_transfer): the normalised deposit
     // reproduces a uniform stress where the cells are full of solid.
     const Comm comm;
@@ -268,7 +275,8 @@ TEST_CASE("Disc in the lid cavity: 40 steps do not depend on the rank count", "[
     const double scale = test::maxAbs(serial.u);
     const double dphi = test::maxAbsDifference(parallel.phi, serial.phi);
     const double dc = (serial.centroid - parallel.centroid).norm();
-    INFO("max |du| " << du << " (scale " << scale << "), max |dphi| " << dphi << ", centroid " << dc);
+    INFO("max |du| " << du << " (scale " << scale << "), max |dphi| " << dphi << ", centroid "
+                     << dc);
     // Bit for bit (measured 0 at 2-4 ranks).
     CHECK(scale > 0.0);
     CHECK(du == 0.0);
@@ -286,7 +294,8 @@ TEST_CASE("Two bodies in contact do not mix their reference maps", "[solid][mpi]
     const Comm comm;
     auto block = [](const std::string& name, const std::string& lo, const std::string& hi) {
         return "{name: " + name + ", shape: {type: rectangle, lo: " + lo + ", hi: " + hi +
-               "}, material: {density: 1, shear_modulus: 0.1, viscosity: 0.01}, particles_per_cell: 2}";
+               "}, material: {density: 1, shear_modulus: 0.1, viscosity: 0.01}, "
+               "particles_per_cell: 2}";
     };
     Simulation sim(discCase(0.0, 8,
                             {"solids=[" + block("left", "[0.2, 0.3]", "[0.5, 0.7]") + ", " +
@@ -308,17 +317,20 @@ TEST_CASE("F is exact for an affine map of a sphere in 3D", "[solid][mpi]") {
     const Comm comm;
     // cases/soft_sphere_cube.yaml on 16^3 cells, the lid at rest, a larger
     // sphere off the centre lines.
-    const CaseConfig c = test::loadCaseFile(
-        "soft_sphere_cube.yaml", {"mesh.cubes=[2,2,2]", "boundary.z_hi.velocity=[0,0,0]", "time.end=1",
-                                  "solids.0.shape.center=[0.45,0.5,0.55]", "solids.0.shape.radius=0.3"});
+    const CaseConfig c =
+        test::loadCaseFile("soft_sphere_cube.yaml",
+                           {"mesh.cubes=[2,2,2]", "boundary.z_hi.velocity=[0,0,0]", "time.end=1",
+                            "solids.0.shape.center=[0.45,0.5,0.55]", "solids.0.shape.radius=0.3"});
     Simulation sim(c, comm);
     // A rotation about (1, 2, 2)/3 by 0.6 times a volume-preserving stretch.
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.6, Eigen::Vector3d(1.0, 2.0, 2.0) / 3.0).toRotationMatrix();
+    const Eigen::Matrix3d R =
+        Eigen::AngleAxisd(0.6, Eigen::Vector3d(1.0, 2.0, 2.0) / 3.0).toRotationMatrix();
     const Eigen::Matrix3d A = R * Eigen::Vector3d(1.1, 1.0 / 1.1, 1.0).asDiagonal();
     const Eigen::Matrix3d inv = A.inverse();
     const Eigen::Vector3d centre(0.45, 0.5, 0.55);
     test::forEachParticle(sim.state().particles, [&](ParticleSet& set, std::size_t p) {
-        const Eigen::Vector3d X = inv * (Eigen::Vector3d(set.x(0)[p], set.x(1)[p], set.x(2)[p]) - centre) + centre;
+        const Eigen::Vector3d X =
+            inv * (Eigen::Vector3d(set.x(0)[p], set.x(1)[p], set.x(2)[p]) - centre) + centre;
         for (int a = 0; a < 3; ++a) {
             set.refMap(a)[p] = X[a];
         }
@@ -330,7 +342,8 @@ TEST_CASE("F is exact for an affine map of a sphere in 3D", "[solid][mpi]") {
     CHECK(sim.solid()->unsupportedParticles() == 0);
 }
 
-TEST_CASE("The cell transfer of the stress does not force the odd-even velocity mode", "[solid][mpi]") {
+TEST_CASE("The cell transfer of the stress does not force the odd-even velocity mode",
+          "[solid][mpi]") {
     // Its force is the central divergence of the cell stress: projected on
     // (-1)^(i+j) it vanishes (the sum telescopes), as F's central differences
     // do not see that mode either. The face transfer forces it.

@@ -76,7 +76,8 @@ double affineError(const Eigen::Matrix2d& A, double dt, int steps, const Comm& c
     Solid& solid = *sim.solid();
     for (int n = 0; n < steps; ++n) {
         solid.runStages(SolidPhase::BeforeFluid, dt); // v^n and L^n
-        solid.runStages(SolidPhase::AfterFluid, dt);  // B^{n+1}, the move, the migration (and the stress)
+        solid.runStages(SolidPhase::AfterFluid,
+                        dt); // B^{n+1}, the move, the migration (and the stress)
     }
     Eigen::Matrix3d A3 = Eigen::Matrix3d::Zero();
     A3.block<2, 2>(0, 0) = A;
@@ -86,7 +87,8 @@ double affineError(const Eigen::Matrix2d& A, double dt, int steps, const Comm& c
     test::forEachParticle(sim.state().particles, [&](const ParticleSet& set, std::size_t p) {
         for (int a = 0; a < 3; ++a) {
             for (int b = a; b < 3; ++b) {
-                error = std::max(error, std::abs(set.leftCauchyGreen(stressIndex(a, b))[p] - exact(a, b)));
+                error = std::max(error,
+                                 std::abs(set.leftCauchyGreen(stressIndex(a, b))[p] - exact(a, b)));
             }
         }
     });
@@ -107,17 +109,20 @@ std::vector<double> gatherCauchyGreen(const ParticleContainer& particles, const 
     const std::vector<double> all = test::allGatherv(values, MPI_DOUBLE, comm);
     std::vector<std::size_t> order(allIds.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return allIds[a] < allIds[b]; });
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return allIds[a] < allIds[b]; });
     std::vector<double> sorted;
     for (const std::size_t n : order) {
-        sorted.insert(sorted.end(), all.begin() + static_cast<long>(6 * n), all.begin() + static_cast<long>(6 * n + 6));
+        sorted.insert(sorted.end(), all.begin() + static_cast<long>(6 * n),
+                      all.begin() + static_cast<long>(6 * n + 6));
     }
     return sorted;
 }
 
 } // namespace
 
-TEST_CASE("B follows dB/dt = L B + B L^T for a constant velocity gradient to second order", "[solid][mpi]") {
+TEST_CASE("B follows dB/dt = L B + B L^T for a constant velocity gradient to second order",
+          "[solid][mpi]") {
     const Comm comm;
     Eigen::Matrix2d rotation, stretch, shear, mixed;
     rotation << 0.0, -1.0, 1.0, 0.0;
@@ -136,7 +141,8 @@ TEST_CASE("B follows dB/dt = L B + B L^T for a constant velocity gradient to sec
             const double coarse = affineError(A, 0.02, 20, comm);
             const double fine = affineError(A, 0.01, 40, comm);
             const double order = std::log2(coarse / fine);
-            INFO(name << ": error at dt 0.02 " << coarse << ", at 0.01 " << fine << ", order " << order);
+            INFO(name << ": error at dt 0.02 " << coarse << ", at 0.01 " << fine << ", order "
+                      << order);
             CHECK(coarse < 0.01);
             CHECK(order > 1.8);
             CHECK(order < 2.3);
@@ -158,7 +164,8 @@ TEST_CASE("A body at rest keeps B = I with the velocity-gradient model", "[solid
     test::forEachParticle(sim.state().particles, [&](const ParticleSet& set, std::size_t p) {
         for (int a = 0; a < 3; ++a) {
             for (int b = a; b < 3; ++b) {
-                error = std::max(error, std::abs(set.leftCauchyGreen(stressIndex(a, b))[p] - (a == b ? 1.0 : 0.0)));
+                error = std::max(error, std::abs(set.leftCauchyGreen(stressIndex(a, b))[p] -
+                                                 (a == b ? 1.0 : 0.0)));
             }
         }
     });
@@ -199,7 +206,8 @@ TEST_CASE("The velocity-gradient model does not depend on the rank count", "[sol
     const double perArea = 4.0 * 32.0 * 32.0, r = 0.2, inner = 0.2 - 2.0 / 32.0;
     CHECK(static_cast<double>(serial.quality.interfaceParticles) ==
           Approx(M_PI * (r * r - inner * inner) * perArea).epsilon(0.05));
-    CHECK(static_cast<double>(serial.quality.interiorParticles) == Approx(M_PI * inner * inner * perArea).epsilon(0.05));
+    CHECK(static_cast<double>(serial.quality.interiorParticles) ==
+          Approx(M_PI * inner * inner * perArea).epsilon(0.05));
     CHECK(parallel.quality.interfaceRoughness == serial.quality.interfaceRoughness);
     CHECK(parallel.quality.interiorRoughness == serial.quality.interiorRoughness);
     CHECK(parallel.diagnostics.detBMinus1P50 == serial.diagnostics.detBMinus1P50);

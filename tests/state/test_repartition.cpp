@@ -5,8 +5,8 @@
 // explicit partitions (METIS, round robin, everything on one rank, reversed
 // blocks, back), in 2D and 3D, with empty sets and ranks without cubes; the
 // scalars stay; CubeRedistribution counts the cubes that changed owner.
-#include "core/state/SimulationState.hpp"
 #include "core/base/Comm.hpp"
+#include "core/state/SimulationState.hpp"
 #include "cube/CellLoops.hpp"
 #include "cube/CubeRedistribution.hpp"
 #include "cube/Partition.hpp"
@@ -34,7 +34,9 @@ Real label(std::uint64_t a, std::uint64_t b, std::uint64_t c) {
     return static_cast<Real>(h >> 11) * 0x1.0p-53 - 0.5;
 }
 
-std::size_t particlesOf(int cube) { return static_cast<std::size_t>((cube * 7) % 5); } // 0 for some cubes
+std::size_t particlesOf(int cube) {
+    return static_cast<std::size_t>((cube * 7) % 5);
+} // 0 for some cubes
 
 Particle particleOf(const CubeGrid& grid, int cube, std::size_t n) {
     Particle p;
@@ -56,7 +58,8 @@ void fill(SimulationState& s) {
     const std::vector<Field*> fields = s.cellFields();
     for (std::size_t f = 0; f < fields.size(); ++f) {
         Field& field = *fields[f];
-        const std::size_t words = static_cast<std::size_t>(field.numComponents()) * field.layout().blockSize();
+        const std::size_t words =
+            static_cast<std::size_t>(field.numComponents()) * field.layout().blockSize();
         forEachOwnedCube(s.grid(), s.partition(), [&](const OwnedCube& owned) {
             const auto cube = static_cast<std::uint64_t>(owned.id);
             Real* block = field.block(owned.local);
@@ -79,7 +82,8 @@ long long mismatches(const SimulationState& s) {
     const std::vector<const Field*> fields = s.cellFields();
     for (std::size_t f = 0; f < fields.size(); ++f) {
         const Field& field = *fields[f];
-        const std::size_t words = static_cast<std::size_t>(field.numComponents()) * field.layout().blockSize();
+        const std::size_t words =
+            static_cast<std::size_t>(field.numComponents()) * field.layout().blockSize();
         if (field.numCubes() != s.partition().numMyCubes() ||
             field.data().size() != words * static_cast<std::size_t>(s.partition().numMyCubes())) {
             return bad + 1;
@@ -110,7 +114,8 @@ long long mismatches(const SimulationState& s) {
             bad += std::memcmp(got.x.data(), want.x.data(), sizeof(Vec3)) != 0 ? 1 : 0;
             bad += std::memcmp(got.X.data(), want.X.data(), sizeof(Vec3)) != 0 ? 1 : 0;
             bad += std::memcmp(got.vPrev.data(), want.vPrev.data(), sizeof(Vec3)) != 0 ? 1 : 0;
-            bad += std::memcmp(got.wrapShift.data(), want.wrapShift.data(), sizeof(Vec3)) != 0 ? 1 : 0;
+            bad +=
+                std::memcmp(got.wrapShift.data(), want.wrapShift.data(), sizeof(Vec3)) != 0 ? 1 : 0;
             bad += std::memcmp(&got.volume, &want.volume, sizeof(Real)) != 0 ? 1 : 0;
         }
     }
@@ -122,9 +127,15 @@ std::vector<int> ownersBy(const CubeGrid& grid, int ranks, int kind) {
     std::vector<int> owners(static_cast<std::size_t>(n));
     for (int c = 0; c < n; ++c) {
         switch (kind) {
-        case 0: owners[static_cast<std::size_t>(c)] = (3 * c + 1) % ranks; break;       // round robin
-        case 1: owners[static_cast<std::size_t>(c)] = ranks - 1; break;                 // one rank holds all
-        default: owners[static_cast<std::size_t>(c)] = ranks - 1 - (c * ranks) / n; break; // reversed blocks
+        case 0:
+            owners[static_cast<std::size_t>(c)] = (3 * c + 1) % ranks;
+            break; // round robin
+        case 1:
+            owners[static_cast<std::size_t>(c)] = ranks - 1;
+            break; // one rank holds all
+        default:
+            owners[static_cast<std::size_t>(c)] = ranks - 1 - (c * ranks) / n;
+            break; // reversed blocks
         }
     }
     return owners;
@@ -135,8 +146,9 @@ std::vector<int> ownersBy(const CubeGrid& grid, int ranks, int kind) {
 TEST_CASE("repartition moves every cube's fields and particles unchanged", "[repartition][mpi]") {
     const Comm comm;
     const int ranks = comm.size();
-    const auto grid = GENERATE(CubeGrid(2, Int3{5, 3, 1}, 4, Vec3(0.0, 0.0, 0.0), 0.25, {true, false, false}),
-                               CubeGrid(3, Int3{3, 2, 2}, 4, Vec3(-1.0, 0.0, 2.0), 0.5, {false, false, false}));
+    const auto grid =
+        GENERATE(CubeGrid(2, Int3{5, 3, 1}, 4, Vec3(0.0, 0.0, 0.0), 0.25, {true, false, false}),
+                 CubeGrid(3, Int3{3, 2, 2}, 4, Vec3(-1.0, 0.0, 2.0), 0.5, {false, false, false}));
     INFO("dimension " << grid.dimension() << ", " << ranks << " ranks");
     SimulationState s(grid, Partition::build(grid, comm));
     fill(s);
@@ -156,8 +168,8 @@ TEST_CASE("repartition moves every cube's fields and particles unchanged", "[rep
         for (std::size_t c = 0; c < before.size(); ++c) {
             changed += before[c] != chain[n][c] ? 1 : 0;
         }
-        CHECK(CubeRedistribution(s.partition(), Partition(grid, chain[n], ranks, comm.rank()), comm).movedCubes() ==
-              changed);
+        CHECK(CubeRedistribution(s.partition(), Partition(grid, chain[n], ranks, comm.rank()), comm)
+                  .movedCubes() == changed);
         const int moved = s.repartition(Partition(grid, chain[n], ranks, comm.rank()), comm);
         CHECK(moved == changed);
         CHECK(s.partition().owners() == chain[n]);
@@ -186,7 +198,8 @@ TEST_CASE("matchLabels renumbers parts to keep cubes where they are", "[repartit
     // The same parts under other labels come back as `current`.
     CHECK(Partition::matchLabels({2, 2, 3, 3, 0, 0, 1, 1}, current, 4) == current);
     // A changed partition keeps the larger share of each part in place.
-    CHECK(Partition::matchLabels({3, 3, 3, 1, 1, 0, 0, 2}, current, 4) == std::vector<int>{0, 0, 0, 1, 1, 2, 2, 3});
+    CHECK(Partition::matchLabels({3, 3, 3, 1, 1, 0, 0, 2}, current, 4) ==
+          std::vector<int>{0, 0, 0, 1, 1, 2, 2, 3});
     // A part without any overlap takes a free label.
     CHECK(Partition::matchLabels({1, 1, 1, 1, 1, 1, 1, 0}, {0, 0, 0, 0, 0, 0, 0, 0}, 2) ==
           std::vector<int>{0, 0, 0, 0, 0, 0, 0, 1});

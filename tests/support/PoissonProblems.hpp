@@ -284,7 +284,7 @@ struct Run {
 
 inline Run solveOn(Problem& pr, PoissonSolverKind kind, double tolerance, int maxIterations) {
     auto solver = makePoissonSolver(config(kind, tolerance, maxIterations), pr.grid, pr.part,
-                                        pr.comm, pr.halo, pr.fill);
+                                    pr.comm, pr.halo, pr.fill);
     solver->setDensity(pr.rho);
     pr.p.fill(0.0);
     Run run;
@@ -325,8 +325,9 @@ inline ErrorNorms manufacturedError(const ProblemSpec& s, PoissonSolverKind kind
     pr.forCells([&](int lc, int i, int j, int k) {
         sums[static_cast<std::size_t>(lc)] += m.p(pr.centre(lc, i, j, k));
     });
-    const double shift =
-        solver->singular() ? pr.sumReproducible(sums) / static_cast<double>(pr.grid.numCells()) : 0.0;
+    const double shift = solver->singular()
+                             ? pr.sumReproducible(sums) / static_cast<double>(pr.grid.numCells())
+                             : 0.0;
     std::vector<double> sq(sums.size(), 0.0);
     double localMax = 0.0;
     pr.forCells([&](int lc, int i, int j, int k) {

@@ -197,8 +197,8 @@ inline void fillGeometric(Field& field, const CubeGrid& grid, const Partition& p
 
 // Exchange fill: interior from fn, ghost layer 1 by a width-1 exchange, the
 // ghosts it leaves (beyond walls) from fn at their position, layer 2 NaN.
-inline void fillByExchange(Field& field, const CubeGrid& grid, const Partition& part, const Comm& comm,
-                           const std::vector<int>& kinds, const NodeFn& fn) {
+inline void fillByExchange(Field& field, const CubeGrid& grid, const Partition& part,
+                           const Comm& comm, const std::vector<int>& kinds, const NodeFn& fn) {
     field.fill(kNaN);
     forNodes(field.layout(), field.numCubes(), 0, [&](int l, int i, int j, int k) {
         const int cube = part.myCubes()[static_cast<std::size_t>(l)];
@@ -243,8 +243,8 @@ inline std::size_t globalIndex(const Int3& e, const Int3& g) {
 // node-major), identical on every rank; each node must be owned exactly once.
 // Owned: interior, plus index N along a face family's walled normal in the
 // cubes on the high wall. Collective.
-inline std::vector<Real> gatherOwned(const Field& field, const CubeGrid& grid, const Partition& part,
-                                     int faceAxis, const Comm& comm) {
+inline std::vector<Real> gatherOwned(const Field& field, const CubeGrid& grid,
+                                     const Partition& part, int faceAxis, const Comm& comm) {
     const CubeLayout& layout = field.layout();
     const int n = layout.n;
     const int ncomp = field.numComponents();

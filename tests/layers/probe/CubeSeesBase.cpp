@@ -3,4 +3,6 @@
 #include "core/base/Error.hpp"
 #include "cube/Field.hpp"
 
-int cubefsiLayerProbe() { return 0; }
+int cubefsiLayerProbe() {
+    return 0;
+}
