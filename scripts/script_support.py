@@ -59,8 +59,10 @@ def stage_seconds(timing, kind="seconds_max"):
     """{key: seconds} of a timing.json, `kind` seconds_max or seconds_mean:
     every stage under its id, and every STAGE_ROWS row under its label (a
     row's max is the sum of its stages' maxima: an upper bound of the slowest
-    rank's time)."""
-    seconds = {stage["id"]: stage[kind] for stage in timing["stages"]}
+    rank's time). A timing.json of a build from before the ids keys its
+    stages by label, and its rows are then 0: compare such a build by its
+    wall time."""
+    seconds = {stage.get("id", stage["name"]): stage[kind] for stage in timing["stages"]}
     for row, ids in STAGE_ROWS.items():
         seconds[row] = sum(seconds.get(i, 0.0) for i in ids)
     return seconds
