@@ -121,33 +121,36 @@ void printTimingSummary(std::ostream& out, const Comm& comm, const Simulation& s
         // A part of the predictor, shown under it.
         const auto predictor = std::find_if(
             rows.begin(), rows.end(), [](const StageTime& row) { return row.id == "predictor"; });
-        rows.insert(predictor + 1, {"implicit_viscous", "  of which implicit viscous",
-                                    simulation.viscousSeconds()});
+        rows.insert(predictor + 1,
+                    {"", "  of which implicit viscous", simulation.viscousSeconds()});
     }
-    rows.push_back({"halo_exchange", "  of all the above: halo exchange", sent.haloSeconds});
-    rows.push_back({"run_loop", "total run loop", total});
-    out << "timing (wall seconds, min / max over " << comm.size() << " ranks):\n";
-    char line[160];
+    // Rows that are not stages (a part of one, sums) have no id.
+    rows.push_back({"", "  of all the above: halo exchange", sent.haloSeconds});
+    rows.push_back({"", "total run loop", total});
+    out << "timing (wall seconds, min / max over " << comm.size()
+        << " ranks; [the stage's id in timing.json]):\n";
+    char line[200];
     for (const StageTime& row : rows) {
-        std::snprintf(line, sizeof line, "  %-40s %10.3f / %10.3f\n", row.label.c_str(),
-                      comm.min(row.seconds), comm.max(row.seconds));
+        const std::string id = row.id.empty() ? "" : "[" + row.id + "]";
+        std::snprintf(line, sizeof line, "  %-40s %-24s %10.3f / %10.3f\n", row.label.c_str(),
+                      id.c_str(), comm.min(row.seconds), comm.max(row.seconds));
         out << line;
     }
-    std::snprintf(line, sizeof line, "  %-40s %10lld\n", "rebalances (partition.rebalance_every)",
-                  simulation.rebalances());
+    std::snprintf(line, sizeof line, "  %-40s %24s %10lld\n",
+                  "rebalances (partition.rebalance_every)", "", simulation.rebalances());
     out << line;
-    std::snprintf(line, sizeof line, "  %-40s %10.2f %%\n",
-                  "largest particle imbalance at the checks",
+    std::snprintf(line, sizeof line, "  %-40s %24s %10.2f %%\n",
+                  "largest particle imbalance at the checks", "",
                   100.0 * simulation.largestParticleImbalance());
     out << line;
     const double mib = peakResidentMiB();
-    std::snprintf(line, sizeof line, "  %-40s %10.1f / %10.1f\n",
-                  "peak resident memory per rank (MiB)", comm.min(mib), comm.max(mib));
+    std::snprintf(line, sizeof line, "  %-40s %24s %10.1f / %10.1f\n",
+                  "peak resident memory per rank (MiB)", "", comm.min(mib), comm.max(mib));
     out << line;
     out << "communication per step (min / max over ranks):\n";
     for (const auto& [name, count] : sentPerStep(sent, steps)) {
-        std::snprintf(line, sizeof line, "  %-40s %10.1f / %10.1f\n", name, comm.min(count),
-                      comm.max(count));
+        std::snprintf(line, sizeof line, "  %-40s %24s %10.1f / %10.1f\n", name, "",
+                      comm.min(count), comm.max(count));
         out << line;
     }
 }

@@ -14,15 +14,18 @@ gradient_stages="particle velocity (v^n at x^n) -> L^n = grad u at x^n -> predic
 contact_stages="particle velocity (v^n at x^n) -> predictor (u*, Rhie-Chow U*_f) -> pressure Poisson -> velocity correction -> particle move (AB2) -> particle migration -> X to cells -> F^-1 = dX/dx, F -> sigma on particles -> contact gaps and forces -> stress and phi to the mesh -> Poisson coefficients from rho"
 fluid_stages="predictor (u*, Rhie-Chow U*_f) -> pressure Poisson -> velocity correction"
 
-# The timing rows: the stages, in the same order, then the run loop's total;
-# the stages' seconds (max over ranks) add up to no more than the total.
+# The timing rows: the stages, in the same order, each with its id, then the
+# run loop's total; the stages' seconds (max over ranks) add up to no more
+# than the total.
 timing_check='
 import re, sys
 stages = sys.argv[1].split(" -> ")
-rows = re.findall(r"^  (\S.*?)\s+(-?[0-9.]+) /\s+(-?[0-9.]+)$", sys.stdin.read(), re.M)
+rows = re.findall(r"^  (\S.*?)\s+(?:\[(\w+)\]\s+)?(-?[0-9.]+) /\s+(-?[0-9.]+)$", sys.stdin.read(), re.M)
 names = [r[0] for r in rows]
-seconds = {r[0]: float(r[2]) for r in rows}
+seconds = {r[0]: float(r[3]) for r in rows}
 assert names[:len(stages)] == stages, (names, stages)
+ids = [r[1] for r in rows[:len(stages)]]
+assert all(ids) and len(set(ids)) == len(ids), ids
 assert all(seconds[s] >= 0 for s in stages), seconds
 assert sum(seconds[s] for s in stages) <= 0.002 * len(stages) + 1.01 * seconds["total run loop"], seconds
 '
