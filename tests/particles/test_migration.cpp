@@ -49,20 +49,7 @@ std::vector<WalkCase> walkCases() {
 // Two bodies: a ball around 40 % of the box and a slab along the low x side,
 // so some cubes start full, some empty; then the test payload.
 void seedForWalk(ParticleContainer& particles, const CubeGrid& grid, const Partition& part) {
-    const int dim = grid.dimension();
-    const Vec3 lo = grid.lo();
-    const Vec3 hi = grid.hi();
-    Vec3 center = lo + 0.4 * (hi - lo);
-    Real radius = std::numeric_limits<Real>::infinity();
-    for (int a = 0; a < dim; ++a) {
-        radius = std::min(radius, 0.3 * (hi[a] - lo[a]));
-    }
-    if (dim == 2) {
-        center[2] = 0.0;
-    }
-    seedBody(particles, grid, part, Shape::sphere(center, radius), 0, {2, 2, 2}, Vec3::Zero());
-    seedBody(particles, grid, part, Shape::slab(0, lo[0], lo[0] + 0.15 * (hi[0] - lo[0])), 1,
-             {2, 2, 2}, Vec3::Zero());
+    test::seedBallAndSlab(particles, grid, part, 0.4);
     test::writePayload(particles);
 }
 

@@ -9,6 +9,7 @@
 #include "cube/Partition.hpp"
 #include "particles/ParticleContainer.hpp"
 #include "particles/Seeding.hpp"
+#include "particles/Shape.hpp"
 #include "tests/support/Hash.hpp"
 
 #include <mpi.h>
@@ -16,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -199,6 +201,27 @@ inline Partition roundRobin(const CubeGrid& grid, const Comm& comm) {
 inline Partition allOnRoot(const CubeGrid& grid, const Comm& comm) {
     return Partition(grid, std::vector<int>(static_cast<std::size_t>(grid.numCubes()), 0),
                      comm.size(), comm.rank());
+}
+
+// Two bodies: body 0 a ball of radius 0.3 of the shortest side centred at
+// lo + centre (hi - lo), body 1 a slab over the lowest 0.15 of x; so some
+// cubes start full, some empty, some at walls.
+inline void seedBallAndSlab(ParticleContainer& particles, const CubeGrid& grid,
+                            const Partition& part, double centre) {
+    const int dim = grid.dimension();
+    const Vec3 lo = grid.lo();
+    const Vec3 hi = grid.hi();
+    Vec3 center = lo + centre * (hi - lo);
+    Real radius = std::numeric_limits<Real>::infinity();
+    for (int a = 0; a < dim; ++a) {
+        radius = std::min(radius, 0.3 * (hi[a] - lo[a]));
+    }
+    if (dim == 2) {
+        center[2] = 0.0;
+    }
+    seedBody(particles, grid, part, Shape::sphere(center, radius), 0, {2, 2, 2}, Vec3::Zero());
+    seedBody(particles, grid, part, Shape::slab(0, lo[0], lo[0] + 0.15 * (hi[0] - lo[0])), 1,
+             {2, 2, 2}, Vec3::Zero());
 }
 
 } // namespace cubefsi::test

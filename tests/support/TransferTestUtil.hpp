@@ -103,20 +103,7 @@ inline void addProbes(ParticleContainer& particles, const CubeGrid& grid) {
 // Particles near walls and corners (a slab on the low x wall, a ball around
 // the low corner region), the probes, random volumes.
 inline void seedMixed(ParticleContainer& particles, const CubeGrid& grid, const Partition& part) {
-    const int dim = grid.dimension();
-    const Vec3 lo = grid.lo();
-    const Vec3 hi = grid.hi();
-    Vec3 center = lo + 0.35 * (hi - lo);
-    Real radius = std::numeric_limits<Real>::infinity();
-    for (int a = 0; a < dim; ++a) {
-        radius = std::min(radius, 0.3 * (hi[a] - lo[a]));
-    }
-    if (dim == 2) {
-        center[2] = 0.0;
-    }
-    seedBody(particles, grid, part, Shape::sphere(center, radius), 0, {2, 2, 2}, Vec3::Zero());
-    seedBody(particles, grid, part, Shape::slab(0, lo[0], lo[0] + 0.15 * (hi[0] - lo[0])), 1,
-             {2, 2, 2}, Vec3::Zero());
+    test::seedBallAndSlab(particles, grid, part, 0.35);
     for (int l = 0; l < particles.numSets(); ++l) {
         ParticleSet& s = particles.set(l);
         for (std::size_t p = 0; p < s.size(); ++p) {
