@@ -1,7 +1,7 @@
 # The solid: particle motion, the deformation models, contact, the coupling
 # to the mesh and the diagnostics, owned by Solid.
 add_library(cubefsi_solid
-  Solid.cpp ParticleMotion.cpp Kinematics.cpp ReferenceMapKinematics.cpp VelocityGradientKinematics.cpp
+  Solid.cpp ParticleMotion.cpp KinematicsFactory.cpp ReferenceMapKinematics.cpp VelocityGradientKinematics.cpp
   Contact.cpp SolidToMesh.cpp SolidDiagnostics.cpp
   BodyGroups.cpp DeformationGradient.cpp VelocityGradientModel.cpp StressRoughness.cpp ReferenceBoundary.cpp
   BodyContact.cpp CellWallContact.cpp)

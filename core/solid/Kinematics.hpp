@@ -10,7 +10,7 @@
 // every particle (ParticleSet::defGrad, leftCauchyGreen, sigma). A model adds
 // its own stages to the step through stages(): each says where in the step
 // it runs, so the step is built without asking which model it is.
-// makeKinematics (Kinematics.cpp) is the only code that knows them all.
+// makeKinematics (KinematicsFactory) is the only code that knows them all.
 #pragma once
 
 #include "core/solid/Materials.hpp"
@@ -20,7 +20,6 @@
 #include "cube/BoundaryFill.hpp"
 
 #include <functional>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -60,10 +59,5 @@ public:
     // X at cell centres (local), for output; zero where the model has none.
     virtual void referenceMapAtCells(Field& out) const = 0;
 };
-
-// The model of solid_model.deformation. It keeps references to its arguments.
-std::unique_ptr<Kinematics> makeKinematics(const SolidModelConfig& model, int bodies,
-                                           SimulationState& state, const Comm& comm,
-                                           SolidWorkspace& work, BoundaryFill& boundary);
 
 } // namespace cubefsi

@@ -1,6 +1,7 @@
 #include "core/solid/Solid.hpp"
 
 #include "core/base/Error.hpp"
+#include "core/solid/KinematicsFactory.hpp"
 #include "core/state/SolidSeeding.hpp"
 
 namespace cubefsi {

@@ -3,7 +3,7 @@
 //
 //   ParticleMotion   v^n at the particles, the AB2 move, the migration
 //   Kinematics       F, B and sigma_p at the particles, the reference map or
-//                    the velocity-gradient model (makeKinematics)
+//                    the velocity-gradient model (KinematicsFactory)
 //   Contact          gaps and repulsion between bodies and walls
 //   SolidToMesh      the stress on faces, phi, rho, mu, the body force
 //   diagnoseSolid    what the monitors report (SolidDiagnostics)

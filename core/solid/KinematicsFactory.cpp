@@ -1,5 +1,4 @@
-// The only file that knows every deformation model.
-#include "core/solid/Kinematics.hpp"
+#include "core/solid/KinematicsFactory.hpp"
 
 #include "core/base/Error.hpp"
 #include "core/solid/ReferenceMapKinematics.hpp"
