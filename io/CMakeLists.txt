@@ -1,4 +1,4 @@
-add_library(cubefsi_io CaseConfig.cpp CaseChecks.cpp CaseReader.cpp CaseReference.cpp Checkpoint.cpp MonitorWriter.cpp ParallelFile.cpp Paths.cpp RunRecord.cpp SnapshotWriter.cpp TextFile.cpp)
+add_library(cubefsi_io CaseConfig.cpp CaseOverrides.cpp CaseSolids.cpp CaseYaml.cpp CaseChecks.cpp CaseReader.cpp CaseReference.cpp Checkpoint.cpp MonitorWriter.cpp ParallelFile.cpp Paths.cpp RunRecord.cpp SnapshotWriter.cpp TextFile.cpp)
 cubefsi_include_root(cubefsi_io io)
 target_include_directories(cubefsi_io SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(cubefsi_io PRIVATE ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})

@@ -14,8 +14,6 @@ namespace cubefsi {
 
 namespace {
 
-const char* const kAxisNames[3] = {"x", "y", "z"};
-
 // Fails at the key of a dotted path below `root` ("solids.1.shape",
 // "boundary.y_hi.velocity"), located like every other parse error.
 [[noreturn]] void failAt(NodeReader& root, const std::string& path, const std::string& message) {
@@ -82,7 +80,7 @@ std::string describeShape(const ShapeConfig& s, int dim) {
         return std::string(s.kind == ShapeKind::Rectangle ? "rectangle " : "box ") +
                intervals(s.lo, s.hi, dim);
     case ShapeKind::Slab:
-        return "slab " + formatNumber(s.from) + " <= " + kAxisNames[std::clamp(s.axis, 0, 2)] +
+        return "slab " + formatNumber(s.from) + " <= " + axisName(std::clamp(s.axis, 0, 2)) +
                " <= " + formatNumber(s.to);
     case ShapeKind::Union:
         return "union of " + std::to_string(s.parts.size()) + " shapes";
@@ -167,7 +165,7 @@ void checkSolidGeometry(NodeReader& root, const CaseConfig& c) {
                 if (!spansOrStaysInside(shape, a, c.domain.lo[ua], c.domain.hi[ua])) {
                     failAt(root, key,
                            describeSolid(c, i) + " crosses the periodic boundary in " +
-                               kAxisNames[a] + " (" + formatNumber(c.domain.lo[ua]) + " or " +
+                               axisName(a) + " (" + formatNumber(c.domain.lo[ua]) + " or " +
                                formatNumber(c.domain.hi[ua]) +
                                "); bodies are seeded without wrapping around a periodic boundary, "
                                "so a body "
@@ -183,7 +181,7 @@ void checkSolidGeometry(NodeReader& root, const CaseConfig& c) {
                     failAt(root, key,
                            describeSolid(c, i) + " reaches through the " +
                                faceTypeName(c.boundary.faces[f].type) + " face " + faceName(f) +
-                               " (" + kAxisNames[a] + " = " + formatNumber(wall) +
+                               " (" + axisName(a) + " = " + formatNumber(wall) +
                                "): part of it lies outside the domain " + domainText(c) +
                                "; a body must lie inside the domain (only a periodic boundary may "
                                "cut it)");

@@ -23,6 +23,11 @@ struct SchemaKey; // io/CaseReader.hpp
 
 // Boundary faces, in this order everywhere: x_lo, x_hi, y_lo, y_hi, z_lo, z_hi
 // (FaceType and kNumFaces live in cube/FaceType.hpp, shared with BoundaryFill).
+// The YAML spelling of the axes (a slab's axis, and messages).
+inline constexpr EnumName<int> kAxisNames[] = {{0, "x"}, {1, "y"}, {2, "z"}};
+inline const char* axisName(int axis) {
+    return enumName(kAxisNames, axis);
+}
 const char* faceName(int face);       // "x_lo", ...
 const char* faceTypeName(FaceType t); // "wall", ...
 

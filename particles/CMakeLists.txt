@@ -7,6 +7,6 @@ add_library(cubefsi_particles
   ShapeGeometry.cpp
   Seeding.cpp
   Migration.cpp
-  Transfer.cpp)
+  Transfer.cpp ParticleColumns.cpp)
 cubefsi_include_root(cubefsi_particles particles)
 target_link_libraries(cubefsi_particles PUBLIC cubefsi_cube)
